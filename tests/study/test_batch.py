@@ -48,6 +48,8 @@ def test_controlled_runs_match_single_runs(wu2014, short_roads, request, which, 
     for b, w in zip(batch, short_roads):
         s = simulate(model, w, law, **kw)
         assert_same_run(b, s)
+    for b, w in zip(batch, short_roads):  # the state and control path are the single kernel's, bit for bit
+        np.testing.assert_array_equal(b.u, simulate(model, w, law, **kw).u)
     sat = batch[0].saturated.mean()
     assert 0.2 < sat < 1.0  # the limit is active part of the time: the clip path is exercised
     assert np.all(batch[0].u[:3] == 0.0)  # latency 3 steps: nothing applied before step 3

@@ -1,26 +1,29 @@
 """Many roads, one model and control law: the runs stepped together (the batched kernel).
 
-The single-run kernel (:mod:`chassiskit.ride.kernel`) steps one state vector with
-matrix-vector products, so most of its time goes to loop overhead on short vectors. Here
-the states of ``R`` runs are the columns of one array, and the plant update and outputs of
-each step are one matrix-matrix product for the whole batch (BLAS ``dgemm``):
+The single-run kernel (:mod:`chassiskit.ride.kernel`) steps one state vector, so most of its
+time goes to loop overhead on short vectors. Here the states of ``R`` runs are the columns of
+one array (nx, R) and every loop of a step runs along the runs (contiguous, vectorised):
 
-    [x+; y] = [[Ad, Bu, Bw], [C, Du, Dw]] @ [x; u; w_k].
+- the plant update is the single kernel's arithmetic, element by element: the tridiagonal
+  modal ``Ad`` product unfused, then the ``Bu u`` and ``Bw w`` terms one fused multiply-add
+  each in the same order (:func:`_madd`), so every run's state trajectory is the single run's,
+  bit for bit;
+- at a control instant every run goes through the single kernel's control cycle
+  (:func:`chassiskit.ride.kernel._control_cycle`: measurement, law, paper A's feedforward by the
+  same compiled :func:`chassiskit.ride.allocation.upper_level`, carried error, semi-active
+  rule, limits) with every product summed term by term in its order, so the forces are the
+  single run's bit for bit too. That matters: a semi-active actuator switches on the sign of a
+  velocity that is zero to rounding at the equilibrium start, where a different order of sums
+  could flip the switch;
+- the outputs of a step are one small BLAS product for all runs, ``y = [C, Du, Dw] @ [x; u; w]``
+  (its rounding is BLAS's: the same as the single kernel's on this machine's OpenBLAS, to the
+  last bit in the tests, but not promised), buffered per chunk of steps and written run-major.
 
-At a control instant every run goes through the single kernel's control cycle
-(:func:`chassiskit.ride.kernel._control_cycle`: measurement, law, paper A's feedforward by
-the same compiled :func:`chassiskit.ride.allocation.upper_level`, carried error, semi-active
-rule, limits), vectorised over the runs but summing every product term by term in the
-single kernel's order, so the control path rounds exactly as it does. That matters: a
-semi-active actuator switches on the sign of a velocity that is zero to rounding at the
-equilibrium start, where a different order of sums could flip the switch.
-
-The discretisation and shifted state come from :mod:`chassiskit.ride.discretize`, the law's
-arrays from :func:`chassiskit.ride.simulate._law_arrays`; hold, latency and the divergence
-check follow the single kernel's rules. Only the order of the sums inside the plant product
-can differ (by rounding), so every run matches :func:`~chassiskit.ride.simulate.simulate` on
-its road alone to rounding (the tests hold it to 1e-12 relative); a run that diverges fails
-at the same step with the same message while the others go on.
+The discretisation and shifted state come from :mod:`chassiskit.ride.discretize`, the step
+coordinates from :func:`chassiskit.ride.simulate.step_coordinates`, the law's arrays from
+:func:`chassiskit.ride.simulate._law_arrays`; hold, latency and the divergence check follow the
+single kernel's rules, so a run that diverges fails at the same step with the same message
+while the others go on.
 
 As in :mod:`chassiskit.ride.kernel`, one source has two builds: :data:`BATCH_KERNELS`
 ``"numba"`` compiles ``_run_batch``; ``"numpy"`` runs the same function object in the
@@ -35,6 +38,7 @@ from typing import Sequence
 
 import numba
 import numpy as np
+from numba.typed import List
 
 from ..errors import InputError, SimulationError
 from ..vehicle import FullCar
@@ -46,8 +50,8 @@ from .road import WheelInput
 from .simulate import (DEFAULT_FORCE_LIMIT_N, DiscreteLaw, SimulationResult, _law_arrays, equilibrium_state,
                        step_coordinates)
 
-_CHUNK = 64  # steps whose outputs are buffered step-major (cache-resident), then written run-major
-_FASTMATH = {"reassoc", "contract", "arcp"}  # kernel._gemv's flags, so the control path rounds as it does
+_COLUMNS = 2048  # steps x runs per chunk: its [x; u; w] and output buffers (~1 MB) stay in the L2 cache
+_FASTMATH = {"reassoc", "contract", "arcp"}  # kernel._gemv's flags, so every product rounds as it does
 
 
 @numba.njit(fastmath=_FASTMATH, cache=True)
@@ -60,6 +64,56 @@ def _gemm(out, AT, X):  # out += A @ X with AT = A.T (n_in, n_out), X (n_in, R):
             if a != 0.0:
                 for r in range(runs):
                     out[i, r] += a * X[j, r]
+
+
+@numba.njit(fastmath={"contract"}, cache=True)  # fused, not reordered: each term one FMA, j ascending
+def _madd(out, AT, X):
+    """``out += A @ X`` (``AT = A.T``, X (n_in, R)) summed as kernel._gemv sums it, term by term in j
+    order, one fused multiply-add each; four terms per pass over ``out`` (the loads and stores of
+    ``out`` are what a term-per-pass loop spends its time on)."""
+    n_in, n_out = AT.shape
+    runs = X.shape[1]
+    j = 0
+    while j + 4 <= n_in:
+        for i in range(n_out):
+            a0 = AT[j, i]
+            a1 = AT[j + 1, i]
+            a2 = AT[j + 2, i]
+            a3 = AT[j + 3, i]
+            for r in range(runs):
+                out[i, r] = out[i, r] + a0 * X[j, r] + a1 * X[j + 1, r] + a2 * X[j + 2, r] + a3 * X[j + 3, r]
+        j += 4
+    while j < n_in:
+        for i in range(n_out):
+            a0 = AT[j, i]
+            for r in range(runs):
+                out[i, r] = out[i, r] + a0 * X[j, r]
+        j += 1
+
+
+@numba.njit(fastmath=_FASTMATH, cache=True)
+def _gemm_band(out, AT, X, lower, upper):  # out = A @ X for a banded A, as kernel._gemv_band sums it
+    n_in, n_out = AT.shape
+    runs = X.shape[1]
+    out[:, :] = 0.0
+    for j in range(n_in):
+        for i in range(max(0, j - upper), min(j + lower + 1, n_out)):
+            a = AT[j, i]
+            if a != 0.0:
+                for r in range(runs):
+                    out[i, r] += a * X[j, r]
+
+
+@numba.njit(cache=True)  # no fastmath: kernel._run's tridiagonal update (not contracted), bit for bit
+def _tridiag(Xn, X, dg, sp, sb):  # Xn = A @ X for a tridiagonal A (diagonal dg, super- sp, sub-diagonal sb)
+    nx, runs = X.shape
+    for r in range(runs):
+        Xn[0, r] = dg[0] * X[0, r] + sp[0] * X[1, r]
+    for i in range(1, nx - 1):
+        for r in range(runs):
+            Xn[i, r] = sb[i] * X[i - 1, r] + dg[i] * X[i, r] + sp[i] * X[i + 1, r]
+    for r in range(runs):
+        Xn[nx - 1, r] = sb[nx - 1] * X[nx - 2, r] + dg[nx - 1] * X[nx - 1, r]
 
 
 @numba.njit(cache=True)
@@ -88,51 +142,96 @@ def _limit(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd
 
 
 @numba.njit(cache=True)
-def _feedforward(cmd, Wr, k, ffP, ff, failed_at):
-    # paper A's upper level on each live run's current road sample, added to its command
+def _feedforward(cmd, w, wv, ffP, ff, failed_at):
+    # paper A's upper level on each live run's current road sample w[:, r], added to its command
     for r in range(cmd.shape[1]):
         if failed_at[r] < 0:
-            _upper_level(Wr[r, k], ffP, ff)
+            for i in range(w.shape[0]):
+                wv[i] = w[i, r]
+            _upper_level(wv, ffP, ff)
             for i in range(cmd.shape[0]):
                 cmd[i, r] += ff[i]
 
 
-@numba.njit(cache=True)  # no fastmath: x * 0.0 must stay NaN for a non-finite x
-def _check(X, XC, k, failed_at, probe):
-    # a run whose state x_k is non-finite fails at step k (the single kernel's check and step); its
-    # states are zeroed so it stops feeding non-finite numbers into the shared products
-    nx, runs = X.shape
-    probe[:] = 0.0
-    for i in range(nx):  # probe[r] is NaN exactly when a state of run r is non-finite (vectorised over runs)
-        for r in range(runs):
-            probe[r] += X[i, r] * 0.0
-    for r in range(runs):
-        if probe[r] != 0.0 or probe[r] != probe[r]:
-            if failed_at[r] < 0:
-                failed_at[r] = k
-            X[:, r] = 0.0
-            XC[:, r] = 0.0
+@numba.njit(cache=True)
+def _load_roads(Z, row, ZR, YR, a, b):
+    # Z[q, row + i, r] = [zr; yr] of run r at step a + q: the chunk's road samples of every run
+    nz = ZR[0].shape[1]
+    for r in range(len(ZR)):
+        zr = ZR[r]
+        yr = YR[r]
+        for q in range(b - a):
+            for i in range(nz):
+                Z[q, row + i, r] = zr[a + q, i]
+            for i in range(yr.shape[1]):
+                Z[q, row + nz + i, r] = yr[a + q, i]
 
 
 @numba.njit(cache=True)
-def _load_road(S, row, Wr, k):  # S[row + i, r] = Wr[r, k, i]: this step's road sample of every run
-    for r in range(Wr.shape[0]):
-        for i in range(Wr.shape[2]):
-            S[row + i, r] = Wr[r, k, i]
+def _copy_z(dst, Z, q, row):  # dst[i, r] = Z[q, row + i, r]
+    for i in range(dst.shape[0]):
+        for r in range(dst.shape[1]):
+            dst[i, r] = Z[q, row + i, r]
 
 
 @numba.njit(cache=True)
-def _flush(buf, dst, cols, a, b):  # dst[r, a + k, cols[i]] = buf[k, i, r]: step-major buffer -> run-major result
-    for k in range(b - a):  # reads in order; the writes go to one short row per run, all cache-resident
-        for i in range(buf.shape[1]):
-            c = cols[i]
-            for r in range(buf.shape[2]):
-                dst[r, a + k, c] = buf[k, i, r]
+def _copy_to_z(Z, q, row, src):  # Z[q, row + i, r] = src[i, r]
+    for i in range(src.shape[0]):
+        for r in range(src.shape[1]):
+            Z[q, row + i, r] = src[i, r]
+
+
+@numba.njit(cache=True)
+def _check(Z, nx, m, a, X, failed_at):
+    """Mark each live run whose state went non-finite in this chunk with its first such step.
+
+    ``Z[q, :nx]`` are the states x_(a+q), ``X`` the state after the chunk. A non-finite state stays
+    non-finite (``Ad`` is invertible, so every state feeds some next state), so only runs whose ``X``
+    is non-finite are searched; a run diverging at the chunk's last step is found in the next chunk.
+    Runs never mix (each is its own column), so a diverging run disturbs no other.
+    """
+    for r in range(X.shape[1]):
+        if failed_at[r] >= 0:
+            continue
+        ok = True
+        for i in range(nx):
+            if not np.isfinite(X[i, r]):
+                ok = False
+        if ok:
+            continue
+        for q in range(m):
+            for i in range(nx):
+                if not np.isfinite(Z[q, i, r]):
+                    failed_at[r] = a + q
+                    break
+            if failed_at[r] >= 0:
+                break
+
+
+@numba.njit(cache=True)
+def _flush(Yb, row, Y, cols, a, b):  # Y[r, a + q, cols[i]] = Yb[q, row + i, r]: chunk buffer -> run-major result
+    runs = Y.shape[0]
+    for r0 in range(0, runs, 8):  # 8 runs at a time: the lines of Yb read stay in L1 while they are used
+        for r in range(r0, min(r0 + 8, runs)):
+            for q in range(b - a):
+                for i in range(cols.shape[0]):
+                    Y[r, a + q, cols[i]] = Yb[q, row + i, r]
 
 
 def _gemm_numpy(out, AT, X):
     for r in range(X.shape[1]):  # the single twin's vector-matrix product, run by run: the same rounding
         out[:, r] += np.ascontiguousarray(X[:, r]) @ AT
+
+
+def _gemm_band_numpy(out, AT, X, lower, upper):
+    out[...] = 0.0
+    _gemm_numpy(out, AT, X)
+
+
+def _tridiag_numpy(Xn, X, dg, sp, sb):  # elementwise, not contracted: the single twin's loop, bit for bit
+    Xn[0] = dg[0] * X[0] + sp[0] * X[1]
+    Xn[1:-1] = sb[1:-1, None] * X[:-2] + dg[1:-1, None] * X[1:-1] + sp[1:-1, None] * X[2:]
+    Xn[-1] = sb[-1] * X[-2] + dg[-1] * X[-1]
 
 
 def _limit_numpy(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd, out_sat):
@@ -148,46 +247,56 @@ def _limit_numpy(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, o
         err[...] = cmd - c
 
 
-def _feedforward_numpy(cmd, Wr, k, ffP, ff, failed_at):
+def _feedforward_numpy(cmd, w, wv, ffP, ff, failed_at):
     for r in np.flatnonzero(failed_at < 0):
-        _upper_level_py(Wr[r, k], ffP, ff)
+        _upper_level_py(np.ascontiguousarray(w[:, r]), ffP, ff)
         cmd[:, r] += ff
 
 
-def _check_numpy(X, XC, k, failed_at, probe):
-    bad = ~np.isfinite(X).all(axis=0)
-    failed_at[bad & (failed_at < 0)] = k
-    X[:, bad] = 0.0
-    XC[:, bad] = 0.0
+def _load_roads_numpy(Z, row, ZR, YR, a, b):
+    nz = ZR[0].shape[1]
+    Z[: b - a, row:row + nz] = np.stack([zr[a:b] for zr in ZR], axis=2)
+    Z[: b - a, row + nz:row + nz + YR[0].shape[1]] = np.stack([yr[a:b] for yr in YR], axis=2)
 
 
-def _load_road_numpy(S, row, Wr, k):
-    S[row:] = Wr[:, k].T
+def _copy_z_numpy(dst, Z, q, row):
+    dst[...] = Z[q, row:row + dst.shape[0]]
 
 
-def _flush_numpy(buf, dst, cols, a, b):
-    dst[:, a:b, cols] = buf[: b - a].transpose(2, 0, 1)
+def _copy_to_z_numpy(Z, q, row, src):
+    Z[q, row:row + src.shape[0]] = src
 
 
-def _run_batch(Mp, y_cols, Wr, nu_s, CmT, DmuT, DmwT, AcT, BcT, CcT, DcT,
+def _check_numpy(Z, nx, m, a, X, failed_at):
+    for r in np.flatnonzero(~np.isfinite(X).all(axis=0) & (failed_at < 0)):
+        bad = ~np.isfinite(Z[:m, :nx, r]).all(axis=1)
+        if bad.any():
+            failed_at[r] = a + int(np.argmax(bad))
+
+
+def _flush_numpy(Yb, row, Y, cols, a, b):
+    Y[:, a:b, cols] = Yb[: b - a, row:row + cols.size].transpose(2, 0, 1)
+
+
+def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT, DmuT, DmwT, AcT, BcT, CcT, DcT,
                ctrl_every, delay_steps, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error,
-               S, Y, U, SAT, failed_at):
-    """Step every run through all samples of its road, ``Wr[r]`` (n, nw).
+               X0, Y, U, SAT, failed_at):
+    """Step every run ``r`` through all samples of its road, ``w = [ZR[r], YR[r]]`` (n, 4 + 4).
 
-    ``S`` (nx + nu_s + nw, R) holds ``[x; u; w_k]`` per run (its ``x`` rows are the initial
-    shifted states; ``nu_s`` is 0 without a law: no ``u`` rows, ``u`` stays 0); ``Mp`` is the
-    stacked plant matrix of the module docstring (without the ``u`` columns when ``nu_s`` is
-    0, and with only the output rows ``y_cols`` that are not identically zero), the law's arrays
-    are :func:`chassiskit.ride.simulate._law_arrays`'. ``Y[r, k]``, ``U[r, k]``,
+    The plant and the law are the single kernel's (:func:`chassiskit.ride.kernel._run`), run by
+    run and bit for bit: ``AdT``, ``BuT``, ``BwT`` and the band as it takes them, ``X0`` (nx, R)
+    the initial shifted states in step coordinates, the law's arrays as
+    :func:`chassiskit.ride.simulate._law_arrays` gives them; ``nu_s`` is 0 without a law (``u``
+    stays 0). ``Z`` (m, rows, R) keeps ``[x; u; w]`` of every run for the ``m`` steps of a chunk;
+    the outputs of step ``q`` are ``Mo @ Z[q]``, with ``Mo`` the output rows ``y_cols`` that are
+    not identically zero (columns for ``x``, the ``nu_s`` forces, ``w``). ``Y[r, k]``, ``U[r, k]``,
     ``SAT[r, k]`` receive the outputs, applied forces and saturation flags; ``failed_at[r]``
     (initially -1) the step at which run ``r`` diverged (its later values are meaningless).
     """
-    n_steps = Wr.shape[1]
-    runs = S.shape[1]
-    nu = U.shape[2]
-    nw = Wr.shape[2]
-    nx = S.shape[0] - nu_s - nw
-    ny = y_cols.size
+    n_steps = ZR[0].shape[0]
+    nx, runs = X0.shape
+    nu = BuT.shape[0]
+    nw = ZR[0].shape[1] + YR[0].shape[1]
     nm = CmT.shape[1]
     nc = AcT.shape[0]
     has_ctrl = nu_s > 0
@@ -200,19 +309,32 @@ def _run_batch(Mp, y_cols, Wr, nu_s, CmT, DmuT, DmwT, AcT, BcT, CcT, DcT,
     meas = np.zeros((nm, runs))
     cmd = np.zeros((nu, runs))
     ff = np.zeros(nu)
-    xy = np.zeros((Mp.shape[0], runs))
-    probe = np.zeros(runs)
-    ybuf = np.zeros((_CHUNK, ny, runs))
-    ubuf = np.zeros((_CHUNK, nu, runs))
-    X = S[:nx]
-    u = S[nx:nx + nu_s]
-    w = S[nx + nu_s:]
+    wv = np.zeros(nw)
+    X = X0.copy()  # x_k of every run, and x_(k+1) being formed
+    Xn = np.zeros((nx, runs))
+    w = np.zeros((nw, runs))  # w_k
+    u = np.zeros((nu_s, runs))  # the force applied
+    tridiag = ad_lower == 1 and ad_upper == 1 and nx >= 2
+    dg = np.zeros(nx)
+    sp = np.zeros(nx)
+    sb = np.zeros(nx)
+    for i in range(nx):  # A[i, i], A[i, i + 1], A[i, i - 1] from AdT = A.T, as kernel._run reads them
+        dg[i] = AdT[i, i]
+        if i + 1 < nx:
+            sp[i] = AdT[i + 1, i]
+        if i > 0:
+            sb[i] = AdT[i - 1, i]
+    m = max(1, min(n_steps, _COLUMNS // runs))  # steps per chunk
     u_cols = np.arange(nu)
-    for a in range(0, n_steps, _CHUNK):
-        b = min(a + _CHUNK, n_steps)
+    Z = np.zeros((m, nx + nu_s + nw, runs))  # [x; u; w] of every run, step by step through the chunk
+    Yb = np.zeros((m, Mo.shape[0], runs))  # their outputs
+    for a in range(0, n_steps, m):
+        b = min(a + m, n_steps)
+        _load_roads(Z, nx + nu_s, ZR, YR, a, b)
         for k in range(a, b):
-            _check(X, XC, k, failed_at, probe)
-            _load_road(S, nx + nu_s, Wr, k)
+            q = k - a
+            _copy_to_z(Z, q, 0, X)
+            _copy_z(w, Z, q, nx + nu_s)
             if has_ctrl and k % ctrl_every == 0:  # kernel._control_cycle, all runs at once
                 j = k // ctrl_every
                 meas[:, :] = 0.0
@@ -228,24 +350,33 @@ def _run_batch(Mp, y_cols, Wr, nu_s, CmT, DmuT, DmwT, AcT, BcT, CcT, DcT,
                     _gemm(xcn, BcT, meas)
                     XC[:, :] = xcn
                 if ff_mode == 1:
-                    _feedforward(cmd, Wr, k, ffP, ff, failed_at)
+                    _feedforward(cmd, w, wv, ffP, ff, failed_at)
                 _limit(cmd, meas, ERR, passive_mask, vrel_index, u_max, carry_error, cmd_hist[j], sat_hist[j])
-            if has_ctrl and k >= delay_steps:
-                j = (k - delay_steps) // ctrl_every
-                u[:, :] = cmd_hist[j]
-                SAT[:, k] = sat_hist[j]
             if has_ctrl:
-                ubuf[k - a] = u
-            np.dot(Mp, S, xy)
-            ybuf[k - a] = xy[nx:]
-            X[:, :] = xy[:nx]
-        _flush(ybuf, Y, y_cols, a, b)
-        if has_ctrl:  # without a law U stays all zeros (and untouched)
-            _flush(ubuf, U, u_cols, a, b)
+                if k >= delay_steps:
+                    j = (k - delay_steps) // ctrl_every
+                    u[:, :] = cmd_hist[j]
+                    SAT[:, k] = sat_hist[j]
+                _copy_to_z(Z, q, nx, u)
+            np.dot(Mo, Z[q], Yb[q])  # y_k of every run: one small BLAS product (cache-resident, one thread)
+            if tridiag:  # x+ = Ad x + Bu u + Bw w, in kernel._run's order
+                _tridiag(Xn, X, dg, sp, sb)
+            else:
+                _gemm_band(Xn, AdT, X, ad_lower, ad_upper)
+            if has_ctrl:
+                _madd(Xn, BuT, u)
+            _madd(Xn, BwT, w)
+            X, Xn = Xn, X
+        _check(Z, nx, b - a, a, X, failed_at)
+        _flush(Yb, 0, Y, y_cols, a, b)
+        if has_ctrl:  # without a law the forces stay all zeros (and untouched)
+            _flush(Z, nx, U, u_cols, a, b)
 
 
-_HELPERS_NUMPY = {"_gemm": _gemm_numpy, "_check": _check_numpy, "_flush": _flush_numpy, "_limit": _limit_numpy,
-                  "_feedforward": _feedforward_numpy, "_load_road": _load_road_numpy}
+_HELPERS_NUMPY = {"_gemm": _gemm_numpy, "_madd": _gemm_numpy, "_gemm_band": _gemm_band_numpy,
+                  "_tridiag": _tridiag_numpy, "_check": _check_numpy, "_flush": _flush_numpy,
+                  "_limit": _limit_numpy, "_feedforward": _feedforward_numpy, "_load_roads": _load_roads_numpy,
+                  "_copy_z": _copy_z_numpy, "_copy_to_z": _copy_to_z_numpy}
 
 #: The batched kernel, compiled (first call compiles; cached on disk) and its interpreted twin.
 BATCH_KERNELS = {
@@ -317,39 +448,35 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     dt = roads[0].dt
     nu = model.n_actuators
     R, n = len(roads), t.size
-    Wr = np.empty((R, n, 8))  # the 8 road inputs of every run, as simulate takes them (zr_1..4, yr_1..4)
-    for r, w in enumerate(roads):
-        Wr[r, :, :4] = w.zr
-        Wr[r, :, 4:] = w.yr
     Ad, Bu, Bw0, Bw1 = discretize(model.A, model.B[:, :nu], model.B[:, nu:], dt)
     Bw, Dw = shift_foh(Ad, Bu, Bw0, Bw1, model.C, model.D[:, nu:])
     la = _law_arrays(model, law, dt, Bw1)
-    Ad, _, Vinv, Bu, Bw, C_s, _, _ = step_coordinates(Ad, Bu, Bw, model.C, la)  # as simulate steps it
+    T, _, Vinv, Bu, Bw, C_s, ad_lower, ad_upper = step_coordinates(Ad, Bu, Bw, model.C, la)  # as simulate steps it
     nx = model.A.shape[0]
     nm, nc = la["CmT"].shape[1], la["AcT"].shape[0]
     nu_s = nu if (law is not None and nu > 0 and (nm > 0 or nc > 0)) else 0  # the single kernel's has_ctrl
-    S = np.zeros((nx + nu_s + 8, R))  # [x; u; w_k] per run
+    c = np.ascontiguousarray
+    lst = List if kernel == "numba" else list  # the compiled kernel takes typed lists of the runs' arrays
+    ZR = lst([c(w.zr, dtype=float) for w in roads])  # each run's road as it is (not copied)
+    YR = lst([c(w.yr, dtype=float) for w in roads])
+    X0 = np.zeros((nx, R))
     for r in range(R):  # per run, as simulate starts it: the shifted state z = x - Bw1 w
-        w0 = Wr[r, 0]
+        w0 = np.concatenate((ZR[r][0], YR[r][0]))
         x0 = equilibrium_state(model, w0) if start == "equilibrium" else np.zeros(nx)
-        S[:nx, r] = Vinv @ (x0 - Bw1 @ w0)
-    if nu_s:
-        Mp = np.block([[Ad, Bu, Bw], [C_s, model.D[:, :nu], Dw]])
-    else:
-        Mp = np.block([[Ad, Bw], [C_s, Dw]])
-    y_cols = np.flatnonzero(np.any(Mp[nx:] != 0.0, axis=1))  # outputs that are identically 0 (forces of the
-    Mp = np.vstack([Mp[:nx], Mp[nx:][y_cols]])                 # passive car) stay 0: no rows for them
-    Y = np.zeros((R, n, model.C.shape[0]))
-    U = np.zeros((R, n, nu))
+        X0[:, r] = Vinv @ (x0 - Bw1 @ w0)
+    Mo = np.hstack([C_s, model.D[:, :nu_s], Dw])  # outputs from [x; u; w]
+    y_cols = np.flatnonzero(np.any(Mo != 0.0, axis=1))  # outputs that are identically 0 (forces of the passive
+    Mo = Mo[y_cols]                                      # car) stay 0: no rows for them
+    Y = np.zeros((R, n, model.C.shape[0]))  # one block (large enough for huge pages: 10x fewer page faults than
+    U = np.zeros((R, n, nu))                 # one array per run here), each run's result a view of its rows
     SAT = np.zeros((R, n), dtype=np.uint8)
     failed_at = np.full(R, -1, dtype=np.int64)
-    c = np.ascontiguousarray
     with np.errstate(over="ignore", invalid="ignore"):  # a diverging run overflows on its way to the check that reports it
-        BATCH_KERNELS[kernel](c(Mp), y_cols, Wr, nu_s,
+        BATCH_KERNELS[kernel](c(T.T), ad_lower, ad_upper, c(Bu.T), c(Bw.T), c(Mo), y_cols, ZR, YR, nu_s,
                               la["CmT"], la["DmuT"], la["DmwT"], la["AcT"], la["BcT"], la["CcT"], la["DcT"],
                               la["ctrl_every"], int(round(latency_s / dt)), np.full(nu, float(force_limit)),
                               la["passive_mask"], la["vrel_index"], la["ff_mode"], la["ffP"], la["carry_error"],
-                              S, Y, U, SAT, failed_at)
+                              X0, Y, U, SAT, failed_at)
     name = law.name if law is not None else "passive"
     out: list = []
     for r in range(R):

@@ -41,18 +41,18 @@ import numpy as np
 
 def _drop_stale_cache() -> None:
     """Numba's on-disk cache of a function is invalidated by edits to ITS file only, not to the
-    functions it calls. The kernel calls the upper level in allocation.py, so an edit there would
-    leave a stale compiled kernel; keep a digest of both sources beside the cache and drop the
+    functions it calls. The kernels (here and in batch.py) call the upper level in allocation.py, so an
+    edit there would leave a stale compiled kernel; keep a digest of both sources beside the cache and drop the
     kernel's cache files when it changes. (Only our own cache files; silently skipped when the
     folder is read-only, as in an installed package, whose sources do not change.)"""
     here = Path(__file__).parent
     try:
-        digest = hashlib.sha256(b"".join((here / n).read_bytes() for n in ("kernel.py", "allocation.py"))).hexdigest()
+        digest = hashlib.sha256(b"".join((here / n).read_bytes() for n in ("kernel.py", "batch.py", "allocation.py"))).hexdigest()
         cache = here / "__pycache__"
         stamp = cache / "kernel-sources.sha256"
         if stamp.is_file() and stamp.read_text() == digest:
             return
-        for f in cache.glob("kernel.*.nb[ic]"):
+        for f in [*cache.glob("kernel.*.nb[ic]"), *cache.glob("batch.*.nb[ic]")]:  # batch.py calls the upper level too
             f.unlink()
         cache.mkdir(exist_ok=True)
         stamp.write_text(digest)
