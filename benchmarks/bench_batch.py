@@ -5,8 +5,9 @@ Batched is one ``simulate_batch(model, roads, law)`` call for all of them. Both 
 calls (discretisation, initial states, stepping, outputs, result objects) on the same
 pre-generated roads, timed alternately in one process (best of ``--repeat``); the road
 generation and the metrics, which both paths need per run, are timed separately and
-printed so the gain per sweep case is visible too. Prints the largest difference between
-the two paths relative to each channel's scale.
+printed so the gain per sweep case is visible too, and so is the cost of writing the outputs
+alone (memory both paths pay per run-step). Prints the largest difference between the two
+paths relative to each channel's scale (0: bit for bit).
 
     .venv/bin/python benchmarks/bench_batch.py [--runs 32] [--duration-s 10] [--dt-s 0.001] [--repeat 3]
 """
@@ -77,10 +78,22 @@ def main() -> None:
         print(f"  {label:12s} one at a time {run_steps / t_single / 1e6:7.3f} M run-steps/s ({t_single / run_steps * 1e9:6.0f} ns)"
               f"   batched {run_steps / t_batch / 1e6:7.3f} M run-steps/s ({t_batch / run_steps * 1e9:6.0f} ns)"
               f"   ratio {ratios[label]:5.1f}x   max |diff|/scale {max_rel_diff(batch, singles):.1e}")
+    batch[0].metrics()  # its first call pays one-time set-up (imports, filter design caches): not a per-case cost
     t0 = time.perf_counter()
     for res in batch[: min(8, a.runs)]:
         res.metrics()
     t_metrics = (time.perf_counter() - t0) / min(8, a.runs)
+    # What both paths must spend on memory alone: a fresh output array for every run, written once
+    # (page faults, the kernel zeroing the pages, then our writes). The batch cannot go below it.
+    t_mem = np.inf
+    for _ in range(a.repeat):
+        t0 = time.perf_counter()
+        out = np.zeros((a.runs, n, model.C.shape[0]))
+        out[...] = 1.0
+        t_mem = min(t_mem, time.perf_counter() - t0)
+        del out
+    print(f"  writing the outputs alone (fresh {a.runs} x {n} x {model.C.shape[0]} array, once): "
+          f"{t_mem / run_steps * 1e9:.0f} ns per run-step")
     per_single = t_single / a.runs
     per_batch = t_batch / a.runs
     print(f"  per sweep case (dynamic law): road {t_road * 1e3:.1f} ms + metrics {t_metrics * 1e3:.1f} ms + simulation "

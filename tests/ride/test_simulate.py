@@ -140,3 +140,42 @@ def test_schur_path_matches_lsim(car, short_road, monkeypatch):
     acc = slice(0, 14)
     err = np.abs(res.y[:, acc] - y[:, acc]).max(axis=0) / np.abs(y[:, acc]).max(axis=0)
     assert err.max() < 1e-9
+
+
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_vertical_and_lateral_stay_exactly_uncoupled(car, short_road, kernel):
+    """The model couples no vertical state to a lateral one (its A is block diagonal up to ordering), and
+    the stepping coordinates are built block by block (simulate.step_coordinates), so a road with no
+    lateral input gives lateral outputs that are exactly zero, not rounding noise; and vice versa.
+    (An eigenvector basis of the whole matrix mixes the blocks at 1e-13..1e-20 and fails this.)"""
+    ss = fullcar.state_space(car)
+    lat = [ss.outputs.index(n) for n in ("body_y_acc", "body_yaw_acc")]
+    vert = [i for i, n in enumerate(ss.outputs) if not n.startswith("force") and i not in lat]
+    only_z = road.WheelInput(short_road.t, short_road.zr, np.zeros_like(short_road.yr))
+    only_y = road.WheelInput(short_road.t, np.zeros_like(short_road.zr), short_road.yr)
+    rz = simulate(ss, only_z, kernel=kernel)
+    ry = simulate(ss, only_y, kernel=kernel)
+    assert np.all(rz.y[:, lat] == 0.0) and np.abs(rz.y[:, vert]).max() > 0.1
+    assert np.all(ry.y[:, vert] == 0.0) and np.abs(ry.y[:, lat]).max() > 1e-3
+
+
+def test_step_coordinates_keep_the_models_zeros(car):
+    """Independent check of the block form: T tridiagonal, V^-1 Ad V = T, and the input and output
+    matrices zero exactly where the physical ones couple nothing (vertical inputs to lateral states)."""
+    from chassiskit.ride.discretize import discretize, shift_foh
+    from chassiskit.ride.simulate import _law_arrays, step_coordinates
+
+    ss = fullcar.state_space(car)
+    Ad, Bu, Bw0, Bw1 = discretize(ss.A, ss.B[:, :8], ss.B[:, 8:], 0.001)
+    Bw, _ = shift_foh(Ad, Bu, Bw0, Bw1, ss.C, ss.D[:, 8:])
+    la = _law_arrays(ss, None, 0.001, Bw1)
+    T, V, Vinv, Bu_s, Bw_s, C_s, lower, upper = step_coordinates(Ad, Bu, Bw, ss.C, la)
+    assert (lower, upper) == (1, 1)
+    assert np.all(np.triu(T, 2) == 0.0) and np.all(np.tril(T, -2) == 0.0)
+    np.testing.assert_allclose(Vinv @ Ad @ V, T, atol=1e-12 * np.abs(T).max())
+    np.testing.assert_allclose(V @ Vinv, np.eye(28), atol=1e-12)
+    # 16 vertical and 12 lateral states: each column of Bw_s (a road input) reaches one block only
+    assert np.count_nonzero(Bw_s) == 16 * 4 + 12 * 4
+    assert np.count_nonzero(Bu_s) == 16 * 4 + 12 * 4
+    yi = [ss.outputs.index(n) for n in ("body_y_acc", "body_yaw_acc")]
+    assert np.count_nonzero(C_s[yi]) == 2 * 12
