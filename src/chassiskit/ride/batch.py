@@ -80,12 +80,16 @@ def _madd(out, AT, X):
             a1 = AT[j + 1, i]
             a2 = AT[j + 2, i]
             a3 = AT[j + 3, i]
+            if a0 == 0.0 and a1 == 0.0 and a2 == 0.0 and a3 == 0.0:  # adds exactly nothing (the uncoupled blocks)
+                continue
             for r in range(runs):
                 out[i, r] = out[i, r] + a0 * X[j, r] + a1 * X[j + 1, r] + a2 * X[j + 2, r] + a3 * X[j + 3, r]
         j += 4
     while j < n_in:
         for i in range(n_out):
             a0 = AT[j, i]
+            if a0 == 0.0:
+                continue
             for r in range(runs):
                 out[i, r] = out[i, r] + a0 * X[j, r]
         j += 1
