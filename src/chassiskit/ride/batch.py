@@ -214,12 +214,10 @@ def _check(Z, nx, m, a, X, failed_at):
 
 @numba.njit(cache=True)
 def _flush(Yb, row, Y, cols, a, b):  # Y[r, a + q, cols[i]] = Yb[q, row + i, r]: chunk buffer -> run-major result
-    runs = Y.shape[0]
-    for r0 in range(0, runs, 8):  # 8 runs at a time: the lines of Yb read stay in L1 while they are used
-        for r in range(r0, min(r0 + 8, runs)):
-            for q in range(b - a):
-                for i in range(cols.shape[0]):
-                    Y[r, a + q, cols[i]] = Yb[q, row + i, r]
+    for r in range(Y.shape[0]):  # each run's rows written in order (Yb, read across, is L2-resident)
+        for q in range(b - a):
+            for i in range(cols.shape[0]):
+                Y[r, a + q, cols[i]] = Yb[q, row + i, r]
 
 
 def _gemm_numpy(out, AT, X):
