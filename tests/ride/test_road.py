@@ -30,6 +30,29 @@ def test_profile_variance_and_welch_psd():
     assert road.classify(level) == "D"
 
 
+def test_profile_is_the_sum_of_its_harmonics():
+    """Independent computation of the FFT synthesis: the profile at a few points as the explicit sum
+    of cosines sum_k A_k cos(2 pi n_k x + phi_k) over the in-band harmonics, with the amplitudes
+    A_k = sqrt(2 Gd(n_k) dn) and the phases phi_k drawn from the same generator (one per harmonic,
+    in band or not, in order), so it also pins the seed's phase stream."""
+    import math
+
+    gd0 = road.class_gd0("C")
+    p = road.synthesize_profile(300.0, gd0, np.random.default_rng(11))
+    N = p.z.size
+    dn = 1.0 / (N * p.dx)
+    k = np.arange(N // 2 + 1)
+    n = k * dn
+    lo, hi = road.DEFAULT_BAND
+    inband = (n >= lo) & (n <= hi)
+    phi = np.random.default_rng(11).uniform(0.0, 2.0 * np.pi, size=k.size)
+    A = np.sqrt(2.0 * road.psd(n[inband], gd0) * dn)
+    for i in (0, 1, 777, N // 3, N - 1):
+        x = i * p.dx
+        direct = float(np.sum(A * np.cos(2.0 * np.pi * n[inband] * x + phi[inband])))
+        assert p.z[i] == pytest.approx(direct, rel=0, abs=1e-12 * math.sqrt(np.sum(A ** 2)))
+
+
 def test_rear_is_front_delayed():
     L = 3.7
     spec = road.RoadSpec(speed_kmh=3.6 * L / 0.2, duration_s=2.0, dt_s=0.001, seed=5)  # delay 0.2 s = 200 steps

@@ -96,11 +96,11 @@ def synthesize_profile(length_m: float, gd0: float, rng: np.random.Generator, *,
     dn = 1.0 / (N * dx)
     k = np.arange(N // 2 + 1)
     n = k * dn
-    amp = np.zeros(k.size)
     inband = (n >= n_lo) & (n <= n_hi)
-    amp[inband] = np.sqrt(2.0 * psd(n[inband], gd0, waviness) * dn)
-    phase = rng.uniform(0.0, 2.0 * np.pi, size=k.size)
-    spec = 0.5 * N * amp * np.exp(1j * phase)
+    amp = np.sqrt(2.0 * psd(n[inband], gd0, waviness) * dn)
+    phase = rng.uniform(0.0, 2.0 * np.pi, size=k.size)  # one phase per harmonic, in band or not: the seed's stream
+    spec = np.zeros(k.size, dtype=complex)  # only the harmonics in band (a few %) are nonzero: exp() for those only
+    spec[inband] = 0.5 * N * amp * np.exp(1j * phase[inband])
     z = _fft.irfft(spec, n=N)
     return Profile(z, dx)
 
