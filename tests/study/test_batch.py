@@ -94,6 +94,25 @@ def test_a_diverging_run_fails_alone_at_the_single_runs_step(wu2014, short_roads
         simulate_batch(model, [flat, w], law, **kw)
 
 
+def test_divergence_found_at_its_step_across_chunk_boundaries(wu2014, short_roads):
+    """The state is checked once per chunk of batch._COLUMNS // runs steps: 20 steps with 100 runs
+    (the divergence inside a chunk), 1 step with 1025 (at every chunk boundary): still the single
+    run's step and message."""
+    model = fullcar.state_space(wu2014)
+    law = _unstable_law()
+    w = short_roads[0]
+    flat = road.WheelInput(w.t, np.zeros_like(w.zr), np.zeros_like(w.yr))
+    kw = dict(force_limit=math.inf, start="rest")
+    with pytest.raises(SimulationError) as single:
+        simulate(model, w, law, **kw)
+    for runs, where in ((100, 50), (1025, 0), (1025, 700), (1025, 1024)):
+        roads = [flat] * runs
+        roads[where] = w
+        out = simulate_batch(model, roads, law, on_error="return", **kw)
+        assert [i for i, o in enumerate(out) if isinstance(o, SimulationError)] == [where]
+        assert str(out[where]) == str(single.value)
+
+
 def test_bad_batches_are_refused(wu2014, short_roads):
     other = road.generate(road.RoadSpec(duration_s=2.0, dt_s=0.0025, seed=1), wu2014.wheelbase)
     with pytest.raises(InputError, match="different time grid"):
