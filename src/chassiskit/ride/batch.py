@@ -393,7 +393,8 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     """Simulate one car and control law on several roads at once.
 
     Each run gives what :func:`chassiskit.ride.simulate.simulate` gives for its road alone
-    (same arguments), to rounding.
+    (same arguments): the same states and applied forces bit for bit, the outputs to the
+    rounding of the BLAS product that forms them (in practice bit for bit too).
 
     Parameters
     ----------
