@@ -40,14 +40,15 @@ import numba
 import numpy as np
 from numba.typed import List
 
-from ..errors import InputError, SimulationError
+from ..errors import InputError
 from ..vehicle import FullCar
 from . import fullcar
 from .discretize import discretize, shift_foh
 from .allocation import upper_level as _upper_level
 from .allocation import upper_level_py as _upper_level_py
+from .kernel import _applied
 from .road import WheelInput
-from .simulate import (DEFAULT_FORCE_LIMIT_N, DiscreteLaw, SimulationResult, _law_arrays, equilibrium_state,
+from .simulate import (DEFAULT_FORCE_LIMIT_N, DiscreteLaw, SimulationResult, _law_arrays, diverged, equilibrium_state,
                        step_coordinates)
 
 _COLUMNS = 2048  # steps x runs per chunk: its [x; u; w] and output buffers (~1 MB) stay in the L2 cache
@@ -122,26 +123,20 @@ def _tridiag(Xn, X, dg, sp, sb):  # Xn = A @ X for a tridiagonal A (diagonal dg,
 
 @numba.njit(cache=True)
 def _limit(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd, out_sat):
-    # the end of kernel._control_cycle, per run: carried error, semi-active rule, limits; returns nothing,
+    # the end of kernel._control_cycle, per run: carried error, then kernel._applied; returns nothing,
     # writes the applied commands ``out_cmd`` (nu, R) and saturation flags ``out_sat`` (R,)
     nu, runs = cmd.shape
     for r in range(runs):
         s = 0
+        m_r = meas[:, r]
         for i in range(nu):
             c = cmd[i, r]
             if carry_error:
                 c += err[i, r]
-            if passive_mask[i] and c * meas[vrel_index[i], r] > 0.0:
-                c = 0.0
-            if c > u_max[i]:
-                c = u_max[i]
-                s = 1
-            elif c < -u_max[i]:
-                c = -u_max[i]
-                s = 1
-            out_cmd[i, r] = c
+            out_cmd[i, r], clipped = _applied(c, passive_mask[i], m_r, vrel_index[i], u_max[i])
+            s |= clipped
             if carry_error:  # step 6 of paper A Sec. 3: this cycle's shortfall, once, next cycle
-                err[i, r] = cmd[i, r] - c
+                err[i, r] = cmd[i, r] - out_cmd[i, r]
         out_sat[r] = s
 
 
@@ -484,9 +479,7 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     out: list = []
     for r in range(R):
         if failed_at[r] >= 0:
-            k = int(failed_at[r])
-            err = SimulationError(f"controller '{name}': the state diverged (non-finite) at t = {t[k]:.4f} s (step {k}); "
-                                  f"the closed loop is unstable at this step and period")
+            err = diverged(name, t, int(failed_at[r]))
             if on_error == "raise":
                 raise err
             out.append(err)

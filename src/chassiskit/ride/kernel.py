@@ -148,6 +148,23 @@ def _gemv_band(out, AT, x, lower, upper):  # out += A @ x for a banded A: A[i, j
 
 
 @numba.njit(cache=True)
+def _applied(c, semi_active, meas, vrel_index, u_max):
+    """The force an actuator applies for command ``c``, and 1 if the limit clipped it (else 0).
+
+    A semi-active actuator keeps ``c`` only if it dissipates (``c * v <= 0`` with ``v =
+    meas[vrel_index]`` its extension velocity), else 0; then ``|c| <= u_max``. Shared by this
+    kernel's control cycle and the batched one (:mod:`chassiskit.ride.batch`).
+    """
+    if semi_active and c * meas[vrel_index] > 0.0:
+        c = 0.0
+    if c > u_max:
+        return u_max, 1
+    if c < -u_max:
+        return -u_max, 1
+    return c, 0
+
+
+@numba.njit(cache=True)
 def _control_cycle(x, wk, u, xc, xcn, meas, cmd, ff, err, out,
                    CmT, DmuT, DmwT, AcT, BcT, CcT, DcT, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error):
     """One control instant: measure, evaluate the law, feedforward, limits. Writes ``out``; returns 1 if clipped."""
@@ -174,17 +191,10 @@ def _control_cycle(x, wk, u, xc, xcn, meas, cmd, ff, err, out,
         c = cmd[i]
         if carry_error:
             c += err[i]
-        if passive_mask[i] and c * meas[vrel_index[i]] > 0.0:
-            c = 0.0
-        if c > u_max[i]:
-            c = u_max[i]
-            s = 1
-        elif c < -u_max[i]:
-            c = -u_max[i]
-            s = 1
-        out[i] = c
+        out[i], clipped = _applied(c, passive_mask[i], meas, vrel_index[i], u_max[i])
+        s |= clipped
         if carry_error:  # step 6 of paper A Sec. 3: this cycle's shortfall, once, next cycle
-            err[i] = cmd[i] - c
+            err[i] = cmd[i] - out[i]
     return s
 
 
@@ -291,7 +301,7 @@ def control_cycles(n, x, wk, CmT, DmuT, DmwT, AcT, BcT, CcT, DcT, u_max, passive
 run_numba = numba.njit(cache=True)(_run)
 
 #: The same source, interpreted, with NumPy's product: the kernel's twin.
-_NUMPY_GLOBALS = {**_run.__globals__, "_gemv": _gemv_numpy, "_gemv_band": _gemv_band_numpy, "_outputs": _outputs_numpy, "_gemv_row": _gemv_row_numpy, "_upper_level": _upper_level_py}
+_NUMPY_GLOBALS = {**_run.__globals__, "_applied": _applied.py_func, "_gemv": _gemv_numpy, "_gemv_band": _gemv_band_numpy, "_outputs": _outputs_numpy, "_gemv_row": _gemv_row_numpy, "_upper_level": _upper_level_py}
 _control_cycle_numpy = types.FunctionType(_control_cycle.py_func.__code__, _NUMPY_GLOBALS, "_control_cycle_numpy")
 run_numpy = types.FunctionType(_run.__code__, {**_NUMPY_GLOBALS, "_control_cycle": _control_cycle_numpy}, "run_numpy")
 

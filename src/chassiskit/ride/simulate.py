@@ -243,6 +243,12 @@ def _pair_conjugates(lam, vec):
     return lam, vec
 
 
+def diverged(name: str, t: np.ndarray, k: int) -> SimulationError:
+    """The error for a run whose state went non-finite at step ``k`` (time ``t[k]``) under law ``name``."""
+    return SimulationError(f"controller '{name}': the state diverged (non-finite) at t = {t[k]:.4f} s (step {k}); "
+                           f"the closed loop is unstable at this step and period")
+
+
 def equilibrium_state(model: fullcar.StateSpaceModel, r0: np.ndarray) -> np.ndarray:
     """Static state for a constant road input ``r0`` (8,) with no actuator force: ``A x = -B_r r0``."""
     nu = model.n_actuators
@@ -317,8 +323,7 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
         z0, np.zeros(nc), Y, stepped.astype(np.int64), U, SAT)
     name = law.name if law is not None else "passive"
     if status != 0:
-        raise SimulationError(f"controller '{name}': the state diverged (non-finite) at t = {t[k]:.4f} s (step {k}); "
-                              f"the closed loop is unstable at this step and period")
+        raise diverged(name, t, k)
     if forces_only.size and nu and law is not None:
         Y[:, forces_only] = U @ Du[forces_only].T
     return SimulationResult(t, Y, U, SAT.astype(bool), model.outputs, name, float(force_limit),
