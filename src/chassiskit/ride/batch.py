@@ -46,7 +46,7 @@ from . import fullcar
 from .discretize import discretize, shift_foh
 from .allocation import upper_level as _upper_level
 from .allocation import upper_level_py as _upper_level_py
-from .kernel import _applied
+from .kernel import _applied, _shortfall
 from .road import WheelInput
 from .simulate import (DEFAULT_FORCE_LIMIT_N, DiscreteLaw, SimulationResult, _law_arrays, diverged, equilibrium_state,
                        step_coordinates)
@@ -130,13 +130,11 @@ def _limit(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd
         s = 0
         m_r = meas[:, r]
         for i in range(nu):
-            c = cmd[i, r]
-            if carry_error:
-                c += err[i, r]
+            c = cmd[i, r] + err[i, r] if carry_error else cmd[i, r]
             out_cmd[i, r], clipped = _applied(c, passive_mask[i], m_r, vrel_index[i], u_max[i])
             s |= clipped
-            if carry_error:  # step 6 of paper A Sec. 3: this cycle's shortfall, once, next cycle
-                err[i, r] = cmd[i, r] - out_cmd[i, r]
+            if carry_error:
+                err[i, r] = _shortfall(cmd[i, r], u_max[i])
         out_sat[r] = s
 
 
@@ -240,8 +238,8 @@ def _limit_numpy(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, o
     c = np.where(hi, u_max[:, None], np.where(lo, -u_max[:, None], c))
     out_cmd[...] = c
     out_sat[...] = (hi | lo).any(axis=0)
-    if carry_error:
-        err[...] = cmd - c
+    if carry_error:  # kernel._shortfall, elementwise
+        err[...] = cmd - np.clip(cmd, -u_max[:, None], u_max[:, None])
 
 
 def _feedforward_numpy(cmd, w, wv, ffP, ff, failed_at):

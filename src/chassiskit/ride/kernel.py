@@ -12,8 +12,8 @@ Per step ``k`` (time ``k dt``):
    (``c * m[vrel_index] <= 0``, with ``m[vrel_index]`` its extension velocity), else 0; then
    ``|c| <= u_max``. Commands are stored with their instant. With ``ff_mode == 1`` the command
    first gets paper A's upper-level feedforward (:func:`chassiskit.ride.allocation.upper_level`
-   on the current road sample); with ``carry_error`` the part of the previous command lost to
-   the limits is added once to the next (paper A Sec. 3, step 6).
+   on the current road sample); with ``carry_error`` the part of the previous command the force
+   limit took off (:func:`_shortfall`) is added once to the next (paper A Sec. 3, step 6).
 2. the command applied at ``k`` is the newest one whose instant ``j`` satisfies
    ``j + delay_steps <= k`` (zero before the first): hold and latency in one rule.
 3. ``x <- Ad x + Bu u_applied + Bw w_k``, with ``Ad`` banded (``ad_lower`` sub-, ``ad_upper``
@@ -165,6 +165,25 @@ def _applied(c, semi_active, meas, vrel_index, u_max):
 
 
 @numba.njit(cache=True)
+def _shortfall(c, u_max):
+    """Paper A Sec. 3 step 6: the part of this cycle's own command ``c`` the force limit takes off, ``c - clip(c)``.
+
+    It is carried into the next command once and never again: the carry is not fed back into
+    itself, so it is exactly 0 whenever the command is within the limit and cannot oscillate or
+    wind up. (The earlier rule, ``cmd - applied`` with ``applied`` computed from ``cmd + carry``,
+    gave ``err_k = -err_(k-1)`` whenever nothing clipped: a carry that flipped sign every cycle
+    and never decayed, so one clipped spike started a permanent force oscillation at the
+    control rate.) A semi-active actuator's zeroed command is not a shortfall: a damper cannot
+    deliver it in the next cycle either.
+    """
+    if c > u_max:
+        return c - u_max
+    if c < -u_max:
+        return c + u_max
+    return 0.0
+
+
+@numba.njit(cache=True)
 def _control_cycle(x, wk, u, xc, xcn, meas, cmd, ff, err, out,
                    CmT, DmuT, DmwT, AcT, BcT, CcT, DcT, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error):
     """One control instant: measure, evaluate the law, feedforward, limits. Writes ``out``; returns 1 if clipped."""
@@ -188,13 +207,11 @@ def _control_cycle(x, wk, u, xc, xcn, meas, cmd, ff, err, out,
             cmd[i] += ff[i]
     s = 0
     for i in range(nu):
-        c = cmd[i]
-        if carry_error:
-            c += err[i]
+        c = cmd[i] + err[i] if carry_error else cmd[i]
         out[i], clipped = _applied(c, passive_mask[i], meas, vrel_index[i], u_max[i])
         s |= clipped
-        if carry_error:  # step 6 of paper A Sec. 3: this cycle's shortfall, once, next cycle
-            err[i] = cmd[i] - out[i]
+        if carry_error:
+            err[i] = _shortfall(cmd[i], u_max[i])
     return s
 
 
@@ -301,7 +318,7 @@ def control_cycles(n, x, wk, CmT, DmuT, DmwT, AcT, BcT, CcT, DcT, u_max, passive
 run_numba = numba.njit(cache=True)(_run)
 
 #: The same source, interpreted, with NumPy's product: the kernel's twin.
-_NUMPY_GLOBALS = {**_run.__globals__, "_applied": _applied.py_func, "_gemv": _gemv_numpy, "_gemv_band": _gemv_band_numpy, "_outputs": _outputs_numpy, "_gemv_row": _gemv_row_numpy, "_upper_level": _upper_level_py}
+_NUMPY_GLOBALS = {**_run.__globals__, "_applied": _applied.py_func, "_shortfall": _shortfall.py_func, "_gemv": _gemv_numpy, "_gemv_band": _gemv_band_numpy, "_outputs": _outputs_numpy, "_gemv_row": _gemv_row_numpy, "_upper_level": _upper_level_py}
 _control_cycle_numpy = types.FunctionType(_control_cycle.py_func.__code__, _NUMPY_GLOBALS, "_control_cycle_numpy")
 run_numpy = types.FunctionType(_run.__code__, {**_NUMPY_GLOBALS, "_control_cycle": _control_cycle_numpy}, "run_numpy")
 
