@@ -273,7 +273,7 @@ def _flush_numpy(Yb, row, Y, cols, a, b):
     Y[:, a:b, cols] = Yb[: b - a, row:row + cols.size].transpose(2, 0, 1)
 
 
-def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT, DmuT, DmwT, AcT, BcT, CcT, DcT,
+def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT, DmuT, DmwT, LxT, LmT,
                ctrl_every, delay_steps, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error,
                X0, Y, U, SAT, failed_at):
     """Step every run ``r`` through all samples of its road, ``w = [ZR[r], YR[r]]`` (n, 4 + 4).
@@ -293,14 +293,14 @@ def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT,
     nu = BuT.shape[0]
     nw = ZR[0].shape[1] + YR[0].shape[1]
     nm = CmT.shape[1]
-    nc = AcT.shape[0]
+    nc = LxT.shape[0]
     has_ctrl = nu_s > 0
     n_ctrl = (n_steps + ctrl_every - 1) // ctrl_every if has_ctrl else 0
     cmd_hist = np.zeros((n_ctrl, nu, runs))
     sat_hist = np.zeros((n_ctrl, runs), dtype=np.uint8)
     XC = np.zeros((nc, runs))  # the controller states and carried errors (the cycle's persistent state)
     ERR = np.zeros((nu, runs))
-    xcn = np.zeros((nc, runs))
+    o = np.zeros((nu + nc, runs))  # [c; xc+] = [[Cc, Dc], [Ac, Bc]] [xc; m], as kernel._law_cycle forms it
     meas = np.zeros((nm, runs))
     cmd = np.zeros((nu, runs))
     ff = np.zeros(nu)
@@ -336,14 +336,11 @@ def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT,
                 _gemm(meas, CmT, X)
                 _gemm(meas, DmwT, w)
                 _gemm(meas, DmuT, u)  # the force applied so far
-                cmd[:, :] = 0.0
-                _gemm(cmd, CcT, XC)
-                _gemm(cmd, DcT, meas)
-                if nc > 0:
-                    xcn[:, :] = 0.0
-                    _gemm(xcn, AcT, XC)
-                    _gemm(xcn, BcT, meas)
-                    XC[:, :] = xcn
+                o[:, :] = 0.0
+                _gemm(o, LxT, XC)
+                _gemm(o, LmT, meas)
+                cmd[:, :] = o[:nu]
+                XC[:, :] = o[nu:]
                 if ff_mode == 1:
                     _feedforward(cmd, w, wv, ffP, ff, failed_at)
                 _limit(cmd, meas, ERR, passive_mask, vrel_index, u_max, carry_error, cmd_hist[j], sat_hist[j])
@@ -449,7 +446,7 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     la = _law_arrays(model, law, dt, Bw1)
     T, _, Vinv, Bu, Bw, C_s, ad_lower, ad_upper = step_coordinates(Ad, Bu, Bw, model.C, la)  # as simulate steps it
     nx = model.A.shape[0]
-    nm, nc = la["CmT"].shape[1], la["AcT"].shape[0]
+    nm, nc = la["CmT"].shape[1], la["LxT"].shape[0]
     nu_s = nu if (law is not None and nu > 0 and (nm > 0 or nc > 0)) else 0  # the single kernel's has_ctrl
     c = np.ascontiguousarray
     lst = List if kernel == "numba" else list  # the compiled kernel takes typed lists of the runs' arrays
@@ -469,7 +466,7 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     failed_at = np.full(R, -1, dtype=np.int64)
     with np.errstate(over="ignore", invalid="ignore"):  # a diverging run overflows on its way to the check that reports it
         BATCH_KERNELS[kernel](c(T.T), ad_lower, ad_upper, c(Bu.T), c(Bw.T), c(Mo), y_cols, ZR, YR, nu_s,
-                              la["CmT"], la["DmuT"], la["DmwT"], la["AcT"], la["BcT"], la["CcT"], la["DcT"],
+                              la["CmT"], la["DmuT"], la["DmwT"], la["LxT"], la["LmT"],
                               la["ctrl_every"], int(round(latency_s / dt)), np.full(nu, float(force_limit)),
                               la["passive_mask"], la["vrel_index"], la["ff_mode"], la["ffP"], la["carry_error"],
                               X0, Y, U, SAT, failed_at)

@@ -7,7 +7,9 @@ product in place of the compiled one (the pvlib pattern). Tests run both.
 Per step ``k`` (time ``k dt``):
 
 1. at a control instant (``k % ctrl_every == 0``): measurement
-   ``m = Cm x + Dmw w_k + Dmu u_applied``; command ``c = Cc xc + Dc m``; ``xc <- Ac xc + Bc m``;
+   ``m = Cm x + Dmw w_k + Dmu u_applied`` (:func:`_measure`); then the law (:func:`_law_cycle`):
+   command ``c = Cc xc + Dc m``; ``xc <- Ac xc + Bc m`` (one sparse product over the law's
+   nonzeros);
    a semi-active actuator (``passive_mask``) keeps ``c`` only if it dissipates
    (``c * m[vrel_index] <= 0``, with ``m[vrel_index]`` its extension velocity), else 0; then
    ``|c| <= u_max``. Commands are stored with their instant. With ``ff_mode == 1`` the command
@@ -183,24 +185,56 @@ def _shortfall(c, u_max):
     return 0.0
 
 
+@numba.njit(fastmath=_FASTMATH, cache=True)
+def _spmv(out, ptr, idx, val, x, j0):
+    """``out += L[:, j0:j0 + len(x)] @ x`` for ``L`` in compressed-column form (``ptr``, ``idx``, ``val``).
+
+    The terms reach each ``out[i]`` in ascending column order, one fused multiply-add each, as in
+    :func:`_gemv`; the zero coefficients a dense product would add are skipped (adding
+    ``0 * x`` to a finite sum changes nothing), so a block-diagonal law costs its nonzeros only.
+    """
+    for j in range(x.shape[0]):
+        xj = x[j]
+        if xj != 0.0:
+            for p in range(ptr[j0 + j], ptr[j0 + j + 1]):
+                out[idx[p]] += val[p] * xj
+
+
+def _spmv_numpy(out, ptr, idx, val, x, j0):  # the twin: NumPy's dense product of those columns, as _gemv_numpy
+    n = x.shape[0]
+    LT = np.zeros((n, out.shape[0]))
+    for j in range(n):
+        LT[j, idx[ptr[j0 + j]:ptr[j0 + j + 1]]] = val[ptr[j0 + j]:ptr[j0 + j + 1]]
+    out += x @ LT
+
+
 @numba.njit(cache=True)
-def _control_cycle(x, wk, u, xc, xcn, meas, cmd, ff, err, out,
-                   CmT, DmuT, DmwT, AcT, BcT, CcT, DcT, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error):
-    """One control instant: measure, evaluate the law, feedforward, limits. Writes ``out``; returns 1 if clipped."""
-    nu = out.shape[0]
-    nc = xc.shape[0]
+def _measure(x, wk, u, meas, CmT, DmuT, DmwT):
+    """The law's measurements ``m = Cm x + Dmw w_k + Dmu u`` (the plant's bookkeeping, not the law)."""
     meas[:] = 0.0
     _gemv(meas, CmT, x)
     _gemv(meas, DmwT, wk)
     _gemv(meas, DmuT, u)
-    cmd[:] = 0.0
-    _gemv(cmd, CcT, xc)
-    _gemv(cmd, DcT, meas)
-    if nc > 0:
-        xcn[:] = 0.0
-        _gemv(xcn, AcT, xc)
-        _gemv(xcn, BcT, meas)
-        xc[:] = xcn
+
+
+@numba.njit(cache=True)
+def _law_cycle(wk, xc, meas, o, cmd, ff, err, out, Lptr, Lidx, Lval, u_max, passive_mask, vrel_index, ff_mode, ffP,
+               carry_error):
+    """The law itself, measurements in, applied commands out; returns 1 if the force limit clipped.
+
+    ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]`` stored by columns (its nonzeros
+    only), paper A's feedforward (``ff_mode == 1``), the carried error, the semi-active rule and
+    the limit.
+    """
+    nu = out.shape[0]
+    nc = xc.shape[0]
+    o[:] = 0.0
+    _spmv(o, Lptr, Lidx, Lval, xc, 0)
+    _spmv(o, Lptr, Lidx, Lval, meas, nc)
+    for i in range(nu):
+        cmd[i] = o[i]
+    for i in range(nc):
+        xc[i] = o[nu + i]
     if ff_mode == 1:
         _upper_level(wk, ffP, ff)
         for i in range(nu):
@@ -216,7 +250,7 @@ def _control_cycle(x, wk, u, xc, xcn, meas, cmd, ff, err, out,
 
 
 def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
-         CmT, DmuT, DmwT, AcT, BcT, CcT, DcT,
+         CmT, DmuT, DmwT, Lptr, Lidx, Lval,
          ctrl_every, delay_steps, u_max, passive_mask, vrel_index,
          ff_mode, ffP, carry_error,
          x0, xc0, Y, out_idx, U, SAT):
@@ -224,15 +258,15 @@ def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
     nx = AdT.shape[0]
     nu = BuT.shape[0]
     nm = CmT.shape[1]
-    nc = AcT.shape[0]
-    has_ctrl = nu > 0 and CcT.shape[1] == nu and (nm > 0 or nc > 0)
+    nc = xc0.shape[0]
+    has_ctrl = nu > 0 and (nm > 0 or nc > 0)
     n_ctrl = (n_steps + ctrl_every - 1) // ctrl_every if has_ctrl else 0
     cmd_hist = np.zeros((n_ctrl, nu))
     sat_hist = np.zeros(n_ctrl, dtype=np.uint8)
     x = x0.copy()
     xn = np.zeros(nx)
     xc = xc0.copy()
-    xcn = np.zeros(nc)
+    o = np.zeros(nu + nc)
     meas = np.zeros(nm)
     cmd = np.zeros(nu)
     ff = np.zeros(nu)
@@ -255,9 +289,9 @@ def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
         for k in range(a, b):
             if has_ctrl and k % ctrl_every == 0:
                 j = k // ctrl_every
-                sat_hist[j] = _control_cycle(x, W[k], u, xc, xcn, meas, cmd, ff, err, cmd_hist[j],
-                                             CmT, DmuT, DmwT, AcT, BcT, CcT, DcT, u_max, passive_mask, vrel_index,
-                                             ff_mode, ffP, carry_error)
+                _measure(x, W[k], u, meas, CmT, DmuT, DmwT)
+                sat_hist[j] = _law_cycle(W[k], xc, meas, o, cmd, ff, err, cmd_hist[j], Lptr, Lidx, Lval,
+                                         u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error)
             if has_ctrl and k >= delay_steps:
                 j = (k - delay_steps) // ctrl_every
                 u[:] = cmd_hist[j]
@@ -293,33 +327,43 @@ def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
 
 
 @numba.njit(cache=True)
-def control_cycles(n, x, wk, CmT, DmuT, DmwT, AcT, BcT, CcT, DcT, u_max, passive_mask, vrel_index,
-                   ff_mode, ffP, carry_error):
-    """Evaluate ``n`` control cycles back to back (for timing one cycle in the compiled kernel)."""
-    nu = CcT.shape[1]
-    nc = AcT.shape[0]
-    u = np.zeros(nu)
+def law_cycles(n, wk, meas, nc, Lptr, Lidx, Lval, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error):
+    """Evaluate ``n`` cycles of the law alone back to back (measurements in, commands out), for timing."""
+    nu = u_max.shape[0]
     xc = np.zeros(nc)
-    xcn = np.zeros(nc)
-    meas = np.zeros(CmT.shape[1])
+    o = np.zeros(nu + nc)
     cmd = np.zeros(nu)
     ff = np.zeros(nu)
     err = np.zeros(nu)
     out = np.zeros(nu)
     s = 0
     for _ in range(n):
-        s += _control_cycle(x, wk, u, xc, xcn, meas, cmd, ff, err, out, CmT, DmuT, DmwT, AcT, BcT, CcT, DcT,
-                            u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error)
-        u[:] = out
+        s += _law_cycle(wk, xc, meas, o, cmd, ff, err, out, Lptr, Lidx, Lval, u_max, passive_mask, vrel_index,
+                        ff_mode, ffP, carry_error)
+        xc[0] *= 0.5  # keep the controller state bounded whatever the law (timing only)
     return s
+
+
+@numba.njit(cache=True)
+def measure_cycles(n, x, wk, u, nm, CmT, DmuT, DmwT):
+    """Form the law's measurements from the plant state ``n`` times (the plant's share of a cycle), for timing."""
+    meas = np.zeros(nm)
+    acc = 0.0
+    for _ in range(n):
+        _measure(x, wk, u, meas, CmT, DmuT, DmwT)
+        acc += meas[0]
+        x[0] += 1e-300
+    return acc
 
 
 #: The compiled kernel (first call compiles; cached on disk).
 run_numba = numba.njit(cache=True)(_run)
 
 #: The same source, interpreted, with NumPy's product: the kernel's twin.
-_NUMPY_GLOBALS = {**_run.__globals__, "_applied": _applied.py_func, "_shortfall": _shortfall.py_func, "_gemv": _gemv_numpy, "_gemv_band": _gemv_band_numpy, "_outputs": _outputs_numpy, "_gemv_row": _gemv_row_numpy, "_upper_level": _upper_level_py}
-_control_cycle_numpy = types.FunctionType(_control_cycle.py_func.__code__, _NUMPY_GLOBALS, "_control_cycle_numpy")
-run_numpy = types.FunctionType(_run.__code__, {**_NUMPY_GLOBALS, "_control_cycle": _control_cycle_numpy}, "run_numpy")
+_NUMPY_GLOBALS = {**_run.__globals__, "_applied": _applied.py_func, "_shortfall": _shortfall.py_func, "_gemv": _gemv_numpy, "_gemv_band": _gemv_band_numpy, "_outputs": _outputs_numpy, "_spmv": _spmv_numpy, "_gemv_row": _gemv_row_numpy, "_upper_level": _upper_level_py}
+_measure_numpy = types.FunctionType(_measure.py_func.__code__, _NUMPY_GLOBALS, "_measure_numpy")
+_law_cycle_numpy = types.FunctionType(_law_cycle.py_func.__code__, _NUMPY_GLOBALS, "_law_cycle_numpy")
+run_numpy = types.FunctionType(_run.__code__, {**_NUMPY_GLOBALS, "_measure": _measure_numpy, "_law_cycle": _law_cycle_numpy},
+                               "run_numpy")
 
 KERNELS = {"numba": run_numba, "numpy": run_numpy}

@@ -102,9 +102,9 @@ class SimulationResult:
 def _law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: float, Bw1: np.ndarray):
     nu = model.n_actuators
     if law is None:
-        e = np.zeros((0, 0))
-        return dict(CmT=np.zeros((model.A.shape[0], 0)), DmuT=np.zeros((nu, 0)), DmwT=np.zeros((8, 0)),
-                    AcT=e, BcT=np.zeros((0, 0)), CcT=np.zeros((0, nu)), DcT=np.zeros((0, nu)),
+            return dict(CmT=np.zeros((model.A.shape[0], 0)), DmuT=np.zeros((nu, 0)), DmwT=np.zeros((8, 0)),
+                    LxT=np.zeros((0, nu)), LmT=np.zeros((0, nu)),
+                    Lptr=np.zeros(1, dtype=np.int64), Lidx=np.zeros(0, dtype=np.int64), Lval=np.zeros(0),
                     ctrl_every=1, passive_mask=np.zeros(nu, dtype=np.bool_), vrel_index=np.zeros(nu, dtype=np.int64),
                     ff_mode=0, ffP=np.zeros(1), carry_error=False)
     ratio = law.period_s / dt
@@ -128,11 +128,28 @@ def _law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: flo
             vrel_index[i] = law.measurements.index(v)
     c = np.ascontiguousarray
     return dict(CmT=c(Cm.T), DmuT=c(Dm[:, :nu].T), DmwT=c((Dm[:, nu:] + Cm @ Bw1).T),  # shifted state: see shift_foh
-                AcT=c(law.Ac.T, dtype=float), BcT=c(law.Bc.T, dtype=float), CcT=c(law.Cc.T, dtype=float), DcT=c(law.Dc.T, dtype=float),
+                LxT=c(np.vstack([law.Cc, law.Ac]).T, dtype=float), LmT=c(np.vstack([law.Dc, law.Bc]).T, dtype=float),
+                **law_columns(law),
                 ctrl_every=ctrl_every, passive_mask=np.array(law.semi_active, dtype=np.bool_), vrel_index=vrel_index,
                 ff_mode=0 if law.feedforward is None else 1,
                 ffP=np.zeros(1) if law.feedforward is None else np.ascontiguousarray(law.feedforward, dtype=float),
                 carry_error=bool(law.carry_error))
+
+
+def law_columns(law: DiscreteLaw) -> dict:
+    """The law as one matrix ``L = [[Cc, Dc], [Ac, Bc]]`` acting on ``[xc; m]``, its nonzeros by columns.
+
+    ``Lptr`` (nc + nm + 1,), ``Lidx`` (row of each nonzero), ``Lval``: what the kernel evaluates
+    each control cycle (:func:`chassiskit.ride.kernel._law_cycle`), so a law made of small
+    independent blocks (paper A's eight local controllers) costs its nonzeros, not the dense
+    product. ``Lval.size`` is the law's multiply-add count per cycle.
+    """
+    L = np.block([[law.Cc, law.Dc], [law.Ac, law.Bc]]) if law.Ac.size else np.hstack([law.Cc, law.Dc])
+    nz = L != 0.0
+    cols, rows = np.nonzero(nz.T)  # column-major order: by column, rows ascending
+    ptr = np.zeros(L.shape[1] + 1, dtype=np.int64)
+    np.cumsum(np.bincount(cols, minlength=L.shape[1]), out=ptr[1:])
+    return dict(Lptr=ptr, Lidx=rows.astype(np.int64), Lval=np.ascontiguousarray(L.T[nz.T], dtype=float))
 
 
 #: Largest condition number of the real modal basis accepted for stepping; above it, Schur form.
@@ -313,11 +330,11 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
     SAT = np.zeros(n, dtype=np.uint8)
     x0 = equilibrium_state(model, W[0]) if start == "equilibrium" else np.zeros(nx)
     z0 = Vinv @ (x0 - Bw1 @ W[0])
-    nc = la["AcT"].shape[0]
+    nc = la["LxT"].shape[0]
     c = np.ascontiguousarray
     status, k = KERNELS[kernel](
         c(T.T), ad_lower, ad_upper, c(Bu_s.T), c(Bw_s.T), c(C_s[stepped].T), c(Du[stepped].T), c(Dw[stepped].T), W,
-        la["CmT"], la["DmuT"], la["DmwT"], la["AcT"], la["BcT"], la["CcT"], la["DcT"],
+        la["CmT"], la["DmuT"], la["DmwT"], la["Lptr"], la["Lidx"], la["Lval"],
         la["ctrl_every"], int(round(latency_s / dt)), np.full(nu, float(force_limit)), la["passive_mask"], la["vrel_index"],
         la["ff_mode"], la["ffP"], la["carry_error"],
         z0, np.zeros(nc), Y, stepped.astype(np.int64), U, SAT)

@@ -71,30 +71,61 @@ def block_diagonal(name: str, laws, **kw) -> DiscreteLaw:
     return DiscreteLaw(name, tuple(meas), Ac, Bc, Cc, Dc, periods.pop(), tuple(semi), tuple(vrel), **kw)
 
 
-def control_cycle_ns(law: DiscreteLaw, model, force_limit: float = 2000.0, n: int = 2000, repeats: int = 15) -> float:
-    """Median time of one control cycle of ``law`` in the compiled kernel [ns].
-
-    Runs batches of ``n`` cycles (measurement, law update, upper level, limits) with
-    :func:`chassiskit.ride.kernel.control_cycles` on a fixed non-zero state and road sample,
-    and returns the median over ``repeats`` batches divided by ``n``.
-    """
-    from ..kernel import control_cycles
+def _law_setup(law: DiscreteLaw, model):
     from ..simulate import _law_arrays
 
     nx = model.A.shape[0]
     la = _law_arrays(model, law, law.period_s, np.zeros((nx, 8)))
     rng = np.random.default_rng(0)
-    x = rng.normal(size=nx) * 1e-3
-    wk = rng.normal(size=8) * 1e-2
-    args = (x, wk, la["CmT"], la["DmuT"], la["DmwT"], la["AcT"], la["BcT"], la["CcT"], la["DcT"],
-            np.full(N_ACT, force_limit), la["passive_mask"], la["vrel_index"], la["ff_mode"], la["ffP"], la["carry_error"])
-    control_cycles(1, *args)  # compile
+    return la, rng.normal(size=nx) * 1e-3, rng.normal(size=8) * 1e-2
+
+
+def _median_ns(fn, n: int, repeats: int) -> float:
+    fn(1)  # compile
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter_ns()
-        control_cycles(n, *args)
+        fn(n)
         times.append((time.perf_counter_ns() - t0) / n)
     return float(np.median(times))
+
+
+def control_cycle_ns(law: DiscreteLaw, model, force_limit: float = 2000.0, n: int = 2000, repeats: int = 15) -> float:
+    """Median time of one cycle of ``law`` itself in the compiled kernel [ns]: measurements in, commands out.
+
+    Runs batches of ``n`` cycles of :func:`chassiskit.ride.kernel.law_cycles` (the law's
+    nonzeros, paper A's upper level when the law has one, the carried error, semi-active rule and
+    limit) on fixed non-zero measurements and road sample, and returns the median over
+    ``repeats`` batches divided by ``n``. Forming the measurements from the plant's state is the
+    plant's share, timed apart by :func:`plant_step_ns`.
+    """
+    from ..kernel import law_cycles
+
+    la, x, wk = _law_setup(law, model)
+    meas = np.zeros(la["CmT"].shape[1])
+    meas[:] = x[: meas.size] if meas.size <= x.size else np.resize(x, meas.size)
+    u_max = np.full(N_ACT, force_limit)
+    args = (wk, meas, law.Ac.shape[0], la["Lptr"], la["Lidx"], la["Lval"], u_max, la["passive_mask"],
+            la["vrel_index"], la["ff_mode"], la["ffP"], la["carry_error"])
+    return _median_ns(lambda k: law_cycles(k, *args), n, repeats)
+
+
+def plant_step_ns(law: DiscreteLaw, model, n: int = 2000, repeats: int = 15) -> float:
+    """Median time of forming the law's measurements from the plant state once [ns] (the plant's
+    bookkeeping in a control cycle, common to every law in proportion to its measurement count)."""
+    from ..kernel import measure_cycles
+
+    la, x, wk = _law_setup(law, model)
+    u = np.zeros(N_ACT)
+    args = (x, wk, u, la["CmT"].shape[1], la["CmT"], la["DmuT"], la["DmwT"])
+    return _median_ns(lambda k: measure_cycles(k, *args), n, repeats)
+
+
+def multiply_adds(law: DiscreteLaw) -> int:
+    """Multiply-adds of one cycle of the law's linear part (its nonzeros; paper A's upper level not included)."""
+    from ..simulate import law_columns
+
+    return int(law_columns(law)["Lval"].size)
 
 
 def spectral_radius(law: DiscreteLaw, model) -> float:
