@@ -192,7 +192,8 @@ class StateSpaceModel:
         ``susp_y_vel_i``, ``tire_y_defl_i`` (lateral), ``susp_travel_dyn_i``, ``susp_y_travel_dyn_i`` (travel
         relative to the quasi-static equilibrium on the current road), ``body_z_vel_i``, ``body_y_vel_i`` (body point velocity at
         corner i [m/s]), ``xi_<dof>`` (position relative to the quasi-static equilibrium on the
-        current road, the coordinate of :mod:`chassiskit.ride.control.design_models`).
+        current road, the coordinate of :mod:`chassiskit.ride.control.design_models`), ``zr_i``,
+        ``yr_i`` (the road inputs [m]).
         """
         from ..errors import InputError
 
@@ -305,6 +306,11 @@ def state_space_from_second_order(so: SecondOrderModel, car: FullCar) -> StateSp
         # travel relative to the quasi-static equilibrium on the current road (design-model coordinate)
         signals[f"susp_travel_dyn_{i}"] = (np.concatenate([Jz, z]), np.concatenate([np.zeros(8), -(Jz @ S)]))
         signals[f"susp_y_travel_dyn_{i}"] = (np.concatenate([Jy, z]), np.concatenate([np.zeros(8), -(Jy @ S)]))
+        # the road inputs themselves (paper A's upper level reads them: Eq. 59-63)
+        for j, road_name in ((7 + i, f"zr_{i}"), (11 + i, f"yr_{i}")):
+            d = np.zeros(16)
+            d[j] = 1.0
+            signals[road_name] = (np.zeros(2 * n), d)
         ety = by_name[f"tire_y_{i}"]
         signals[f"tire_y_defl_{i}"] = (np.concatenate([ety.J, z]), np.concatenate([np.zeros(8), -ety.G]))
     return StateSpaceModel(A, B, np.array(Cm), np.array(Dm), states, INPUTS, OUTPUTS, DOF, signals)

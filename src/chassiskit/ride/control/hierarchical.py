@@ -45,9 +45,14 @@ from ..quartercar import QuarterCar, split
 from .hinf import HinfDesign, discretize_controller, quarter_car_generalized_plant, synthesize_hinf
 from .laws import block_diagonal, lti_law, static_law
 from .lqr import quarter_car_gain
+from .reference import with_reference
 
 STRATEGIES = ("hinf", "lqr", "skyhook", "passive")
-DEFAULTS = dict(prediction_time_s=0.5, feedforward_gain=1.0, body_acc_weight=0.6, c_sky=2500.0, c_sky_y=400.0)
+#: How the upper level works: ``reference`` (well-posed, :mod:`.reference`), ``paper`` (Eq. 59-63, 15-24, 39-50
+#: as printed, :mod:`chassiskit.ride.allocation`, added to the commands as a feedforward), ``off`` (local laws only).
+UPPER_LEVELS = ("reference", "paper", "off")
+DEFAULTS = dict(upper_level="reference", reference_damping_ratio=0.7, prediction_time_s=0.5, feedforward_gain=1.0,
+                body_acc_weight=0.6, c_sky=2500.0, c_sky_y=400.0)
 
 
 def quarter_car_plant(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_acc_weight"]):
@@ -137,9 +142,18 @@ def law(car: FullCar, period_s: float, strategy="hinf", **options):
         lw, d = local_law(qc, s, period_s, options)
         laws.append(lw)
         designs.append((qc, s, d))
-    P = parameter_vector(car, options.get("prediction_time_s", DEFAULTS["prediction_time_s"]),
-                         options.get("feedforward_gain", DEFAULTS["feedforward_gain"]))
-    out = block_diagonal("hierarchical", laws, feedforward=P, carry_error=True)
+    upper = options.get("upper_level", DEFAULTS["upper_level"])
+    if upper not in UPPER_LEVELS:
+        raise InputError(f"upper_level must be one of {', '.join(UPPER_LEVELS)}, got {upper!r}", where="upper_level")
+    if upper == "paper":
+        P = parameter_vector(car, options.get("prediction_time_s", DEFAULTS["prediction_time_s"]),
+                             options.get("feedforward_gain", DEFAULTS["feedforward_gain"]))
+        out = block_diagonal("hierarchical", laws, feedforward=P, carry_error=True)
+    else:
+        out = block_diagonal("hierarchical", laws, carry_error=True)
+        if upper == "reference":
+            out = with_reference(out, car, options.get("reference_damping_ratio", DEFAULTS["reference_damping_ratio"]))
+    out.info["upper_level"] = upper
     secs = [lw.info.get("synthesis_s", 0.0) for lw in laws]
     out.info.update(designs=[(f"{qc.direction}{qc.corner} ({s})", d) for qc, s, d in designs if d is not None],
                     strategies=strat, synthesis_s=float(sum(secs)), synthesis_parallel_s=float(max(secs)))
