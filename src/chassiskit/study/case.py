@@ -86,8 +86,11 @@ def _law_for(case: Case, model, dt: float):
 def run_case(case: Case) -> tuple[SimulationResult, dict]:
     """Simulate ``case``; returns the result and its metrics (the ``ride simulate --json`` body).
 
-    The body adds ``control_cycle_ns`` (median time of one control cycle in the compiled
-    kernel; ``None`` for the passive car), ``control_period_s`` and ``synthesis_s``.
+    The body adds ``control_cycle_ns`` (median time of one cycle of the law itself in the
+    compiled kernel, measurements in, commands out; ``None`` for the passive car),
+    ``control_period_s`` and ``synthesis_s``; with a law also ``plant_step_ns`` (forming its
+    measurements from the plant state, timed apart), ``multiply_adds`` (the law's nonzeros per
+    cycle) and ``closed_loop_spectral_radius``.
     """
     from ..ride import fullcar
 
@@ -102,8 +105,10 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
             "control_period_s": None if law is None else law.period_s,
             "synthesis_s": None if law is None else law.info.get("synthesis_s", build_s)}
     if law is not None:
-        from ..ride.control.laws import spectral_radius
+        from ..ride.control.laws import multiply_adds, plant_step_ns, spectral_radius
 
+        body["plant_step_ns"] = plant_step_ns(law, model)
+        body["multiply_adds"] = multiply_adds(law)
         body["closed_loop_spectral_radius"] = spectral_radius(law, model)
         if "gamma" in law.info:
             body["gamma"] = law.info["gamma"]
