@@ -82,6 +82,10 @@ def simulate(
     ecu_slowdown: Optional[float] = typer.Option(None, "--ecu-slowdown",
                                                  help="Set the control period from the law's measured cycle time times this factor."),
     strategy: Optional[str] = typer.Option(None, "--strategy", help="hierarchical: hinf|lqr|skyhook|passive, one or 8 comma-separated."),
+    upper_level: Optional[str] = typer.Option(None, "--upper-level",
+                                              help="hierarchical: body (default) | reference | paper (Eq. 59-63 as printed) | off."),
+    local_design: Optional[str] = typer.Option(None, "--local-design",
+                                               help="hierarchical: robust (default) | paper (each corner on its mass share)."),
     out: Optional[Path] = typer.Option(None, "--out", help="Write t_s and every channel to this CSV."),
     json_: bool = typer.Option(False, "--json", help="Print the metrics as JSON."),
     json_out: Optional[Path] = typer.Option(None, "--json-out", help="Write the JSON metrics to this file."),
@@ -92,10 +96,12 @@ def simulate(
     if (road_file is None) == (road_class is None):
         raise InputError("give exactly one of --road FILE or --road-class A-H", where="--road")
     opts = {}
-    if strategy is not None:
-        if controller != "hierarchical":
-            raise InputError("--strategy applies to --controller hierarchical only", where="--strategy")
-        opts["strategy"] = strategy
+    for flag, key, value in (("--strategy", "strategy", strategy), ("--upper-level", "upper_level", upper_level),
+                             ("--local-design", "local_design", local_design)):
+        if value is not None:
+            if controller != "hierarchical":
+                raise InputError(f"{flag} applies to --controller hierarchical only", where=flag)
+            opts[key] = value
     common = dict(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
                   ecu_slowdown=ecu_slowdown, controller_options=opts)
     if road_file is not None:
@@ -135,7 +141,8 @@ def _print_table(body: dict) -> None:
     c.print(f"ISO 2631-1: seat a_w {iso['seat_z_aw']:.4g} m/s² (Wk), body a_w {iso['body_z_aw']:.4g} m/s² (Wk), "
             f"lateral a_w {iso['body_y_aw']:.4g} m/s² (Wd), seat VDV {iso['seat_z_vdv']:.4g} m/s^1.75")
     if body.get("control_cycle_ns") is not None:
-        c.print(f"control cycle {body['control_cycle_ns']:.0f} ns (compiled kernel, median), period {body['control_period_s']:g} s")
+        c.print(f"control cycle {body['control_cycle_ns']:.0f} ns (the law alone, compiled kernel, median; measurements "
+                f"{body['plant_step_ns']:.0f} ns), {body['multiply_adds']} multiply-adds, period {body['control_period_s']:g} s")
     lim = body["limits"]
     c.print(f"limits: travel beyond ±0.1 m {100 * lim['susp_travel_exceed_frac']:.2f} % of time, tyre beyond ±0.02 m "
             f"{100 * lim['tire_defl_exceed_frac']:.2f} %, force saturated {100 * lim['force_saturated_frac']:.2f} %")

@@ -9,7 +9,7 @@ one array (nx, R) and every loop of a step runs along the runs (contiguous, vect
   each in the same order (:func:`_madd`), so every run's state trajectory is the single run's,
   bit for bit;
 - at a control instant every run goes through the single kernel's control cycle
-  (:func:`chassiskit.ride.kernel._control_cycle`: measurement, law, paper A's feedforward by the
+  (:func:`chassiskit.ride.kernel._measure` and :func:`chassiskit.ride.kernel._law_cycle`: measurement, law, paper A's feedforward by the
   same compiled :func:`chassiskit.ride.allocation.upper_level`, carried error, semi-active
   rule, limits) with every product summed term by term in its order, so the forces are the
   single run's bit for bit too. That matters: a semi-active actuator switches on the sign of a
@@ -46,7 +46,7 @@ from . import fullcar
 from .discretize import discretize, shift_foh
 from .allocation import upper_level as _upper_level
 from .allocation import upper_level_py as _upper_level_py
-from .kernel import _applied, _shortfall
+from .kernel import _clip, _dissipative, _shortfall
 from .road import WheelInput
 from .simulate import (DEFAULT_FORCE_LIMIT_N, DiscreteLaw, SimulationResult, _law_arrays, diverged, equilibrium_state,
                        step_coordinates)
@@ -123,7 +123,7 @@ def _tridiag(Xn, X, dg, sp, sb):  # Xn = A @ X for a tridiagonal A (diagonal dg,
 
 @numba.njit(cache=True)
 def _limit(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd, out_sat):
-    # the end of kernel._control_cycle, per run: carried error, then kernel._applied; returns nothing,
+    # the end of kernel._law_cycle, per run: carried error, semi-active rule, limit; returns nothing,
     # writes the applied commands ``out_cmd`` (nu, R) and saturation flags ``out_sat`` (R,)
     nu, runs = cmd.shape
     for r in range(runs):
@@ -131,8 +131,11 @@ def _limit(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd
         m_r = meas[:, r]
         for i in range(nu):
             c = cmd[i, r] + err[i, r] if carry_error else cmd[i, r]
-            out_cmd[i, r], clipped = _applied(c, passive_mask[i], m_r, vrel_index[i], u_max[i])
-            s |= clipped
+            c = _dissipative(c, passive_mask[i], m_r[vrel_index[i]] if passive_mask[i] else 0.0)
+            f = _clip(c, u_max[i])
+            out_cmd[i, r] = f
+            if f != c:
+                s = 1
             if carry_error:
                 err[i, r] = _shortfall(cmd[i, r], u_max[i])
         out_sat[r] = s
@@ -273,7 +276,7 @@ def _flush_numpy(Yb, row, Y, cols, a, b):
     Y[:, a:b, cols] = Yb[: b - a, row:row + cols.size].transpose(2, 0, 1)
 
 
-def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT, DmuT, DmwT, LxT, LmT,
+def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT, DmuT, DmwT, LxT, LmT, TT,
                ctrl_every, delay_steps, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error,
                X0, Y, U, SAT, failed_at):
     """Step every run ``r`` through all samples of its road, ``w = [ZR[r], YR[r]]`` (n, 4 + 4).
@@ -301,6 +304,7 @@ def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT,
     XC = np.zeros((nc, runs))  # the controller states and carried errors (the cycle's persistent state)
     ERR = np.zeros((nu, runs))
     o = np.zeros((nu + nc, runs))  # [c; xc+] = [[Cc, Dc], [Ac, Bc]] [xc; m], as kernel._law_cycle forms it
+    t8 = np.zeros((nu, runs))
     meas = np.zeros((nm, runs))
     cmd = np.zeros((nu, runs))
     ff = np.zeros(nu)
@@ -330,7 +334,7 @@ def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT,
             q = k - a
             _copy_to_z(Z, q, 0, X)
             _copy_z(w, Z, q, nx + nu_s)
-            if has_ctrl and k % ctrl_every == 0:  # kernel._control_cycle, all runs at once
+            if has_ctrl and k % ctrl_every == 0:  # kernel._measure and kernel._law_cycle, all runs at once
                 j = k // ctrl_every
                 meas[:, :] = 0.0
                 _gemm(meas, CmT, X)
@@ -341,6 +345,10 @@ def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT,
                 _gemm(o, LmT, meas)
                 cmd[:, :] = o[:nu]
                 XC[:, :] = o[nu:]
+                if TT.shape[0] > 0:  # the law's allocation c <- T c, as kernel._law_cycle applies it
+                    t8[:, :] = 0.0
+                    _gemm(t8, TT, cmd)
+                    cmd[:, :] = t8
                 if ff_mode == 1:
                     _feedforward(cmd, w, wv, ffP, ff, failed_at)
                 _limit(cmd, meas, ERR, passive_mask, vrel_index, u_max, carry_error, cmd_hist[j], sat_hist[j])
@@ -466,7 +474,7 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     failed_at = np.full(R, -1, dtype=np.int64)
     with np.errstate(over="ignore", invalid="ignore"):  # a diverging run overflows on its way to the check that reports it
         BATCH_KERNELS[kernel](c(T.T), ad_lower, ad_upper, c(Bu.T), c(Bw.T), c(Mo), y_cols, ZR, YR, nu_s,
-                              la["CmT"], la["DmuT"], la["DmwT"], la["LxT"], la["LmT"],
+                              la["CmT"], la["DmuT"], la["DmwT"], la["LxT"], la["LmT"], la["TT"],
                               la["ctrl_every"], int(round(latency_s / dt)), np.full(nu, float(force_limit)),
                               la["passive_mask"], la["vrel_index"], la["ff_mode"], la["ffP"], la["carry_error"],
                               X0, Y, U, SAT, failed_at)

@@ -8,11 +8,10 @@ Per step ``k`` (time ``k dt``):
 
 1. at a control instant (``k % ctrl_every == 0``): measurement
    ``m = Cm x + Dmw w_k + Dmu u_applied`` (:func:`_measure`); then the law (:func:`_law_cycle`):
-   command ``c = Cc xc + Dc m``; ``xc <- Ac xc + Bc m`` (one sparse product over the law's
-   nonzeros);
-   a semi-active actuator (``passive_mask``) keeps ``c`` only if it dissipates
-   (``c * m[vrel_index] <= 0``, with ``m[vrel_index]`` its extension velocity), else 0; then
-   ``|c| <= u_max``. Commands are stored with their instant. With ``ff_mode == 1`` the command
+   command ``c = Cc xc + Dc m``; ``xc <- Ac xc + Bc m`` (dense blocks, :func:`_blocks_mv`), times
+   the law's allocation when it has one; a semi-active actuator (``passive_mask``) keeps ``c``
+   only if it dissipates (``c * m[vrel_index] <= 0``, with ``m[vrel_index]`` its extension
+   velocity), else 0 (:func:`_dissipative`); then ``|c| <= u_max`` (:func:`_clip`). Commands are stored with their instant. With ``ff_mode == 1`` the command
    first gets paper A's upper-level feedforward (:func:`chassiskit.ride.allocation.upper_level`
    on the current road sample); with ``carry_error`` the part of the previous command the force
    limit took off (:func:`_shortfall`) is added once to the next (paper A Sec. 3, step 6).
@@ -150,20 +149,23 @@ def _gemv_band(out, AT, x, lower, upper):  # out += A @ x for a banded A: A[i, j
 
 
 @numba.njit(cache=True)
-def _applied(c, semi_active, meas, vrel_index, u_max):
-    """The force an actuator applies for command ``c``, and 1 if the limit clipped it (else 0).
+def _dissipative(c, semi_active, v):
+    """Command ``c``, or 0 for a semi-active actuator that could not make it (``c * v > 0``, ``v`` its
+    extension velocity). Shared by this kernel's control cycle and the batched one (:mod:`chassiskit.ride.batch`)."""
+    if semi_active and c * v > 0.0:
+        return 0.0
+    return c
 
-    A semi-active actuator keeps ``c`` only if it dissipates (``c * v <= 0`` with ``v =
-    meas[vrel_index]`` its extension velocity), else 0; then ``|c| <= u_max``. Shared by this
-    kernel's control cycle and the batched one (:mod:`chassiskit.ride.batch`).
-    """
-    if semi_active and c * meas[vrel_index] > 0.0:
-        c = 0.0
+
+@numba.njit(cache=True)
+def _clip(c, u_max):
+    """``c`` limited to ``|c| <= u_max``. (Scalar in, scalar out: a (force, flag) tuple return cost
+    ~15 ns per actuator in numba, more than a local law's arithmetic.)"""
     if c > u_max:
-        return u_max, 1
+        return u_max
     if c < -u_max:
-        return -u_max, 1
-    return c, 0
+        return -u_max
+    return c
 
 
 @numba.njit(cache=True)
@@ -178,34 +180,100 @@ def _shortfall(c, u_max):
     control rate.) A semi-active actuator's zeroed command is not a shortfall: a damper cannot
     deliver it in the next cycle either.
     """
-    if c > u_max:
-        return c - u_max
-    if c < -u_max:
-        return c + u_max
-    return 0.0
+    return c - _clip(c, u_max)
 
 
-@numba.njit(fastmath=_FASTMATH, cache=True)
-def _spmv(out, ptr, idx, val, x, j0):
-    """``out += L[:, j0:j0 + len(x)] @ x`` for ``L`` in compressed-column form (``ptr``, ``idx``, ``val``).
+@numba.njit(fastmath={"contract"}, cache=True)  # fused, never reordered: each sum in ascending column order
+def _blocks_mv(o, B, xc, meas, t):
+    """``o = L [xc; meas]`` for ``L`` stored as dense blocks, blocks of one shape evaluated together.
 
-    The terms reach each ``out[i]`` in ascending column order, one fused multiply-add each, as in
-    :func:`_gemv`; the zero coefficients a dense product would add are skipped (adding
-    ``0 * x`` to a finite sum changes nothing), so a block-diagonal law costs its nonzeros only.
+    ``B = (shape, rows, vals, zero_rows)`` (:func:`chassiskit.ride.simulate.law_blocks`, on a law
+    ordered by :func:`chassiskit.ride.simulate.grouped`). Group ``g``, ``shape[g] = (nb, nr, ncb,
+    nx, s0, m0, ro, vo)``, holds ``nb`` blocks of ``nr`` rows and ``ncb`` columns; column ``j`` of
+    block ``b`` is ``xc[s0 + j nb + b]`` for ``j < nx``, else ``meas[m0 + (j - nx) nb + b]``
+    (side by side, no gather); its rows ``rows[ro:]`` as (nr, nb), its values ``vals[vo:]`` as
+    (ncb, nr, nb). The four quarter cars of one direction thus step as four sums side by side.
+    Every row of ``o`` is in one block or in ``zero_rows``. Each ``o[i]`` gets its terms in
+    ascending column order, one fused multiply-add each, as :func:`_gemv` sums them; the zeros
+    outside the blocks add exactly nothing, so the result is the dense product's, bit for bit
+    (for finite inputs). ``t`` (the largest group's nr * nb) is workspace. A dense law (one
+    block) runs column by column with unsigned indices (a signed index costs a wrap-around test
+    per element and stops the loop vectorising: 5x slower on the centralized law's 42 rows).
     """
-    for j in range(x.shape[0]):
-        xj = x[j]
-        if xj != 0.0:
-            for p in range(ptr[j0 + j], ptr[j0 + j + 1]):
-                out[idx[p]] += val[p] * xj
+    shape, rows, vals, zero_rows = B
+    for i in range(zero_rows.shape[0]):
+        o[zero_rows[i]] = 0.0
+    for g in range(shape.shape[0]):
+        nb = shape[g, 0]
+        nr = shape[g, 1]
+        ncb = shape[g, 2]
+        nx = shape[g, 3]
+        s0 = shape[g, 4]
+        m0 = shape[g, 5]
+        ro = shape[g, 6]
+        vo = shape[g, 7]
+        if nb == 1:
+            unr = np.uint64(nr)
+            for q in range(unr):
+                t[q] = 0.0
+            for j in range(ncb):
+                xj = xc[s0 + j] if j < nx else meas[m0 + j - nx]
+                base = np.uint64(vo + j * nr)
+                for q in range(unr):
+                    t[q] += vals[base + q] * xj
+        elif nb == 4:  # the four corners of one direction: four sums in registers, side by side
+            stride = nr * 4
+            for q in range(nr):
+                a0 = 0.0
+                a1 = 0.0
+                a2 = 0.0
+                a3 = 0.0
+                base = vo + q * 4
+                for j in range(nx):
+                    k = s0 + j * 4
+                    a0 += vals[base] * xc[k]
+                    a1 += vals[base + 1] * xc[k + 1]
+                    a2 += vals[base + 2] * xc[k + 2]
+                    a3 += vals[base + 3] * xc[k + 3]
+                    base += stride
+                for j in range(ncb - nx):
+                    k = m0 + j * 4
+                    a0 += vals[base] * meas[k]
+                    a1 += vals[base + 1] * meas[k + 1]
+                    a2 += vals[base + 2] * meas[k + 2]
+                    a3 += vals[base + 3] * meas[k + 3]
+                    base += stride
+                tq = q * 4
+                t[tq] = a0
+                t[tq + 1] = a1
+                t[tq + 2] = a2
+                t[tq + 3] = a3
+        else:
+            for k in range(nr * nb):
+                t[k] = 0.0
+            for j in range(ncb):
+                for b in range(nb):
+                    xj = xc[s0 + j * nb + b] if j < nx else meas[m0 + (j - nx) * nb + b]
+                    base = vo + j * nr * nb + b
+                    for q in range(nr):
+                        t[q * nb + b] += vals[base + q * nb] * xj
+        for k in range(nr * nb):
+            o[rows[ro + k]] = t[k]
 
 
-def _spmv_numpy(out, ptr, idx, val, x, j0):  # the twin: NumPy's dense product of those columns, as _gemv_numpy
-    n = x.shape[0]
-    LT = np.zeros((n, out.shape[0]))
-    for j in range(n):
-        LT[j, idx[ptr[j0 + j]:ptr[j0 + j + 1]]] = val[ptr[j0 + j]:ptr[j0 + j + 1]]
-    out += x @ LT
+def _blocks_mv_numpy(o, B, xc, meas, t):  # the twin: NumPy's dense products, as the batch's twin forms them
+    shape, rows, vals, zero_rows = B
+    nc = xc.shape[0]
+    LT = np.zeros((nc + meas.shape[0], o.shape[0]))
+    for nb, nr, ncb, nx, s0, m0, ro, vo in shape:
+        R = rows[ro:ro + nr * nb].reshape(nr, nb)
+        C = np.r_[s0 + np.arange(nx * nb), nc + m0 + np.arange((ncb - nx) * nb)].reshape(ncb, nb)
+        V = vals[vo:vo + ncb * nr * nb].reshape(ncb, nr, nb)
+        for b in range(nb):
+            LT[np.ix_(C[:, b], R[:, b])] = V[:, :, b]
+    o[:] = 0.0
+    o += xc @ LT[:nc]
+    o += meas @ LT[nc:]
 
 
 @numba.njit(cache=True)
@@ -218,23 +286,28 @@ def _measure(x, wk, u, meas, CmT, DmuT, DmwT):
 
 
 @numba.njit(cache=True)
-def _law_cycle(wk, xc, meas, o, cmd, ff, err, out, Lptr, Lidx, Lval, u_max, passive_mask, vrel_index, ff_mode, ffP,
+def _law_cycle(wk, xc, meas, t, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index, ff_mode, ffP,
                carry_error):
     """The law itself, measurements in, applied commands out; returns 1 if the force limit clipped.
 
-    ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]`` stored by columns (its nonzeros
-    only), paper A's feedforward (``ff_mode == 1``), the carried error, the semi-active rule and
-    the limit.
+    ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]`` in dense blocks (:func:`_blocks_mv`),
+    then the upper level's constant allocation ``c <- T c`` when the law has one (``TT = T.T``,
+    empty otherwise), paper A's feedforward (``ff_mode == 1``), the carried error, the semi-active
+    rule and the limit. ``t``, ``o``, ``t8`` are workspace.
     """
     nu = out.shape[0]
     nc = xc.shape[0]
-    o[:] = 0.0
-    _spmv(o, Lptr, Lidx, Lval, xc, 0)
-    _spmv(o, Lptr, Lidx, Lval, meas, nc)
+    _blocks_mv(o, B, xc, meas, t)
     for i in range(nu):
         cmd[i] = o[i]
     for i in range(nc):
         xc[i] = o[nu + i]
+    if TT.shape[0] > 0:
+        for i in range(nu):
+            t8[i] = 0.0
+        _gemv(t8, TT, cmd)
+        for i in range(nu):
+            cmd[i] = t8[i]
     if ff_mode == 1:
         _upper_level(wk, ffP, ff)
         for i in range(nu):
@@ -242,15 +315,18 @@ def _law_cycle(wk, xc, meas, o, cmd, ff, err, out, Lptr, Lidx, Lval, u_max, pass
     s = 0
     for i in range(nu):
         c = cmd[i] + err[i] if carry_error else cmd[i]
-        out[i], clipped = _applied(c, passive_mask[i], meas, vrel_index[i], u_max[i])
-        s |= clipped
+        c = _dissipative(c, passive_mask[i], meas[vrel_index[i]] if passive_mask[i] else 0.0)
+        f = _clip(c, u_max[i])
+        out[i] = f
+        if f != c:
+            s = 1
         if carry_error:
             err[i] = _shortfall(cmd[i], u_max[i])
     return s
 
 
 def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
-         CmT, DmuT, DmwT, Lptr, Lidx, Lval,
+         CmT, DmuT, DmwT, B, TT,
          ctrl_every, delay_steps, u_max, passive_mask, vrel_index,
          ff_mode, ffP, carry_error,
          x0, xc0, Y, out_idx, U, SAT):
@@ -267,6 +343,8 @@ def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
     xn = np.zeros(nx)
     xc = xc0.copy()
     o = np.zeros(nu + nc)
+    t = np.zeros(B[1].shape[0])  # as large as any group's rows
+    t8 = np.zeros(nu)
     meas = np.zeros(nm)
     cmd = np.zeros(nu)
     ff = np.zeros(nu)
@@ -290,7 +368,7 @@ def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
             if has_ctrl and k % ctrl_every == 0:
                 j = k // ctrl_every
                 _measure(x, W[k], u, meas, CmT, DmuT, DmwT)
-                sat_hist[j] = _law_cycle(W[k], xc, meas, o, cmd, ff, err, cmd_hist[j], Lptr, Lidx, Lval,
+                sat_hist[j] = _law_cycle(W[k], xc, meas, t, o, t8, cmd, ff, err, cmd_hist[j], B, TT,
                                          u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error)
             if has_ctrl and k >= delay_steps:
                 j = (k - delay_steps) // ctrl_every
@@ -327,20 +405,21 @@ def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
 
 
 @numba.njit(cache=True)
-def law_cycles(n, wk, meas, nc, Lptr, Lidx, Lval, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error):
+def law_cycles(n, wk, meas, nc, B, TT, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error):
     """Evaluate ``n`` cycles of the law alone back to back (measurements in, commands out), for timing."""
     nu = u_max.shape[0]
     xc = np.zeros(nc)
     o = np.zeros(nu + nc)
+    t = np.zeros(B[1].shape[0])
+    t8 = np.zeros(nu)
     cmd = np.zeros(nu)
     ff = np.zeros(nu)
     err = np.zeros(nu)
     out = np.zeros(nu)
     s = 0
     for _ in range(n):
-        s += _law_cycle(wk, xc, meas, o, cmd, ff, err, out, Lptr, Lidx, Lval, u_max, passive_mask, vrel_index,
+        s += _law_cycle(wk, xc, meas, t, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index,
                         ff_mode, ffP, carry_error)
-        xc[0] *= 0.5  # keep the controller state bounded whatever the law (timing only)
     return s
 
 
@@ -360,7 +439,7 @@ def measure_cycles(n, x, wk, u, nm, CmT, DmuT, DmwT):
 run_numba = numba.njit(cache=True)(_run)
 
 #: The same source, interpreted, with NumPy's product: the kernel's twin.
-_NUMPY_GLOBALS = {**_run.__globals__, "_applied": _applied.py_func, "_shortfall": _shortfall.py_func, "_gemv": _gemv_numpy, "_gemv_band": _gemv_band_numpy, "_outputs": _outputs_numpy, "_spmv": _spmv_numpy, "_gemv_row": _gemv_row_numpy, "_upper_level": _upper_level_py}
+_NUMPY_GLOBALS = {**_run.__globals__, "_dissipative": _dissipative.py_func, "_clip": _clip.py_func, "_shortfall": _shortfall.py_func, "_gemv": _gemv_numpy, "_gemv_band": _gemv_band_numpy, "_outputs": _outputs_numpy, "_blocks_mv": _blocks_mv_numpy, "_gemv_row": _gemv_row_numpy, "_upper_level": _upper_level_py}
 _measure_numpy = types.FunctionType(_measure.py_func.__code__, _NUMPY_GLOBALS, "_measure_numpy")
 _law_cycle_numpy = types.FunctionType(_law_cycle.py_func.__code__, _NUMPY_GLOBALS, "_law_cycle_numpy")
 run_numpy = types.FunctionType(_run.__code__, {**_NUMPY_GLOBALS, "_measure": _measure_numpy, "_law_cycle": _law_cycle_numpy},

@@ -25,8 +25,10 @@ class DiscreteLaw:
 
     ``xc+ = Ac xc + Bc m``, ``u = Cc xc + Dc m`` with ``m`` the signals named in
     ``measurements`` (see :meth:`chassiskit.ride.fullcar.StateSpaceModel.signal_rows`) and
-    ``u`` the 8 actuator forces [N]. Actuators flagged in ``semi_active`` produce force only
-    where a damper could (``u * v_ext <= 0`` with ``v_ext`` the signal named in ``vrel``).
+    ``u`` the 8 actuator forces [N] (times ``allocation`` when given: an upper level's constant
+    map of the controllers' requests to the actuators, kept apart so that the controllers stay
+    separate blocks). Actuators flagged in ``semi_active`` produce force only where a damper
+    could (``u * v_ext <= 0`` with ``v_ext`` the signal named in ``vrel``).
     """
 
     name: str
@@ -41,6 +43,15 @@ class DiscreteLaw:
     feedforward: np.ndarray | None = None  # paper A upper-level parameters (allocation.PARAMS), or None
     carry_error: bool = False
     info: dict = field(default_factory=dict)
+    allocation: np.ndarray | None = None  # T (8 x 8): the commands are T (Cc xc + Dc m); None = identity
+
+    def composed(self) -> "DiscreteLaw":
+        """The same law with its allocation folded into ``Cc`` and ``Dc`` (for analysis: one linear map)."""
+        if self.allocation is None:
+            return self
+        from dataclasses import replace
+
+        return replace(self, Cc=self.allocation @ self.Cc, Dc=self.allocation @ self.Dc, allocation=None)
 
 
 @dataclass
@@ -104,7 +115,9 @@ def _law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: flo
     if law is None:
             return dict(CmT=np.zeros((model.A.shape[0], 0)), DmuT=np.zeros((nu, 0)), DmwT=np.zeros((8, 0)),
                     LxT=np.zeros((0, nu)), LmT=np.zeros((0, nu)),
-                    Lptr=np.zeros(1, dtype=np.int64), Lidx=np.zeros(0, dtype=np.int64), Lval=np.zeros(0),
+                    B=(np.zeros((0, 8), dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0),
+                       np.arange(nu, dtype=np.int64)), macs=0,
+                    TT=np.zeros((0, 0)),
                     ctrl_every=1, passive_mask=np.zeros(nu, dtype=np.bool_), vrel_index=np.zeros(nu, dtype=np.int64),
                     ff_mode=0, ffP=np.zeros(1), carry_error=False)
     ratio = law.period_s / dt
@@ -112,13 +125,14 @@ def _law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: flo
     if ctrl_every < 1 or abs(ratio - ctrl_every) > 1e-6 * ratio:
         raise InputError(f"control period {law.period_s:g} s must be a whole multiple of the time step {dt:g} s",
                          where="--control-period-s")
-    Cm, Dm = model.signal_rows(law.measurements)
     nc = law.Ac.shape[0]
     nm = len(law.measurements)
     shapes = {"Ac": (nc, nc), "Bc": (nc, nm), "Cc": (nu, nc), "Dc": (nu, nm)}
     for name, shape in shapes.items():
         if getattr(law, name).shape != shape:
             raise InputError(f"{name} has shape {getattr(law, name).shape}, expected {shape}", where=f"controller '{law.name}'")
+    law = grouped(law)  # the kernel's block layout (internal order only)
+    Cm, Dm = model.signal_rows(law.measurements)
     vrel_index = np.zeros(nu, dtype=np.int64)
     for i, (semi, v) in enumerate(zip(law.semi_active, law.vrel)):
         if semi:
@@ -129,27 +143,94 @@ def _law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: flo
     c = np.ascontiguousarray
     return dict(CmT=c(Cm.T), DmuT=c(Dm[:, :nu].T), DmwT=c((Dm[:, nu:] + Cm @ Bw1).T),  # shifted state: see shift_foh
                 LxT=c(np.vstack([law.Cc, law.Ac]).T, dtype=float), LmT=c(np.vstack([law.Dc, law.Bc]).T, dtype=float),
-                **law_columns(law),
+                **law_blocks(law),
+                TT=np.zeros((0, 0)) if law.allocation is None else c(np.asarray(law.allocation, dtype=float).T),
                 ctrl_every=ctrl_every, passive_mask=np.array(law.semi_active, dtype=np.bool_), vrel_index=vrel_index,
                 ff_mode=0 if law.feedforward is None else 1,
                 ffP=np.zeros(1) if law.feedforward is None else np.ascontiguousarray(law.feedforward, dtype=float),
                 carry_error=bool(law.carry_error))
 
 
-def law_columns(law: DiscreteLaw) -> dict:
-    """The law as one matrix ``L = [[Cc, Dc], [Ac, Bc]]`` acting on ``[xc; m]``, its nonzeros by columns.
+def _law_matrix(law: DiscreteLaw) -> np.ndarray:
+    return np.block([[law.Cc, law.Dc], [law.Ac, law.Bc]]) if law.Ac.size else np.hstack([law.Cc, law.Dc])
 
-    ``Lptr`` (nc + nm + 1,), ``Lidx`` (row of each nonzero), ``Lval``: what the kernel evaluates
-    each control cycle (:func:`chassiskit.ride.kernel._law_cycle`), so a law made of small
-    independent blocks (paper A's eight local controllers) costs its nonzeros, not the dense
-    product. ``Lval.size`` is the law's multiply-add count per cycle.
+
+def _block_groups(law: DiscreteLaw) -> list:
+    """The connected components of ``L = [[Cc, Dc], [Ac, Bc]]``'s nonzero pattern (rows and
+    columns as nodes), grouped by shape: ``[[(rows, cols), ...], ...]``, each block's rows and
+    columns ascending, the blocks of a group in the order of their first row."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    M = _law_matrix(law)
+    nr, ncol = M.shape
+    r, c = np.nonzero(M)
+    if r.size == 0:
+        return []
+    g = coo_matrix((np.ones(r.size), (r, nr + c)), shape=(nr + ncol, nr + ncol))
+    _, label = connected_components(g, directed=False)
+    nc = law.Ac.shape[0]
+    groups: dict = {}
+    for lab in np.unique(label[r]):
+        rb, cb = np.flatnonzero(label[:nr] == lab), np.flatnonzero(label[nr:] == lab)
+        key = (rb.size, cb.size, int(np.sum(cb < nc)), int(np.sum(rb < law.Cc.shape[0])))
+        groups.setdefault(key, []).append((rb, cb))
+    return [sorted(v, key=lambda b: b[0][0]) for _, v in sorted(groups.items())]
+
+
+def grouped(law: DiscreteLaw) -> DiscreteLaw:
+    """The same law with its states and measurements reordered for :func:`law_blocks`: the blocks
+    of one group (:func:`_block_groups`) get their states, and their measurements, side by side
+    (state ``q`` of block ``b`` at ``s0 + q nb + b``), so the kernel reads them without a gather.
+    Signals and commands are unchanged; only the order of the law's internal sums changes."""
+    nc, nu = law.Ac.shape[0], law.Cc.shape[0]
+    px, pm = [], []
+    for group in _block_groups(law):
+        cbs = [cb for _, cb in group]
+        px += [int(cb[q]) for q in range(int(np.sum(cbs[0] < nc))) for cb in cbs]
+        pm += [int(cb[j]) - nc for j in range(int(np.sum(cbs[0] < nc)), cbs[0].size) for cb in cbs]
+    px += [i for i in range(nc) if i not in set(px)]
+    pm += [j for j in range(len(law.measurements)) if j not in set(pm)]
+    if px == list(range(nc)) and pm == list(range(len(law.measurements))):
+        return law
+    from dataclasses import replace
+
+    px, pm = np.array(px, dtype=np.int64), np.array(pm, dtype=np.int64)
+    return replace(law, measurements=tuple(law.measurements[j] for j in pm), Ac=law.Ac[np.ix_(px, px)],
+                   Bc=law.Bc[np.ix_(px, pm)], Cc=law.Cc[:, px], Dc=law.Dc[:, pm])
+
+
+def law_blocks(law: DiscreteLaw) -> dict:
+    """The law (ordered by :func:`grouped`) as dense blocks, blocks of one shape evaluated together.
+
+    ``L = [[Cc, Dc], [Ac, Bc]]`` acting on ``[xc; m]`` splits into the connected components of
+    its nonzero pattern: for paper A's eight local controllers one block each (two groups of four
+    alike), for a centralized law one dense block. ``B = (shape, rows, vals, zero_rows)`` is
+    what the kernel evaluates each control cycle (:func:`chassiskit.ride.kernel._blocks_mv`,
+    which gives the layout). ``macs`` counts the multiply-adds of the law's nonzeros and of its
+    allocation (an 8 x 8 product when present).
     """
-    L = np.block([[law.Cc, law.Dc], [law.Ac, law.Bc]]) if law.Ac.size else np.hstack([law.Cc, law.Dc])
-    nz = L != 0.0
-    cols, rows = np.nonzero(nz.T)  # column-major order: by column, rows ascending
-    ptr = np.zeros(L.shape[1] + 1, dtype=np.int64)
-    np.cumsum(np.bincount(cols, minlength=L.shape[1]), out=ptr[1:])
-    return dict(Lptr=ptr, Lidx=rows.astype(np.int64), Lval=np.ascontiguousarray(L.T[nz.T], dtype=float))
+    M = _law_matrix(law)
+    nc = law.Ac.shape[0]
+    shape, rows, vals = [], [], []
+    for group in _block_groups(law):
+        nb = len(group)
+        n_r, n_c, n_x = group[0][0].size, group[0][1].size, int(np.sum(group[0][1] < nc))
+        C = np.stack([cb for _, cb in group], axis=1)  # (ncb, nb)
+        s0 = int(C[0, 0]) if n_x else 0
+        m0 = int(C[n_x, 0]) - nc if n_c > n_x else 0
+        want = np.r_[s0 + np.arange(n_x * nb), nc + m0 + np.arange((n_c - n_x) * nb)].reshape(n_c, nb)
+        if not np.array_equal(C, want):
+            raise RuntimeError(f"law '{law.name}': law_blocks needs a law ordered by grouped()")
+        shape.append((nb, n_r, n_c, n_x, s0, m0, len(rows), len(vals)))
+        rows.extend(np.stack([rb for rb, _ in group], axis=1).ravel())                 # (nr, nb)
+        vals.extend(np.stack([M[np.ix_(rb, cb)].T for rb, cb in group], axis=2).ravel())  # (ncb, nr, nb)
+    covered = np.zeros(M.shape[0], dtype=bool)
+    covered[np.array(rows, dtype=np.int64)] = True
+    i64 = lambda v: np.array(v, dtype=np.int64)
+    macs = int(np.count_nonzero(M)) + (0 if law.allocation is None else int(np.asarray(law.allocation).size))
+    return dict(B=(i64(shape).reshape(-1, 8), i64(rows), np.array(vals, dtype=float), np.flatnonzero(~covered)),
+                macs=macs)
 
 
 #: Largest condition number of the real modal basis accepted for stepping; above it, Schur form.
@@ -334,7 +415,7 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
     c = np.ascontiguousarray
     status, k = KERNELS[kernel](
         c(T.T), ad_lower, ad_upper, c(Bu_s.T), c(Bw_s.T), c(C_s[stepped].T), c(Du[stepped].T), c(Dw[stepped].T), W,
-        la["CmT"], la["DmuT"], la["DmwT"], la["Lptr"], la["Lidx"], la["Lval"],
+        la["CmT"], la["DmuT"], la["DmwT"], la["B"], la["TT"],
         la["ctrl_every"], int(round(latency_s / dt)), np.full(nu, float(force_limit)), la["passive_mask"], la["vrel_index"],
         la["ff_mode"], la["ffP"], la["carry_error"],
         z0, np.zeros(nc), Y, stepped.astype(np.int64), U, SAT)

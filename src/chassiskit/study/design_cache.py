@@ -50,7 +50,7 @@ FORMAT = 1
 _SOURCE_MODULES = ("chassiskit.vehicle", "chassiskit.ride.fullcar", "chassiskit.ride.quartercar",
                    "chassiskit.ride.control.design_models", "chassiskit.ride.control.hinf",
                    "chassiskit.ride.control.norms", "chassiskit.ride.control.centralized",
-                   "chassiskit.ride.control.hierarchical")
+                   "chassiskit.ride.control.hierarchical", "chassiskit.ride.control.quarter_car_designs")
 
 
 def default_dir() -> Path:

@@ -144,7 +144,7 @@ def _resolve(items, labels: Sequence[str], kind: str, where: str) -> list[int]:
 #: States, inputs and outputs of :func:`quarter_car_road_velocity_model`.
 QC_VELOCITY_STATES = ("susp_travel", "body_vel", "tire_defl", "wheel_vel")
 QC_VELOCITY_INPUTS = ("road_vel", "force")
-QC_VELOCITY_OUTPUTS = ("body_acc", "susp_travel", "tire_defl", "body_vel")
+QC_VELOCITY_OUTPUTS = ("body_acc", "susp_travel", "tire_defl", "body_vel", "susp_vel")
 
 
 def quarter_car_road_velocity_model(sprung_mass: float, unsprung_mass: float,
@@ -180,7 +180,8 @@ def quarter_car_road_velocity_model(sprung_mass: float, unsprung_mass: float,
         ``z_u - z_r`` [m], ``dz_u/dt`` [m/s]); inputs :data:`QC_VELOCITY_INPUTS` = (road
         velocity [m/s], actuator force [N]); outputs :data:`QC_VELOCITY_OUTPUTS` = (body
         acceleration [m/s^2], suspension travel ``z_s - z_u`` [m], tyre deflection
-        ``z_u - z_r`` [m], body velocity [m/s]).
+        ``z_u - z_r`` [m], body velocity [m/s], suspension extension velocity
+        ``dz_s/dt - dz_u/dt`` [m/s]).
     """
     values = dict(sprung_mass=sprung_mass, unsprung_mass=unsprung_mass,
                   susp_stiffness=susp_stiffness, susp_damping=susp_damping,
@@ -198,8 +199,8 @@ def quarter_car_road_velocity_model(sprung_mass: float, unsprung_mass: float,
         [k / mu, c / mu, -kt / mu, -c / mu],
     ])
     B = np.array([[0.0, 0.0], [0.0, 1.0 / ms], [-1.0, 0.0], [0.0, -1.0 / mu]])
-    C = np.array([A[1], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 0.0]])
-    D = np.array([B[1], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]])
+    C = np.array([A[1], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 1.0, 0.0, -1.0]])
+    D = np.array([B[1], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]])
     return control.ss(A, B, C, D, states=list(QC_VELOCITY_STATES), inputs=list(QC_VELOCITY_INPUTS),
                       outputs=list(QC_VELOCITY_OUTPUTS))
 

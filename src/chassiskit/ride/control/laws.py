@@ -105,7 +105,7 @@ def control_cycle_ns(law: DiscreteLaw, model, force_limit: float = 2000.0, n: in
     meas = np.zeros(la["CmT"].shape[1])
     meas[:] = x[: meas.size] if meas.size <= x.size else np.resize(x, meas.size)
     u_max = np.full(N_ACT, force_limit)
-    args = (wk, meas, law.Ac.shape[0], la["Lptr"], la["Lidx"], la["Lval"], u_max, la["passive_mask"],
+    args = (wk, meas, law.Ac.shape[0], la["B"], la["TT"], u_max, la["passive_mask"],
             la["vrel_index"], la["ff_mode"], la["ffP"], la["carry_error"])
     return _median_ns(lambda k: law_cycles(k, *args), n, repeats)
 
@@ -123,9 +123,9 @@ def plant_step_ns(law: DiscreteLaw, model, n: int = 2000, repeats: int = 15) -> 
 
 def multiply_adds(law: DiscreteLaw) -> int:
     """Multiply-adds of one cycle of the law's linear part (its nonzeros; paper A's upper level not included)."""
-    from ..simulate import law_columns
+    from ..simulate import grouped, law_blocks
 
-    return int(law_columns(law)["Lval"].size)
+    return law_blocks(grouped(law))["macs"]
 
 
 def spectral_radius(law: DiscreteLaw, model) -> float:
@@ -139,6 +139,7 @@ def spectral_radius(law: DiscreteLaw, model) -> float:
     from ...errors import InputError
     from ..discretize import hold_matrices
 
+    law = law.composed()
     Cm, Dm = model.signal_rows(law.measurements)
     if np.any(Dm[:, :N_ACT]):
         raise InputError("a measurement depends on the actuator force; the linear check needs force-free measurements",

@@ -64,21 +64,29 @@ def corner_jacobians(car: FullCar) -> tuple[np.ndarray, np.ndarray]:
     return Jz, Jy
 
 
-def reference_body(car: FullCar, damping_ratio: float = 0.7):
+def reference_body(car: FullCar, damping_ratio: float = 0.7, frequency_hz: float | None = None):
     """The continuous reference body ``(A, B, C)``: states ``[q; q']`` (q in :data:`BODY_DOF`),
     inputs the road (:data:`ROAD`) [m], outputs the target body-point velocities (:data:`TRACKED`) [m/s].
 
-    ``M q'' = sum_i J_i^T (k_ser (r_i - J_i q) - c_i J_i q')`` over the vertical and lateral corner
-    elements, ``k_ser = k k_t / (k + k_t)`` [N/m], ``c_i = 2 zeta sqrt(k_ser m_ci)`` [N s/m].
+    ``M q'' = sum_i J_i^T (k_i (r_i - J_i q) - c_i J_i q')`` over the vertical and lateral corner
+    elements. ``k_i`` [N/m] is the corner's series suspension and tyre spring ``k k_t / (k + k_t)``,
+    or, with ``frequency_hz``, the spring that puts the corner's share at that frequency,
+    ``m_ci (2 pi f)^2`` (a softer "virtual" suspension: the body follows the road only below
+    ``f``); ``c_i = 2 zeta sqrt(k_i m_ci)`` [N s/m].
     """
     if not (np.isfinite(damping_ratio) and damping_ratio > 0):
         raise InputError(f"must be finite and > 0, got {damping_ratio!r}", where="reference_damping_ratio")
+    if frequency_hz is not None and not (np.isfinite(frequency_hz) and frequency_hz > 0):
+        raise InputError(f"must be finite and > 0 [Hz], got {frequency_hz!r}", where="reference_frequency_hz")
     Jz, Jy = corner_jacobians(car)
     J = np.vstack([Jz, Jy])  # (8, 5)
     m = mass_shares(car)
-    kz = car.susp_stiffness_z * car.tire_stiffness_z / (car.susp_stiffness_z + car.tire_stiffness_z)
-    ky = car.susp_stiffness_y * car.tire_stiffness_y / (car.susp_stiffness_y + car.tire_stiffness_y)
-    k = np.r_[np.full(4, kz), np.full(4, ky)]
+    if frequency_hz is None:
+        kz = car.susp_stiffness_z * car.tire_stiffness_z / (car.susp_stiffness_z + car.tire_stiffness_z)
+        ky = car.susp_stiffness_y * car.tire_stiffness_y / (car.susp_stiffness_y + car.tire_stiffness_y)
+        k = np.r_[np.full(4, kz), np.full(4, ky)]
+    else:
+        k = np.r_[m, m] * (2 * np.pi * frequency_hz) ** 2
     c = 2.0 * damping_ratio * np.sqrt(k * np.r_[m, m])
     M = np.diag([car.sprung_mass, car.sprung_mass, car.pitch_inertia, car.roll_inertia, car.yaw_inertia])
     Minv = np.linalg.inv(M)
@@ -90,15 +98,16 @@ def reference_body(car: FullCar, damping_ratio: float = 0.7):
     return A, B, C
 
 
-def discrete_reference(car: FullCar, period_s: float, damping_ratio: float = 0.7):
+def discrete_reference(car: FullCar, period_s: float, damping_ratio: float = 0.7, frequency_hz: float | None = None):
     """``(Ad, Bd, C)`` of :func:`reference_body` with the road sample held over ``period_s`` [s] (ZOH, exact)."""
-    A, B, C = reference_body(car, damping_ratio)
+    A, B, C = reference_body(car, damping_ratio, frequency_hz)
     n, m = B.shape
     E = expm(np.block([[A, B], [np.zeros((m, n + m))]]) * period_s)
     return E[:n, :n], E[:n, n:], C
 
 
-def with_reference(law: DiscreteLaw, car: FullCar, damping_ratio: float = 0.7, name: str | None = None) -> DiscreteLaw:
+def with_reference(law: DiscreteLaw, car: FullCar, damping_ratio: float = 0.7, frequency_hz: float | None = None,
+                   name: str | None = None) -> DiscreteLaw:
     """``law`` (the local controllers) tracking the reference body: one linear law.
 
     With reference state ``xr`` (``xr+ = Ar xr + Br w``, targets ``v* = Cr xr``) and ``S`` putting
@@ -113,7 +122,7 @@ def with_reference(law: DiscreteLaw, car: FullCar, damping_ratio: float = 0.7, n
     if law.feedforward is not None:
         raise InputError("the reference replaces paper A's feedforward upper level; give the local law alone",
                          where=f"controller '{law.name}'")
-    Ar, Br, Cr = discrete_reference(car, law.period_s, damping_ratio)
+    Ar, Br, Cr = discrete_reference(car, law.period_s, damping_ratio, frequency_hz)
     nr = Ar.shape[0]
     meas = tuple(law.measurements)
     nm, nc, nu = len(meas), law.Ac.shape[0], law.Cc.shape[0]
@@ -126,6 +135,6 @@ def with_reference(law: DiscreteLaw, car: FullCar, damping_ratio: float = 0.7, n
     Bc = np.block([[np.zeros((nr, nm)), Br], [law.Bc, np.zeros((nc, 8))]])
     Cc = np.hstack([-law.Dc @ SC, law.Cc])
     Dc = np.hstack([law.Dc, np.zeros((nu, 8))])
-    info = dict(law.info, reference_states=nr, reference_damping_ratio=damping_ratio)
+    info = dict(law.info, reference_states=nr, reference_damping_ratio=damping_ratio, reference_frequency_hz=frequency_hz)
     return DiscreteLaw(name or law.name, meas + ROAD, Ac, Bc, Cc, Dc, law.period_s, law.semi_active, law.vrel,
-                       None, law.carry_error, info)
+                       None, law.carry_error, info, law.allocation)

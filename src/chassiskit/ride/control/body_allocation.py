@@ -1,0 +1,64 @@
+"""Paper A's upper level, body equations step (Eq. 15-24), made constant: corner forces split by what they move.
+
+Eq. 20-24 solve the five body equations for the corner forces, each force's direction set by
+``gamma_ei = atan(y_ei / z_ei)``: a 5x5 system that changes every cycle and turns singular
+whenever a vertical road input crosses zero (:mod:`chassiskit.ride.allocation` keeps it, as
+``upper_level="paper"``). What the body equations say about the corner forces does not depend on
+the road: vertically (heave, pitch, roll) and laterally (lateral, yaw, with the roll arm ``h``)
+apart, ``J^T f`` is the generalised force on the body, and the corner-force patterns in the null
+space of ``J^T`` move no body DOF at all (:func:`body_free_patterns`): vertically one, warp
+``(1, -1, -1, 1) / 2`` whatever the geometry; laterally two (with h = 0: opposite forces on the
+two wheels of an axle, combined so the yaw moments cancel).
+
+The upper level takes the eight quarter cars' force requests ``f`` and applies ``u = T f`` with
+the constant ``T = I + (g - 1) N N^T`` (``N`` an orthonormal basis of those patterns): what
+moves the body passes exactly as the quarter cars asked, and the body-free part, which acts on
+the wheels and tyres only, is scaled by ``g`` (``warp_gain``, ``warp_gain_y``). A body-free force
+costs no body acceleration, so it is where road holding is cheap: on wu2014 (class D/A, 60 km/h,
+60 s, seeds 1-3) the vertical warp gain 3 lowers the tyre-deflection exceed fraction from about
+0.022 to 0.019 with every body acceleration unchanged to 0.001. With one local design per
+direction (:mod:`.quarter_car_designs`), ``T`` is diagonal in the body's modal coordinates, so
+the closed loop still splits into quarter cars, the warp one (a fixed body) under ``g`` times the
+controller; :func:`chassiskit.ride.control.quarter_car_designs.robust_margin` checks that one
+too. ``T`` is the law's ``allocation`` (applied to the quarter cars' commands each cycle, 64
+multiply-adds), so the eight local laws stay eight small blocks in the kernel.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from ...errors import InputError
+from ...vehicle import FullCar
+from ..simulate import DiscreteLaw
+from .reference import corner_jacobians
+
+
+def body_free_patterns(car: FullCar, direction: str) -> np.ndarray:
+    """Orthonormal corner-force patterns (4, k) that give the body no force or moment (null space of ``J^T``)."""
+    Jz, Jy = corner_jacobians(car)
+    J = Jz if direction == "z" else Jy
+    u, s, vt = np.linalg.svd(J.T)  # J.T is 5 x 4
+    rank = int(np.sum(s > 1e-12 * s.max()))
+    return vt[rank:].T
+
+
+def allocation_matrix(car: FullCar, warp_gain: float = 1.0, warp_gain_y: float = 1.0) -> np.ndarray:
+    """``T`` (8 x 8, actuators fz_1..4, fy_1..4): ``I + (g - 1) N N^T`` per direction."""
+    T = np.eye(8)
+    for sl, g, d, name in ((slice(0, 4), warp_gain, "z", "warp_gain"), (slice(4, 8), warp_gain_y, "y", "warp_gain_y")):
+        if not (np.isfinite(g) and g >= 0):
+            raise InputError(f"must be finite and >= 0, got {g!r}", where=name)
+        N = body_free_patterns(car, d)
+        T[sl, sl] += (g - 1.0) * N @ N.T
+    return T
+
+
+def with_allocation(law: DiscreteLaw, car: FullCar, warp_gain: float = 1.0, warp_gain_y: float = 1.0) -> DiscreteLaw:
+    """``law`` (the quarter cars' requests ``f``) with the upper level's ``u = T f`` as its allocation."""
+    T = allocation_matrix(car, warp_gain, warp_gain_y)
+    if law.allocation is not None:
+        T = T @ law.allocation
+    return replace(law, allocation=T, info=dict(law.info, warp_gain=warp_gain, warp_gain_y=warp_gain_y))

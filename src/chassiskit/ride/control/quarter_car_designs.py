@@ -1,0 +1,171 @@
+"""The lower level's quarter-car H-infinity problems: paper-literal, and robust to what the split ignores.
+
+Paper A designs each local controller on its own quarter car, the body mass being the corner's
+static share ``m_ci`` (:func:`chassiskit.ride.quartercar.mass_shares`). ``"paper"`` keeps that
+(with the flat comfort weight of :func:`chassiskit.ride.control.hinf.quarter_car_generalized_plant`).
+Measured on wu2014 it fails in two ways:
+
+* **no margin for the coupling**: seen from its four attachment points, the rigid body is not
+  four masses ``m_ci`` but four modes with *modal corner masses*
+  (:func:`modal_corner_masses`): vertically 84 kg (pitch), 195 kg (heave), 532 kg (roll) and
+  infinite (warp: the body does not move); laterally 43 kg and 191 kg and twice infinite (I_z =
+  615 kg m^2; 28 kg at I_z = 400). The lateral designs on 217 / 148 kg destabilise the 43 kg mode
+  (+142 1/s at 20.8 Hz): the paper-literal scheme's closed-loop spectral radius is 1.13.
+* **weak weighting**: a flat comfort weight puts the H-infinity worst case at the wheel-hop
+  invariant point, where no force between body and wheel acts on the body; the design had a
+  37 Hz pole pair damped 0.002 and 9e4 N s/m of gain at 50 Hz.
+
+``"robust"`` (the default) answers both:
+
+* **one design per direction, used at all four corners.** The corner elements are identical,
+  so with one controller per direction the closed loop of the rigid body splits exactly into
+  quarter cars whose body masses are the modal corner masses (the seat adds a small coupling).
+  The design is therefore required to be stable on the quarter car for *every* body mass from
+  :data:`ROBUST_MASS_RANGE_KG` to a fixed body (:func:`robust_margin`), which covers every yaw
+  inertia, and it is made on a body mass inside that range (:data:`ROBUST`): 300 kg
+  vertically, 191 kg laterally (the heave / lateral-translation modal masses; designing on the
+  lightest mode instead, 84 / 43 kg, was stable at that mass only and raised body accelerations
+  25-50 %).
+* **shaped weights**: comfort band-limited (vertical ``4 (s/w1) / ((s/w1 + 1)(s/w2 + 1))``,
+  2-12 Hz, around the ISO 2631 Wk region; lateral a 5 Hz low-pass), tyre deflection weighted in
+  the wheel-hop band vertically (``360 (s/w3) / ((s/w3 + 1)(s/w4 + 1))``, 6-20 Hz; laterally a flat
+  50 / m), travel / 0.1 m, force / 100 N; lateral road scaled by 1/8 (ISO class A against D); all in
+  :data:`ROBUST`.
+* **measurements** body-point velocity and suspension extension velocity (travel added nothing).
+
+Every design is verified by :func:`chassiskit.ride.control.hinf.synthesize_hinf` with a stable
+controller.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from ...errors import InputError
+from ...vehicle import FullCar
+from ..quartercar import QuarterCar
+from .hinf import generalized_plant, quarter_car_generalized_plant, quarter_car_road_velocity_model
+
+LOCAL_DESIGNS = ("robust", "paper")
+
+#: Body masses [kg] over which a robust local design must be stable (plus a fixed body).
+ROBUST_MASS_RANGE_KG = (15.0, 5000.0)
+
+
+def band_pass(gain: float, f_lo_hz: float, f_hi_hz: float):
+    """``gain (s/w_lo) / ((s/w_lo + 1)(s/w_hi + 1))``: about ``gain`` between the corners [Hz]."""
+    wl, wh = 2 * np.pi * f_lo_hz, 2 * np.pi * f_hi_hz
+    return control.tf([gain / wl, 0.0], np.polymul([1 / wl, 1.0], [1 / wh, 1.0]))
+
+
+def low_pass(gain: float, f_hz: float):
+    """``gain w / (s + w)`` with ``w = 2 pi f_hz``."""
+    w = 2 * np.pi * f_hz
+    return control.tf([gain * w], [1.0, w])
+
+
+#: The robust recipe per direction: design body mass [kg], weights (comfort, travel, tyre, force),
+#: road scale, sensor noise [m/s]. Chosen on wu2014 (class D/A, 60 km/h, three seeds) with the
+#: upper level's warp gain (:mod:`.body_allocation`); the tyre weight trades road holding against
+#: body acceleration (tyre exceed fraction 0.026 at body z 1.02 x passive, 0.022 at 1.05 without
+#: the warp gain).
+ROBUST = {
+    "z": dict(sprung_mass=300.0, comfort=(band_pass, 4.0, 2.0, 12.0), travel=10.0, tyre=(band_pass, 360.0, 6.0, 20.0),
+              force=1.0 / 100.0, road_scale=1.0, noise=1e-3),
+    "y": dict(sprung_mass=191.0, comfort=(low_pass, 3.0, 5.0), travel=10.0, tyre=50.0,
+              force=1.0 / 100.0, road_scale=0.125, noise=1e-3),
+}
+
+
+def _weight(spec):
+    return spec[0](*spec[1:]) if isinstance(spec, tuple) else spec
+
+
+def robust_plant(qc: QuarterCar) -> control.StateSpace:
+    """The robust generalized plant of ``qc``'s direction (its own body share is not used: see the module).
+
+    Inputs ``[road_vel, noise_body_vel, noise_susp_vel, force]``; outputs ``[z_body_acc,
+    z_susp_travel, z_tire_defl, z_force, y_body_vel, y_susp_vel]``; ``n_meas=2, n_con=1``.
+    """
+    r = ROBUST[qc.direction]
+    phys = quarter_car_road_velocity_model(r["sprung_mass"], qc.unsprung_mass, qc.susp_stiffness, qc.susp_damping,
+                                           qc.tire_stiffness)
+    return generalized_plant(phys, disturbance_inputs=["road_vel"], control_inputs=["force"],
+                             performance_outputs=["body_acc", "susp_travel", "tire_defl"],
+                             performance_weights=[_weight(r["comfort"]), r["travel"], _weight(r["tyre"])],
+                             control_weights=[r["force"]], measurement_outputs=["body_vel", "susp_vel"],
+                             sensor_noise=[r["noise"], r["noise"]], disturbance_weights=[r["road_scale"]])
+
+
+def plant(qc: QuarterCar, local_design: str = "robust", body_acc_weight=0.6) -> control.StateSpace:
+    """The generalized plant of one local controller; ``body_acc_weight`` applies to ``"paper"`` only."""
+    if local_design == "robust":
+        return robust_plant(qc)
+    if local_design == "paper":
+        return quarter_car_generalized_plant(qc.sprung_mass, qc.unsprung_mass, qc.susp_stiffness, qc.susp_damping,
+                                             qc.tire_stiffness, body_acc_weight=body_acc_weight)
+    raise InputError(f"must be one of {', '.join(LOCAL_DESIGNS)}, got {local_design!r}", where="local_design")
+
+
+def measurement_kinds(local_design: str) -> tuple[str, str]:
+    """What the controller of ``local_design`` measures, in its input order."""
+    return ("body_vel", "susp_vel") if local_design == "robust" else ("susp_travel", "body_vel")
+
+
+def modal_corner_masses(car: FullCar, direction: str) -> tuple[np.ndarray, np.ndarray]:
+    """Modal corner masses [kg] of the rigid body seen from its four attachment points, and the modes.
+
+    ``G = J M^-1 J^T`` (4 x 4) maps corner forces to corner body-point accelerations (``J`` the
+    corner rows of :func:`chassiskit.ride.control.reference.corner_jacobians`, ``M`` the body's
+    mass and inertias); its eigenvalues ``lambda_k`` give masses ``1 / lambda_k`` (``inf`` for a
+    force pattern that moves no body DOF: warp). Ascending mass; columns of the second array are
+    the corner patterns.
+    """
+    from .reference import corner_jacobians
+
+    Jz, Jy = corner_jacobians(car)
+    J = Jz if direction == "z" else Jy
+    M = np.diag([car.sprung_mass, car.sprung_mass, car.pitch_inertia, car.roll_inertia, car.yaw_inertia])
+    G = J @ np.linalg.solve(M, J.T)
+    lam, V = np.linalg.eigh(G)
+    tiny = 1e-9 * lam.max()
+    with np.errstate(divide="ignore"):
+        mass = np.where(lam > tiny, 1.0 / np.where(lam > tiny, lam, 1.0), np.inf)
+    order = np.argsort(mass)
+    return mass[order], V[:, order]
+
+
+def quarter_car_poles(controller: control.StateSpace, qc: QuarterCar, sprung_mass: float, local_design: str = "robust",
+                      gain: float = 1.0) -> np.ndarray:
+    """Poles [1/s] of ``qc``'s quarter car with body mass ``sprung_mass`` (``inf``: body fixed) under ``gain * controller``.
+
+    A fixed body leaves the wheel on its spring, damper and tyre in parallel (body velocity 0):
+    the warp mode of :mod:`.body_allocation`.
+    """
+    if np.isfinite(sprung_mass):
+        P = quarter_car_road_velocity_model(sprung_mass, qc.unsprung_mass, qc.susp_stiffness, qc.susp_damping,
+                                            qc.tire_stiffness)
+        idx = [list(P.output_labels).index(k) for k in measurement_kinds(local_design)]
+        A, B2, C2 = np.asarray(P.A), np.asarray(P.B)[:, 1:2], np.asarray(P.C)[idx]
+    else:
+        # states: tyre deflection, wheel velocity; the travel's dynamic part is then minus the tyre
+        # deflection (travel + tyre deflection = body minus road, constant with the body fixed)
+        k, c, kt, mu = qc.susp_stiffness, qc.susp_damping, qc.tire_stiffness, qc.unsprung_mass
+        A = np.array([[0.0, 1.0], [-(k + kt) / mu, -c / mu]])
+        B2 = np.array([[0.0], [-1.0 / mu]])
+        rows = {"susp_travel": [-1.0, 0.0], "body_vel": [0.0, 0.0], "susp_vel": [0.0, -1.0]}
+        C2 = np.array([rows[k] for k in measurement_kinds(local_design)])
+    Ak, Bk, Ck, Dk = (np.asarray(M, float) for M in (controller.A, controller.B, controller.C, controller.D))
+    Ck, Dk = gain * Ck, gain * Dk
+    return np.linalg.eigvals(np.block([[A + B2 @ Dk @ C2, B2 @ Ck], [Bk @ C2, Ak]]))
+
+
+def robust_margin(controller: control.StateSpace, qc: QuarterCar, local_design: str = "robust", warp_gain: float = 1.0,
+                  n: int = 60) -> float:
+    """Largest real part [1/s] of the quarter-car poles over body masses in :data:`ROBUST_MASS_RANGE_KG`
+    (log-spaced, ``n``) and a fixed body, the fixed body also under ``warp_gain * controller`` (the
+    upper level's gain on the force pattern that moves no body DOF, :mod:`.body_allocation`); < 0: stable for all."""
+    masses = np.r_[np.geomspace(*ROBUST_MASS_RANGE_KG, n), np.inf]
+    worst = max(quarter_car_poles(controller, qc, m, local_design).real.max() for m in masses)
+    return float(max(worst, quarter_car_poles(controller, qc, np.inf, local_design, warp_gain).real.max()))
