@@ -45,9 +45,7 @@ def main() -> None:
     print(f"wu2014, class D/A road, {w.t.size} steps of 1 ms")
     print(f"{'scheme':14s} {'synthesis [s]':>14s} {'cycle [ns]':>11s} {'kernel sim [ms]':>16s} {'lsim [ms]':>10s} {'ratio':>7s} {'max|dy|/max|y|':>15s}")
     for name in ("skyhook", "lqr", "hinf", "hierarchical"):
-        # the paper's hierarchical scheme (H-inf in all 8) is unstable without the force limit on this
-        # car (see tests/ride/test_control.py); time its stable variant: lateral skyhook
-        opts = {"strategy": "hinf,hinf,hinf,hinf,skyhook,skyhook,skyhook,skyhook"} if name == "hierarchical" else {}
+        opts = {}  # the default hierarchical law (H-inf x8, robust designs) is stable without the force limit
         case = Case(car, name, wheel_input=w, force_limit=np.inf, controller_options=opts)
         t0 = time.perf_counter()
         law, cycle, _ = _law_for(case, model, w.dt)

@@ -136,8 +136,14 @@ def test_design_hierarchical_json_and_mat(capsys, tmp_path):
     from chassiskit.vehicle import preset
 
     strat = "hinf,hinf,hinf,hinf,passive,passive,passive,passive"
+    # default (robust): one vertical design serves the four corners; it is verified like any other
+    code, out, _ = run(capsys, "ride", "design", "--controller", "hierarchical", "--strategy", strat, "--json")
+    assert code == 0
+    d = json.loads(out)["controllers"]
+    assert [e["name"] for e in d] == ["quarter_car_vertical"] and d[0]["gamma"] > 0
+    # the paper-literal designs, one per corner on its static mass share
     code, out, _ = run(capsys, "ride", "design", "--controller", "hierarchical", "--strategy", strat, "--json",
-                       "--mat", str(tmp_path / "mat"))
+                       "--local-design", "paper", "--mat", str(tmp_path / "mat"))
     assert code == 0
     d = json.loads(out)["controllers"]
     assert [e["name"] for e in d] == [f"quarter_car_vertical_{i}" for i in range(1, 5)]

@@ -79,7 +79,7 @@ def test_summary_paper_a_structure_and_values(quick_run):
         # Passive std of a 6 s run against the exact stationary std: within 3 standard errors.
         assert r["ours_passive"] == pytest.approx(r["stationary_passive"], rel=3 * r["passive_std_rel_se"])
     cyc = s["paper_a"]["control_cycle_ns"]
-    for k in ("hinf", "hierarchical", "hierarchical_variant", "upper_level_only"):
+    for k in ("hinf", "hierarchical", "hierarchical_variant", "paper_upper_level_only"):
         assert 10.0 < cyc[k] < 1e6, k  # between 10 ns and 1 ms per cycle in the compiled kernel
     assert s["paper_a"]["paper_cycle_ms"] == PAPER_CYCLE_MS
     ratio = s["paper_a"]["cycle_ratio_hier_over_hinf"]
@@ -91,9 +91,17 @@ def test_summary_paper_a_structure_and_values(quick_run):
         assert 0.0 <= v["limits"]["force_saturated_frac"] <= 1.0
         assert v["iso2631"]["seat_z_aw"] > 0
     assert sch["passive"]["limits"]["force_saturated_frac"] == 0.0
-    # The issue's measured facts: the paper-faithful scheme is unstable, our variant is stable.
-    assert sch["hierarchical"]["closed_loop_spectral_radius"] > 1.0
+    # Both hierarchical runs (ours) are stable; the paper-literal local designs are not, at wu2014's yaw inertia.
+    assert sch["hierarchical"]["closed_loop_spectral_radius"] < 1.0
     assert sch["hierarchical_variant"]["closed_loop_spectral_radius"] < 1.0
+    rad = s["paper_a"]["spectral_radius_by_mix"]
+    assert max(rad["robust"].values()) < 1.0 and rad["paper"]["hinf x8"] > 1.0
+    sweep = s["paper_a"]["yaw_inertia_sweep"]
+    assert all(v["robust"] < 1.0 for v in sweep.values()) and sweep["615"]["paper"] > 1.0
+    abl = s["paper_a"]["ablation"]
+    assert len(abl) == 6 and all(math.isfinite(v["closed_loop_spectral_radius"]) for v in abl.values())
+    # the ablation's default row is the hierarchical run itself (same road, same law)
+    assert next(iter(abl.values()))["std"]["seat_z_acc"] == pytest.approx(sch["hierarchical"]["std"]["seat_z_acc"], rel=1e-12)
     assert sch["hinf"]["closed_loop_spectral_radius"] < 1.0
     assert sch["hinf"]["gamma"] > 0
     # Road: the driven stretch fits its ISO 8608 class.
@@ -146,13 +154,14 @@ def test_verdicts_follow_the_numbers(quick_run):
         dev = 100 * (r["ours_hinf"] / r["paper_full"] - 1)
         assert _v(s, f"a.table2.hinf.{r['channel']}")["status"] == ("agrees" if abs(dev) <= R.MATCH_TOL_PCT else "differs")
     within = all(abs(r["ours_reduction_pct"] - r["paper_reduction_pct"]) <= R.REDUCTION_TOL_PP for r in rows)
-    v = _v(s, "a.reduction.paper_faithful")
+    v = _v(s, "a.reduction.ours")
     assert v["status"] == ("agrees" if within else "differs")
     assert ("NOT reproduced" in v["text"]) == (not within)
-    rho = s["paper_a"]["schemes"]["hierarchical"]["closed_loop_spectral_radius"]
+    rad = s["paper_a"]["spectral_radius_by_mix"]
     v = _v(s, "a.stability")
-    assert v["status"] == ("differs" if rho > 1 else "agrees")
-    assert f"{rho:.4f}" in v["text"] and "unstable" in v["text"]
+    assert v["status"] == ("agrees" if max(rad["robust"].values()) < 1 else "differs")
+    assert f"{rad['paper']['hinf x8']:.4f}" in v["text"] and "unstable" in v["text"]
+    assert _v(s, "a.upper_level")["status"] == "note"
     r = s["paper_a"]["cycle_ratio_hier_over_hinf"]
     assert _v(s, "a.fig5.ratio")["status"] == ("agrees" if abs(r["ours"] / r["paper"] - 1) <= 0.1 else "differs")
     for row in s["paper_b"]["table2"]:
@@ -167,7 +176,7 @@ def test_report_page(quick_run):
     assert html.count('src="data:image/png;base64,') == len(FIGURES)
     assert not re.search(r'(src|href)="(https?:)?//', html)  # nothing fetched from the network
     for text in ("11.63", "39.52", "0.37", "5.51", "26.3", "5.06", "12.68", "81.46", "Table 2", "Fig. 5", "Fig. 11",
-                 "moving axis", "ISO 2631", "our variant"):
+                 "moving axis", "ISO 2631", "paper-literal scheme", "Ablation"):
         assert text in html, text
     for v in quick_run["summary"]["verdicts"]:
         assert _html.escape(v["text"], quote=True) in html, v["id"]
@@ -196,14 +205,14 @@ def test_design_cache_reverifies_and_rejects(quick_run, car):
     from chassiskit.ride.quartercar import split
 
     cache = dc.DesignCache(quick_run["cache"])
-    qc = split(car)[0][0]
+    qc = hierarchical.design_quarter_car(split(car)[0][0], "robust")  # the one vertical design
     w = hierarchical.DEFAULTS["body_acc_weight"]
-    plant = hierarchical.quarter_car_plant(qc, w)
-    key = cache.key("quarter_car", (qc, w), {}, plant)
+    plant = hierarchical.quarter_car_plant(qc, w, "robust")
+    key = cache.key("quarter_car", (qc, w, "robust"), {}, plant)
     assert cache.has(key)  # stored by the quick run
     d, seconds = cache.load(key, plant)
     assert seconds > 0
-    fresh = hierarchical.quarter_car_design_timed.__wrapped__(qc, w)[0]  # the uncached synthesis
+    fresh = hierarchical.quarter_car_design_timed.__wrapped__(qc, w, "robust")[0]  # the uncached synthesis
     assert d.gamma_verified == pytest.approx(fresh.gamma_verified, rel=dc.GAMMA_RTOL)
     assert np.max(np.linalg.eigvals(np.asarray(d.closed_loop.A)).real) < 0
     # A tampered file (gamma changed by 1 %) is rejected and deleted.

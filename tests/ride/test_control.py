@@ -109,39 +109,6 @@ def test_hierarchical_strategies_and_twins(car):
     assert np.any(a.u != 0)
 
 
-def test_paper_hierarchical_lateral_loop_is_unstable(car):
-    """Finding: paper A's decentralised lateral quarter-car H-infinity controllers destabilise this car.
-
-    Independent check of the kernel-side spectral radius: the continuous-time closed loop of the
-    14-DOF car with the four continuous lateral controllers has an eigenvalue with Re > 0. (The
-    yaw inertia 615 kg m^2 is far below m_c l_f l_r = 2409 kg m^2: the paper's own
-    I_z^h = I_z - m_c l_f l_r is negative, so the quarter cars do not decouple laterally.)
-    """
-    from chassiskit.ride.quartercar import split
-
-    model = fullcar.state_space(car)
-    _, lat = split(car)
-    n = model.A.shape[0]
-    blocks = [(hierarchical.quarter_car_design(qc).controller, model.signal_rows(hierarchical._signals(qc)[:2])[0], 4 + i)
-              for i, qc in enumerate(lat)]
-    nk = sum(K.nstates for K, _, _ in blocks)
-    Acl = np.zeros((n + nk, n + nk))
-    Acl[:n, :n] = model.A
-    k = n
-    for K, Cm, a in blocks:
-        Bu = model.B[:, a:a + 1]
-        Acl[:n, :n] += Bu @ K.D @ Cm
-        Acl[:n, k:k + K.nstates] = Bu @ K.C
-        Acl[k:k + K.nstates, :n] = K.B @ Cm
-        Acl[k:k + K.nstates, k:k + K.nstates] = K.A
-        k += K.nstates
-    assert np.linalg.eigvals(Acl).real.max() > 1.0
-    law = hierarchical.law(car, 0.001, strategy="passive,passive,passive,passive,hinf,hinf,hinf,hinf")
-    assert laws.spectral_radius(law, model) > 1.0
-    law = hierarchical.law(car, 0.001, strategy="hinf,hinf,hinf,hinf,passive,passive,passive,passive")
-    assert laws.spectral_radius(law, model) < 1.0  # the vertical ones are fine
-
-
 def test_ecu_slowdown_sets_period(car):
     w = road.generate(road.RoadSpec(duration_s=1.0, seed=1), car.wheelbase)
     res, body = run_case(Case(car, "lqr", wheel_input=w, ecu_slowdown=2e5))

@@ -154,6 +154,8 @@ def design(
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
     controller: str = typer.Option("hinf", "--controller", help="hinf (centralized) or hierarchical (its local H-infinity designs)."),
     strategy: Optional[str] = typer.Option(None, "--strategy", help="hierarchical: strategies per local controller."),
+    local_design: Optional[str] = typer.Option(None, "--local-design",
+                                               help="hierarchical: robust (default, one design per direction) | paper."),
     json_: bool = typer.Option(False, "--json", help="Print the designs as JSON."),
     mat: Optional[Path] = typer.Option(None, "--mat", help="Write one .mat file per design into this folder."),
 ) -> None:
@@ -162,6 +164,10 @@ def design(
 
     car = resolve_vehicle(vehicle, vehicle_file)
     opts = {"strategy": strategy} if strategy else {}
+    if local_design is not None:
+        if controller != "hierarchical":
+            raise InputError("--local-design applies to --controller hierarchical only", where="--local-design")
+        opts["local_design"] = local_design
     entries = []
     for name, P, d in hinf_designs(controller, car, opts):
         n_u = d.controller.noutputs

@@ -184,7 +184,7 @@ def _shortfall(c, u_max):
 
 
 @numba.njit(fastmath={"contract"}, cache=True)  # fused, never reordered: each sum in ascending column order
-def _blocks_mv(o, B, xc, meas, t):
+def _blocks_mv(o, B, xc, meas, t, w):
     """``o = L [xc; meas]`` for ``L`` stored as dense blocks, blocks of one shape evaluated together.
 
     ``B = (shape, rows, vals, zero_rows)`` (:func:`chassiskit.ride.simulate.law_blocks`, on a law
@@ -196,7 +196,7 @@ def _blocks_mv(o, B, xc, meas, t):
     Every row of ``o`` is in one block or in ``zero_rows``. Each ``o[i]`` gets its terms in
     ascending column order, one fused multiply-add each, as :func:`_gemv` sums them; the zeros
     outside the blocks add exactly nothing, so the result is the dense product's, bit for bit
-    (for finite inputs). ``t`` (the largest group's nr * nb) is workspace. A dense law (one
+    (for finite inputs). ``t`` and ``w`` (the largest group's nr * nb and ncb * nb) are workspace. A dense law (one
     block) runs column by column with unsigned indices (a signed index costs a wrap-around test
     per element and stops the loop vectorising: 5x slower on the centralized law's 42 rows).
     """
@@ -222,6 +222,13 @@ def _blocks_mv(o, B, xc, meas, t):
                 for q in range(unr):
                     t[q] += vals[base + q] * xj
         elif nb == 4:  # the four corners of one direction: four sums in registers, side by side
+            # the group's inputs are two contiguous runs (grouped layout): one copy into w, then one loop
+            # (two loops, states then measurements, measured 2.7x slower)
+            n4 = nx * 4
+            for k in range(n4):
+                w[k] = xc[s0 + k]
+            for k in range(ncb * 4 - n4):
+                w[n4 + k] = meas[m0 + k]
             stride = nr * 4
             for q in range(nr):
                 a0 = 0.0
@@ -229,19 +236,12 @@ def _blocks_mv(o, B, xc, meas, t):
                 a2 = 0.0
                 a3 = 0.0
                 base = vo + q * 4
-                for j in range(nx):
-                    k = s0 + j * 4
-                    a0 += vals[base] * xc[k]
-                    a1 += vals[base + 1] * xc[k + 1]
-                    a2 += vals[base + 2] * xc[k + 2]
-                    a3 += vals[base + 3] * xc[k + 3]
-                    base += stride
-                for j in range(ncb - nx):
-                    k = m0 + j * 4
-                    a0 += vals[base] * meas[k]
-                    a1 += vals[base + 1] * meas[k + 1]
-                    a2 += vals[base + 2] * meas[k + 2]
-                    a3 += vals[base + 3] * meas[k + 3]
+                for j in range(ncb):
+                    k = j * 4
+                    a0 += vals[base] * w[k]
+                    a1 += vals[base + 1] * w[k + 1]
+                    a2 += vals[base + 2] * w[k + 2]
+                    a3 += vals[base + 3] * w[k + 3]
                     base += stride
                 tq = q * 4
                 t[tq] = a0
@@ -261,7 +261,7 @@ def _blocks_mv(o, B, xc, meas, t):
             o[rows[ro + k]] = t[k]
 
 
-def _blocks_mv_numpy(o, B, xc, meas, t):  # the twin: NumPy's dense products, as the batch's twin forms them
+def _blocks_mv_numpy(o, B, xc, meas, t, w):  # the twin: NumPy's dense products, as the batch's twin forms them
     shape, rows, vals, zero_rows = B
     nc = xc.shape[0]
     LT = np.zeros((nc + meas.shape[0], o.shape[0]))
@@ -286,18 +286,18 @@ def _measure(x, wk, u, meas, CmT, DmuT, DmwT):
 
 
 @numba.njit(cache=True)
-def _law_cycle(wk, xc, meas, t, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index, ff_mode, ffP,
+def _law_cycle(wk, xc, meas, t, w, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index, ff_mode, ffP,
                carry_error):
     """The law itself, measurements in, applied commands out; returns 1 if the force limit clipped.
 
     ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]`` in dense blocks (:func:`_blocks_mv`),
     then the upper level's constant allocation ``c <- T c`` when the law has one (``TT = T.T``,
     empty otherwise), paper A's feedforward (``ff_mode == 1``), the carried error, the semi-active
-    rule and the limit. ``t``, ``o``, ``t8`` are workspace.
+    rule and the limit. ``t``, ``w``, ``o``, ``t8`` are workspace.
     """
     nu = out.shape[0]
     nc = xc.shape[0]
-    _blocks_mv(o, B, xc, meas, t)
+    _blocks_mv(o, B, xc, meas, t, w)
     for i in range(nu):
         cmd[i] = o[i]
     for i in range(nc):
@@ -344,6 +344,7 @@ def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
     xc = xc0.copy()
     o = np.zeros(nu + nc)
     t = np.zeros(B[1].shape[0])  # as large as any group's rows
+    w = np.zeros(B[1].shape[0] + nc + nm)  # and columns
     t8 = np.zeros(nu)
     meas = np.zeros(nm)
     cmd = np.zeros(nu)
@@ -368,7 +369,7 @@ def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
             if has_ctrl and k % ctrl_every == 0:
                 j = k // ctrl_every
                 _measure(x, W[k], u, meas, CmT, DmuT, DmwT)
-                sat_hist[j] = _law_cycle(W[k], xc, meas, t, o, t8, cmd, ff, err, cmd_hist[j], B, TT,
+                sat_hist[j] = _law_cycle(W[k], xc, meas, t, w, o, t8, cmd, ff, err, cmd_hist[j], B, TT,
                                          u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error)
             if has_ctrl and k >= delay_steps:
                 j = (k - delay_steps) // ctrl_every
@@ -411,6 +412,7 @@ def law_cycles(n, wk, meas, nc, B, TT, u_max, passive_mask, vrel_index, ff_mode,
     xc = np.zeros(nc)
     o = np.zeros(nu + nc)
     t = np.zeros(B[1].shape[0])
+    w = np.zeros(B[1].shape[0] + nc + meas.shape[0])
     t8 = np.zeros(nu)
     cmd = np.zeros(nu)
     ff = np.zeros(nu)
@@ -418,7 +420,7 @@ def law_cycles(n, wk, meas, nc, B, TT, u_max, passive_mask, vrel_index, ff_mode,
     out = np.zeros(nu)
     s = 0
     for _ in range(n):
-        s += _law_cycle(wk, xc, meas, t, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index,
+        s += _law_cycle(wk, xc, meas, t, w, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index,
                         ff_mode, ffP, carry_error)
     return s
 

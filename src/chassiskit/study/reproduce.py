@@ -26,6 +26,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import InputError
+from . import paper_a_hierarchical
 from .design_cache import GAMMA_RTOL
 
 #: Our variant of the hierarchical scheme (not the paper's): H-infinity on the four vertical
@@ -44,14 +45,15 @@ _A_UNSTATED = ("paper A prints no units for Table 2", "its H-infinity weights ar
                "its road length, seed and the window of its statistics are not given")
 
 #: Display names and order of the runs.
-RUN_LABELS = {"passive": "passive", "hinf": "centralized H-inf", "hierarchical": "hierarchical 4WIV (paper: H-inf x8)",
-              "hierarchical_variant": "hierarchical, our variant (vertical H-inf, lateral skyhook)"}
+RUN_LABELS = {"passive": "passive", "hinf": "centralized H-inf",
+              "hierarchical": "hierarchical 4WIV, ours (H-inf x8, robust designs, body-equation upper level)",
+              "hierarchical_variant": "hierarchical, ours with lateral skyhook"}
 
 STEPS = ("centralized H-infinity design: reuse it, or start synthesizing it in the background",
          "paper B: Table 2, noisy sweeps, moving axis",
-         "paper A: passive", "paper A: hierarchical (paper: H-infinity in all 8 local controllers)",
-         "paper A: centralized H-infinity", "paper A: hierarchical, our variant",
-         "paper A: stability diagnosis, cycle times", "paper A: modes, frequency responses, road PSD",
+         "paper A: passive", "paper A: hierarchical (H-infinity in all 8 local controllers)",
+         "paper A: centralized H-infinity", "paper A: hierarchical with lateral skyhook",
+         "paper A: stability over yaw inertia, ablation against the paper-literal scheme, cycle times", "paper A: modes, frequency responses, road PSD",
          "figures", "report")
 
 
@@ -115,29 +117,6 @@ def _road_spec(s: Settings):
 
     return road.RoadSpec(road_class="D", lateral_class="A", speed_kmh=60.0, duration_s=s.duration_s, dt_s=s.dt_s,
                          seed=s.seed)
-
-
-def _diagnosis(car, spec) -> dict:
-    """Spectral radius of the linear closed loop for local-controller mixes, the cycle time of the
-    upper level alone (every local law passive), and our variant run without its upper level
-    (``feedforward_gain = 0``) on the same road."""
-    from ..ride import fullcar
-    from .compare import compare
-    from ..ride.control import hierarchical
-    from ..ride.control.laws import control_cycle_ns, spectral_radius
-
-    model = fullcar.state_space(car)
-    mixes = {"hinf x8 (paper)": "hinf",
-             "vertical hinf, lateral passive": "hinf,hinf,hinf,hinf,passive,passive,passive,passive",
-             "vertical passive, lateral hinf": "passive,passive,passive,passive,hinf,hinf,hinf,hinf",
-             "vertical hinf, lateral skyhook (our variant)": VARIANT_STRATEGY}
-    dt = spec.dt_s
-    radii = {k: spectral_radius(hierarchical.law(car, dt, strategy=v), model) for k, v in mixes.items()}
-    upper = hierarchical.law(car, dt, strategy="passive")
-    off = compare(car, spec, schemes=("hierarchical",),
-                  options={"hierarchical": {"strategy": VARIANT_STRATEGY, "feedforward_gain": 0.0}})["schemes"]["hierarchical"]
-    return {"spectral_radius": radii, "strategies": mixes, "upper_level_cycle_ns": control_cycle_ns(upper, model),
-            "variant_without_upper_level": {k: off[k] for k in ("std", "limits", "iso2631", "closed_loop_spectral_radius")}}
 
 
 def _frequency_responses(car, spec, results: dict, wheel_input) -> dict:
@@ -256,7 +235,7 @@ def run_paper_a(s: Settings, step=lambda i: None) -> dict:
     step(5)
     var = compare(car, spec, schemes=("hierarchical",), options={"hierarchical": {"strategy": VARIANT_STRATEGY}})
     step(6)
-    diag = _diagnosis(car, spec)
+    diag = paper_a_hierarchical.diagnosis(car, spec)
     step(7)
     w = _road.generate(spec, car.wheelbase)
     results = {"passive": cmp["results"]["passive"], "hinf": cmp["results"]["hinf"],
@@ -285,12 +264,12 @@ def paper_a_verdicts(a: dict) -> list[dict]:
                                     r["ours_hinf"], r["paper_full"], _A_UNSTATED))
     unstable = []
     if rho_h > 1.0:
-        unstable = [f"our paper-faithful hierarchical closed loop is unstable (linear spectral radius {rho_h:.4f} > 1); "
+        unstable = [f"our hierarchical closed loop is unstable (linear spectral radius {rho_h:.4f} > 1); "
                     f"its response is bounded only by the {a['results']['hierarchical'].force_limit:g} N force limit "
                     f"(commands clipped {_pct(hier['limits']['force_saturated_frac'])} of the time)"]
     for r in rows:
         out.append(relative_verdict(f"a.table2.hier.{r['channel']}", "paper A Table 2",
-                                    f"{r['label']} std, hierarchical (paper-faithful) vs the paper's hierarchical",
+                                    f"{r['label']} std, hierarchical (ours) vs the paper's hierarchical",
                                     r["ours_hierarchical"], r["paper_hier"], unstable + list(_A_UNSTATED)))
 
     # The paper's claim: the hierarchical scheme lowers every channel's std by 10-27 % against full-car control.
@@ -314,48 +293,27 @@ def paper_a_verdicts(a: dict) -> list[dict]:
                         f"reproduced: {lower} of 6 channels lower, {int(within.sum())} of 6 within "
                         f"{REDUCTION_TOL_PP:g} points of the paper; {span}. Why, from our numbers: {'; '.join(why)}.")
 
-    out.append(claim("ours_reduction_pct", "Hierarchical 4WIV as in the paper (H-inf in all 8 local controllers)",
-                     rho_h, "a.reduction.paper_faithful"))
-    out.append(claim("ours_variant_reduction_pct", "Our variant (vertical H-inf, lateral skyhook; not the paper's scheme)",
+    out.append(claim("ours_reduction_pct", "Hierarchical 4WIV, ours (H-inf in all 8 local controllers, robust "
+                     "designs, body-equation upper level; both at the same 1 ms period as the centralized law)",
+                     rho_h, "a.reduction.ours"))
+    out.append(claim("ours_variant_reduction_pct", "Ours with lateral skyhook (vertical H-inf)",
                      rho_v, "a.reduction.variant"))
-
-    d = a["diagnosis"]["spectral_radius"]
-    txt = "; ".join(f"{k}: {v:.4f}" for k, v in d.items())
-    lat_bad = d["vertical passive, lateral hinf"] > 1.0 and d["vertical hinf, lateral passive"] < 1.0
-    status = "differs" if d["hinf x8 (paper)"] > 1.0 else "agrees"
-    concl = (" The lateral H-inf local controllers are the cause: with them alone the loop is unstable, with the "
-             "vertical ones alone it is stable." if lat_bad else "")
-    yaw_ratio = hier["std"]["body_yaw_acc"] / bodies["passive"]["std"]["body_yaw_acc"]
-    out.append(_verdict("a.stability", "paper A hierarchical scheme", status,
-                        f"Linear closed-loop spectral radius (below 1 is stable) per local-controller mix: {txt}.{concl} "
-                        f"Paper-faithful run: yaw acceleration std {yaw_ratio:.1f} x passive, commands clipped "
-                        f"{_pct(hier['limits']['force_saturated_frac'])} of the time. The paper reports a working "
-                        f"scheme; on the Table 1 car with our quarter-car H-inf designs it is "
-                        f"{'unstable' if d['hinf x8 (paper)'] > 1 else 'stable'}."))
-
-    off = a["diagnosis"]["variant_without_upper_level"]["std"]
-    with_ul = var["std"]
-    chg = {r["label"]: 100.0 * (with_ul[r["channel"]] / off[r["channel"]] - 1.0) for r in rows}
-    up = [f"{k} {v:+.0f} %" for k, v in chg.items() if v > MATCH_TOL_PCT]
-    below = [r["label"] for r in rows if off[r["channel"]] < bodies["passive"]["std"][r["channel"]]]
-    out.append(_verdict("a.upper_level", "paper A hierarchical scheme", "note",
-                        f"Our variant with its upper level switched off (feedforward gain 0, the eight local controllers "
-                        f"alone): std below passive on {len(below)} of 6 channels ({', '.join(below) or 'none'}). The upper "
-                        f"level (Eq. 59-63, 15-24, 39-50 feedforward) changes the variant's std by: "
-                        + ", ".join(f"{k} {v:+.0f} %" for k, v in chg.items())
-                        + (f"; it raises {len(up)} channel(s) by more than {MATCH_TOL_PCT:g} %." if up else ".")))
+    out.extend(paper_a_hierarchical.verdicts(a, _verdict, _pct))
 
     # Fig. 5: the ratio hierarchical / centralized of one control cycle is the comparable quantity.
     ns_h, ns_c = hier["control_cycle_ns"], bodies["hinf"]["control_cycle_ns"]
     ratio, pratio = ns_h / ns_c, cmp["paper_cycle_ms"]["hierarchical"] / cmp["paper_cycle_ms"]["hinf"]
-    up = a["diagnosis"]["upper_level_cycle_ns"]
+    up = a["diagnosis"]["paper_upper_level_cycle_ns"]
     law_h, law_c = a["results"]["hierarchical"].info["law"], a["results"]["hinf"].info["law"]
     reasons = [f"ours are compiled-kernel cycles on this machine ({ns_c:.0f} ns centralized, {ns_h:.0f} ns hierarchical), "
                f"the paper's Matlab 6.5 on a 1 GHz CPU (ms), and what its 'one round of solving the control quantities' "
                f"contained is not stated",
-               f"our upper level alone (all local laws passive) measured {up:.0f} ns per cycle against "
-               f"{ns_h:.0f} ns for the whole hierarchical cycle (each a median of timed batches on a shared "
-               f"machine)",
+               f"the paper's printed upper level alone (Eq. 59-63, 15-24, 39-50; all local laws passive) measured "
+               f"{up:.0f} ns per cycle; ours is a constant 8 x 8 allocation",
+               f"multiply-adds per cycle: centralized {bodies['hinf']['multiply_adds']}, hierarchical "
+               f"{hier['multiply_adds']} (ratio {hier['multiply_adds'] / bodies['hinf']['multiply_adds']:.2f}); in the "
+               f"compiled kernel the eight small blocks run at a lower rate per multiply-add than the one dense "
+               f"product (benchmarks/bench_cycle.py)",
                f"controller states: centralized {law_c.Ac.shape[0]}, hierarchical {law_h.Ac.shape[0]} in total"]
     out.append(relative_verdict("a.fig5.ratio", "paper A Fig. 5",
                                 "control-cycle time ratio hierarchical / centralized", ratio, pratio, reasons))
@@ -533,15 +491,14 @@ def _figures(a: dict, b: dict, fig_dir: Path) -> dict:
     hier_std = a["compare"]["schemes"]["hierarchical"]["std"]
     for ch, (num, title) in pf.PAPER_A_FIGURES.items():
         p = fig_dir / f"a_fig{num:02d}_{ch}.png"
-        lim = 1.15 * max(float(np.max(np.abs(a["results"][k].channel(ch)))) for k in ("passive", "hinf", "hierarchical_variant"))
+        lim = 1.15 * max(float(np.max(np.abs(r.channel(ch)))) for r in a["results"].values())
         pf.paper_a_time_history(res, ch, p, ylim=(-lim, lim))
-        figs[f"fig{num}"] = (p, f"Paper A Fig. {num} redrawn: {title}, every scheme on the same road. The vertical "
-                                f"axis spans the stable runs; the paper-faithful hierarchical run (std "
-                                f"{hier_std[ch]:.3g}) may leave it.")
+        figs[f"fig{num}"] = (p, f"Paper A Fig. {num} redrawn: {title}, every scheme on the same road (hierarchical "
+                                f"std {hier_std[ch]:.3g}).")
     cmp = a["compare"]
     ours = {"hinf": cmp["schemes"]["hinf"]["control_cycle_ns"], "hierarchical": cmp["schemes"]["hierarchical"]["control_cycle_ns"],
             "hierarchical variant": a["variant"]["body"]["control_cycle_ns"],
-            "upper level only": a["diagnosis"]["upper_level_cycle_ns"]}
+            "paper's upper level only": a["diagnosis"]["paper_upper_level_cycle_ns"]}
     p = fig_dir / "a_fig05_cycle_time.png"
     pf.control_cycle_times(ours, cmp["paper_cycle_ms"], p)
     figs["fig5"] = (p, "Paper A Fig. 5 beside ours: one control cycle per scheme (ours: compiled kernel, ns; paper: "
@@ -549,8 +506,8 @@ def _figures(a: dict, b: dict, fig_dir: Path) -> dict:
     rows = cmp["table2"]
     p = fig_dir / "a_table2_reductions.png"
     pf.reductions(rows, {"paper": [r["paper_reduction_pct"] for r in rows],
-                         "ours, paper-faithful": [r["ours_reduction_pct"] for r in rows],
-                         "ours, variant": [r["ours_variant_reduction_pct"] for r in rows]}, p)
+                         "ours": [r["ours_reduction_pct"] for r in rows],
+                         "ours, lateral skyhook": [r["ours_variant_reduction_pct"] for r in rows]}, p)
     figs["reductions"] = (p, "Table 2's reduction column: std of the hierarchical scheme against full-car "
                              "(centralized) control per channel, positive = lower; bars beyond ±100 % are clipped "
                              "and labelled.")
@@ -628,7 +585,7 @@ def summary(a: dict, b: dict, verdicts: list, fixed_axis: dict, s: Settings, tim
     diag = a["diagnosis"]
     cyc = {"hinf": bodies["hinf"]["control_cycle_ns"], "hierarchical": bodies["hierarchical"]["control_cycle_ns"],
            "hierarchical_variant": bodies["hierarchical_variant"]["control_cycle_ns"],
-           "upper_level_only": diag["upper_level_cycle_ns"]}
+           "paper_upper_level_only": diag["paper_upper_level_cycle_ns"]}
     road = {k: {kk: vv for kk, vv in v.items() if kk not in ("n", "G")} for k, v in a["road"].items()}
     bd = b["dict"]
     return {
@@ -641,7 +598,8 @@ def summary(a: dict, b: dict, verdicts: list, fixed_axis: dict, s: Settings, tim
                     "cycle_ratio_hier_over_hinf": {"paper": cmp["paper_cycle_ms"]["hierarchical"] / cmp["paper_cycle_ms"]["hinf"],
                                                    "ours": cyc["hierarchical"] / cyc["hinf"]},
                     "schemes": schemes, "spectral_radius_by_mix": diag["spectral_radius"],
-                    "variant_without_upper_level": diag["variant_without_upper_level"],
+                    "yaw_inertia_sweep": {f"{k:g}": v for k, v in diag["yaw_inertia_sweep"].items()},
+                    "ablation": diag["ablation"],
                     "modes": [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
                                "dominant_dof": m.dominant_dof, "energy_share": m.energy_share} for m in a["modes"]],
                     "road": road},
@@ -819,7 +777,7 @@ def _page(a: dict, b: dict, summ: dict, figs: dict):
 
     mode = "quick run (--quick)" if s["quick"] else "full run"
     sections = []
-    head = [k for k in ("a.reduction.paper_faithful", "a.reduction.variant", "a.stability", "a.fig5.ratio",
+    head = [k for k in ("a.reduction.ours", "a.reduction.variant", "a.stability", "a.upper_level", "a.fig5.ratio",
                         "b.table2.ours_axis", "b.table2.ours_paper_method", "b.rig.coverage", "b.moving.virtual")]
     n_hinf = sum(1 for r in rows if byid[f"a.table2.hinf.{r['channel']}"]["status"] == "agrees")
     n_hier = sum(1 for r in rows if byid[f"a.table2.hier.{r['channel']}"]["status"] == "agrees")
@@ -832,7 +790,7 @@ def _page(a: dict, b: dict, summ: dict, figs: dict):
              f"{counts['agrees']} agree, {counts['differs']} differ, {counts['note']} notes."),
         Verdict("agrees" if n_hinf == len(rows) else "differs",
                 f"Paper A Table 2, absolute std: our centralized H-inf matches the paper's full-car control on {n_hinf} of "
-                f"{len(rows)} channels, our paper-faithful hierarchical scheme the paper's hierarchical on {n_hier} of "
+                f"{len(rows)} channels, our hierarchical scheme the paper's hierarchical on {n_hier} of "
                 f"{len(rows)} (tolerance {MATCH_TOL_PCT:g} %; the paper prints no units)."),
         *[Verdict(byid[k]["status"], byid[k]["text"]) for k in head if k in byid],
     ], "summary"))
@@ -854,15 +812,15 @@ def _page(a: dict, b: dict, summ: dict, figs: dict):
         t1, *_verdict_blocks(V, "a.passive.")], "a-setup"))
 
     t2 = Table(["channel", "full-car: paper", "full-car: ours (centralized H-inf)", "hierarchical: paper",
-                "hierarchical: ours (paper-faithful)", "hierarchical: ours variant", "reduction %: paper",
-                "reduction %: ours paper-faithful", "reduction %: ours variant", "passive: ours",
+                "hierarchical: ours", "hierarchical: ours, lateral skyhook", "reduction %: paper",
+                "reduction %: ours", "reduction %: ours, lateral skyhook", "passive: ours",
                 "passive: exact stationary"],
                [[r["label"], r["paper_full"], r["ours_hinf"], r["paper_hier"], r["ours_hierarchical"],
                  r["ours_hierarchical_variant"], r["paper_reduction_pct"], r["ours_reduction_pct"],
                  r["ours_variant_reduction_pct"], r["ours_passive"], a["stationary"][r["channel"]]] for r in rows],
                "Table 2 in the paper's layout: std of acceleration (ours in m/s² and rad/s²; the paper prints no "
                "units), reduction = hierarchical against full-car control")
-    tv = Table(["channel", "centralized H-inf vs paper full-car", "hierarchical (paper-faithful) vs paper hierarchical"],
+    tv = Table(["channel", "centralized H-inf vs paper full-car", "hierarchical (ours) vs paper hierarchical"],
                [[r["label"], _short(byid[f"a.table2.hinf.{r['channel']}"]), _short(byid[f"a.table2.hier.{r['channel']}"])]
                 for r in rows], f"Per-channel verdicts (tolerance {MATCH_TOL_PCT:g} %)")
     iso = Table(["scheme", "seat a_w (Wk) [m/s²]", "body z a_w (Wk) [m/s²]", "body y a_w (Wd) [m/s²]",
@@ -873,21 +831,16 @@ def _page(a: dict, b: dict, summ: dict, figs: dict):
                   _pct(v["limits"]["tire_defl_exceed_frac"]), _pct(v["limits"]["force_saturated_frac"]),
                   v.get("closed_loop_spectral_radius"), v.get("gamma")] for k, v in bodies.items()],
                 "ISO 2631-1 weighted RMS and limit fractions (fraction of time any corner is beyond the limit)")
-    diag = a["diagnosis"]
-    td = Table(["local controllers (fz_1..4 | fy_1..4)", "strategies", "spectral radius", "stable"],
-               [[k, diag["strategies"][k], v, v < 1.0] for k, v in diag["spectral_radius"].items()],
-               "Why the paper-faithful hierarchical scheme fails here: linear closed-loop spectral radius per mix", digits=6)
-    offd = diag["variant_without_upper_level"]
-    tul = Table(["channel", "passive", "our variant", "our variant without upper level"],
-                [[r["label"], r["ours_passive"], r["ours_hierarchical_variant"], offd["std"][r["channel"]]] for r in rows],
-                "What the upper level does: std of our variant with and without it (same road)")
+    td, tz, tab = paper_a_hierarchical.tables(a, Table, _pct)
     sections.append(Section("Paper A: Table 2, comfort and limits", [
         t2, tv, Details("Every per-channel verdict in full", [Verdict(v["status"], v["text"]) for v in V
                                                             if v["id"].startswith("a.table2.")], open=False),
-        *_verdict_blocks(V, "a.reduction."), fig("reductions"), *_verdict_blocks(V, "a.stability"), td,
-        *_verdict_blocks(V, "a.upper_level"), tul, iso,
-        Para("Our variant (vertical H-inf, lateral skyhook) is ours, not the paper's scheme; it is shown because the "
-             "paper-faithful scheme is unstable on this car."),
+        *_verdict_blocks(V, "a.reduction."), fig("reductions"), iso, *_verdict_blocks(V, "a.stability"), td, tz,
+        *_verdict_blocks(V, "a.upper_level"), tab,
+        Para("Both hierarchical runs are ours: paper A's architecture (an upper level over eight quarter-car "
+             "controllers, each on its own corner's measurements) with local designs robust to what the split "
+             "ignores and a well-posed upper level (chassiskit.ride.control.hierarchical); the scheme exactly as the "
+             "paper prints it is the ablation's last row."),
     ], "a-table2"))
 
     law_h, law_c = a["results"]["hierarchical"].info["law"], a["results"]["hinf"].info["law"]
@@ -895,14 +848,15 @@ def _page(a: dict, b: dict, summ: dict, figs: dict):
     cyc = summ["paper_a"]["control_cycle_ns"]
     tc = Table(["scheme", "ours: one cycle [ns]", "paper: one cycle [ms]", "controller states", "synthesis [s]"],
                [["centralized H-inf", cyc["hinf"], cmp["paper_cycle_ms"]["hinf"], law_c.Ac.shape[0], bodies["hinf"].get("synthesis_s")],
-                ["hierarchical (paper-faithful)", cyc["hierarchical"], cmp["paper_cycle_ms"]["hierarchical"], law_h.Ac.shape[0],
+                ["hierarchical (ours)", cyc["hierarchical"], cmp["paper_cycle_ms"]["hierarchical"], law_h.Ac.shape[0],
                  bodies["hierarchical"].get("synthesis_s")],
-                ["hierarchical, our variant", cyc["hierarchical_variant"], None,
+                ["hierarchical, ours with lateral skyhook", cyc["hierarchical_variant"], None,
                  a["results"]["hierarchical_variant"].info["law"].Ac.shape[0], law_v.get("synthesis_s")],
-                ["upper level only (all local laws passive)", cyc["upper_level_only"], None, 0, None],
+                ["paper's printed upper level only (all local laws passive)", cyc["paper_upper_level_only"], None, 0, None],
                 ["ratio hierarchical / centralized", summ["paper_a"]["cycle_ratio_hier_over_hinf"]["ours"],
                  summ["paper_a"]["cycle_ratio_hier_over_hinf"]["paper"], None, None]],
-               "Fig. 5: control-cycle compute time (ours: median over 15 batches of 2000 cycles of the compiled kernel, "
+               "Fig. 5: control-cycle compute time (ours: the law alone, measurements in, commands out, median over 15 "
+               "batches of 2000 cycles in the compiled kernel, "
                "in this run on this machine, so they move with the machine's load; "
                "paper: 100 cycles / 100 on Matlab 6.5, 1 GHz). Synthesis times are those measured when each design "
                "was made (it may come from the design cache).")

@@ -57,7 +57,7 @@ from .reference import with_reference
 
 STRATEGIES = ("hinf", "lqr", "skyhook", "passive")
 UPPER_LEVELS = ("body", "reference", "paper", "off")
-DEFAULTS = dict(upper_level="body", warp_gain=2.3, warp_gain_y=1.0, local_design="robust",
+DEFAULTS = dict(upper_level="body", warp_gain=3.0, warp_gain_y=1.0, local_design="robust",
                 reference_damping_ratio=0.7, reference_frequency_hz=None,
                 prediction_time_s=0.5, feedforward_gain=1.0, body_acc_weight=0.6, c_sky=2500.0, c_sky_y=400.0)
 

@@ -1,0 +1,170 @@
+"""Paper A's hierarchical scheme as built here: robust local designs, the body-equation upper level, the cycle's cost.
+
+References: closed forms for the modal corner masses and the body-free force pattern (rigid-body
+statics), the independent continuous-time closed loop for stability, the passive and centralized
+runs on the same road for performance (the issue's acceptance ratios).
+"""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy.signal import welch
+
+from chassiskit.ride import fullcar, road
+from chassiskit.ride.control import body_allocation, centralized, hierarchical, laws
+from chassiskit.ride.control import quarter_car_designs as qcd
+from chassiskit.ride.control.reference import corner_jacobians
+from chassiskit.ride.quartercar import split
+from chassiskit.ride.simulate import simulate
+
+VARIANT = "hinf,hinf,hinf,hinf,skyhook,skyhook,skyhook,skyhook"
+ACC = ("seat_z_acc", "body_z_acc", "body_y_acc", "body_pitch_acc", "body_roll_acc", "body_yaw_acc")
+
+
+def test_modal_corner_masses_in_closed_form(symmetric_car):
+    """l_f = l_r = a, l_1 = l_2 = b: heave m/4, pitch I_y/(4a^2), roll I_x/(4b^2), warp infinite."""
+    car = symmetric_car
+    a, b = car.cg_to_front_axle, car.cg_to_left_track
+    mass, _ = qcd.modal_corner_masses(car, "z")
+    want = sorted([car.sprung_mass / 4, car.pitch_inertia / (4 * a * a), car.roll_inertia / (4 * b * b)])
+    np.testing.assert_allclose(mass[:3], want, rtol=1e-12)
+    assert np.isinf(mass[3])
+
+
+def test_wu2014_lateral_modal_mass_is_far_below_the_static_share(car):
+    """The finding behind the paper-literal instability: 42.9 kg against 217 / 148 kg shares (I_z = 615)."""
+    mass, _ = qcd.modal_corner_masses(car, "y")
+    assert mass[0] == pytest.approx(42.915, abs=1e-3)
+    assert np.isinf(mass[2]) and np.isinf(mass[3])
+
+
+def test_body_free_patterns(car):
+    """Warp (1, -1, -1, 1)/2 whatever the geometry; laterally two patterns; J^T N = 0 (no force, no moment)."""
+    Jz, Jy = corner_jacobians(car)
+    Nz = body_allocation.body_free_patterns(car, "z")
+    assert Nz.shape == (4, 1)
+    np.testing.assert_allclose(np.abs(Nz[:, 0]), 0.5, rtol=1e-12)
+    assert Nz[0, 0] * Nz[1, 0] < 0 and Nz[0, 0] * Nz[3, 0] > 0
+    Ny = body_allocation.body_free_patterns(car, "y")
+    assert Ny.shape == (4, 2)
+    np.testing.assert_allclose(Jz.T @ Nz, 0.0, atol=1e-12)
+    np.testing.assert_allclose(Jy.T @ Ny, 0.0, atol=1e-12)
+
+
+def test_allocation_passes_what_moves_the_body(car, rng):
+    """T changes no generalised body force (J^T T f = J^T f) and scales the warp pattern by the gain."""
+    T = body_allocation.allocation_matrix(car, warp_gain=2.3, warp_gain_y=1.7)
+    Jz, Jy = corner_jacobians(car)
+    f = rng.normal(size=8)
+    g = T @ f
+    np.testing.assert_allclose(Jz.T @ g[:4], Jz.T @ f[:4], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(Jy.T @ g[4:], Jy.T @ f[4:], rtol=1e-12, atol=1e-12)
+    warp = np.array([0.5, -0.5, -0.5, 0.5])
+    np.testing.assert_allclose(T[:4, :4] @ warp, 2.3 * warp, rtol=1e-12)
+
+
+@pytest.mark.parametrize("strategy", ["hinf", VARIANT])
+@pytest.mark.parametrize("yaw_inertia", [400.0, 615.0, 1500.0, 2500.0])
+def test_default_hierarchical_is_stable_for_every_yaw_inertia(car, strategy, yaw_inertia):
+    c = replace(car, yaw_inertia=yaw_inertia)
+    rho = laws.spectral_radius(hierarchical.law(c, 0.001, strategy=strategy), fullcar.state_space(c))
+    assert rho < 0.9995  # the passive car's own slowest mode gives 0.99962 at 1 ms: the law damps it
+
+
+def test_robust_designs_are_stable_for_every_body_mass_and_the_warp_gain_margin(car):
+    """One design per direction: the closed loop splits into quarter cars with the modal masses, so
+    stability for every mass 15 kg..fixed covers every yaw inertia; the fixed-body loop also under
+    1.5 x warp_gain (the vertical warp loop loses stability at 4.72: 3.9 dB above the default 3)."""
+    g = hierarchical.DEFAULTS["warp_gain"]
+    for qc, d in hierarchical.designs(car):
+        wg = g if qc.direction == "z" else hierarchical.DEFAULTS["warp_gain_y"]
+        assert qcd.robust_margin(d.controller, qc, warp_gain=1.5 * wg) < -1e-3, qc.direction
+        assert np.linalg.eigvals(d.controller.A).real.max() < 0  # stable controllers
+
+
+def test_paper_literal_scheme_is_unstable_and_the_margin_over_yaw_inertia(car):
+    """Kept to measure it: local designs on the static shares (local_design='paper') destabilise the
+    lateral loop for yaw inertias up to 1500 kg m^2 (wu2014: 615). Independent check: the continuous closed loop of the
+    14-DOF car with the four continuous lateral paper-literal controllers has an eigenvalue with Re > 0."""
+    model = fullcar.state_space(car)
+    _, lat = split(car)
+    n = model.A.shape[0]
+    blocks = []
+    for i, qc in enumerate(lat):
+        K = hierarchical.quarter_car_design(qc, local_design="paper").controller
+        Cm = model.signal_rows([hierarchical.signal(qc, "susp_travel"), hierarchical.signal(qc, "body_vel")])[0]
+        blocks.append((K, Cm, 4 + i))
+    nk = sum(K.nstates for K, _, _ in blocks)
+    Acl = np.zeros((n + nk, n + nk))
+    Acl[:n, :n] = model.A
+    k = n
+    for K, Cm, a in blocks:
+        Bu = model.B[:, a:a + 1]
+        Acl[:n, :n] += Bu @ K.D @ Cm
+        Acl[:n, k:k + K.nstates] = Bu @ K.C
+        Acl[k:k + K.nstates, :n] = K.B @ Cm
+        Acl[k:k + K.nstates, k:k + K.nstates] = K.A
+        k += K.nstates
+    assert np.linalg.eigvals(Acl).real.max() > 1.0
+    radius = {}
+    for iz in (400.0, 615.0, 1500.0, 2500.0):
+        c = replace(car, yaw_inertia=iz)
+        law = hierarchical.law(c, 0.001, local_design="paper", upper_level="off")
+        radius[iz] = laws.spectral_radius(law, fullcar.state_space(c))
+    # unstable below m_c l_f l_r = 2409 kg m^2 (where the paper's own I_z^h = I_z - m_c l_f l_r turns positive)
+    assert all(radius[iz] > 1.0 for iz in (400.0, 615.0, 1500.0)), radius
+    assert radius[2500.0] < 1.0
+    vert_only = hierarchical.law(car, 0.001, strategy="hinf,hinf,hinf,hinf,passive,passive,passive,passive",
+                                 local_design="paper", upper_level="off")
+    assert laws.spectral_radius(vert_only, model) < 1.0  # its vertical designs are fine
+
+
+def test_hierarchical_cheaper_than_centralized_in_multiply_adds(car):
+    """The law's arithmetic per cycle (nonzeros + the 8 x 8 allocation), counted, not timed."""
+    h = laws.multiply_adds(hierarchical.law(car, 0.001))
+    c = laws.multiply_adds(centralized.law(car, 0.001))
+    assert h / c < 0.35
+    assert laws.multiply_adds(hierarchical.law(car, 0.001, upper_level="off")) == h - 64
+
+
+@pytest.fixture(scope="module")
+def runs():
+    """Passive, centralized and the two hierarchical mixes on one 30 s class D/A road at 60 km/h (seed 2)."""
+    from chassiskit.vehicle import preset
+
+    car = preset("wu2014")
+    model = fullcar.state_space(car)
+    w = road.generate(road.RoadSpec(road_class="D", lateral_class="A", speed_kmh=60, duration_s=30, seed=2), car.wheelbase)
+    out = {"passive": simulate(model, w), "hinf": simulate(model, w, centralized.law(car, w.dt))}
+    for name, opts in {"hier": {}, "variant": {"strategy": VARIANT}, "off": {"upper_level": "off"}}.items():
+        out[name] = simulate(model, w, hierarchical.law(car, w.dt, **opts))
+    return {k: (r, r.metrics()) for k, r in out.items()}
+
+
+@pytest.mark.parametrize("name", ["hier", "variant"])
+def test_hierarchical_meets_the_acceptance_on_a_road(runs, name):
+    """Every acceleration std <= 1.05 x passive, seat a_w <= 0.9 x passive, travel and tyre limits
+    exceeded no more often than the centralized design, forces without chatter (< 10 % of each
+    force_z's power above 200 Hz)."""
+    res, m = runs[name]
+    _, p = runs["passive"]
+    _, c = runs["hinf"]
+    for ch in ACC:
+        assert m["std"][ch] <= 1.05 * p["std"][ch], ch
+    assert m["iso2631"]["seat_z_aw"] <= 0.9 * p["iso2631"]["seat_z_aw"]
+    assert m["limits"]["tire_defl_exceed_frac"] <= c["limits"]["tire_defl_exceed_frac"]
+    assert m["limits"]["susp_travel_exceed_frac"] <= c["limits"]["susp_travel_exceed_frac"]
+    for i in range(4):
+        f, P = welch(res.u[:, i], fs=1 / res.dt, nperseg=4096)
+        assert P[f > 200].sum() < 0.1 * P.sum()
+
+
+def test_upper_level_ablation(runs):
+    """The body-equation upper level moves only the body-free (warp) pattern: accelerations as
+    without it (within 1 %), road holding better (fewer tyre-deflection exceedances)."""
+    _, on = runs["hier"]
+    _, off = runs["off"]
+    for ch in ACC:
+        assert on["std"][ch] == pytest.approx(off["std"][ch], rel=0.01), ch
+    assert on["limits"]["tire_defl_exceed_frac"] < 0.95 * off["limits"]["tire_defl_exceed_frac"]
