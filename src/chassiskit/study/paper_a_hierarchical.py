@@ -102,17 +102,20 @@ def verdicts(a: dict, make, pct) -> list[dict]:
                      f"{body['iso2631']['seat_z_aw'] / passive['iso2631']['seat_z_aw']:.2f} x passive, tyre beyond "
                      f"±0.02 m {pct(body['limits']['tire_defl_exceed_frac'])}, force clipped "
                      f"{pct(body['limits']['force_saturated_frac'])}")
-    off = abl["upper level off"]
+    off, ref = abl["upper level off"], abl["reference-body upper level"]
+    aw = lambda b: b["iso2631"]["seat_z_aw"] / passive["iso2631"]["seat_z_aw"]
     helps = base["limits"]["tire_defl_exceed_frac"] < off["limits"]["tire_defl_exceed_frac"]
+    same_acc = abs(worst(base) / worst(off) - 1.0) < 0.01
+    worst_label = max(list(abl)[1:], key=lambda k: worst(abl[k]))
     out.append(make("a.upper_level", "paper A hierarchical scheme", "note",
                     "Ablation on this road, one change at a time from our default (passive: tyre beyond ±0.02 m "
                     f"{pct(passive['limits']['tire_defl_exceed_frac'])}): " + "; ".join(parts) + ". Our upper level "
                     "splits the quarter cars' force requests through the body equations and scales only the warp "
-                    "pattern, which moves no body DOF: " + ("it lowers the tyre-deflection exceedances at unchanged "
-                    "accelerations." if helps else "on this road it does not lower the tyre-deflection exceedances.")
-                    + " Tracking a reference body raises seat acceleration; the paper's printed upper level, a "
-                    "feedforward with a force angle that turns singular whenever a vertical road input crosses zero, "
-                    "is the largest single degradation."))
+                    "pattern, which moves no body DOF: against the upper level off it "
+                    + ("lowers" if helps else "does not lower") + " the tyre-deflection exceedances, with the worst "
+                    "acceleration ratio " + ("unchanged to 1 %" if same_acc else f"{worst(base):.3f} against {worst(off):.3f}")
+                    + f". Tracking the reference body changes seat a_w from {aw(base):.2f} to {aw(ref):.2f} x passive. "
+                    f"Largest degradation of the worst acceleration ratio: {worst_label} ({worst(abl[worst_label]):.2f})."))
     return out
 
 
