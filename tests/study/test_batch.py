@@ -123,3 +123,21 @@ def test_bad_batches_are_refused(wu2014, short_roads):
         simulate_batch(wu2014, short_roads[:1], kernel="fortran")
     with pytest.raises(InputError, match="on_error"):
         simulate_batch(wu2014, short_roads[:1], on_error="ignore")
+
+
+@pytest.mark.parametrize("kernel", KERNELS)
+def test_hierarchical_law_runs_match_single_runs(wu2014, short_roads, kernel):
+    """Paper A's default hierarchical law: eight local blocks evaluated in two groups, states and
+    measurements reordered for them, a constant allocation after them: per run the single kernel's
+    forces, bit for bit (the batch sums every product densely in ascending column order)."""
+    from chassiskit.ride.control import hierarchical
+
+    law = hierarchical.law(wu2014, short_roads[0].dt)
+    assert law.allocation is not None
+    model = fullcar.state_space(wu2014)
+    kw = dict(force_limit=300.0, kernel=kernel)
+    for b, w in zip(simulate_batch(model, short_roads, law, **kw), short_roads):
+        s = simulate(model, w, law, **kw)
+        assert_same_run(b, s)
+        np.testing.assert_array_equal(b.u, s.u)
+        assert 0.0 < b.saturated.mean() < 1.0
