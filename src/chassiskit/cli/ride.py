@@ -141,8 +141,9 @@ def _print_table(body: dict) -> None:
     c.print(f"ISO 2631-1: seat a_w {iso['seat_z_aw']:.4g} m/s² (Wk), body a_w {iso['body_z_aw']:.4g} m/s² (Wk), "
             f"lateral a_w {iso['body_y_aw']:.4g} m/s² (Wd), seat VDV {iso['seat_z_vdv']:.4g} m/s^1.75")
     if body.get("control_cycle_ns") is not None:
-        c.print(f"control cycle {body['control_cycle_ns']:.0f} ns (the law alone, compiled kernel, median; measurements "
-                f"{body['plant_step_ns']:.0f} ns), {body['multiply_adds']} multiply-adds, period {body['control_period_s']:g} s")
+        c.print(f"control cycle {body['control_cycle_ns']:.0f} ns (the law alone as generated code, median; forming its "
+                f"measurements {body['plant_step_ns']:.0f} ns), {body['multiply_adds']} multiply-adds, period "
+                f"{body['control_period_s']:g} s")
     lim = body["limits"]
     c.print(f"limits: travel beyond ±0.1 m {100 * lim['susp_travel_exceed_frac']:.2f} % of time, tyre beyond ±0.02 m "
             f"{100 * lim['tire_defl_exceed_frac']:.2f} %, force saturated {100 * lim['force_saturated_frac']:.2f} %")

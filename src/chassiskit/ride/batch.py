@@ -347,7 +347,7 @@ def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT,
                 XC[:, :] = o[nu:]
                 if TT.shape[0] > 0:  # the law's allocation c <- T c, as kernel._law_cycle applies it
                     t8[:, :] = 0.0
-                    _gemm(t8, TT, cmd)
+                    _madd(t8, TT, cmd)  # ordered fused sums, as kernel._gemv_ordered
                     cmd[:, :] = t8
                 if ff_mode == 1:
                     _feedforward(cmd, w, wv, ffP, ff, failed_at)

@@ -116,6 +116,16 @@ def _outputs_numpy(Yt, CT, DuT, DwT, Xc, U, W, a, b):
     Yt[:, :m] = CT.T @ Xc[:, :m] + DuT.T @ U[a:b].T + DwT.T @ W[a:b].T
 
 
+@numba.njit(fastmath={"contract"}, cache=True)
+def _gemv_ordered(out, AT, x):  # out += A @ x, each out[i] summed in ascending j, one fused multiply-add per term
+    n_in, n_out = AT.shape
+    for j in range(n_in):
+        xj = x[j]
+        if xj != 0.0:
+            for i in range(n_out):
+                out[i] += AT[j, i] * xj
+
+
 @numba.njit(fastmath=_FASTMATH, cache=True)
 def _gemv_row(out, AT, X, k):  # out += A @ X[k] without making the view X[k]
     n_in, n_out = AT.shape
@@ -305,7 +315,7 @@ def _law_cycle(wk, xc, meas, t, w, o, t8, cmd, ff, err, out, B, TT, u_max, passi
     if TT.shape[0] > 0:
         for i in range(nu):
             t8[i] = 0.0
-        _gemv(t8, TT, cmd)
+        _gemv_ordered(t8, TT, cmd)  # not reassociated: the batch and the generated law (lawgen) sum it alike
         for i in range(nu):
             cmd[i] = t8[i]
     if ff_mode == 1:
@@ -441,7 +451,7 @@ def measure_cycles(n, x, wk, u, nm, CmT, DmuT, DmwT):
 run_numba = numba.njit(cache=True)(_run)
 
 #: The same source, interpreted, with NumPy's product: the kernel's twin.
-_NUMPY_GLOBALS = {**_run.__globals__, "_dissipative": _dissipative.py_func, "_clip": _clip.py_func, "_shortfall": _shortfall.py_func, "_gemv": _gemv_numpy, "_gemv_band": _gemv_band_numpy, "_outputs": _outputs_numpy, "_blocks_mv": _blocks_mv_numpy, "_gemv_row": _gemv_row_numpy, "_upper_level": _upper_level_py}
+_NUMPY_GLOBALS = {**_run.__globals__, "_dissipative": _dissipative.py_func, "_clip": _clip.py_func, "_shortfall": _shortfall.py_func, "_gemv": _gemv_numpy, "_gemv_ordered": _gemv_numpy, "_gemv_band": _gemv_band_numpy, "_outputs": _outputs_numpy, "_blocks_mv": _blocks_mv_numpy, "_gemv_row": _gemv_row_numpy, "_upper_level": _upper_level_py}
 _measure_numpy = types.FunctionType(_measure.py_func.__code__, _NUMPY_GLOBALS, "_measure_numpy")
 _law_cycle_numpy = types.FunctionType(_law_cycle.py_func.__code__, _NUMPY_GLOBALS, "_law_cycle_numpy")
 run_numpy = types.FunctionType(_run.__code__, {**_NUMPY_GLOBALS, "_measure": _measure_numpy, "_law_cycle": _law_cycle_numpy},

@@ -86,8 +86,8 @@ def _law_for(case: Case, model, dt: float):
 def run_case(case: Case) -> tuple[SimulationResult, dict]:
     """Simulate ``case``; returns the result and its metrics (the ``ride simulate --json`` body).
 
-    The body adds ``control_cycle_ns`` (median time of one cycle of the law itself in the
-    compiled kernel, measurements in, commands out; ``None`` for the passive car),
+    The body adds ``control_cycle_ns`` (median time of one cycle of the law itself, generated
+    as code and compiled on its own, measurements in, commands out; ``None`` for the passive car),
     ``control_period_s`` and ``synthesis_s``; with a law also ``plant_step_ns`` (forming its
     measurements from the plant state, timed apart), ``multiply_adds`` (the law's nonzeros per
     cycle) and ``closed_loop_spectral_radius``.

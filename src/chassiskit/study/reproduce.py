@@ -311,9 +311,10 @@ def paper_a_verdicts(a: dict) -> list[dict]:
                f"the paper's printed upper level alone (Eq. 59-63, 15-24, 39-50; all local laws passive) measured "
                f"{up:.0f} ns per cycle; ours is a constant 8 x 8 allocation",
                f"multiply-adds per cycle: centralized {bodies['hinf']['multiply_adds']}, hierarchical "
-               f"{hier['multiply_adds']} (ratio {hier['multiply_adds'] / bodies['hinf']['multiply_adds']:.2f}); in the "
-               f"compiled kernel the eight small blocks run at a lower rate per multiply-add than the one dense "
-               f"product (benchmarks/bench_cycle.py)",
+               f"{hier['multiply_adds']} (ratio {hier['multiply_adds'] / bodies['hinf']['multiply_adds']:.2f}); ours "
+               f"time each law generated as code and compiled on its own, as an ECU runs it (the simulation "
+               f"kernel's generic block product runs the eight small blocks at a lower rate per multiply-add: "
+               f"benchmarks/bench_cycle.py)",
                f"controller states: centralized {law_c.Ac.shape[0]}, hierarchical {law_h.Ac.shape[0]} in total"]
     out.append(relative_verdict("a.fig5.ratio", "paper A Fig. 5",
                                 "control-cycle time ratio hierarchical / centralized", ratio, pratio, reasons))
@@ -855,8 +856,8 @@ def _page(a: dict, b: dict, summ: dict, figs: dict):
                 ["paper's printed upper level only (all local laws passive)", cyc["paper_upper_level_only"], None, 0, None],
                 ["ratio hierarchical / centralized", summ["paper_a"]["cycle_ratio_hier_over_hinf"]["ours"],
                  summ["paper_a"]["cycle_ratio_hier_over_hinf"]["paper"], None, None]],
-               "Fig. 5: control-cycle compute time (ours: the law alone, measurements in, commands out, median over 15 "
-               "batches of 2000 cycles in the compiled kernel, "
+               "Fig. 5: control-cycle compute time (ours: the law alone, measurements in, commands out, generated as "
+               "code and compiled on its own, median over 15 batches of 2000 cycles, "
                "in this run on this machine, so they move with the machine's load; "
                "paper: 100 cycles / 100 on Matlab 6.5, 1 GHz). Synthesis times are those measured when each design "
                "was made (it may come from the design cache).")

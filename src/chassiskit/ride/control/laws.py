@@ -91,19 +91,35 @@ def _median_ns(fn, n: int, repeats: int) -> float:
 
 
 def control_cycle_ns(law: DiscreteLaw, model, force_limit: float = 2000.0, n: int = 2000, repeats: int = 15) -> float:
-    """Median time of one cycle of ``law`` itself in the compiled kernel [ns]: measurements in, commands out.
+    """Median time of one cycle of ``law`` itself [ns]: measurements in, commands out, compiled on its own.
 
-    Runs batches of ``n`` cycles of :func:`chassiskit.ride.kernel.law_cycles` (the law's
-    nonzeros, paper A's upper level when the law has one, the carried error, semi-active rule and
-    limit) on fixed non-zero measurements and road sample, and returns the median over
-    ``repeats`` batches divided by ``n``. Forming the measurements from the plant's state is the
-    plant's share, timed apart by :func:`plant_step_ns`.
+    The law is generated as code with its coefficients in it (:mod:`chassiskit.ride.lawgen`: small
+    blocks written out term by term, a large dense block as a vectorised loop; the commands equal
+    the simulation kernel's bit for bit), then the allocation, paper A's upper level when the law
+    has one, the carried error, the semi-active rule and the limit, as an ECU's generated code
+    would run them. ``n`` cycles back to back on fixed non-zero measurements and road sample,
+    median over ``repeats`` batches, divided by ``n``. Forming the measurements from the plant's
+    state is the plant's share (:func:`plant_step_ns`); the simulation kernel's own cost per cycle
+    is :func:`kernel_cycle_ns`. The first call for a law compiles it (0.2-4 s; cached on disk).
     """
+    from ..lawgen import law_module
+
+    la, x, wk = _law_setup(law, model)
+    mod, g = law_module(law)
+    meas = np.resize(x, la["CmT"].shape[1])
+    xc = np.zeros(law.Ac.shape[0])
+    args = (wk, xc, meas, np.full(N_ACT, force_limit), la["passive_mask"], la["vrel_index"], la["ffP"], la["carry_error"],
+            mod.DIMS)
+    return _median_ns(lambda k: mod.cycles(k, *args), n, repeats)
+
+
+def kernel_cycle_ns(law: DiscreteLaw, model, force_limit: float = 2000.0, n: int = 2000, repeats: int = 15) -> float:
+    """Median time of one cycle of ``law`` as the simulation kernel runs it [ns] (its generic block
+    product, :func:`chassiskit.ride.kernel.law_cycles`): what a simulation step spends on the law."""
     from ..kernel import law_cycles
 
     la, x, wk = _law_setup(law, model)
-    meas = np.zeros(la["CmT"].shape[1])
-    meas[:] = x[: meas.size] if meas.size <= x.size else np.resize(x, meas.size)
+    meas = np.resize(x, la["CmT"].shape[1])
     u_max = np.full(N_ACT, force_limit)
     args = (wk, meas, law.Ac.shape[0], la["B"], la["TT"], u_max, la["passive_mask"],
             la["vrel_index"], la["ff_mode"], la["ffP"], la["carry_error"])

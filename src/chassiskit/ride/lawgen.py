@@ -1,0 +1,151 @@
+"""A control law as generated code, compiled on its own: what one control cycle of the law costs.
+
+The simulation kernel evaluates every law through one generic block product
+(:func:`chassiskit.ride.kernel._blocks_mv`), whose loops run at about 1 ns per multiply-add on
+paper A's 6-10-row local controllers against about 0.2 ns on the centralized law's one dense block
+(measured, ``benchmarks/bench_cycle.py``): loop overhead, not arithmetic. An ECU does not run a
+generic interpreter of matrices; its code generator (Embedded Coder, say) emits the law with its
+coefficients in the code. This module does the same for timing: :func:`law_module` writes the law
+as a Python module, compiled by numba and cached on disk by the law's own text, with
+
+* ``products(xc, meas, o)``: ``o = L [xc; meas]`` (``L = [[Cc, Dc], [Ac, Bc]]``), each block of
+  ``L`` (:func:`chassiskit.ride.simulate.law_blocks`) either as straight-line code (blocks up to
+  :data:`STRAIGHT_LINE_MAX` nonzeros) or, for a large dense block, as a loop over its columns with
+  the coefficients a constant array; every sum in ascending column order, one fused multiply-add
+  per term, as the kernel sums it, so the commands equal the kernel's;
+* ``cycle(...)``: the rest of the kernel's :func:`chassiskit.ride.kernel._law_cycle` (allocation,
+  paper A's feedforward, carried error, semi-active rule, limit), with the kernel's own helpers;
+* ``cycles(n, ...)``: ``n`` cycles back to back, for :func:`chassiskit.ride.control.laws.control_cycle_ns`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+#: Blocks with at most this many nonzeros are written out term by term; larger ones loop.
+STRAIGHT_LINE_MAX = 400
+
+
+def _cache_dir() -> Path:
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "chassiskit" / "laws"
+
+
+def _fmt(v: float) -> str:
+    return repr(float(v))
+
+
+def law_source(law) -> str:
+    """The module text of ``law`` (see the module docstring)."""
+    from .simulate import _block_groups, _law_matrix, grouped
+
+    g = grouped(law)
+    M = _law_matrix(g)
+    nc, nu = g.Ac.shape[0], g.Cc.shape[0]
+    src = lambda j: f"xc[{j}]" if j < nc else f"meas[{j - nc}]"
+    consts, body, dims = [], [], []
+    covered = set()
+    for k, group in enumerate(_block_groups(g)):
+        for b, (rb, cb) in enumerate(group):
+            covered.update(int(r) for r in rb)
+            B = M[np.ix_(rb, cb)]
+            if np.count_nonzero(B) <= STRAIGHT_LINE_MAX:
+                for i, r in enumerate(rb):
+                    body.append(f"    a = 0.0")
+                    for j in np.flatnonzero(B[i]):
+                        body.append(f"    a += {_fmt(B[i, j])} * {src(int(cb[j]))}")
+                    body.append(f"    o[{int(r)}] = a")
+            else:  # a dense block: column by column over a constant array, the rows contiguous
+                # unsigned indices, as in the kernel: a signed one stops the inner loop vectorising
+                name = f"V{k}_{b}"
+                consts.append(f"{name} = np.array({np.ascontiguousarray(B.T).ravel().tolist()!r})")
+                consts.append(f"R{k}_{b} = np.array({rb.tolist()!r}, dtype=np.int64)")
+                consts.append(f"C{k}_{b} = np.array({cb.tolist()!r}, dtype=np.int64)")
+                # the row count read at run time (dims, an argument), so the compiler vectorises the loop
+                # rather than unrolling it into scalar operations
+                body += [f"    nr = np.uint64(dims[{len(dims)}])",
+                         "    for q in range(nr):", "        t[q] = 0.0",
+                         f"    for j in range({cb.size}):", f"        c = C{k}_{b}[j]",
+                         f"        x = xc[c] if c < {nc} else meas[c - {nc}]",
+                         "        base = np.uint64(j) * nr",
+                         "        for q in range(nr):", f"            t[q] += {name}[base + q] * x",
+                         "    for q in range(nr):", f"        o[R{k}_{b}[q]] = t[q]"]
+                dims.append(rb.size)
+    for r in sorted(set(range(M.shape[0])) - covered):
+        body.append(f"    o[{r}] = 0.0")
+    alloc = []
+    if g.allocation is not None:
+        T = np.asarray(g.allocation, dtype=float)
+        for i in range(nu):
+            alloc.append("        a = 0.0")
+            alloc += [f"        a += {_fmt(T[i, j])} * cmd[{j}]" for j in range(nu)]
+            alloc.append(f"        t8[{i}] = a")
+        alloc += [f"        cmd[{i}] = t8[{i}]" for i in range(nu)]
+    ff = g.feedforward is not None
+    step = ["products(xc, meas, o, t, dims)", *[f"cmd[{i}] = o[{i}]" for i in range(nu)],
+            f"for i in range({nc}):", f"    xc[i] = o[{nu} + i]",
+            *(["if True:"] + [a[4:] for a in alloc] if alloc else []),
+            *([f"upper_level(wk, ffP, ff)", f"for i in range({nu}):", "    cmd[i] += ff[i]"] if ff else []),
+            f"for i in range({nu}):",
+            "    c = cmd[i] + err[i] if carry_error else cmd[i]",
+            "    c = _dissipative(c, passive_mask[i], meas[vrel_index[i]] if passive_mask[i] else 0.0)",
+            "    f = _clip(c, u_max[i])", "    out[i] = f", "    if f != c:", "        s = 1",
+            "    if carry_error:", "        err[i] = _shortfall(cmd[i], u_max[i])"]
+    indent = lambda k: [" " * k + x for x in step]
+    lines = [
+        '"""Generated by chassiskit.ride.lawgen from one control law; do not edit (the file name is its hash)."""',
+        "import numba", "import numpy as np",
+        "from chassiskit.ride.kernel import _clip, _dissipative, _shortfall",
+        "from chassiskit.ride.allocation import upper_level", "", *consts, "",
+        '@numba.njit(fastmath={"contract"}, cache=True)', "def products(xc, meas, o, t, dims):", *body, "", "",
+        '@numba.njit(fastmath={"contract"}, cache=True)  # contracts the allocation only (the rest has no a*b + c)',
+        "def cycle(wk, xc, meas, o, t, t8, cmd, ff, err, out, u_max, passive_mask, vrel_index, ffP, carry_error, dims):",
+        "    s = 0", *indent(4), "    return s", "", "",
+        '@numba.njit(fastmath={"contract"}, cache=True)  # the cycle written into the loop: a call per cycle cost ~130 ns',
+        "def cycles(n, wk, xc, meas, u_max, passive_mask, vrel_index, ffP, carry_error, dims):",
+        f"    nu = {nu}", f"    o = np.zeros({M.shape[0]})", f"    t = np.zeros({M.shape[0]})", "    t8 = np.zeros(nu)",
+        "    cmd = np.zeros(nu)", "    ff = np.zeros(nu)", "    err = np.zeros(nu)", "    out = np.zeros(nu)", "    s = 0",
+        "    for _ in range(n):", *indent(8), "    return s", ""]
+    lines.append(f"DIMS = np.array({dims + [0]!r}, dtype=np.int64)  # pass as the dims argument")
+    return "\n".join(lines)
+
+
+_LOADED: dict = {}
+
+
+def law_module(law):
+    """The compiled module of ``law`` (written once to the cache folder, named by its text's hash).
+
+    Returns the module (``products``, ``cycle``, ``cycles``) and the law as ordered there
+    (:func:`chassiskit.ride.simulate.grouped`: its measurement order is the module's).
+    """
+    from .simulate import grouped
+
+    text = law_source(law)
+    digest = hashlib.sha256(text.encode()).hexdigest()[:20]
+    if digest in _LOADED:
+        return _LOADED[digest], grouped(law)
+    folder = _cache_dir()
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:  # no writable cache: a temporary folder for this process
+        folder = Path(tempfile.mkdtemp(prefix="chassiskit-laws-"))
+    path = folder / f"law_{digest}.py"
+    if not path.is_file():
+        tmp = path.with_name(f".{path.name}.{os.getpid()}")
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    name = f"chassiskit_law_{digest}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    _LOADED[digest] = mod
+    return mod, grouped(law)
