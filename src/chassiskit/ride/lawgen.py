@@ -44,15 +44,15 @@ def _fmt(v: float) -> str:
 
 def law_source(law) -> str:
     """The module text of ``law`` (see the module docstring)."""
-    from .simulate import _block_groups, _law_matrix, grouped
+    from .simulate import block_groups, grouped, law_matrix
 
     g = grouped(law)
-    M = _law_matrix(g)
+    M = law_matrix(g)
     nc, nu = g.Ac.shape[0], g.Cc.shape[0]
     src = lambda j: f"xc[{j}]" if j < nc else f"meas[{j - nc}]"
     consts, body, dims = [], [], []
     covered = set()
-    for k, group in enumerate(_block_groups(g)):
+    for k, group in enumerate(block_groups(g)):
         for b, (rb, cb) in enumerate(group):
             covered.update(int(r) for r in rb)
             B = M[np.ix_(rb, cb)]

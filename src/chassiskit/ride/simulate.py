@@ -113,7 +113,7 @@ class SimulationResult:
 def _law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: float, Bw1: np.ndarray):
     nu = model.n_actuators
     if law is None:
-            return dict(CmT=np.zeros((model.A.shape[0], 0)), DmuT=np.zeros((nu, 0)), DmwT=np.zeros((8, 0)),
+        return dict(CmT=np.zeros((model.A.shape[0], 0)), DmuT=np.zeros((nu, 0)), DmwT=np.zeros((8, 0)),
                     LxT=np.zeros((0, nu)), LmT=np.zeros((0, nu)),
                     B=(np.zeros((0, 8), dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0),
                        np.arange(nu, dtype=np.int64)), macs=0,
@@ -151,18 +151,19 @@ def _law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: flo
                 carry_error=bool(law.carry_error))
 
 
-def _law_matrix(law: DiscreteLaw) -> np.ndarray:
+def law_matrix(law: DiscreteLaw) -> np.ndarray:
+    """``L = [[Cc, Dc], [Ac, Bc]]``: the law as one map of ``[xc; m]`` to ``[u; xc+]`` (before any allocation)."""
     return np.block([[law.Cc, law.Dc], [law.Ac, law.Bc]]) if law.Ac.size else np.hstack([law.Cc, law.Dc])
 
 
-def _block_groups(law: DiscreteLaw) -> list:
+def block_groups(law: DiscreteLaw) -> list:
     """The connected components of ``L = [[Cc, Dc], [Ac, Bc]]``'s nonzero pattern (rows and
     columns as nodes), grouped by shape: ``[[(rows, cols), ...], ...]``, each block's rows and
     columns ascending, the blocks of a group in the order of their first row."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
-    M = _law_matrix(law)
+    M = law_matrix(law)
     nr, ncol = M.shape
     r, c = np.nonzero(M)
     if r.size == 0:
@@ -180,17 +181,18 @@ def _block_groups(law: DiscreteLaw) -> list:
 
 def grouped(law: DiscreteLaw) -> DiscreteLaw:
     """The same law with its states and measurements reordered for :func:`law_blocks`: the blocks
-    of one group (:func:`_block_groups`) get their states, and their measurements, side by side
+    of one group (:func:`block_groups`) get their states, and their measurements, side by side
     (state ``q`` of block ``b`` at ``s0 + q nb + b``), so the kernel reads them without a gather.
     Signals and commands are unchanged; only the order of the law's internal sums changes."""
     nc, nu = law.Ac.shape[0], law.Cc.shape[0]
     px, pm = [], []
-    for group in _block_groups(law):
+    for group in block_groups(law):
         cbs = [cb for _, cb in group]
         px += [int(cb[q]) for q in range(int(np.sum(cbs[0] < nc))) for cb in cbs]
         pm += [int(cb[j]) - nc for j in range(int(np.sum(cbs[0] < nc)), cbs[0].size) for cb in cbs]
-    px += [i for i in range(nc) if i not in set(px)]
-    pm += [j for j in range(len(law.measurements)) if j not in set(pm)]
+    seen_x, seen_m = set(px), set(pm)
+    px += [i for i in range(nc) if i not in seen_x]
+    pm += [j for j in range(len(law.measurements)) if j not in seen_m]
     if px == list(range(nc)) and pm == list(range(len(law.measurements))):
         return law
     from dataclasses import replace
@@ -210,10 +212,10 @@ def law_blocks(law: DiscreteLaw) -> dict:
     which gives the layout). ``macs`` counts the multiply-adds of the law's nonzeros and of its
     allocation (an 8 x 8 product when present).
     """
-    M = _law_matrix(law)
+    M = law_matrix(law)
     nc = law.Ac.shape[0]
     shape, rows, vals = [], [], []
-    for group in _block_groups(law):
+    for group in block_groups(law):
         nb = len(group)
         n_r, n_c, n_x = group[0][0].size, group[0][1].size, int(np.sum(group[0][1] < nc))
         C = np.stack([cb for _, cb in group], axis=1)  # (ncb, nb)
