@@ -52,16 +52,25 @@ def test_body_free_patterns(car):
     np.testing.assert_allclose(Jy.T @ Ny, 0.0, atol=1e-12)
 
 
-def test_allocation_passes_what_moves_the_body(car, rng):
-    """T changes no generalised body force (J^T T f = J^T f) and scales the warp pattern by the gain."""
-    T = body_allocation.allocation_matrix(car, warp_gain=2.3, warp_gain_y=1.7)
+def test_allocation_scales_the_modal_patterns(car, rng):
+    """T is diagonal in the corners' modal patterns: warp x warp_gain, pitch x pitch_gain, heave and
+    roll unchanged; with the pitch gain 1 it changes no generalised body force (J^T T f = J^T f)."""
+    T = body_allocation.allocation_matrix(car, warp_gain=2.3, warp_gain_y=1.7, pitch_gain=0.4)
+    mass, V = qcd.modal_corner_masses(car, "z")  # pitch 84, heave 195, roll 532, warp
+    for k, g in zip(range(4), (0.4, 1.0, 1.0, 2.3)):
+        np.testing.assert_allclose(T[:4, :4] @ V[:, k], g * V[:, k], rtol=1e-12, atol=1e-12)
+    p = body_allocation.pitch_pattern(car)
+    assert abs(abs(p @ V[:, 0]) - 1.0) < 1e-12  # the pitch pattern is the lightest mode (84 kg) here
+    # a pitch pattern: left and right alike (no roll), front and rear opposite
+    assert p[0] == pytest.approx(p[1], abs=1e-12) and p[2] == pytest.approx(p[3], abs=1e-12) and p[0] * p[2] < 0
     Jz, Jy = corner_jacobians(car)
+    T1 = body_allocation.allocation_matrix(car, warp_gain=2.3, warp_gain_y=1.7, pitch_gain=1.0)
     f = rng.normal(size=8)
-    g = T @ f
+    g = T1 @ f
     np.testing.assert_allclose(Jz.T @ g[:4], Jz.T @ f[:4], rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(Jy.T @ g[4:], Jy.T @ f[4:], rtol=1e-12, atol=1e-12)
     warp = np.array([0.5, -0.5, -0.5, 0.5])
-    np.testing.assert_allclose(T[:4, :4] @ warp, 2.3 * warp, rtol=1e-12)
+    np.testing.assert_allclose(T1[:4, :4] @ warp, 2.3 * warp, rtol=1e-12)
 
 
 @pytest.mark.parametrize("strategy", ["hinf", VARIANT])
@@ -75,11 +84,12 @@ def test_default_hierarchical_is_stable_for_every_yaw_inertia(car, strategy, yaw
 def test_robust_designs_are_stable_for_every_body_mass_and_the_warp_gain_margin(car):
     """One design per direction: the closed loop splits into quarter cars with the modal masses, so
     stability for every mass 15 kg..fixed covers every yaw inertia; the fixed-body loop also under
-    1.5 x warp_gain (the vertical warp loop loses stability at 4.72: 3.9 dB above the default 3)."""
-    g = hierarchical.DEFAULTS["warp_gain"]
+    1.5 x warp_gain, and every mass under the pitch gain as well."""
+    g, gp = hierarchical.DEFAULTS["warp_gain"], hierarchical.DEFAULTS["pitch_gain"]
     for qc, d in hierarchical.designs(car):
         wg = g if qc.direction == "z" else hierarchical.DEFAULTS["warp_gain_y"]
-        assert qcd.robust_margin(d.controller, qc, warp_gain=1.5 * wg) < -1e-3, qc.direction
+        gains = (gp, 1.0) if qc.direction == "z" else (1.0,)
+        assert qcd.robust_margin(d.controller, qc, warp_gain=1.5 * wg, mode_gains=gains) < -1e-3, qc.direction
         assert np.linalg.eigvals(d.controller.A).real.max() < 0  # stable controllers
 
 
@@ -124,7 +134,7 @@ def test_hierarchical_cheaper_than_centralized_in_multiply_adds(car):
     """The law's arithmetic per cycle (nonzeros + the 8 x 8 allocation), counted, not timed."""
     h = laws.multiply_adds(hierarchical.law(car, 0.001))
     c = laws.multiply_adds(centralized.law(car, 0.001))
-    assert h / c < 0.35
+    assert h / c < 0.4
     assert laws.multiply_adds(hierarchical.law(car, 0.001, upper_level="off")) == h - 64
 
 
@@ -161,10 +171,12 @@ def test_hierarchical_meets_the_acceptance_on_a_road(runs, name):
 
 
 def test_upper_level_ablation(runs):
-    """The body-equation upper level moves only the body-free (warp) pattern: accelerations as
-    without it (within 1 %), road holding better (fewer tyre-deflection exceedances)."""
+    """The body-equation upper level (warp x3, pitch x0.5): road holding better than without it
+    (fewer tyre-deflection exceedances) and no acceleration channel worse by more than 1 %; the
+    pitch channel, the one it targets, lower."""
     _, on = runs["hier"]
     _, off = runs["off"]
     for ch in ACC:
-        assert on["std"][ch] == pytest.approx(off["std"][ch], rel=0.01), ch
+        assert on["std"][ch] <= 1.01 * off["std"][ch], ch
+    assert on["std"]["body_pitch_acc"] < off["std"]["body_pitch_acc"]
     assert on["limits"]["tire_defl_exceed_frac"] < 0.95 * off["limits"]["tire_defl_exceed_frac"]

@@ -11,16 +11,22 @@ space of ``J^T`` move no body DOF at all (:func:`body_free_patterns`): verticall
 two wheels of an axle, combined so the yaw moments cancel).
 
 The upper level takes the eight quarter cars' force requests ``f`` and applies ``u = T f`` with
-the constant ``T = I + (g - 1) N N^T`` (``N`` an orthonormal basis of those patterns): what
-moves the body passes exactly as the quarter cars asked, and the body-free part, which acts on
-the wheels and tyres only, is scaled by ``g`` (``warp_gain``, ``warp_gain_y``). A body-free force
-costs no body acceleration, so it is where road holding is cheap: on wu2014 (class D/A, 60 km/h,
-60 s, seeds 1-3) the vertical warp gain 3 lowers the tyre-deflection exceed fraction from about
-0.022 to 0.019 with every body acceleration unchanged to 0.001. With one local design per
-direction (:mod:`.quarter_car_designs`), ``T`` is diagonal in the body's modal coordinates, so
-the closed loop still splits into quarter cars, the warp one (a fixed body) under ``g`` times the
-controller; :func:`chassiskit.ride.control.quarter_car_designs.robust_margin` checks that one
-too. ``T`` is the law's ``allocation`` (applied to the quarter cars' commands each cycle, 64
+a constant ``T``, diagonal in the body's modal coordinates as its corners see them (the
+eigenvectors of ``G = J M^-1 J^T``):
+
+* the body-free part (``N``, an orthonormal basis of those patterns), which acts on the wheels and
+  tyres only, is scaled by ``g`` (``warp_gain``, ``warp_gain_y``): a body-free force costs no body
+  acceleration, so it is where road holding is cheap;
+* the pitch pattern is scaled by ``pitch_gain``: seen from the corners the pitching body is the
+  lightest mode (84 kg on wu2014, against the 300 kg the local designs assume), so the quarter
+  cars' requests accelerate it 3.6 times more than they were designed to; halving them lowered
+  the worst acceleration ratio by 2-3 % at unchanged road holding (wu2014, class D/A, 40-120 km/h);
+* heave and roll pass as the quarter cars asked.
+
+With one local design per direction (:mod:`.quarter_car_designs`) the closed loop therefore still
+splits into quarter cars: a mode of modal mass ``m_k`` under ``g_k`` times the controller
+(:func:`chassiskit.ride.control.quarter_car_designs.robust_margin` checks every mass under each
+gain). ``T`` is the law's ``allocation`` (applied to the quarter cars' commands each cycle, 64
 multiply-adds), so the eight local laws stay eight small blocks in the kernel.
 """
 
@@ -45,20 +51,40 @@ def body_free_patterns(car: FullCar, direction: str) -> np.ndarray:
     return vt[rank:].T
 
 
-def allocation_matrix(car: FullCar, warp_gain: float = 1.0, warp_gain_y: float = 1.0) -> np.ndarray:
-    """``T`` (8 x 8, actuators fz_1..4, fy_1..4): ``I + (g - 1) N N^T`` per direction."""
+def pitch_pattern(car: FullCar) -> np.ndarray:
+    """The vertical corner-force pattern (4,) of the body's pitch mode as the corners see it: the
+    eigenvector of ``G = J M^-1 J^T`` (:func:`chassiskit.ride.control.quarter_car_designs.modal_corner_masses`)
+    whose generalised force ``J^T v`` is mostly pitch moment."""
+    from .quarter_car_designs import modal_corner_masses
+
+    Jz, _ = corner_jacobians(car)
+    _, V = modal_corner_masses(car, "z")
+    share = np.abs(Jz.T @ V)[[0, 2, 3]]  # heave, pitch, roll rows of J^T v
+    share = share / np.maximum(share.sum(axis=0), 1e-300)
+    return V[:, int(np.argmax(share[1]))]
+
+
+def allocation_matrix(car: FullCar, warp_gain: float = 1.0, warp_gain_y: float = 1.0, pitch_gain: float = 1.0) -> np.ndarray:
+    """``T`` (8 x 8, actuators fz_1..4, fy_1..4): ``I + (g_w - 1) N N^T + (g_p - 1) p p^T`` vertically
+    (``p`` :func:`pitch_pattern`), ``I + (g_wy - 1) N_y N_y^T`` laterally."""
     T = np.eye(8)
     for sl, g, d, name in ((slice(0, 4), warp_gain, "z", "warp_gain"), (slice(4, 8), warp_gain_y, "y", "warp_gain_y")):
         if not (np.isfinite(g) and g >= 0):
             raise InputError(f"must be finite and >= 0, got {g!r}", where=name)
         N = body_free_patterns(car, d)
         T[sl, sl] += (g - 1.0) * N @ N.T
+    if not (np.isfinite(pitch_gain) and pitch_gain >= 0):
+        raise InputError(f"must be finite and >= 0, got {pitch_gain!r}", where="pitch_gain")
+    p = pitch_pattern(car)
+    T[:4, :4] += (pitch_gain - 1.0) * np.outer(p, p)
     return T
 
 
-def with_allocation(law: DiscreteLaw, car: FullCar, warp_gain: float = 1.0, warp_gain_y: float = 1.0) -> DiscreteLaw:
+def with_allocation(law: DiscreteLaw, car: FullCar, warp_gain: float = 1.0, warp_gain_y: float = 1.0,
+                    pitch_gain: float = 1.0) -> DiscreteLaw:
     """``law`` (the quarter cars' requests ``f``) with the upper level's ``u = T f`` as its allocation."""
-    T = allocation_matrix(car, warp_gain, warp_gain_y)
+    T = allocation_matrix(car, warp_gain, warp_gain_y, pitch_gain)
     if law.allocation is not None:
         T = T @ law.allocation
-    return replace(law, allocation=T, info=dict(law.info, warp_gain=warp_gain, warp_gain_y=warp_gain_y))
+    return replace(law, allocation=T, info=dict(law.info, warp_gain=warp_gain, warp_gain_y=warp_gain_y,
+                                                pitch_gain=pitch_gain))

@@ -12,8 +12,9 @@ comfort weight, as paper A describes; unstable laterally on wu2014: see that mod
 Upper level (``upper_level``):
 
 * ``"body"`` (default): the body equations (Eq. 15-24's role) as a constant allocation of the
-  quarter cars' force requests, :mod:`.body_allocation`: what moves the body passes as asked,
-  the body-free (warp) pattern is scaled by ``warp_gain`` for road holding.
+  quarter cars' force requests, :mod:`.body_allocation`: the heave and roll patterns pass as
+  asked, the pitch pattern (the lightest modal corner mass) is scaled by ``pitch_gain``, the
+  body-free (warp) pattern by ``warp_gain`` for road holding.
 * ``"reference"``: ``"body"`` plus a reference body whose corner velocities the local
   controllers track (Eq. 59-63 and 39-50's role, the model-reference part), :mod:`.reference`.
 * ``"paper"``: Eq. 59-63, 15-24 (with ``gamma_ei = atan(y_ei / z_ei)``) and 39-50 as printed,
@@ -57,7 +58,7 @@ from .reference import with_reference
 
 STRATEGIES = ("hinf", "lqr", "skyhook", "passive")
 UPPER_LEVELS = ("body", "reference", "paper", "off")
-DEFAULTS = dict(upper_level="body", warp_gain=3.0, warp_gain_y=1.0, local_design="robust",
+DEFAULTS = dict(upper_level="body", warp_gain=3.0, pitch_gain=0.5, warp_gain_y=1.0, local_design="robust",
                 reference_damping_ratio=0.7, reference_frequency_hz=None,
                 prediction_time_s=0.5, feedforward_gain=1.0, body_acc_weight=0.6, c_sky=2500.0, c_sky_y=400.0)
 
@@ -91,7 +92,8 @@ def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["
     G = quarter_car_plant(qc, body_acc_weight, local_design)
     where = f"corner {qc.corner} " if qc.corner else ""
     name = f"quarter car {where}{'vertical' if qc.direction == 'z' else 'lateral'} ({local_design})"
-    d = synthesize_hinf(G, 2, 1, name=name, gamma_tol=1e-3, stable_controller=True)
+    n_meas = len(qcd.measurement_kinds(local_design, qc.direction))
+    d = synthesize_hinf(G, n_meas, 1, name=name, gamma_tol=1e-3, stable_controller=True)
     return d, time.perf_counter() - t0
 
 
@@ -121,7 +123,7 @@ def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict):
         d, sec = quarter_car_design_timed(design_quarter_car(qc, local_design), _opt(options, "body_acc_weight"),
                                           local_design)
         Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
-        meas = tuple(signal(qc, k) for k in qcd.measurement_kinds(local_design))
+        meas = tuple(signal(qc, k) for k in qcd.measurement_kinds(local_design, qc.direction))
         out = lti_law(name, meas, [act], Ad, Bd, Cd, Dd, period_s)
         out.info["synthesis_s"] = sec
         return out, d
@@ -181,7 +183,8 @@ def law(car: FullCar, period_s: float, strategy="hinf", **options):
     else:
         out = block_diagonal("hierarchical", laws, carry_error=True)
         if upper in ("body", "reference"):
-            out = with_allocation(out, car, _opt(options, "warp_gain"), _opt(options, "warp_gain_y"))
+            out = with_allocation(out, car, _opt(options, "warp_gain"), _opt(options, "warp_gain_y"),
+                                  _opt(options, "pitch_gain"))
         if upper == "reference":
             out = with_reference(out, car, _opt(options, "reference_damping_ratio"), _opt(options, "reference_frequency_hz"))
     # the quarter cars of one direction share one robust design: count its synthesis once

@@ -31,7 +31,8 @@ Measured on wu2014 it fails in two ways:
   the wheel-hop band vertically (``360 (s/w3) / ((s/w3 + 1)(s/w4 + 1))``, 6-20 Hz; laterally a flat
   50 / m), travel / 0.1 m, force / 100 N; lateral road scaled by 1/8 (ISO class A against D); all in
   :data:`ROBUST`.
-* **measurements** body-point velocity and suspension extension velocity (travel added nothing).
+* **measurements** body-point velocity and suspension extension velocity, and vertically the
+  suspension travel (weighted below 0.7 Hz: it keeps the travel within its limit at 100-120 km/h).
 
 Every design is verified by :func:`chassiskit.ride.control.hinf.synthesize_hinf` with a stable
 controller.
@@ -66,15 +67,18 @@ def low_pass(gain: float, f_hz: float):
 
 
 #: The robust recipe per direction: design body mass [kg], weights (comfort, travel, tyre, force),
-#: road scale, sensor noise [m/s]. Chosen on wu2014 (class D/A, 60 km/h, three seeds) with the
-#: upper level's warp gain (:mod:`.body_allocation`); the tyre weight trades road holding against
-#: body acceleration (tyre exceed fraction 0.026 at body z 1.02 x passive, 0.022 at 1.05 without
-#: the warp gain).
+#: road scale, sensor noise [measurement units], measurements. Chosen on wu2014 (class D/A, 30-120
+#: km/h, several seeds) with the upper level's gains (:mod:`.body_allocation`). The tyre weight
+#: trades road holding against body acceleration (tyre exceed fraction 0.026 at body z 1.02 x
+#: passive, 0.022 at 1.05, without the warp gain); the vertical travel weight is a 0.7 Hz low-pass
+#: with the travel measured: a flat travel weight, even 4x larger, and velocity measurements alone
+#: left the front travel beyond 0.1 m 0.07-0.15 % of the time at 100-120 km/h (centralized: 0).
 ROBUST = {
-    "z": dict(sprung_mass=300.0, comfort=(band_pass, 4.0, 2.0, 12.0), travel=10.0, tyre=(band_pass, 360.0, 6.0, 20.0),
-              force=1.0 / 100.0, road_scale=1.0, noise=1e-3),
+    "z": dict(sprung_mass=300.0, comfort=(band_pass, 4.0, 2.0, 12.0), travel=(low_pass, 200.0, 0.7),
+              tyre=(band_pass, 360.0, 6.0, 20.0), force=1.0 / 100.0, road_scale=1.0, noise=1e-3,
+              measurements=("susp_travel", "body_vel", "susp_vel")),
     "y": dict(sprung_mass=191.0, comfort=(low_pass, 3.0, 5.0), travel=10.0, tyre=50.0,
-              force=1.0 / 100.0, road_scale=0.125, noise=1e-3),
+              force=1.0 / 100.0, road_scale=0.125, noise=1e-3, measurements=("body_vel", "susp_vel")),
 }
 
 
@@ -85,17 +89,18 @@ def _weight(spec):
 def robust_plant(qc: QuarterCar) -> control.StateSpace:
     """The robust generalized plant of ``qc``'s direction (its own body share is not used: see the module).
 
-    Inputs ``[road_vel, noise_body_vel, noise_susp_vel, force]``; outputs ``[z_body_acc,
-    z_susp_travel, z_tire_defl, z_force, y_body_vel, y_susp_vel]``; ``n_meas=2, n_con=1``.
+    Inputs ``[road_vel, noise..., force]``; outputs ``[z_body_acc, z_susp_travel, z_tire_defl,
+    z_force, y...]`` with one measurement and noise per entry of ``ROBUST[direction]["measurements"]``;
+    ``n_meas`` = their number, ``n_con=1``.
     """
     r = ROBUST[qc.direction]
     phys = quarter_car_road_velocity_model(r["sprung_mass"], qc.unsprung_mass, qc.susp_stiffness, qc.susp_damping,
                                            qc.tire_stiffness)
     return generalized_plant(phys, disturbance_inputs=["road_vel"], control_inputs=["force"],
                              performance_outputs=["body_acc", "susp_travel", "tire_defl"],
-                             performance_weights=[_weight(r["comfort"]), r["travel"], _weight(r["tyre"])],
-                             control_weights=[r["force"]], measurement_outputs=["body_vel", "susp_vel"],
-                             sensor_noise=[r["noise"], r["noise"]], disturbance_weights=[r["road_scale"]])
+                             performance_weights=[_weight(r["comfort"]), _weight(r["travel"]), _weight(r["tyre"])],
+                             control_weights=[r["force"]], measurement_outputs=list(r["measurements"]),
+                             sensor_noise=[r["noise"]] * len(r["measurements"]), disturbance_weights=[r["road_scale"]])
 
 
 def plant(qc: QuarterCar, local_design: str = "robust", body_acc_weight=0.6) -> control.StateSpace:
@@ -108,9 +113,9 @@ def plant(qc: QuarterCar, local_design: str = "robust", body_acc_weight=0.6) -> 
     raise InputError(f"must be one of {', '.join(LOCAL_DESIGNS)}, got {local_design!r}", where="local_design")
 
 
-def measurement_kinds(local_design: str) -> tuple[str, str]:
-    """What the controller of ``local_design`` measures, in its input order."""
-    return ("body_vel", "susp_vel") if local_design == "robust" else ("susp_travel", "body_vel")
+def measurement_kinds(local_design: str, direction: str) -> tuple[str, ...]:
+    """What the controller of ``local_design`` in ``direction`` measures, in its input order."""
+    return tuple(ROBUST[direction]["measurements"]) if local_design == "robust" else ("susp_travel", "body_vel")
 
 
 def modal_corner_masses(car: FullCar, direction: str) -> tuple[np.ndarray, np.ndarray]:
@@ -146,7 +151,7 @@ def quarter_car_poles(controller: control.StateSpace, qc: QuarterCar, sprung_mas
     if np.isfinite(sprung_mass):
         P = quarter_car_road_velocity_model(sprung_mass, qc.unsprung_mass, qc.susp_stiffness, qc.susp_damping,
                                             qc.tire_stiffness)
-        idx = [list(P.output_labels).index(k) for k in measurement_kinds(local_design)]
+        idx = [list(P.output_labels).index(k) for k in measurement_kinds(local_design, qc.direction)]
         A, B2, C2 = np.asarray(P.A), np.asarray(P.B)[:, 1:2], np.asarray(P.C)[idx]
     else:
         # states: tyre deflection, wheel velocity; the travel's dynamic part is then minus the tyre
@@ -155,17 +160,18 @@ def quarter_car_poles(controller: control.StateSpace, qc: QuarterCar, sprung_mas
         A = np.array([[0.0, 1.0], [-(k + kt) / mu, -c / mu]])
         B2 = np.array([[0.0], [-1.0 / mu]])
         rows = {"susp_travel": [-1.0, 0.0], "body_vel": [0.0, 0.0], "susp_vel": [0.0, -1.0]}
-        C2 = np.array([rows[k] for k in measurement_kinds(local_design)])
+        C2 = np.array([rows[k] for k in measurement_kinds(local_design, qc.direction)])
     Ak, Bk, Ck, Dk = (np.asarray(M, float) for M in (controller.A, controller.B, controller.C, controller.D))
     Ck, Dk = gain * Ck, gain * Dk
     return np.linalg.eigvals(np.block([[A + B2 @ Dk @ C2, B2 @ Ck], [Bk @ C2, Ak]]))
 
 
 def robust_margin(controller: control.StateSpace, qc: QuarterCar, local_design: str = "robust", warp_gain: float = 1.0,
-                  n: int = 60) -> float:
+                  mode_gains=(1.0,), n: int = 60) -> float:
     """Largest real part [1/s] of the quarter-car poles over body masses in :data:`ROBUST_MASS_RANGE_KG`
-    (log-spaced, ``n``) and a fixed body, the fixed body also under ``warp_gain * controller`` (the
-    upper level's gain on the force pattern that moves no body DOF, :mod:`.body_allocation`); < 0: stable for all."""
+    (log-spaced, ``n``) and a fixed body under each controller gain in ``mode_gains`` (the upper
+    level's gains on the body modes, :mod:`.body_allocation`), the fixed body also under
+    ``warp_gain`` (its gain on the pattern that moves no body DOF); < 0: stable for all."""
     masses = np.r_[np.geomspace(*ROBUST_MASS_RANGE_KG, n), np.inf]
-    worst = max(quarter_car_poles(controller, qc, m, local_design).real.max() for m in masses)
+    worst = max(quarter_car_poles(controller, qc, m, local_design, g).real.max() for m in masses for g in mode_gains)
     return float(max(worst, quarter_car_poles(controller, qc, np.inf, local_design, warp_gain).real.max()))
