@@ -13,7 +13,7 @@ round, and the best round of each is kept (the least disturbed by the machine's 
   (:func:`chassiskit.ride.control.laws.kernel_cycle_ns`);
 * ``plant``: forming the law's measurements from the plant state, common bookkeeping
   (:func:`chassiskit.ride.control.laws.plant_step_ns`);
-* ``MACs``: the law's nonzero multiply-adds per cycle and its 8 x 8 allocation
+* ``MACs``: the law's nonzero multiply-adds per cycle, its allocation's included
   (:func:`chassiskit.ride.control.laws.multiply_adds`); the paper-literal upper level adds its 5x5
   solve and trigonometry, not counted there.
 """

@@ -91,6 +91,8 @@ def test_robust_designs_are_stable_for_every_body_mass_and_the_warp_gain_margin(
         gains = (gp, 1.0) if qc.direction == "z" else (1.0,)
         assert qcd.robust_margin(d.controller, qc, warp_gain=1.5 * wg, mode_gains=gains) < -1e-3, qc.direction
         assert np.linalg.eigvals(d.controller.A).real.max() < 0  # stable controllers
+    (qz, dz), (qy, dy) = hierarchical.designs(car)
+    assert (dz.controller.nstates, dy.controller.nstates) == (5, 5)  # the vertical one cut from 9 (reduced())
 
 
 def test_paper_literal_scheme_is_unstable_and_the_margin_over_yaw_inertia(car):
@@ -131,11 +133,12 @@ def test_paper_literal_scheme_is_unstable_and_the_margin_over_yaw_inertia(car):
 
 
 def test_hierarchical_cheaper_than_centralized_in_multiply_adds(car):
-    """The law's arithmetic per cycle (nonzeros + the 8 x 8 allocation), counted, not timed."""
+    """The law's arithmetic per cycle (nonzeros, the allocation's: 16 vertical + 4 lateral), counted, not timed."""
     h = laws.multiply_adds(hierarchical.law(car, 0.001))
     c = laws.multiply_adds(centralized.law(car, 0.001))
-    assert h / c < 0.4
-    assert laws.multiply_adds(hierarchical.law(car, 0.001, upper_level="off")) == h - 64
+    assert h / c < 0.3
+    T = hierarchical.law(car, 0.001).allocation
+    assert laws.multiply_adds(hierarchical.law(car, 0.001, upper_level="off")) == h - np.count_nonzero(T) == h - 20
 
 
 @pytest.fixture(scope="module")
@@ -180,3 +183,35 @@ def test_upper_level_ablation(runs):
         assert on["std"][ch] <= 1.01 * off["std"][ch], ch
     assert on["std"]["body_pitch_acc"] < off["std"]["body_pitch_acc"]
     assert on["limits"]["tire_defl_exceed_frac"] < 0.95 * off["limits"]["tire_defl_exceed_frac"]
+
+
+def test_reduced_design_stays_verified(car):
+    """The balanced truncation keeps the design verified: the reduced closed loop, formed here again,
+    is stable with its norm (measured by the norm module, independently of the synthesis) within
+    1e-4 of the full-order design's."""
+    from chassiskit.ride.control.hinf import closed_loop, synthesize_hinf
+    from chassiskit.ride.control.norms import hinf_norm_report
+
+    qz = hierarchical.design_quarter_car(split(car)[0][0], "robust")
+    G = qcd.robust_plant(qz)
+    full = synthesize_hinf(G, 3, 1, gamma_tol=1e-3, stable_controller=True, compare_hinfsyn=False)
+    red = qcd.reduced(full, G, qz)
+    assert red.controller.nstates < full.controller.nstates
+    cl = closed_loop(G, red.controller, 3, 1)
+    assert np.linalg.eigvals(cl.A).real.max() < 0
+    r = hinf_norm_report(cl)
+    assert r.upper_bound <= full.gamma_verified * (1 + 1e-4)
+    assert red.gamma_verified == pytest.approx(r.peak, rel=1e-9)
+
+
+def test_centralized_design_reduced_by_the_same_rule(car):
+    """Fair cycle costs: the centralized design is cut by the same rule (lowest order whose measured
+    closed-loop norm stays within 1e-4 of the full design's), checked here by measuring again."""
+    from chassiskit.ride.control.hinf import closed_loop
+    from chassiskit.ride.control.norms import hinf_norm_report
+
+    d = centralized.design(car)
+    assert "balanced truncation" in d.source and d.controller.nstates < 34
+    G = centralized.centralized_plant(car)
+    r = hinf_norm_report(closed_loop(G, d.controller, 16, 8))
+    assert r.peak == pytest.approx(d.gamma_verified, rel=1e-6)

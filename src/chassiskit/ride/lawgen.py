@@ -83,9 +83,9 @@ def law_source(law) -> str:
     alloc = []
     if g.allocation is not None:
         T = np.asarray(g.allocation, dtype=float)
-        for i in range(nu):
+        for i in range(nu):  # zero coefficients skipped: they add exactly nothing to the kernel's sum either
             alloc.append("        a = 0.0")
-            alloc += [f"        a += {_fmt(T[i, j])} * cmd[{j}]" for j in range(nu)]
+            alloc += [f"        a += {_fmt(T[i, j])} * cmd[{j}]" for j in np.flatnonzero(T[i])]
             alloc.append(f"        t8[{i}] = a")
         alloc += [f"        cmd[{i}] = t8[{i}]" for i in range(nu)]
     ff = g.feedforward is not None

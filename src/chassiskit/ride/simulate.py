@@ -210,7 +210,7 @@ def law_blocks(law: DiscreteLaw) -> dict:
     alike), for a centralized law one dense block. ``B = (shape, rows, vals, zero_rows)`` is
     what the kernel evaluates each control cycle (:func:`chassiskit.ride.kernel._blocks_mv`,
     which gives the layout). ``macs`` counts the multiply-adds of the law's nonzeros and of its
-    allocation (an 8 x 8 product when present).
+    allocation's.
     """
     M = law_matrix(law)
     nc = law.Ac.shape[0]
@@ -230,7 +230,7 @@ def law_blocks(law: DiscreteLaw) -> dict:
     covered = np.zeros(M.shape[0], dtype=bool)
     covered[np.array(rows, dtype=np.int64)] = True
     i64 = lambda v: np.array(v, dtype=np.int64)
-    macs = int(np.count_nonzero(M)) + (0 if law.allocation is None else int(np.asarray(law.allocation).size))
+    macs = int(np.count_nonzero(M)) + (0 if law.allocation is None else int(np.count_nonzero(law.allocation)))
     return dict(B=(i64(shape).reshape(-1, 8), i64(rows), np.array(vals, dtype=float), np.flatnonzero(~covered)),
                 macs=macs)
 

@@ -32,6 +32,7 @@ MIXES = {"hinf x8": "hinf",
 #: The ablation: label -> hierarchical options (each one change from the default, then the paper's scheme).
 ABLATION = {"ours (default: robust local H-inf, body-equation upper level)": {},
             "upper level off": {"upper_level": "off"},
+            "upper level without its pitch gain (warp only)": {"pitch_gain": 1.0},
             "reference-body upper level": {"upper_level": "reference"},
             "paper's printed upper level (Eq. 59-63, 15-24, 39-50)": {"upper_level": "paper"},
             "paper-literal local designs (static mass shares)": {"local_design": "paper"},
@@ -110,8 +111,9 @@ def verdicts(a: dict, make, pct) -> list[dict]:
     out.append(make("a.upper_level", "paper A hierarchical scheme", "note",
                     "Ablation on this road, one change at a time from our default (passive: tyre beyond ±0.02 m "
                     f"{pct(passive['limits']['tire_defl_exceed_frac'])}): " + "; ".join(parts) + ". Our upper level "
-                    "splits the quarter cars' force requests through the body equations and scales only the warp "
-                    "pattern, which moves no body DOF: against the upper level off it "
+                    "splits the quarter cars' force requests through the body equations, scales the warp pattern, "
+                    "which moves no body DOF, by 3 and the pitch pattern, the lightest modal corner mass, by 0.5: "
+                    "against the upper level off it "
                     + ("lowers" if helps else "does not lower") + " the tyre-deflection exceedances, with the worst "
                     "acceleration ratio " + ("unchanged to 1 %" if same_acc else f"{worst(base):.3f} against {worst(off):.3f}")
                     + f". Tracking the reference body changes seat a_w from {aw(base):.2f} to {aw(ref):.2f} x passive. "

@@ -20,14 +20,16 @@ eigenvectors of ``G = J M^-1 J^T``):
 * the pitch pattern is scaled by ``pitch_gain``: seen from the corners the pitching body is the
   lightest mode (84 kg on wu2014, against the 300 kg the local designs assume), so the quarter
   cars' requests accelerate it 3.6 times more than they were designed to; halving them lowered
-  the worst acceleration ratio by 2-3 % at unchanged road holding (wu2014, class D/A, 40-120 km/h);
+  the worst acceleration ratio by 2-3 % and raised the tyre-deflection exceedances by 5-10 %, still
+  below the centralized design's (wu2014, class D/A, 60-120 km/h);
 * heave and roll pass as the quarter cars asked.
 
 With one local design per direction (:mod:`.quarter_car_designs`) the closed loop therefore still
 splits into quarter cars: a mode of modal mass ``m_k`` under ``g_k`` times the controller
 (:func:`chassiskit.ride.control.quarter_car_designs.robust_margin` checks every mass under each
-gain). ``T`` is the law's ``allocation`` (applied to the quarter cars' commands each cycle, 64
-multiply-adds), so the eight local laws stay eight small blocks in the kernel.
+gain). ``T`` is the law's ``allocation`` (applied to the quarter cars' commands each cycle: 16
+multiply-adds vertically, the lateral block is the identity), so the eight local laws stay eight
+small blocks in the kernel.
 """
 
 from __future__ import annotations

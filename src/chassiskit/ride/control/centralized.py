@@ -31,7 +31,9 @@ heave is the wheel-hop invariant point (~10.5 Hz), where no force between body a
 changes the body acceleration; it does not minimise the rms, so the heave std is not lowered.
 The LQR (a quadratic cost) does lower it (x0.95).
 
-Every design is verified by :func:`chassiskit.ride.control.hinf.synthesize_hinf`.
+Every design is verified by :func:`chassiskit.ride.control.hinf.synthesize_hinf`, then cut to
+the lowest order that stays verified (:func:`chassiskit.ride.control.hinf.reduce_verified`), as
+the hierarchical scheme's local designs are.
 """
 
 from __future__ import annotations
@@ -41,7 +43,7 @@ import time
 
 from ...vehicle import FullCar
 from .design_models import fullcar_velocity_model
-from .hinf import HinfDesign, discretize_controller, generalized_plant, synthesize_hinf
+from .hinf import HinfDesign, discretize_controller, generalized_plant, reduce_verified, synthesize_hinf
 from .laws import lti_law
 
 ACC = ("seat_z_acc", "body_z_acc", "body_y_acc", "body_pitch_acc", "body_roll_acc", "body_yaw_acc")
@@ -96,6 +98,8 @@ def design_timed(car: FullCar, **options) -> tuple[HinfDesign, float]:
     n_meas = len(measurements(options.get("measure_travel", DEFAULTS["measure_travel"]))[0])
     d = synthesize_hinf(G, n_meas, 8, name="full car (centralized H-infinity)", gamma_tol=1e-2,
                         stable_controller=True)
+    # the lowest order that stays verified, as for the hierarchical scheme's local designs: a fair cycle cost
+    d = reduce_verified(d, G, n_meas, 8)
     return d, time.perf_counter() - t0
 
 

@@ -86,7 +86,8 @@ def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["
     """Verified H-infinity design of one quarter car and its synthesis time [s] (cached).
 
     The plant is :func:`quarter_car_plant`; the controller is required to be stable itself (an
-    unstable local controller winds up against the force limit).
+    unstable local controller winds up against the force limit). A robust design is then cut to
+    the lowest order that stays verified (:func:`chassiskit.ride.control.quarter_car_designs.reduced`).
     """
     t0 = time.perf_counter()
     G = quarter_car_plant(qc, body_acc_weight, local_design)
@@ -94,6 +95,8 @@ def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["
     name = f"quarter car {where}{'vertical' if qc.direction == 'z' else 'lateral'} ({local_design})"
     n_meas = len(qcd.measurement_kinds(local_design, qc.direction))
     d = synthesize_hinf(G, n_meas, 1, name=name, gamma_tol=1e-3, stable_controller=True)
+    if local_design == "robust":  # the lowest order that stays verified: a cheaper cycle, the same design
+        d = qcd.reduced(d, G, qc, local_design)
     return d, time.perf_counter() - t0
 
 

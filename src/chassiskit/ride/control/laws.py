@@ -138,7 +138,8 @@ def plant_step_ns(law: DiscreteLaw, model, n: int = 2000, repeats: int = 15) -> 
 
 
 def multiply_adds(law: DiscreteLaw) -> int:
-    """Multiply-adds of one cycle of the law's linear part (its nonzeros; paper A's upper level not included)."""
+    """Multiply-adds of one cycle of the law's linear part (its nonzeros and its allocation's; paper A's
+    printed upper level, a 5x5 solve with trigonometry, not included)."""
     from ..simulate import grouped, law_blocks
 
     return law_blocks(grouped(law))["macs"]

@@ -175,3 +175,16 @@ def robust_margin(controller: control.StateSpace, qc: QuarterCar, local_design: 
     masses = np.r_[np.geomspace(*ROBUST_MASS_RANGE_KG, n), np.inf]
     worst = max(quarter_car_poles(controller, qc, m, local_design, g).real.max() for m in masses for g in mode_gains)
     return float(max(worst, quarter_car_poles(controller, qc, np.inf, local_design, warp_gain).real.max()))
+
+
+def reduced(design, plant: control.StateSpace, qc: QuarterCar, local_design: str = "robust", gamma_tol: float = 1e-4):
+    """``design`` cut to the lowest order that stays verified
+    (:func:`chassiskit.ride.control.hinf.reduce_verified`) and stable on the quarter car for every
+    body mass (:func:`robust_margin`). On wu2014 the robust vertical design goes from 9 states to 5
+    with the norm unchanged to 6 digits: 120 multiply-adds per corner and cycle become 48; the
+    lateral one keeps its 5."""
+    from .hinf import reduce_verified
+
+    n_meas = len(measurement_kinds(local_design, qc.direction))
+    return reduce_verified(design, plant, n_meas, 1, gamma_tol=gamma_tol,
+                           accept=lambda K: robust_margin(K, qc, local_design) < 0)
