@@ -68,6 +68,7 @@ def _law_for(case: Case, model, dt: float):
         if not (math.isfinite(case.control_period_s) and case.control_period_s > 0):
             raise InputError(f"must be > 0 [s], got {case.control_period_s}", where="--control-period-s")
         opts["control_period_s"] = case.control_period_s
+    opts["latency_s"] = case.latency_s  # a law designed for its timing (registry.DESIGNS) uses it
     t0 = time.perf_counter()
     law = build_law(case.controller, model, case.car, dt, opts)
     build_s = time.perf_counter() - t0
@@ -109,7 +110,7 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
 
         body["plant_step_ns"] = plant_step_ns(law, model)
         body["multiply_adds"] = multiply_adds(law)
-        body["closed_loop_spectral_radius"] = spectral_radius(law, model)
+        body["closed_loop_spectral_radius"] = spectral_radius(law, model, case.latency_s)
         if "gamma" in law.info:
             body["gamma"] = law.info["gamma"]
     res.info["law"] = law

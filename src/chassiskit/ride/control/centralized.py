@@ -41,6 +41,8 @@ from __future__ import annotations
 import functools
 import time
 
+import numpy as np
+
 from ...vehicle import FullCar
 from .design_models import fullcar_velocity_model
 from .hinf import HinfDesign, discretize_controller, generalized_plant, reduce_verified, synthesize_hinf
@@ -108,11 +110,32 @@ def design(car: FullCar, **options) -> HinfDesign:
     return design_timed(car, **options)[0]
 
 
-def law(car: FullCar, period_s: float, **options):
-    """The centralized controller, Tustin-discretised at ``period_s``, as a kernel law."""
-    d, seconds = design_timed(car, **options)
-    Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
+@functools.lru_cache(maxsize=32)
+def sampled_design_timed(car: FullCar, period_s: float, latency_s: float = 0.0, **options):
+    """The verified centralized design for a control period and latency [s]
+    (:func:`chassiskit.ride.control.sampled.design`, in-process cache) and its synthesis seconds."""
+    from . import sampled
+
+    t0 = time.perf_counter()
+    G = centralized_plant(car, **options)
+    n_meas = len(measurements(options.get("measure_travel", DEFAULTS["measure_travel"]))[0])
+    d = sampled.design(G, n_meas, 8, period_s, latency_s, name="full car (centralized H-infinity)", gamma_tol=1e-2)
+    return d, time.perf_counter() - t0
+
+
+def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: float = 0.0, **options):
+    """The centralized controller as a kernel law: designed in continuous time and
+    Tustin-discretised at ``period_s`` (``design="continuous"``), or designed for the period and
+    ``latency_s`` (``"sampled"``, :mod:`.sampled`)."""
+    if design == "sampled":
+        d, seconds = sampled_design_timed(car, float(period_s), float(latency_s), **options)
+        K = d.controller
+        Ad, Bd, Cd, Dd = (np.ascontiguousarray(np.asarray(M, float)) for M in (K.A, K.B, K.C, K.D))
+    else:
+        d, seconds = design_timed(car, **options)
+        Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
     sim_names = measurements(options.get("measure_travel", DEFAULTS["measure_travel"]))[1]
     out = lti_law("hinf", sim_names, range(8), Ad, Bd, Cd, Dd, period_s)
-    out.info.update(gamma=d.gamma_verified, order=d.controller.nstates, synthesis_s=seconds, designs=[("full car", d)])
+    out.info.update(gamma=d.gamma_verified, order=d.controller.nstates, synthesis_s=seconds, designs=[("full car", d)],
+                    design=design, designed_latency_s=float(latency_s) if design == "sampled" else None)
     return out

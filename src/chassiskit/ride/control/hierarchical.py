@@ -45,6 +45,8 @@ import functools
 import time
 from dataclasses import replace
 
+import numpy as np
+
 from ...errors import InputError
 from ...vehicle import FullCar
 from ..allocation import parameter_vector
@@ -100,6 +102,29 @@ def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["
     return d, time.perf_counter() - t0
 
 
+@functools.lru_cache(maxsize=64)
+def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s: float = 0.0,
+                                     body_acc_weight: float = DEFAULTS["body_acc_weight"], local_design: str = "robust",
+                                     mass_range_kg=qcd.ROBUST_MASS_RANGE_KG):
+    """Verified H-infinity design of one quarter car for a control period and latency [s]
+    (:func:`chassiskit.ride.control.sampled.design`; a robust design must also be stable on the
+    sampled quarter car for every body mass in ``mass_range_kg``,
+    :func:`~chassiskit.ride.control.quarter_car_designs.robust_margin`) and its synthesis time [s] (cached)."""
+    from . import sampled
+
+    t0 = time.perf_counter()
+    G = quarter_car_plant(qc, body_acc_weight, local_design)
+    where = f"corner {qc.corner} " if qc.corner else ""
+    name = f"quarter car {where}{'vertical' if qc.direction == 'z' else 'lateral'} ({local_design})"
+    n_meas = len(qcd.measurement_kinds(local_design, qc.direction))
+    accept = None
+    if local_design == "robust":
+        accept = lambda K: qcd.robust_margin(K, qc, local_design, latency_s=latency_s, mass_range_kg=mass_range_kg) < 0
+    d = sampled.design(G, n_meas, 1, period_s, latency_s, name=name, gamma_tol=1e-3, reduce=local_design == "robust",
+                       accept=accept)
+    return d, time.perf_counter() - t0
+
+
 def quarter_car_design(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_acc_weight"],
                        local_design: str = "robust") -> HinfDesign:
     """Verified H-infinity design of one quarter car (cached)."""
@@ -117,15 +142,27 @@ def signal(qc: QuarterCar, kind: str) -> str:
     return _SIGNALS[qc.direction][kind].format(i=qc.corner)
 
 
-def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict):
-    """The lower-level law of one quarter car, driving its own actuator only: ``(law, design or None)``."""
+def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict, car: FullCar | None = None):
+    """The lower-level law of one quarter car, driving its own actuator only: ``(law, design or None)``.
+
+    With ``options["design"] == "sampled"`` the H-infinity design is made for the period and
+    ``options["latency_s"]``, robust over :func:`~chassiskit.ride.control.quarter_car_designs.sampled_mass_range`
+    of ``car`` (required then)."""
     act = qc.corner - 1 + (0 if qc.direction == "z" else 4)
     name = f"{strategy}_{qc.direction}{qc.corner}"
     if strategy == "hinf":
         local_design = _opt(options, "local_design")
-        d, sec = quarter_car_design_timed(design_quarter_car(qc, local_design), _opt(options, "body_acc_weight"),
-                                          local_design)
-        Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
+        if options.get("design") == "sampled":
+            d, sec = quarter_car_sampled_design_timed(design_quarter_car(qc, local_design), float(period_s),
+                                                      float(options.get("latency_s", 0.0)),
+                                                      _opt(options, "body_acc_weight"), local_design,
+                                                      qcd.sampled_mass_range(car, qc.direction))
+            Ad, Bd, Cd, Dd = (np.ascontiguousarray(np.asarray(M, float)) for M in
+                              (d.controller.A, d.controller.B, d.controller.C, d.controller.D))
+        else:
+            d, sec = quarter_car_design_timed(design_quarter_car(qc, local_design), _opt(options, "body_acc_weight"),
+                                              local_design)
+            Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
         meas = tuple(signal(qc, k) for k in qcd.measurement_kinds(local_design, qc.direction))
         out = lti_law(name, meas, [act], Ad, Bd, Cd, Dd, period_s)
         out.info["synthesis_s"] = sec
@@ -177,7 +214,7 @@ def law(car: FullCar, period_s: float, strategy="hinf", **options):
     vert, lat = split(car)
     laws, designs = [], []
     for qc, s in zip(vert + lat, strat):
-        lw, d = local_law(qc, s, period_s, options)
+        lw, d = local_law(qc, s, period_s, options, car)
         laws.append(lw)
         designs.append((qc, s, d))
     if upper == "paper":
@@ -197,6 +234,7 @@ def law(car: FullCar, period_s: float, strategy="hinf", **options):
             secs[id(d)] = lw.info.get("synthesis_s", 0.0)
     out.info.update(designs=[(f"{qc.direction}{qc.corner} ({s})", d) for qc, s, d in designs if d is not None],
                     strategies=strat, upper_level=upper, local_design=_opt(options, "local_design"),
+                    design=options.get("design", "continuous"),
                     synthesis_s=float(sum(secs.values())), synthesis_parallel_s=float(max(secs.values(), default=0.0)))
     return out
 

@@ -145,13 +145,14 @@ def multiply_adds(law: DiscreteLaw) -> int:
     return law_blocks(grouped(law))["macs"]
 
 
-def spectral_radius(law: DiscreteLaw, model) -> float:
-    """Spectral radius of the linear closed loop (plant discretised at the law's period, no
-    latency, no force limit, semi-active clipping ignored): below 1 means stable.
+def spectral_radius(law: DiscreteLaw, model, latency_s: float = 0.0) -> float:
+    """Spectral radius of the linear closed loop (plant discretised at the law's period, commands
+    ``latency_s`` late, no force limit, semi-active clipping ignored): below 1 means stable.
 
     At a control instant the kernel evaluates ``u = Cc xc + Dc m`` with ``m = Cm x`` and holds
-    ``u`` over the period, so ``[x; xc]+ = [[Ad + Bu Dc Cm, Bu Cc], [Bc Cm, Ac]] [x; xc]``.
-    Measurements that depend on the applied force itself are not allowed here.
+    ``u`` over the period, so ``[x; xc]+ = [[Ad + Bu Dc Cm, Bu Cc], [Bc Cm, Ac]] [x; xc]``; with a
+    latency the plant is :func:`chassiskit.ride.control.sampled.zoh_plant`'s (past commands as
+    states). Measurements that depend on the applied force itself are not allowed here.
     """
     from ...errors import InputError
     from ..discretize import hold_matrices
@@ -161,7 +162,17 @@ def spectral_radius(law: DiscreteLaw, model) -> float:
     if np.any(Dm[:, :N_ACT]):
         raise InputError("a measurement depends on the actuator force; the linear check needs force-free measurements",
                          where=f"controller '{law.name}'")
-    Ad, Bu, _ = hold_matrices(model.A, model.B[:, :N_ACT], law.period_s)
+    if latency_s > 0:
+        import control
+
+        from .sampled import zoh_plant
+
+        n = model.A.shape[0]
+        Gd = zoh_plant(control.ss(model.A, np.hstack([np.zeros((n, 1)), model.B[:, :N_ACT]]), Cm,
+                                  np.zeros((Cm.shape[0], N_ACT + 1))), law.period_s, N_ACT, latency_s)
+        Ad, Bu, Cm = np.asarray(Gd.A), np.asarray(Gd.B)[:, 1:], np.asarray(Gd.C)
+    else:
+        Ad, Bu, _ = hold_matrices(model.A, model.B[:, :N_ACT], law.period_s)
     nc = law.Ac.shape[0]
     top = np.hstack([Ad + Bu @ law.Dc @ Cm, Bu @ law.Cc])
     bottom = np.hstack([law.Bc @ Cm, law.Ac]) if nc else np.zeros((0, top.shape[1]))

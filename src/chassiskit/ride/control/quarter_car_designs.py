@@ -52,6 +52,18 @@ LOCAL_DESIGNS = ("robust", "paper")
 
 #: Body masses [kg] over which a robust local design must be stable (plus a fixed body).
 ROBUST_MASS_RANGE_KG = (15.0, 5000.0)
+#: A design for a control period (:mod:`.sampled`) must be stable from the car's lightest modal
+#: corner mass divided by this factor: sampled at 5-40 ms no design of this recipe is stable on a
+#: 15 kg body (measured on wu2014, full-order designs: lateral unstable below 37 kg at 5 ms with
+#: 5 ms latency, below 37-43 kg at 12 ms, below 57 kg at 40 ms; vertical below 77 kg at 40 ms with
+#: 40 ms latency; the car's lightest modes are 43 kg laterally, 84 kg vertically).
+SAMPLED_MASS_MARGIN = 1.0
+
+
+def sampled_mass_range(car: FullCar, direction: str) -> tuple[float, float]:
+    """Body masses [kg] a design for a control period must be stable on: from the car's lightest
+    modal corner mass / :data:`SAMPLED_MASS_MARGIN` to the top of :data:`ROBUST_MASS_RANGE_KG`."""
+    return float(modal_corner_masses(car, direction)[0][0] / SAMPLED_MASS_MARGIN), ROBUST_MASS_RANGE_KG[1]
 
 
 def band_pass(gain: float, f_lo_hz: float, f_hi_hz: float):
@@ -141,40 +153,60 @@ def modal_corner_masses(car: FullCar, direction: str) -> tuple[np.ndarray, np.nd
     return mass[order], V[:, order]
 
 
-def quarter_car_poles(controller: control.StateSpace, qc: QuarterCar, sprung_mass: float, local_design: str = "robust",
-                      gain: float = 1.0) -> np.ndarray:
-    """Poles [1/s] of ``qc``'s quarter car with body mass ``sprung_mass`` (``inf``: body fixed) under ``gain * controller``.
-
-    A fixed body leaves the wheel on its spring, damper and tyre in parallel (body velocity 0):
-    the warp mode of :mod:`.body_allocation`.
-    """
+def _loop_matrices(qc: QuarterCar, sprung_mass: float, local_design: str = "robust"):
+    """Continuous ``(A, B2, C2)`` of ``qc``'s quarter car with body mass ``sprung_mass`` (``inf``: body
+    fixed) from the force to the local controller's measurements."""
     if np.isfinite(sprung_mass):
         P = quarter_car_road_velocity_model(sprung_mass, qc.unsprung_mass, qc.susp_stiffness, qc.susp_damping,
                                             qc.tire_stiffness)
         idx = [list(P.output_labels).index(k) for k in measurement_kinds(local_design, qc.direction)]
-        A, B2, C2 = np.asarray(P.A), np.asarray(P.B)[:, 1:2], np.asarray(P.C)[idx]
-    else:
-        # states: tyre deflection, wheel velocity; the travel's dynamic part is then minus the tyre
-        # deflection (travel + tyre deflection = body minus road, constant with the body fixed)
-        k, c, kt, mu = qc.susp_stiffness, qc.susp_damping, qc.tire_stiffness, qc.unsprung_mass
-        A = np.array([[0.0, 1.0], [-(k + kt) / mu, -c / mu]])
-        B2 = np.array([[0.0], [-1.0 / mu]])
-        rows = {"susp_travel": [-1.0, 0.0], "body_vel": [0.0, 0.0], "susp_vel": [0.0, -1.0]}
-        C2 = np.array([rows[k] for k in measurement_kinds(local_design, qc.direction)])
+        return np.asarray(P.A), np.asarray(P.B)[:, 1:2], np.asarray(P.C)[idx]
+    # states: tyre deflection, wheel velocity; the travel's dynamic part is then minus the tyre
+    # deflection (travel + tyre deflection = body minus road, constant with the body fixed)
+    k, c, kt, mu = qc.susp_stiffness, qc.susp_damping, qc.tire_stiffness, qc.unsprung_mass
+    A = np.array([[0.0, 1.0], [-(k + kt) / mu, -c / mu]])
+    B2 = np.array([[0.0], [-1.0 / mu]])
+    rows = {"susp_travel": [-1.0, 0.0], "body_vel": [0.0, 0.0], "susp_vel": [0.0, -1.0]}
+    return A, B2, np.array([rows[k] for k in measurement_kinds(local_design, qc.direction)])
+
+
+def quarter_car_poles(controller: control.StateSpace, qc: QuarterCar, sprung_mass: float, local_design: str = "robust",
+                      gain: float = 1.0, latency_s: float = 0.0) -> np.ndarray:
+    """Poles of ``qc``'s quarter car with body mass ``sprung_mass`` (``inf``: body fixed) under
+    ``gain * controller``: [1/s] for a continuous controller; for a discrete one (period
+    ``controller.dt``, commands ``latency_s`` late) the eigenvalues ``z`` of the sampled loop
+    (:func:`chassiskit.ride.control.sampled.zoh_plant`).
+
+    A fixed body leaves the wheel on its spring, damper and tyre in parallel (body velocity 0):
+    the warp mode of :mod:`.body_allocation`.
+    """
+    A, B2, C2 = _loop_matrices(qc, sprung_mass, local_design)
+    if controller.isdtime(strict=True):
+        from .sampled import zoh_plant
+
+        n = A.shape[0]
+        Gd = zoh_plant(control.ss(A, np.hstack([np.zeros((n, 1)), B2]), C2, np.zeros((C2.shape[0], 2))),
+                       float(controller.dt), 1, float(latency_s))
+        A, B2, C2 = np.asarray(Gd.A), np.asarray(Gd.B)[:, 1:2], np.asarray(Gd.C)
     Ak, Bk, Ck, Dk = (np.asarray(M, float) for M in (controller.A, controller.B, controller.C, controller.D))
     Ck, Dk = gain * Ck, gain * Dk
     return np.linalg.eigvals(np.block([[A + B2 @ Dk @ C2, B2 @ Ck], [Bk @ C2, Ak]]))
 
 
 def robust_margin(controller: control.StateSpace, qc: QuarterCar, local_design: str = "robust", warp_gain: float = 1.0,
-                  mode_gains=(1.0,), n: int = 60) -> float:
-    """Largest real part [1/s] of the quarter-car poles over body masses in :data:`ROBUST_MASS_RANGE_KG`
-    (log-spaced, ``n``) and a fixed body under each controller gain in ``mode_gains`` (the upper
+                  mode_gains=(1.0,), n: int = 60, latency_s: float = 0.0, mass_range_kg=ROBUST_MASS_RANGE_KG) -> float:
+    """Largest real part [1/s] of the quarter-car poles over body masses in ``mass_range_kg``
+    (default :data:`ROBUST_MASS_RANGE_KG`; log-spaced, ``n``) and a fixed body under each controller gain in ``mode_gains`` (the upper
     level's gains on the body modes, :mod:`.body_allocation`), the fixed body also under
-    ``warp_gain`` (its gain on the pattern that moves no body DOF); < 0: stable for all."""
-    masses = np.r_[np.geomspace(*ROBUST_MASS_RANGE_KG, n), np.inf]
-    worst = max(quarter_car_poles(controller, qc, m, local_design, g).real.max() for m in masses for g in mode_gains)
-    return float(max(worst, quarter_car_poles(controller, qc, np.inf, local_design, warp_gain).real.max()))
+    ``warp_gain`` (its gain on the pattern that moves no body DOF); < 0: stable for all. For a
+    discrete controller the sampled loop's ``max log|z| / period`` [1/s] (same sign rule)."""
+    masses = np.r_[np.geomspace(*mass_range_kg, n), np.inf]
+    # discrete controller: log|z| / period is the continuous real part's counterpart
+    growth = ((lambda z: np.log(np.abs(z)).max() / float(controller.dt)) if controller.isdtime(strict=True)
+              else (lambda p: p.real.max()))
+    poles = lambda m, g: quarter_car_poles(controller, qc, m, local_design, g, latency_s)
+    worst = max(growth(poles(m, g)) for m in masses for g in mode_gains)
+    return float(max(worst, growth(poles(np.inf, warp_gain))))
 
 
 def reduced(design, plant: control.StateSpace, qc: QuarterCar, local_design: str = "robust", gamma_tol: float = 1e-4):

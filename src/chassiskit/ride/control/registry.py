@@ -11,7 +11,28 @@ from ...errors import InputError
 
 def _period(dt: float, options: dict) -> float:
     p = options.pop("control_period_s", None)
+    options.pop("latency_s", None)  # laws that are not designed do not depend on it
     return dt if p is None else float(p)
+
+
+#: ``design`` option of the designed laws (H-infinity): ``auto`` (default) designs for the control
+#: period and latency whenever they are not the simulation step and 0, else in continuous time
+#: (Tustin-discretised); ``sampled`` always designs for them; ``continuous`` never does.
+DESIGNS = ("auto", "sampled", "continuous")
+
+
+def _designed_timing(dt: float, options: dict) -> float:
+    """Pop the period, resolve ``design`` into ``sampled`` / ``continuous`` and keep ``latency_s``."""
+    p = options.pop("control_period_s", None)
+    p = dt if p is None else float(p)
+    latency = float(options.get("latency_s", 0.0))
+    mode = options.get("design", "auto")
+    if mode not in DESIGNS:
+        raise InputError(f"must be one of {', '.join(DESIGNS)}, got {mode!r}", where="design")
+    if mode == "auto":
+        mode = "sampled" if (p > dt * (1 + 1e-9) or latency > 0) else "continuous"
+    options["design"] = mode
+    return p
 
 
 def _check(options: dict, allowed: set, name: str) -> None:
@@ -58,16 +79,16 @@ def lqr(model, car, dt, options):
 def hinf(model, car, dt, options):
     from . import centralized
 
-    p = _period(dt, options)
-    _check(options, set(centralized.DEFAULTS), "hinf")
+    p = _designed_timing(dt, options)
+    _check(options, set(centralized.DEFAULTS) | {"design", "latency_s"}, "hinf")
     return centralized.law(car, p, **options)
 
 
 def hierarchical(model, car, dt, options):
     from . import hierarchical as _h
 
-    p = _period(dt, options)
-    _check(options, set(_h.DEFAULTS) | {"strategy"}, "hierarchical")
+    p = _designed_timing(dt, options)
+    _check(options, set(_h.DEFAULTS) | {"strategy", "design", "latency_s"}, "hierarchical")
     return _h.law(car, p, **options)
 
 
@@ -79,6 +100,8 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
     """The verified H-infinity designs behind controller ``name``: ``[(label, generalized plant, HinfDesign)]``."""
     options = dict(options or {})
     options.pop("control_period_s", None)
+    options.pop("latency_s", None)
+    options.pop("design", None)
     if name == "hinf":
         from . import centralized
 
