@@ -157,3 +157,25 @@ def test_design_hierarchical_json_and_mat(capsys, tmp_path):
     assert sorted(p.name for p in (tmp_path / "mat").iterdir()) == [f"quarter_car_vertical_{i}.mat" for i in range(1, 5)]
     code, _, err = run(capsys, "ride", "design", "--controller", "lqr")
     assert code == 2 and "no H-infinity design" in err
+
+
+def test_simulate_at_paper_a_period_uses_the_design_for_it(capsys):
+    """Paper A's centralized period (39.52 ms -> 40 ms) on its 0.02 s road: the design made for
+    40 ms is stable (the 1 ms design Tustin-discretised at 40 ms is not: spectral radius 1.094,
+    tests/ride/test_sampled.py); the same run through the API gives the same numbers."""
+    from chassiskit import vehicle
+    from chassiskit.ride import road
+    from chassiskit.study.case import Case, run_case
+
+    args = ("--road-class", "D", "--duration-s", "3", "--controller", "hinf", "--control-period-s", "0.04",
+            "--road-sample-s", "0.02", "--json")
+    code, out, _ = run(capsys, "ride", "simulate", *args)
+    assert code == 0
+    d = json.loads(out)
+    assert d["closed_loop_spectral_radius"] < 1.0 and d["control_period_s"] == pytest.approx(0.04)
+    car = vehicle.preset("wu2014")
+    spec = road.RoadSpec(road_class="D", duration_s=3.0, sample_s=0.02)
+    _, body = run_case(Case(car, "hinf", road=spec, control_period_s=0.04))
+    assert body["std"]["seat_z_acc"] == pytest.approx(d["std"]["seat_z_acc"], rel=1e-9)
+    code, _, err = run(capsys, "ride", "simulate", "--road-class", "D", "--controller", "skyhook", "--design", "sampled")
+    assert code == 2 and "--design" in err

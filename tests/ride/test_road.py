@@ -134,3 +134,23 @@ def test_csv_errors(tmp_path, text, match):
 def test_missing_file(tmp_path):
     with pytest.raises(InputError, match="no such file"):
         road.read_wheel_input(tmp_path / "nope.csv")
+
+
+def test_road_sampled_every_20_ms_is_the_linear_interpolation_of_its_samples():
+    """Paper A Sec. 4 item 6: the road is known every 0.02 s, interpolated in between."""
+    from chassiskit.ride import road as r
+
+    spec = r.RoadSpec(road_class="D", lateral_class="A", speed_kmh=60, duration_s=1.0, seed=2, dt_s=0.001)
+    full = r.generate(spec, 3.7)
+    s = r.generate(r.RoadSpec(**{**spec.__dict__, "sample_s": 0.02}), 3.7)
+    k = np.arange(0, len(full.t), 20)  # the 0.02 s samples are kept exactly
+    np.testing.assert_array_equal(s.zr[k], full.zr[k])
+    np.testing.assert_array_equal(s.yr[k], full.yr[k])
+    # between two samples: the straight line (hand formula at 7 ms past a sample)
+    j = 20 * 13 + 7
+    a, b = full.zr[20 * 13], full.zr[20 * 14]
+    np.testing.assert_allclose(s.zr[j], a + (b - a) * 7 / 20, rtol=1e-12)
+    # and it is not the full-rate road (the content above 25 Hz is gone)
+    assert np.max(np.abs(s.zr - full.zr)) > 1e-5
+    with pytest.raises(InputError, match="between the time step"):
+        r.RoadSpec(road_class="D", dt_s=0.001, duration_s=1.0, sample_s=0.0005)

@@ -81,6 +81,11 @@ def simulate(
     control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period [s] (default: the time step)."),
     ecu_slowdown: Optional[float] = typer.Option(None, "--ecu-slowdown",
                                                  help="Set the control period from the law's measured cycle time times this factor."),
+    design: Optional[str] = typer.Option(None, "--design",
+                                         help="hinf, hierarchical: auto (default: designed for the control period and latency "
+                                              "when they are not the time step and 0) | sampled | continuous."),
+    road_sample_s: Optional[float] = typer.Option(None, "--road-sample-s",
+                                                  help="Generated road known every this many seconds, interpolated between (paper A: 0.02)."),
     strategy: Optional[str] = typer.Option(None, "--strategy", help="hierarchical: hinf|lqr|skyhook|passive, one or 8 comma-separated."),
     upper_level: Optional[str] = typer.Option(None, "--upper-level",
                                               help="hierarchical: body (default) | reference | paper (Eq. 59-63 as printed) | off."),
@@ -102,13 +107,19 @@ def simulate(
             if controller != "hierarchical":
                 raise InputError(f"{flag} applies to --controller hierarchical only", where=flag)
             opts[key] = value
+    if design is not None:
+        if controller not in ("hinf", "hierarchical"):
+            raise InputError("--design applies to --controller hinf or hierarchical only", where="--design")
+        opts["design"] = design
+    if road_sample_s is not None and road_file is not None:
+        raise InputError("--road-sample-s applies to a generated road (--road-class)", where="--road-sample-s")
     common = dict(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
                   ecu_slowdown=ecu_slowdown, controller_options=opts)
     if road_file is not None:
         case = Case(car, controller, wheel_input=_road.read_wheel_input(road_file), **common)
     else:
         spec = _road.RoadSpec(road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh,
-                              duration_s=duration_s, dt_s=dt_s, seed=seed)
+                              duration_s=duration_s, dt_s=dt_s, seed=seed, sample_s=road_sample_s)
         case = Case(car, controller, road=spec, **common)
     res, body = run_case(case)
     with atomic_outputs(out, json_out, plot) as (tmp_csv, tmp_json, tmp_png):

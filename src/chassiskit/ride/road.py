@@ -125,12 +125,19 @@ class RoadSpec:
     waviness: float = WAVINESS
     track_coherence: float = 0.0
     lateral: bool = True
+    #: Road known every ``sample_s`` [s] only, linearly interpolated in between (paper A Sec. 4
+    #: item 6: 0.02 s); ``None``: every time step. See :func:`sampled`.
+    sample_s: float | None = None
 
     def __post_init__(self):
         for name in ("speed_kmh", "duration_s", "dt_s"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise InputError(f"must be a positive number, got {v!r}", where=name.replace("_", "-"))
+        if self.sample_s is not None and not (isinstance(self.sample_s, (int, float)) and math.isfinite(self.sample_s)
+                                              and self.dt_s <= self.sample_s <= self.duration_s):
+            raise InputError(f"must be between the time step {self.dt_s:g} s and the duration {self.duration_s:g} s, "
+                             f"got {self.sample_s!r}", where="road-sample-s")
         if not 0.0 <= self.track_coherence <= 1.0:
             raise InputError(f"must be in [0, 1], got {self.track_coherence}", where="track_coherence")
         if self.duration_s / self.dt_s > 5e7:
@@ -230,7 +237,20 @@ def generate(spec: RoadSpec, wheelbase_m: float) -> WheelInput:
         zr[:, i] = pr[f"z_{side}"].at(s)
         if spec.lateral:
             yr[:, i] = pr[f"y_{side}"].at(s)
-    return WheelInput(t, zr, yr)
+    w = WheelInput(t, zr, yr)
+    return w if spec.sample_s is None else sampled(w, spec.sample_s)
+
+
+def sampled(w: WheelInput, sample_s: float) -> WheelInput:
+    """``w`` as known every ``sample_s`` [s] only (its values at ``t0 + j sample_s``), linearly
+    interpolated onto its own time grid: paper A's road (sampled every 0.02 s, "the road value at
+    the time the computation finishes is interpolated", Sec. 4 item 6). The last sample is at or
+    after the end, so nothing is extrapolated."""
+    t0, t1 = float(w.t[0]), float(w.t[-1])
+    ts = t0 + np.arange(int(np.ceil((t1 - t0) / sample_s - 1e-9)) + 1) * sample_s
+    ts = np.minimum(ts, t1)
+    at = lambda col: np.interp(w.t, ts, np.interp(ts, w.t, col))
+    return WheelInput(w.t.copy(), np.column_stack([at(c) for c in w.zr.T]), np.column_stack([at(c) for c in w.yr.T]))
 
 
 def welch_psd(z: np.ndarray, dx: float, nperseg: int | None = None) -> tuple[np.ndarray, np.ndarray]:
