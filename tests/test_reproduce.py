@@ -290,3 +290,51 @@ def test_failure_stops_the_background_synthesis(tmp_path, monkeypatch):
         assert not job.process.is_alive() and job.process.exitcode != 0  # terminated
     assert not (tmp_path / "out").exists()
     assert not list(tmp_path.glob("designs/*.npz"))
+
+
+def test_summary_paper_experiment_contract(quick_run):
+    """paper_a.paper_experiment and paper_a.seeds (issue contract); numbers re-derived from a run
+    through the API with the same flags (independent of the summary code)."""
+    from chassiskit import vehicle
+    from chassiskit.ride import road
+    from chassiskit.study.case import Case, run_case
+    from chassiskit.study.paper_a_experiment import interval
+
+    s = quick_run["summary"]["paper_a"]
+    pe = s["paper_experiment"]
+    assert pe["control_period_s"] == {"hinf": pytest.approx(0.040), "hierarchical": pytest.approx(0.012)}
+    chans = ["seat_z_acc", "body_z_acc", "body_y_acc", "body_pitch_acc", "body_roll_acc", "body_yaw_acc"]
+    assert [r["channel"] for r in pe["table2"]] == chans
+    assert set(pe["table2"][0]) == {"channel", "paper_full", "paper_hier", "ours_hinf", "ours_hierarchical",
+                                    "ours_reduction_pct"}
+    assert pe["table2"][0]["paper_full"] == 0.37 and pe["table2"][0]["paper_hier"] == 0.31
+    seeds = s["seeds"]
+    assert seeds["seeds"] == [1, 2, 3] == pe["seeds"]
+    # seat row re-run: centralized at 40 ms and hierarchical at 12 ms, latency = period, 0.02 s road
+    car = vehicle.preset("wu2014")
+    red = []
+    for seed in seeds["seeds"]:
+        spec = road.RoadSpec(road_class="D", lateral_class="A", speed_kmh=60, duration_s=6.0, seed=seed, sample_s=0.02)
+        h = run_case(Case(car, "hinf", road=spec, control_period_s=0.04, latency_s=0.04))[1]
+        g = run_case(Case(car, "hierarchical", road=spec, control_period_s=0.012, latency_s=0.012))[1]
+        assert h["closed_loop_spectral_radius"] < 1 and g["closed_loop_spectral_radius"] < 1
+        red.append(100 * (1 - g["std"]["seat_z_acc"] / h["std"]["seat_z_acc"]))
+    m, lo, hi = interval(red)
+    row = seeds["table2"][0]
+    assert row["ours_reduction_pct_mean"] == pytest.approx(m, rel=1e-6)
+    assert row["ours_reduction_pct_ci95"] == [pytest.approx(lo, rel=1e-6), pytest.approx(hi, rel=1e-6)]
+    # a verdict per channel, "agrees" only when the paper's value is in the interval or within 5 pp
+    v = {x["id"]: x for x in quick_run["summary"]["verdicts"] if x["id"].startswith("a.experiment.")}
+    assert len(v) == 6
+    for r in seeds["table2"]:
+        lo, hi = r["ours_reduction_pct_ci95"]
+        ok = lo <= r["paper_reduction_pct"] <= hi or abs(r["ours_reduction_pct_mean"] - r["paper_reduction_pct"]) <= 5.0
+        assert (v[f"a.experiment.{r['channel']}"]["status"] == "agrees") == ok
+
+
+def test_student_t_interval_closed_form():
+    """Mean +- t_(0.975, n-1) s / sqrt(n); t_(0.975, 2) = 4.302653 (tables)."""
+    from chassiskit.study.paper_a_experiment import interval
+
+    m, lo, hi = interval([1.0, 2.0, 3.0])
+    assert m == 2.0 and hi - m == pytest.approx(4.302653 * 1.0 / np.sqrt(3), rel=1e-6) and m - lo == pytest.approx(hi - m)

@@ -26,7 +26,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import InputError
-from . import paper_a_hierarchical
+from . import paper_a_experiment, paper_a_hierarchical
 from .design_cache import GAMMA_RTOL
 
 #: Our variant of the hierarchical scheme (not the paper's): H-infinity on the four vertical
@@ -54,6 +54,7 @@ STEPS = ("centralized H-infinity design: reuse it, or start synthesizing it in t
          "paper A: passive", "paper A: hierarchical (H-infinity in all 8 local controllers)",
          "paper A: centralized H-infinity", "paper A: hierarchical with lateral skyhook",
          "paper A: stability over yaw inertia, ablation against the paper-literal scheme, cycle times", "paper A: modes, frequency responses, road PSD",
+         "paper A: the paper's experiment (periods 40 / 12 ms, road every 0.02 s, designs per period, seeds)",
          "figures", "report")
 
 
@@ -80,11 +81,14 @@ class Settings:
     dt_s: float = 0.001
     seed: int = 1
     n_boot: int = 400
+    #: Seeds of paper A's experiment as the paper ran it (:mod:`.paper_a_experiment`).
+    seeds: tuple = (1, 2, 3, 4, 5)
 
     @classmethod
     def for_mode(cls, quick: bool) -> "Settings":
-        """The full run (20 s road, 400 bootstraps) or the quick one (6 s, 100)."""
-        return cls(quick=True, duration_s=6.0, n_boot=100) if quick else cls()
+        """The full run (20 s road, 400 bootstraps, 5 seeds) or the quick one (6 s, 100, 3 seeds:
+        wide intervals)."""
+        return cls(quick=True, duration_s=6.0, n_boot=100, seeds=(1, 2, 3)) if quick else cls()
 
 
 # ---------------------------------------------------------------------------------------------
@@ -240,9 +244,11 @@ def run_paper_a(s: Settings, step=lambda i: None) -> dict:
     w = _road.generate(spec, car.wheelbase)
     results = {"passive": cmp["results"]["passive"], "hinf": cmp["results"]["hinf"],
                "hierarchical": cmp["results"]["hierarchical"], "hierarchical_variant": var["results"]["hierarchical"]}
+    step(8)
+    experiment = paper_a_experiment.run(car, spec, s.seeds)
     model = fullcar.state_space(car)
     channels = [r["channel"] for r in cmp["table2"]]
-    return {"car": car, "spec": spec, "compare": cmp, "variant": {"body": var["schemes"]["hierarchical"]},
+    return {"car": car, "spec": spec, "compare": cmp, "experiment": experiment, "variant": {"body": var["schemes"]["hierarchical"]},
             "results": results, "diagnosis": diag, "modes": fullcar.modes(car),
             "frf": _frequency_responses(car, spec, results, w), "road": _road_psd(car, spec, w),
             "stationary": stationary_std(model, spec, car.wheelbase, outputs=channels),
@@ -299,6 +305,7 @@ def paper_a_verdicts(a: dict) -> list[dict]:
     out.append(claim("ours_variant_reduction_pct", "Ours with lateral skyhook (vertical H-inf)",
                      rho_v, "a.reduction.variant"))
     out.extend(paper_a_hierarchical.verdicts(a, _verdict, _pct))
+    out.extend(paper_a_experiment.verdicts(a["experiment"], _verdict, REDUCTION_TOL_PP))
 
     # Fig. 5: the ratio hierarchical / centralized of one control cycle is the comparable quantity.
     ns_h, ns_c = hier["control_cycle_ns"], bodies["hinf"]["control_cycle_ns"]
@@ -593,6 +600,7 @@ def summary(a: dict, b: dict, verdicts: list, fixed_axis: dict, s: Settings, tim
         "chassiskit_version": __version__,
         "generated_utc": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "settings": {"quick": s.quick, "duration_s": s.duration_s, "dt_s": s.dt_s, "seed": s.seed, "n_boot": s.n_boot,
+                     "seeds": list(s.seeds),
                      "vehicle": "wu2014", "road": cmp["road"], "variant_strategy": VARIANT_STRATEGY,
                      "match_tol_pct": MATCH_TOL_PCT, "reduction_tol_pp": REDUCTION_TOL_PP, "paper_b_tol": PAPER_B_TOL},
         "paper_a": {"table2": rows, "control_cycle_ns": cyc, "paper_cycle_ms": cmp["paper_cycle_ms"],
@@ -603,7 +611,7 @@ def summary(a: dict, b: dict, verdicts: list, fixed_axis: dict, s: Settings, tim
                     "ablation": diag["ablation"],
                     "modes": [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
                                "dominant_dof": m.dominant_dof, "energy_share": m.energy_share} for m in a["modes"]],
-                    "road": road},
+                    "road": road, **paper_a_experiment.summary(a["experiment"])},
         "paper_b": {"table2": [{k: r[k] for k in ("parameter", "symbol", "design", "paper", "synth_truth", "ours_axis",
                                                   "ours_paper_method")} for r in bd["table2"]],
                     "table2_noisy": {"truth": b["noisy_table2"]["truth"], "covered": b["noisy_table2"]["covered"],
@@ -704,10 +712,10 @@ def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool =
         va = paper_a_verdicts(a)
         vb, fixed = paper_b_verdicts(b)
         verdicts = va + vb
-        step(8)
+        step(9)
         fig_dir = tmp / "figures"
         figs = _figures(a, b, fig_dir)
-        step(9)
+        step(10)
         cache_stats = None if cache is None else {**cache.stats.to_dict(), "directory": str(cache.directory),
                                                   "notes": list(cache.notes)}
         now = time.perf_counter()
@@ -843,6 +851,20 @@ def _page(a: dict, b: dict, summ: dict, figs: dict):
              "ignores and a well-posed upper level (chassiskit.ride.control.hierarchical); the scheme exactly as the "
              "paper prints it is the ablation's last row."),
     ], "a-table2"))
+    exp = a["experiment"]
+    sections.append(Section("Paper A's experiment, as run by the paper", [
+        Para(f"Paper A's Table 2 comes from its Sec. 4 item 6: the road sampled every {exp['road_sample_s']:g} s and "
+             f"interpolated, each scheme's control period equal to its compute time per cycle (39.52 ms centralized, "
+             f"11.63 ms hierarchical; here {exp['control_period_s']['hinf'] * 1e3:g} and "
+             f"{exp['control_period_s']['hierarchical'] * 1e3:g} ms), with the command ready when the computation "
+             "ends (latency = period). Both schemes use designs made for their period and latency "
+             "(chassiskit.ride.control.sampled), verified in discrete time; the 1 ms designs Tustin-discretised at "
+             "these periods are unstable. The equal-period table above separates the architecture from the sample "
+             "rate: there both schemes run every 1 ms." + (" Quick mode runs 3 seeds on 6 s roads: its intervals are "
+                                                            "wide." if summ["settings"]["quick"] else "")),
+        *paper_a_experiment.tables(exp, Table),
+        *_verdict_blocks(V, "a.experiment."),
+    ], "a-experiment"))
 
     law_h, law_c = a["results"]["hierarchical"].info["law"], a["results"]["hinf"].info["law"]
     law_v = bodies["hierarchical_variant"]
