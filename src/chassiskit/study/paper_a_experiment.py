@@ -30,7 +30,6 @@ from .compare import PAPER_CYCLE_MS, PAPER_TABLE2
 
 #: The road's sample interval in paper A Sec. 4 item 6 [s].
 ROAD_SAMPLE_S = 0.02
-CHANNELS = tuple(r[0] for r in PAPER_TABLE2)
 
 
 def paper_periods(dt_s: float) -> dict:
@@ -56,6 +55,7 @@ def run(car, spec, seeds, latencies=("zero", "period")) -> dict:
     Returns ``{"control_period_s", "road_sample_s", "seeds", "runs": {latency: {seed: {scheme: body}}}}``
     (bodies as ``ride simulate --json``).
     """
+    from ..ride import road as _road
     from .case import Case, run_case
 
     periods = paper_periods(spec.dt_s)
@@ -64,8 +64,6 @@ def run(car, spec, seeds, latencies=("zero", "period")) -> dict:
         runs[lat] = {}
         for seed in seeds:
             sp = replace(spec, seed=int(seed), sample_s=ROAD_SAMPLE_S)
-            from ..ride import road as _road
-
             w = _road.generate(sp, car.wheelbase)
             bodies = {"passive": run_case(Case(car, "passive", wheel_input=w))[1]}
             for name in ("hinf", "hierarchical"):

@@ -82,6 +82,11 @@ def quarter_car_plant(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_ac
     return qcd.plant(qc, local_design, body_acc_weight)
 
 
+def _design_label(qc: QuarterCar, local_design: str) -> str:
+    where = f"corner {qc.corner} " if qc.corner else ""
+    return f"quarter car {where}{'vertical' if qc.direction == 'z' else 'lateral'} ({local_design})"
+
+
 @functools.lru_cache(maxsize=64)
 def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_acc_weight"],
                              local_design: str = "robust"):
@@ -93,9 +98,7 @@ def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["
     """
     t0 = time.perf_counter()
     G = quarter_car_plant(qc, body_acc_weight, local_design)
-    where = f"corner {qc.corner} " if qc.corner else ""
-    name = f"quarter car {where}{'vertical' if qc.direction == 'z' else 'lateral'} ({local_design})"
-    n_meas = len(qcd.measurement_kinds(local_design, qc.direction))
+    name, n_meas = _design_label(qc, local_design), len(qcd.measurement_kinds(local_design, qc.direction))
     d = synthesize_hinf(G, n_meas, 1, name=name, gamma_tol=1e-3, stable_controller=True)
     if local_design == "robust":  # the lowest order that stays verified: a cheaper cycle, the same design
         d = qcd.reduced(d, G, qc, local_design)
@@ -114,9 +117,7 @@ def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s:
 
     t0 = time.perf_counter()
     G = quarter_car_plant(qc, body_acc_weight, local_design)
-    where = f"corner {qc.corner} " if qc.corner else ""
-    name = f"quarter car {where}{'vertical' if qc.direction == 'z' else 'lateral'} ({local_design})"
-    n_meas = len(qcd.measurement_kinds(local_design, qc.direction))
+    name, n_meas = _design_label(qc, local_design), len(qcd.measurement_kinds(local_design, qc.direction))
     accept = None
     if local_design == "robust":
         accept = lambda K: qcd.robust_margin(K, qc, local_design, latency_s=latency_s, mass_range_kg=mass_range_kg) < 0
