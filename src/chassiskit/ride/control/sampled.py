@@ -19,9 +19,11 @@ is unstable from a 5 ms period and the centralized one at 40 ms (paper A's contr
    an approximation). Its ``D22`` (the plant's gain at ``z = -1``) is not 0; SLICOT SB10FD
    takes it as it is (measured: with ``D22`` zeroed and the controller loop-shifted back, the
    stable-controller requirement no longer held for the shifted controller, lateral, 12 ms).
-3. The continuous design is :func:`chassiskit.ride.control.hinf.synthesize_hinf` (verified there,
-   in the w-plane, on the plant with its ``D22``; controller stable), cut by :func:`chassiskit.ride.control.hinf.reduce_verified`, and mapped back
-   by Tustin at ``T = period_s`` (the exact inverse of 2).
+3. :func:`balanced` rescales the w-plane plant's states (SLICOT TB01ID); the continuous design
+   is :func:`chassiskit.ride.control.hinf.synthesize_hinf` (verified there, in the w-plane, on the
+   plant with its ``D22``; controller stable), cut by
+   :func:`chassiskit.ride.control.hinf.reduce_verified`, and mapped back by Tustin at
+   ``T = period_s`` (the exact inverse of 2).
 4. :func:`verify_discrete` then checks the result in discrete time, independently of the
    mapping: the closed loop of the discrete plant and the discrete controller has spectral
    radius < 1, and its discrete H-infinity norm, measured by SLICOT AB13DD through
@@ -129,6 +131,24 @@ def w_plane(sys: control.StateSpace) -> control.StateSpace:
     return control.ss(a * (A - I) @ M, s * M @ B, s * C @ M, D - C @ M @ B)
 
 
+def balanced(sys: control.StateSpace) -> control.StateSpace:
+    """``sys`` in diagonally scaled state coordinates (SLICOT TB01ID, ``job='A'``): the same
+    input-output map, better conditioned for the Riccati solvers.
+
+    The sampled plants mix states of very different sizes (positions [m], velocities, the
+    delayed commands [N]); unscaled, SB10FD failed at every gamma on the centralized w-plane
+    plant at 1 ms / 1 ms and 10 ms / 10 ms (X- or Y-Riccati not solved, or an unstable closed
+    loop from a "successful" call), and scaled it gives a verified design at each (norm 28.39).
+    """
+    import slycot
+
+    A, B, C = (np.array(M, float, order="F") for M in (sys.A, sys.B, sys.C))
+    if A.size == 0:
+        return sys
+    _, A, B, C, _ = slycot.tb01id(A.shape[0], B.shape[1], C.shape[0], 0.0, A, B, C, job="A")
+    return control.ss(A, B, C, np.asarray(sys.D, float))
+
+
 def closed_loop_discrete(plant: control.StateSpace, K: control.StateSpace, n_meas: int, n_con: int) -> control.StateSpace:
     """Lower LFT ``w -> z`` of a discrete plant closed by a discrete ``u = K y`` (same period)."""
     from .hinf import closed_loop
@@ -214,7 +234,7 @@ def design(plant: control.StateSpace, n_meas: int, n_con: int, period_s: float, 
     from .hinf import reduce_verified, synthesize_hinf
 
     Gd = zoh_plant(plant, period_s, n_con, latency_s)
-    Gw = w_plane(Gd)
+    Gw = balanced(w_plane(Gd))
     back = lambda K: control.sample_system(K, period_s, method="bilinear")
     label = f"{name} (sampled {period_s * 1e3:g} ms, latency {latency_s * 1e3:g} ms)"
     d = synthesize_hinf(Gw, n_meas, n_con, name=label, gamma_tol=gamma_tol, stable_controller=True,
