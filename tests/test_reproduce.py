@@ -236,15 +236,57 @@ def test_design_cache_reverifies_and_rejects(quick_run, car):
     assert tmp.load(key, plant) is None
 
 
+def test_sampled_design_cache_reverifies_in_discrete_time_and_rejects(tmp_path, car):
+    """A design for a control period comes back from the cache with the same controller and
+    discrete-time norm (re-measured by AB13DD on the zero-order-hold plant); a stored norm 1 %
+    off, or a controller that misses the body-mass range it was made for, is rejected and deleted."""
+    from chassiskit.ride.control import hierarchical, quarter_car_designs as qcd
+    from chassiskit.ride.quartercar import split
+
+    lat_qc = hierarchical.design_quarter_car(split(car)[1][0], "robust")
+    args = (lat_qc, 0.012, 0.012, hierarchical.DEFAULTS["body_acc_weight"], "robust", qcd.sampled_mass_range(car, "y"))
+    cache = dc.DesignCache(tmp_path)
+    with dc.installed(cache):
+        d1, s1 = hierarchical.quarter_car_sampled_design_timed(*args)
+    assert cache.stats.misses == 1 and len(list(tmp_path.glob("*.npz"))) == 1
+    fresh = dc.DesignCache(tmp_path)
+    with dc.installed(fresh):
+        d2, s2 = hierarchical.quarter_car_sampled_design_timed(*args)
+    assert fresh.stats.hits == 1 and fresh.stats.misses == 0 and s2 == pytest.approx(s1)
+    np.testing.assert_array_equal(np.asarray(d2.controller.A), np.asarray(d1.controller.A))
+    assert d2.controller.dt == pytest.approx(0.012)
+    assert d2.check.norm == pytest.approx(d1.check.norm, rel=dc.GAMMA_RTOL)
+    assert d2.check.spectral_radius == pytest.approx(d1.check.spectral_radius, rel=1e-9)
+    (p,) = tmp_path.glob("*.npz")
+    with np.load(p) as z:
+        good = {k: np.array(z[k]) for k in z.files}
+    plant = hierarchical.quarter_car_plant(lat_qc, args[3], "robust")
+    key = p.stem
+    meta = json.loads(str(good["meta"]))
+    meta["norm"] *= 1.01
+    np.savez(p, **{**good, "meta": np.array(json.dumps(meta))})
+    assert fresh.load_sampled(key, plant, 2, 1, 0.012, 0.012) is None and not p.exists()
+    # the same controller checked against a wider body-mass range than it was made for (15 kg: below
+    # the 43 kg yaw mode, where no design for 12 ms is stable, see quarter_car_designs)
+    np.savez(p, **good)
+    too_wide = lambda K: qcd.robust_margin(K, lat_qc, "robust", latency_s=0.012, mass_range_kg=(15.0, 5000.0)) < 0
+    assert fresh.load_sampled(key, plant, 2, 1, 0.012, 0.012, too_wide) is None and not p.exists()
+
+
 def test_installed_restores_the_design_functions(tmp_path):
     from chassiskit.ride.control import centralized, hierarchical
 
-    before = (centralized.design_timed, hierarchical.quarter_car_design_timed)
+    names = ("design_timed", "sampled_design_timed")
+    before = [getattr(centralized, n) for n in names] + [hierarchical.quarter_car_design_timed,
+                                                         hierarchical.quarter_car_sampled_design_timed]
     with pytest.raises(RuntimeError):
         with dc.installed(dc.DesignCache(tmp_path)):
             assert centralized.design_timed is not before[0]
+            assert hierarchical.quarter_car_sampled_design_timed is not before[3]
             raise RuntimeError("boom")
-    assert (centralized.design_timed, hierarchical.quarter_car_design_timed) == before
+    after = [getattr(centralized, n) for n in names] + [hierarchical.quarter_car_design_timed,
+                                                        hierarchical.quarter_car_sampled_design_timed]
+    assert after == before
 
 
 def test_failure_leaves_nothing(tmp_path, monkeypatch):

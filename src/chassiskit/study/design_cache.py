@@ -50,7 +50,8 @@ FORMAT = 1
 _SOURCE_MODULES = ("chassiskit.vehicle", "chassiskit.ride.fullcar", "chassiskit.ride.quartercar",
                    "chassiskit.ride.control.design_models", "chassiskit.ride.control.hinf",
                    "chassiskit.ride.control.norms", "chassiskit.ride.control.centralized",
-                   "chassiskit.ride.control.hierarchical", "chassiskit.ride.control.quarter_car_designs")
+                   "chassiskit.ride.control.hierarchical", "chassiskit.ride.control.quarter_car_designs",
+                   "chassiskit.ride.control.sampled", "chassiskit.ride.discretize")
 
 
 def default_dir() -> Path:
@@ -169,17 +170,9 @@ class DesignCache:
                 "gamma_reported_actual": float(design.gamma_reported_actual),
                 "lower_gamma": float(design.lower_gamma), "source": design.source, "plant_name": design.plant_name,
                 "synthesis_s": float(synthesis_s), "trials": len(design.trials), "format": FORMAT}
-        try:
-            self.directory.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(prefix=f".{key}.", suffix=".npz", dir=self.directory)
-            with os.fdopen(fd, "wb") as fh:
-                np.savez(fh, A=np.asarray(K.A, float), B=np.asarray(K.B, float), C=np.asarray(K.C, float),
-                         D=np.asarray(K.D, float), rcond=np.asarray(design.rcond, float),
-                         meta=np.array(json.dumps(meta, allow_nan=True)))
-            os.replace(tmp, self.path(key))
-        except OSError:
-            with contextlib.suppress(Exception):
-                os.unlink(tmp)
+        self._write(key, dict(A=np.asarray(K.A, float), B=np.asarray(K.B, float), C=np.asarray(K.C, float),
+                              D=np.asarray(K.D, float), rcond=np.asarray(design.rcond, float),
+                              meta=np.array(json.dumps(meta, allow_nan=True))))
 
     def load(self, key: str, plant):
         """The design stored under ``key``, re-verified against ``plant``: ``(HinfDesign, synthesis
@@ -203,6 +196,79 @@ class DesignCache:
             return None
         self.stats.hits += 1
         return out, float(meta["synthesis_s"])
+
+    def store_sampled(self, key: str, design, synthesis_s: float) -> None:
+        """Write a verified :class:`chassiskit.ride.control.sampled.SampledDesign` atomically (its
+        discrete controller, period, latency and the discrete-time check); errors are ignored."""
+        K = design.controller
+        meta = {"kind": "sampled", "period_s": design.period_s, "latency_s": design.latency_s,
+                "norm": design.check.norm, "spectral_radius": design.check.spectral_radius,
+                "synthesis_s": float(synthesis_s), "format": FORMAT}
+        self._write(key, dict(A=np.asarray(K.A, float), B=np.asarray(K.B, float), C=np.asarray(K.C, float),
+                              D=np.asarray(K.D, float), meta=np.array(json.dumps(meta, allow_nan=True))))
+
+    def _write(self, key: str, arrays: dict) -> None:
+        tmp = None
+        try:
+            self.directory.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(prefix=f".{key}.", suffix=".npz", dir=self.directory)
+            with os.fdopen(fd, "wb") as fh:
+                np.savez(fh, **arrays)
+            os.replace(tmp, self.path(key))
+        except OSError:
+            if tmp is not None:
+                with contextlib.suppress(Exception):
+                    os.unlink(tmp)
+
+    def load_sampled(self, key: str, plant, n_meas: int, n_con: int, period_s: float, latency_s: float, accept=None):
+        """The sampled design under ``key``, re-verified in discrete time against ``plant`` (the
+        continuous generalized plant; :func:`chassiskit.ride.control.sampled.verify_discrete` on its
+        :func:`~chassiskit.ride.control.sampled.zoh_plant`: spectral radius < 1, norm equal to the
+        stored one within :data:`GAMMA_RTOL`, controller stable) and by ``accept(K)`` if given;
+        ``(SampledDesign, seconds)`` or ``None`` (a failing file is deleted)."""
+        p = self.path(key)
+        if not p.is_file():
+            return None
+        t0 = time.perf_counter()
+        try:
+            with np.load(p, allow_pickle=False) as z:
+                A, B, C, D = (np.array(z[k]) for k in ("A", "B", "C", "D"))
+                meta = json.loads(str(z["meta"]))
+            out = self._verify_sampled(plant, A, B, C, D, meta, n_meas, n_con, period_s, latency_s, accept)
+        except Exception:  # unreadable, from another layout, or failing the check: treat as absent
+            out = None
+        self.stats.verify_s += time.perf_counter() - t0
+        if out is None:
+            self.stats.rejected += 1
+            with contextlib.suppress(OSError):
+                p.unlink()
+            return None
+        self.stats.hits += 1
+        return out, float(meta["synthesis_s"])
+
+    @staticmethod
+    def _verify_sampled(plant, A, B, C, D, meta, n_meas, n_con, period_s, latency_s, accept):
+        import control
+
+        from ..ride.control import sampled
+
+        if meta.get("format") != FORMAT or meta.get("kind") != "sampled":
+            return None
+        if abs(meta["period_s"] - period_s) > 1e-12 or abs(meta["latency_s"] - latency_s) > 1e-12:
+            return None
+        if not all(np.all(np.isfinite(M)) for M in (A, B, C, D)):
+            return None
+        if A.size and np.max(np.abs(np.linalg.eigvals(A))) >= 1.0:  # every design is a stable controller
+            return None
+        K = control.ss(A, B, C, D, period_s)
+        if accept is not None and not accept(K):
+            return None
+        g = float(meta["norm"])
+        Gd = sampled.zoh_plant(plant, period_s, n_con, latency_s)
+        check = sampled.verify_discrete(Gd, K, n_meas, n_con, g, rtol=GAMMA_RTOL)  # raises when it fails
+        if abs(check.norm - g) > GAMMA_RTOL * g:
+            return None
+        return sampled.SampledDesign(K, None, float(period_s), float(latency_s), check)
 
     @staticmethod
     def _verify(plant, A, B, C, D, rcond, meta):
@@ -235,9 +301,13 @@ class DesignCache:
                           plant_name=f"{meta['plant_name']} (cached, re-verified)", norm=rep, rcond=rcond)
 
     # -- the wrapped design functions ------------------------------------------------------------
-    def wrap(self, kind: str, synthesize, plant_of):
-        """A replacement for ``synthesize(*args, **kwargs) -> (HinfDesign, seconds)`` that goes
-        through this cache; ``plant_of(*args, **kwargs)`` builds the generalized plant."""
+    def wrap(self, kind: str, synthesize, plant_of, load=None, store=None):
+        """A replacement for ``synthesize(*args, **kwargs) -> (design, seconds)`` that goes through
+        this cache; ``plant_of(*args, **kwargs)`` builds the generalized plant. ``load(key, plant,
+        *args, **kwargs)`` and ``store(key, design, seconds)`` default to the continuous-time
+        :meth:`load` and :meth:`store`."""
+        load = load or (lambda key, plant, *a, **k: self.load(key, plant))
+        store = store or self.store
 
         def cached(*args, **kwargs):
             plant = plant_of(*args, **kwargs)
@@ -251,7 +321,7 @@ class DesignCache:
                     job.result()
                 except Exception as exc:  # the worker failed: synthesize here instead
                     self.notes.append(f"background synthesis failed ({type(exc).__name__}: {exc}); done in-process")
-            out = self.load(key, plant)
+            out = load(key, plant, *args, **kwargs)
             if out is not None and job is not None:
                 self.stats.hits -= 1  # a design made for this run, not a reuse
                 self.stats.background += 1
@@ -260,7 +330,7 @@ class DesignCache:
                 t0 = time.perf_counter()
                 out = synthesize(*args, **kwargs)
                 self.stats.synthesis_s += time.perf_counter() - t0
-                self.store(key, out[0], out[1])
+                store(key, out[0], out[1])
             with self._lock:
                 self._memory[key] = out
             return out
@@ -326,9 +396,54 @@ class Background:
             self.process.join(10)
 
 
+def _bound(fn, args, kwargs) -> dict:
+    import inspect
+
+    b = inspect.signature(fn).bind(*args, **kwargs)
+    b.apply_defaults()
+    out = dict(b.arguments)
+    out.update(out.pop("options", {}))
+    return out
+
+
+def _sampled_wrappers(cache: DesignCache, centralized, hierarchical) -> tuple:
+    """The cache-routed ``centralized.sampled_design_timed`` and
+    ``hierarchical.quarter_car_sampled_design_timed``: loaded designs re-verified in discrete
+    time (:meth:`DesignCache.load_sampled`), quarter cars also on their body-mass range."""
+    from ..ride.control import quarter_car_designs as qcd
+
+    c_fn, q_fn = centralized.sampled_design_timed, hierarchical.quarter_car_sampled_design_timed
+
+    def c_plant(car, period_s, latency_s=0.0, **options):
+        return centralized.centralized_plant(car, **options)
+
+    def c_load(key, plant, *args, **kwargs):
+        a = _bound(c_fn, args, kwargs)
+        n_meas = len(centralized.measurements(a.get("measure_travel", centralized.DEFAULTS["measure_travel"]))[0])
+        return cache.load_sampled(key, plant, n_meas, 8, a["period_s"], a["latency_s"])
+
+    def q_plant(*args, **kwargs):
+        a = _bound(q_fn, args, kwargs)
+        return hierarchical.quarter_car_plant(a["qc"], a["body_acc_weight"], a["local_design"])
+
+    def q_load(key, plant, *args, **kwargs):
+        a = _bound(q_fn, args, kwargs)
+        qc, ld = a["qc"], a["local_design"]
+        accept = None
+        if ld == "robust":
+            accept = lambda K: qcd.robust_margin(K, qc, ld, latency_s=a["latency_s"],
+                                                 mass_range_kg=a["mass_range_kg"]) < 0
+        return cache.load_sampled(key, plant, len(qcd.measurement_kinds(ld, qc.direction)), 1, a["period_s"],
+                                  a["latency_s"], accept)
+
+    return (cache.wrap("centralized_sampled", c_fn, c_plant, c_load, cache.store_sampled),
+            cache.wrap("quarter_car_sampled", q_fn, q_plant, q_load, cache.store_sampled))
+
+
 @contextlib.contextmanager
 def installed(cache: DesignCache | None):
-    """Route the centralized and quarter-car H-infinity designs through ``cache`` inside the block.
+    """Route the centralized and quarter-car H-infinity designs (continuous, and made for a
+    control period) through ``cache`` inside the block.
 
     ``None`` does nothing (designs come from the control modules' own in-process caches).
     """
@@ -337,13 +452,17 @@ def installed(cache: DesignCache | None):
         return
     from ..ride.control import centralized, hierarchical
 
-    saved = (centralized.design_timed, hierarchical.quarter_car_design_timed)
+    saved = (centralized.design_timed, hierarchical.quarter_car_design_timed,
+             centralized.sampled_design_timed, hierarchical.quarter_car_sampled_design_timed)
+    c_s, q_s = _sampled_wrappers(cache, centralized, hierarchical)
     centralized.design_timed = cache.wrap("centralized", saved[0], centralized.centralized_plant)
     hierarchical.quarter_car_design_timed = cache.wrap("quarter_car", saved[1], hierarchical.quarter_car_plant)
+    centralized.sampled_design_timed, hierarchical.quarter_car_sampled_design_timed = c_s, q_s
     try:
         yield cache
     finally:
-        centralized.design_timed, hierarchical.quarter_car_design_timed = saved
+        (centralized.design_timed, hierarchical.quarter_car_design_timed,
+         centralized.sampled_design_timed, hierarchical.quarter_car_sampled_design_timed) = saved
 
 
 def synthesize_centralized(car_dict: dict, options: dict, directory: str) -> dict:
