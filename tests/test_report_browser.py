@@ -247,7 +247,7 @@ def test_every_image_loads(loaded):
           "i => i.naturalWidth)), ok: document.body.getAttribute('data-images-ok'), "
           "errors: document.body.getAttribute('data-errors'), sections: document.querySelectorAll('section').length})")
     r = json.loads(loaded.call("Runtime.evaluate", expression=js, returnByValue=True)["result"]["value"])
-    assert r["n"] == 17 and r["bad"] == 0 and r["minw"] >= 400
+    assert r["n"] == 19 and r["bad"] == 0 and r["minw"] >= 400
     assert r["ok"] == "true" and r["errors"] == "0"  # the page's own check agrees
     assert r["sections"] >= 13
 

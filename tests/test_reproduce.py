@@ -24,7 +24,7 @@ from chassiskit.study.compare import PAPER_CYCLE_MS, PAPER_TABLE2
 
 FIGURES = {"a_fig05_cycle_time.png", "a_fig06_seat_z_acc.png", "a_fig07_body_z_acc.png", "a_fig08_body_y_acc.png",
            "a_fig09_body_pitch_acc.png", "a_fig10_body_roll_acc.png", "a_fig11_body_yaw_acc.png", "a_road_psd.png",
-           "a_road_to_seat.png", "a_table2_reductions.png", "b_fig04_07_sweep.png", "b_moving_axis.png",
+           "a_road_to_seat.png", "a_table2_reductions.png", "a_period_study.png", "a_pareto.png", "b_fig04_07_sweep.png", "b_moving_axis.png",
            "b_rig_intervals.png", "b_rig_sweep.png", "b_table2_errors.png", "b_table2_noisy_intervals.png",
            "b_table2_noisy_sweep.png"}
 
@@ -208,11 +208,11 @@ def test_design_cache_reverifies_and_rejects(quick_run, car):
     qc = hierarchical.design_quarter_car(split(car)[0][0], "robust")  # the one vertical design
     w = hierarchical.DEFAULTS["body_acc_weight"]
     plant = hierarchical.quarter_car_plant(qc, w, "robust")
-    key = cache.key("quarter_car", (qc, w, "robust"), {}, plant)
+    key = cache.key("quarter_car", (qc, w, "robust", 1.0), {}, plant)
     assert cache.has(key)  # stored by the quick run
     d, seconds = cache.load(key, plant)
     assert seconds > 0
-    fresh = hierarchical.quarter_car_design_timed.__wrapped__(qc, w, "robust")[0]  # the uncached synthesis
+    fresh = hierarchical.quarter_car_design_timed.__wrapped__(qc, w, "robust", 1.0)[0]  # the uncached synthesis
     assert d.gamma_verified == pytest.approx(fresh.gamma_verified, rel=dc.GAMMA_RTOL)
     assert np.max(np.linalg.eigvals(np.asarray(d.closed_loop.A)).real) < 0
     # A tampered file (gamma changed by 1 %) is rejected and deleted.
@@ -327,7 +327,7 @@ def test_failure_stops_the_background_synthesis(tmp_path, monkeypatch):
     with pytest.raises(RuntimeError):
         R.reproduce(tmp_path / "out", quick=True, cache_dir=tmp_path / "designs")  # cold cache: a worker starts
     assert time.perf_counter() - t0 < 30.0  # it did not wait for the synthesis
-    assert len(started) == 1  # the centralized design
+    assert len(started) == 2  # the centralized design, and the studies' centralized designs
     for job in started:
         assert not job.process.is_alive() and job.process.exitcode != 0  # terminated
     assert not (tmp_path / "out").exists()
@@ -372,6 +372,69 @@ def test_summary_paper_experiment_contract(quick_run):
         lo, hi = r["ours_reduction_pct_ci95"]
         ok = lo <= r["paper_reduction_pct"] <= hi or abs(r["ours_reduction_pct_mean"] - r["paper_reduction_pct"]) <= 5.0
         assert (v[f"a.experiment.{r['channel']}"]["status"] == "agrees") == ok
+
+
+def test_summary_period_study_contract_and_a_row_equals_ride_simulate(quick_run, tmp_path):
+    """paper_a.period_study (issue contract): both schemes at 1, 2, 5, 10, 12, 20, 40 ms, latency 0
+    and = period; every design present is stable; a row equals `ride simulate` with the same flags
+    (relative 1e-6)."""
+    rows = quick_run["summary"]["paper_a"]["period_study"]
+    keys = {"scheme", "control_period_s", "latency_s", "std", "seat_z_aw", "susp_travel_rms_m", "tire_defl_rms_m",
+            "force_saturated_frac", "closed_loop_spectral_radius"}
+    assert all(keys <= set(r) for r in rows)
+    grid = sorted({round(r["control_period_s"] * 1e3, 6) for r in rows})
+    assert grid == [1, 2, 5, 10, 12, 20, 40]
+    assert len(rows) == 2 * 7 * 2
+    for r in rows:
+        assert r["latency_s"] in (0.0, r["control_period_s"])
+        if r["std"] is not None:
+            assert r["closed_loop_spectral_radius"] < 1.0
+    # the centralized scheme has a design at every period and latency
+    assert all(r["std"] is not None for r in rows if r["scheme"] == "hinf")
+    row = next(r for r in rows if r["scheme"] == "hierarchical" and r["control_period_s"] == pytest.approx(0.005)
+               and r["latency_s"] > 0)
+    out = tmp_path / "row.json"
+    assert main(["ride", "simulate", "--controller", "hierarchical", "--road-class", "D", "--lateral-class", "A",
+                 "--speed-kmh", "60", "--duration-s", "6", "--seed", "1", "--control-period-s", "0.005",
+                 "--latency-s", "0.005", "--json-out", str(out)]) == 0
+    body = json.loads(out.read_text())
+    for ch, v in row["std"].items():
+        assert body["std"][ch] == pytest.approx(v, rel=1e-6)
+    assert body["iso2631"]["seat_z_aw"] == pytest.approx(row["seat_z_aw"], rel=1e-6)
+    travel = math.sqrt(sum(body["rms"][f"susp_travel_{i}"] ** 2 for i in range(1, 5)) / 4)
+    assert travel == pytest.approx(row["susp_travel_rms_m"], rel=1e-6)
+    assert body["closed_loop_spectral_radius"] == pytest.approx(row["closed_loop_spectral_radius"], rel=1e-9)
+
+
+def test_summary_pareto_contract_and_default_designs(quick_run):
+    """paper_a.pareto (issue contract): at least 6 weights per scheme; the weight-1 designs are the
+    default ones, so their seat a_w equals the equal-period table's (computed on another path)."""
+    s = quick_run["summary"]["paper_a"]
+    rows = s["pareto"]
+    assert all({"scheme", "weight", "seat_z_aw", "susp_travel_rms_m", "tire_defl_rms_m", "force_saturated_frac"}
+               <= set(r) for r in rows)
+    for scheme in ("hinf", "hierarchical"):
+        mine = [r for r in rows if r["scheme"] == scheme]
+        assert len({r["weight"] for r in mine}) >= 6
+        default = next(r for r in mine if r["weight"] == 1.0)
+        assert default["seat_z_aw"] == pytest.approx(s["schemes"][scheme]["iso2631"]["seat_z_aw"], rel=1e-9)
+        # a larger comfort weight buys comfort: the heaviest weight rides better than the lightest
+        lo, hi = min(mine, key=lambda r: r["weight"]), max(mine, key=lambda r: r["weight"])
+        assert hi["seat_z_aw"] < lo["seat_z_aw"]
+    ids = {v["id"] for v in quick_run["summary"]["verdicts"]}
+    assert {"a.pareto.susp_travel_rms_m", "a.pareto.tire_defl_rms_m", "a.period.stable"} <= ids
+
+
+def test_period_effects_split_is_multiplicative():
+    """effects(): (1 - total) = (1 - sample rate)(1 - architecture), from hand-made rows."""
+    from chassiskit.study import paper_a_periods as pp
+
+    mk = lambda scheme, P, v: {"scheme": scheme, "control_period_s": P, "latency_s": P, "std": {"seat_z_acc": v}}
+    rows = [mk("hinf", 0.04, 0.5), mk("hinf", 0.012, 0.4), mk("hierarchical", 0.012, 0.3)]
+    e = pp.effects(rows, {"hinf": 0.04, "hierarchical": 0.012})
+    assert e["sample_rate_pct"] == pytest.approx(20.0) and e["architecture_pct"] == pytest.approx(25.0)
+    assert e["total_pct"] == pytest.approx(40.0)
+    assert pp.effects(rows[:2], {"hinf": 0.04, "hierarchical": 0.012}) is None
 
 
 def test_student_t_interval_closed_form():

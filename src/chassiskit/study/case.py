@@ -50,6 +50,7 @@ class Case:
     control_period_s: float | None = None
     ecu_slowdown: float | None = None
     kernel: str = "numba"
+    time_cycle: bool = True
 
     def wheel_inputs(self) -> _road.WheelInput:
         if self.wheel_input is not None:
@@ -74,7 +75,7 @@ def _law_for(case: Case, model, dt: float):
     build_s = time.perf_counter() - t0
     if law is None:
         return None, None, build_s
-    cycle = control_cycle_ns(law, model, case.force_limit)
+    cycle = control_cycle_ns(law, model, case.force_limit) if (case.time_cycle or case.ecu_slowdown is not None) else None
     if case.ecu_slowdown is not None:
         if not (math.isfinite(case.ecu_slowdown) and case.ecu_slowdown > 0):
             raise InputError(f"must be > 0, got {case.ecu_slowdown}", where="--ecu-slowdown")
@@ -108,7 +109,7 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
     if law is not None:
         from ..ride.control.laws import multiply_adds, plant_step_ns, spectral_radius
 
-        body["plant_step_ns"] = plant_step_ns(law, model)
+        body["plant_step_ns"] = plant_step_ns(law, model) if case.time_cycle else None
         body["multiply_adds"] = multiply_adds(law)
         body["closed_loop_spectral_radius"] = spectral_radius(law, model, case.latency_s)
         if "gamma" in law.info:

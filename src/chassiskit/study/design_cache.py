@@ -177,16 +177,21 @@ class DesignCache:
     def load(self, key: str, plant):
         """The design stored under ``key``, re-verified against ``plant``: ``(HinfDesign, synthesis
         seconds)``, or ``None`` when there is no file or it fails (a failing file is deleted)."""
+        return self._load(key, lambda z, meta: self._verify(plant, *(np.array(z[k]) for k in ("A", "B", "C", "D", "rcond")),
+                                                            meta))
+
+    def _load(self, key: str, verify):
+        """``(verify(npz, meta), synthesis seconds)`` for the file of ``key``, or ``None`` when there
+        is none or it fails (then deleted); ``verify`` returns the design or ``None``."""
         p = self.path(key)
         if not p.is_file():
             return None
         t0 = time.perf_counter()
         try:
             with np.load(p, allow_pickle=False) as z:
-                A, B, C, D, rcond = (np.array(z[k]) for k in ("A", "B", "C", "D", "rcond"))
                 meta = json.loads(str(z["meta"]))
-            out = self._verify(plant, A, B, C, D, rcond, meta)
-        except Exception:  # unreadable, truncated, or from another layout: treat as absent
+                out = verify(z, meta)
+        except Exception:  # unreadable, truncated, from another layout, or failing a check: treat as absent
             out = None
         self.stats.verify_s += time.perf_counter() - t0
         if out is None:
@@ -226,25 +231,8 @@ class DesignCache:
         :func:`~chassiskit.ride.control.sampled.zoh_plant`: spectral radius < 1, norm equal to the
         stored one within :data:`GAMMA_RTOL`, controller stable) and by ``accept(K)`` if given;
         ``(SampledDesign, seconds)`` or ``None`` (a failing file is deleted)."""
-        p = self.path(key)
-        if not p.is_file():
-            return None
-        t0 = time.perf_counter()
-        try:
-            with np.load(p, allow_pickle=False) as z:
-                A, B, C, D = (np.array(z[k]) for k in ("A", "B", "C", "D"))
-                meta = json.loads(str(z["meta"]))
-            out = self._verify_sampled(plant, A, B, C, D, meta, n_meas, n_con, period_s, latency_s, accept)
-        except Exception:  # unreadable, from another layout, or failing the check: treat as absent
-            out = None
-        self.stats.verify_s += time.perf_counter() - t0
-        if out is None:
-            self.stats.rejected += 1
-            with contextlib.suppress(OSError):
-                p.unlink()
-            return None
-        self.stats.hits += 1
-        return out, float(meta["synthesis_s"])
+        return self._load(key, lambda z, meta: self._verify_sampled(plant, *(np.array(z[k]) for k in ("A", "B", "C", "D")),
+                                                                    meta, n_meas, n_con, period_s, latency_s, accept))
 
     @staticmethod
     def _verify_sampled(plant, A, B, C, D, meta, n_meas, n_con, period_s, latency_s, accept):
@@ -362,6 +350,17 @@ class DesignCache:
         return [job]
 
 
+    def prefetch_laws(self, car, dt_s: float, cases: list) -> list:
+        """Start building the laws ``cases`` (``[(controller, options)]``, as
+        :func:`chassiskit.study.case.build_law` takes them) in one worker process, so that their
+        designs land in this cache; returns the :class:`Background` jobs started (empty or one).
+        Nothing waits for it by key: call :meth:`Background.result` before the designs are needed
+        (a failed or missing design is then made in-process)."""
+        if not cases:
+            return []
+        return [Background(synthesize_laws, (car.to_dict(), float(dt_s), list(cases), str(self.directory)))]
+
+
 class Background:
     """Designs synthesized into a cache folder by a worker process (spawned, so nothing of the
     parent's state is shared); :meth:`result` waits for it, :meth:`cancel` stops it.
@@ -424,7 +423,7 @@ def _sampled_wrappers(cache: DesignCache, centralized, hierarchical) -> tuple:
 
     def q_plant(*args, **kwargs):
         a = _bound(q_fn, args, kwargs)
-        return hierarchical.quarter_car_plant(a["qc"], a["body_acc_weight"], a["local_design"])
+        return hierarchical.quarter_car_plant(a["qc"], a["body_acc_weight"], a["local_design"], a["comfort_scale"])
 
     def q_load(key, plant, *args, **kwargs):
         a = _bound(q_fn, args, kwargs)
@@ -477,3 +476,24 @@ def synthesize_centralized(car_dict: dict, options: dict, directory: str) -> dic
         centralized.design_timed(from_mapping(car_dict), **options)
     return cache.stats.to_dict()
 
+
+
+def synthesize_laws(car_dict: dict, dt_s: float, cases: list, directory: str) -> dict:
+    """Build each law of ``cases`` for the vehicle ``car_dict`` with the cache at ``directory``
+    installed (its designs are stored there); a :class:`Background` worker. A case whose design
+    fails is skipped (the main process meets the same error and reports it)."""
+    from ..errors import SynthesisError
+    from ..ride import fullcar
+    from ..vehicle import from_mapping
+    from .case import build_law
+
+    car = from_mapping(car_dict)
+    model = fullcar.state_space(car)
+    cache = DesignCache(directory)
+    with installed(cache):
+        for name, options in cases:
+            try:
+                build_law(name, model, car, dt_s, dict(options))
+            except SynthesisError:
+                pass
+    return cache.stats.to_dict()

@@ -26,7 +26,9 @@ import numpy as np
 
 from .. import __version__
 from ..errors import InputError
-from . import paper_a_experiment, paper_a_hierarchical
+from . import paper_a_experiment, paper_a_hierarchical, paper_a_pareto, paper_a_periods, paper_a_signals
+from .compare import PAPER_TABLE2
+from .paper_a_signals import std_standard_error
 from .design_cache import GAMMA_RTOL
 
 #: Our variant of the hierarchical scheme (not the paper's): H-infinity on the four vertical
@@ -55,6 +57,7 @@ STEPS = ("centralized H-infinity design: reuse it, or start synthesizing it in t
          "paper A: centralized H-infinity", "paper A: hierarchical with lateral skyhook",
          "paper A: stability over yaw inertia, ablation against the paper-literal scheme, cycle times", "paper A: modes, frequency responses, road PSD",
          "paper A: the paper's experiment (periods 40 / 12 ms, road every 0.02 s, designs per period, seeds)",
+         "paper A: period study (1-40 ms, latency 0 and = period) and Pareto fronts (comfort weight swept)",
          "figures", "report")
 
 
@@ -123,91 +126,7 @@ def _road_spec(s: Settings):
                          seed=s.seed)
 
 
-def _frequency_responses(car, spec, results: dict, wheel_input) -> dict:
-    """Analytic passive road-to-seat responses and, per run, ``sqrt(S_seat / S_road)`` from Welch
-    (``S_road`` the mean PSD of the two vertical tracks)."""
-    from scipy.signal import welch
-
-    from ..ride import fullcar
-
-    model = fullcar.state_space(car)
-    f = np.logspace(np.log10(0.3), np.log10(30.0), 300)
-    tau = car.wheelbase / spec.speed_ms
-
-    def gains(freq):
-        # Corners 1, 3 ride the left track, 2, 4 the right, the rear delayed by L / v: per track
-        # G_L = H_1 + H_3 exp(-j w tau), G_R = H_2 + H_4 exp(-j w tau) (vertical inputs).
-        H = model.frequency_response(freq, inputs=["zr_1", "zr_2", "zr_3", "zr_4"], outputs=["seat_z_acc"])[0]
-        d = np.exp(-2j * np.pi * freq * tau)
-        return H, np.abs(H[0] + H[2] * d) ** 2, np.abs(H[1] + H[3] * d) ** 2
-
-    H, gl, gr = gains(f)
-    eff = np.sqrt(0.5 * (gl + gr))  # independent tracks of equal PSD
-    fs = 1.0 / wheel_input.dt
-    n = wheel_input.zr.shape[0]
-    nper = int(min(4096, 2 ** int(np.log2(n // 4))))
-    fe, S_l = welch(wheel_input.zr[:, 0], fs=fs, nperseg=nper)
-    _, S_r = welch(wheel_input.zr[:, 1], fs=fs, nperseg=nper)
-    fe, S_l, S_r = fe[1:], S_l[1:], S_r[1:]
-    S_road = 0.5 * (S_l + S_r)
-    est, S_seat = {}, {}
-    for name, res in results.items():
-        _, S = welch(res.channel("seat_z_acc"), fs=fs, nperseg=nper)
-        S_seat[name] = S[1:]
-        est[name] = np.sqrt(S[1:] / S_road)
-    # Check: the passive run's seat PSD against the exact responses applied to the realised tracks'
-    # PSDs (cross terms of independent tracks average out), median ratio over the ride band.
-    _, gle, gre = gains(fe)
-    band = (fe >= 1.0) & (fe <= 8.0)
-    ratio = np.sqrt(S_seat["passive"][band] / (gle[band] * S_l[band] + gre[band] * S_r[band]))
-    analytic = {f"road z_r{i + 1} -> seat": np.abs(H[i]) for i in range(4)}
-    return {"f_hz": f, "analytic": analytic, "effective_passive": eff, "f_est_hz": fe, "estimated": est,
-            "passive_estimate_over_exact_median": float(np.median(ratio)), "nperseg": nper}
-
-
-def std_standard_error(y: np.ndarray, dt: float, nperseg: int) -> float:
-    """Relative standard error of the std of a stationary Gaussian record ``y`` [-].
-
-    ``Var(s^2) ~ (1/T) int G(f)^2 df`` for a record of length ``T`` with one-sided PSD ``G``
-    (estimated by Welch with ``nperseg``), so ``SE(s)/s ~ sqrt(Var(s^2)) / (2 s^2)``.
-
-    Parameters
-    ----------
-    y : ndarray
-        The record [any unit].
-    dt : float
-        Its sampling step [s].
-    nperseg : int
-        Welch segment length [samples].
-    """
-    from scipy.signal import welch
-
-    f, G = welch(np.asarray(y, float) - np.mean(y), fs=1.0 / dt, nperseg=min(nperseg, len(y)))
-    df = f[1] - f[0]
-    var = float(np.sum(G) * df)
-    T = dt * len(y)
-    return float(np.sqrt(np.sum(G * G) * df / T) / (2.0 * var))
-
-
-def _road_psd(car, spec, wheel_input) -> dict:
-    """PSD of the stretch of road the car drove (front wheels' inputs, ``x = v t``) and its ISO
-    8608 fit, per direction."""
-    from ..ride import road
-
-    dx = spec.speed_ms * wheel_input.dt
-    out = {}
-    for key, z, letter, gd0 in (("vertical", wheel_input.zr[:, 0], spec.road_class, spec.vertical_gd0),
-                                ("lateral", wheel_input.yr[:, 0], spec.lateral_class, spec.horizontal_gd0)):
-        nper = 2 ** int(np.log2(z.size / 4))
-        n, G = road.welch_psd(z, dx, nperseg=nper)
-        gd0_fit, w_fit = road.fit_class(n, G)
-        out[key] = {"track": "left (wheel 1)", "class": letter, "class_gd0": gd0, "fit_gd0": gd0_fit,
-                    "fit_waviness": w_fit, "fit_class": road.classify(gd0_fit), "n": n, "G": G,
-                    "length_m": float(dx * (z.size - 1))}
-    return out
-
-
-def run_paper_a(s: Settings, step=lambda i: None) -> dict:
+def run_paper_a(s: Settings, step=lambda i: None, background=()) -> dict:
     """Paper A's comparison on the Table 1 car (``wu2014``), class D / A road at 60 km/h.
 
     Parameters
@@ -215,6 +134,9 @@ def run_paper_a(s: Settings, step=lambda i: None) -> dict:
     s : Settings
     step : callable
         Called with the index into :data:`STEPS` when a step starts.
+    background : sequence of Background
+        Workers making the studies' designs (:meth:`DesignCache.prefetch_laws`), waited for
+        before the period study.
 
     Designs come from whatever :func:`chassiskit.study.design_cache.installed` put in place.
 
@@ -246,11 +168,17 @@ def run_paper_a(s: Settings, step=lambda i: None) -> dict:
                "hierarchical": cmp["results"]["hierarchical"], "hierarchical_variant": var["results"]["hierarchical"]}
     step(8)
     experiment = paper_a_experiment.run(car, spec, s.seeds)
+    step(9)
+    for job in background:
+        with contextlib.suppress(Exception):  # a design the worker did not make is made here
+            job.result()
+    periods = paper_a_periods.run(car, w)
+    pareto = paper_a_pareto.run(car, w)
     model = fullcar.state_space(car)
     channels = [r["channel"] for r in cmp["table2"]]
-    return {"car": car, "spec": spec, "compare": cmp, "experiment": experiment, "variant": {"body": var["schemes"]["hierarchical"]},
+    return {"car": car, "spec": spec, "compare": cmp, "experiment": experiment, "periods": periods, "pareto": pareto, "variant": {"body": var["schemes"]["hierarchical"]},
             "results": results, "diagnosis": diag, "modes": fullcar.modes(car),
-            "frf": _frequency_responses(car, spec, results, w), "road": _road_psd(car, spec, w),
+            "frf": paper_a_signals.frequency_responses(car, spec, results, w), "road": paper_a_signals.road_psd(car, spec, w),
             "stationary": stationary_std(model, spec, car.wheelbase, outputs=channels),
             "passive_std_se": {ch: std_standard_error(results["passive"].channel(ch), w.dt, 4096) for ch in channels}}
 
@@ -306,6 +234,9 @@ def paper_a_verdicts(a: dict) -> list[dict]:
                      rho_v, "a.reduction.variant"))
     out.extend(paper_a_hierarchical.verdicts(a, _verdict, _pct))
     out.extend(paper_a_experiment.verdicts(a["experiment"], _verdict, REDUCTION_TOL_PP))
+    chans = [(r[0], r[1]) for r in PAPER_TABLE2]
+    out.extend(paper_a_periods.verdicts(a["periods"], a["experiment"]["control_period_s"], chans, _verdict))
+    out.extend(paper_a_pareto.verdicts(a["pareto"], _verdict))
 
     # Fig. 5: the ratio hierarchical / centralized of one control cycle is the comparable quantity.
     ns_h, ns_c = hier["control_cycle_ns"], bodies["hinf"]["control_cycle_ns"]
@@ -531,6 +462,18 @@ def _figures(a: dict, b: dict, fig_dir: Path) -> dict:
     pf.road_psd_classes({f"{k} road ({v['track']})": (v["n"], v["G"], v["fit_gd0"], v["fit_waviness"]) for k, v in rd.items()},
                         {f"{k} road ({v['track']})": (v["class"], v["class_gd0"]) for k, v in rd.items()}, p,
                         band=a["spec"].band)
+    from ..report import paper_a_study_figures as sf
+
+    p = fig_dir / "a_period_study.png"
+    sf.period_study(a["periods"], [(r[0], r[1]) for r in PAPER_TABLE2], paper_a_periods.METRICS, p,
+                    a["experiment"]["control_period_s"])
+    figs["periods"] = (p, "Period study: each metric against the control period, both schemes, designs made for each "
+                          "period and latency (solid: latency 0; dashed: latency = period; vertical lines: paper A's "
+                          "periods; a gap: no verified design).")
+    p = fig_dir / "a_pareto.png"
+    sf.pareto(a["pareto"], p, paper_a_pareto.SATURATION_MAX)
+    figs["pareto"] = (p, "Pareto fronts at 1 ms: seat a_w against suspension-travel and tyre-deflection rms, each "
+                         "scheme's comfort weight swept (labels: scale on the default; open: saturated 1 % or more).")
     figs["road"] = (p, "The road every run drove: Welch PSD of the left track over the driven stretch against ISO 8608 "
                        "class D (vertical) and class A (lateral), with the class band and a least-squares fit.")
 
@@ -611,7 +554,8 @@ def summary(a: dict, b: dict, verdicts: list, fixed_axis: dict, s: Settings, tim
                     "ablation": diag["ablation"],
                     "modes": [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
                                "dominant_dof": m.dominant_dof, "energy_share": m.energy_share} for m in a["modes"]],
-                    "road": road, **paper_a_experiment.summary(a["experiment"])},
+                    "road": road, **paper_a_experiment.summary(a["experiment"]),
+                    "period_study": a["periods"], "pareto": a["pareto"]},
         "paper_b": {"table2": [{k: r[k] for k in ("parameter", "symbol", "design", "paper", "synth_truth", "ours_axis",
                                                   "ours_paper_method")} for r in bd["table2"]],
                     "table2_noisy": {"truth": b["noisy_table2"]["truth"], "covered": b["noisy_table2"]["covered"],
@@ -705,17 +649,27 @@ def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool =
                 # kernel and makes the quarter-car designs; the worker is stopped if this run fails.
                 for job in cache.prefetch(preset("wu2014"), {}):
                     stack.callback(job.cancel)
+                # the studies' centralized designs (the slow ones) in a second worker
+                # (less the ones this process makes first: the experiment's 40 ms and the default design)
+                Pc = paper_a_experiment.paper_periods(s.dt_s)["hinf"]
+                own = {(Pc, 0.0), (Pc, Pc), (s.dt_s, 0.0)}
+                studies = [c for c in paper_a_periods.cases(s.dt_s) + paper_a_pareto.cases() if c[0] == "hinf"
+                           and (c[1].get("control_period_s"), c[1].get("latency_s")) not in own
+                           and c[1] != paper_a_pareto.options("hinf", 1.0)[0]]
+                jobs = cache.prefetch_laws(preset("wu2014"), s.dt_s, studies)
+                for job in jobs:
+                    stack.callback(job.cancel)
             step(1)
             b = run_paper_b(s)
-            a = run_paper_a(s, step)
+            a = run_paper_a(s, step, jobs if cache is not None and background else ())
         _add_variant(a)
         va = paper_a_verdicts(a)
         vb, fixed = paper_b_verdicts(b)
         verdicts = va + vb
-        step(9)
+        step(10)
         fig_dir = tmp / "figures"
         figs = _figures(a, b, fig_dir)
-        step(10)
+        step(11)
         cache_stats = None if cache is None else {**cache.stats.to_dict(), "directory": str(cache.directory),
                                                   "notes": list(cache.notes)}
         now = time.perf_counter()
@@ -864,6 +818,14 @@ def _page(a: dict, b: dict, summ: dict, figs: dict):
                                                             "wide." if summ["settings"]["quick"] else "")),
         *paper_a_experiment.tables(exp, Table),
         *_verdict_blocks(V, "a.experiment."),
+        Para("Period study: both schemes at every period, latency 0 and = period, on the road of the tables above; "
+             "the split of the experiment's gap into sample rate and architecture follows."),
+        fig("periods"), paper_a_periods.table(a["periods"], Table, [(r[0], r[1]) for r in PAPER_TABLE2]),
+        *_verdict_blocks(V, "a.period."),
+        Para("Pareto fronts: a scheme's numbers at one weight say nothing about its architecture unless the "
+             "constraints match; each front sweeps the scheme's comfort weight at equal timing (1 ms)."),
+        fig("pareto"), paper_a_pareto.table(a["pareto"], Table),
+        *_verdict_blocks(V, "a.pareto."),
     ], "a-experiment"))
 
     law_h, law_c = a["results"]["hierarchical"].info["law"], a["results"]["hinf"].info["law"]

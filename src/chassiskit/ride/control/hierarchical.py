@@ -62,7 +62,8 @@ STRATEGIES = ("hinf", "lqr", "skyhook", "passive")
 UPPER_LEVELS = ("body", "reference", "paper", "off")
 DEFAULTS = dict(upper_level="body", warp_gain=3.0, pitch_gain=0.5, warp_gain_y=1.0, local_design="robust",
                 reference_damping_ratio=0.7, reference_frequency_hz=None,
-                prediction_time_s=0.5, feedforward_gain=1.0, body_acc_weight=0.6, c_sky=2500.0, c_sky_y=400.0)
+                prediction_time_s=0.5, feedforward_gain=1.0, body_acc_weight=0.6, comfort_scale=1.0, c_sky=2500.0,
+                c_sky_y=400.0)
 
 
 def _opt(options: dict, key: str):
@@ -77,9 +78,11 @@ def design_quarter_car(qc: QuarterCar, local_design: str = "robust") -> QuarterC
     return qc
 
 
-def quarter_car_plant(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_acc_weight"], local_design: str = "robust"):
-    """The generalized plant of one local controller (vertical or lateral quarter car)."""
-    return qcd.plant(qc, local_design, body_acc_weight)
+def quarter_car_plant(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_acc_weight"], local_design: str = "robust",
+                      comfort_scale: float = DEFAULTS["comfort_scale"]):
+    """The generalized plant of one local controller (vertical or lateral quarter car);
+    ``comfort_scale`` multiplies a robust design's comfort weight."""
+    return qcd.plant(qc, local_design, body_acc_weight, comfort_scale)
 
 
 def _design_label(qc: QuarterCar, local_design: str) -> str:
@@ -89,7 +92,7 @@ def _design_label(qc: QuarterCar, local_design: str) -> str:
 
 @functools.lru_cache(maxsize=64)
 def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_acc_weight"],
-                             local_design: str = "robust"):
+                             local_design: str = "robust", comfort_scale: float = DEFAULTS["comfort_scale"]):
     """Verified H-infinity design of one quarter car and its synthesis time [s] (cached).
 
     The plant is :func:`quarter_car_plant`; the controller is required to be stable itself (an
@@ -97,7 +100,7 @@ def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["
     the lowest order that stays verified (:func:`chassiskit.ride.control.quarter_car_designs.reduced`).
     """
     t0 = time.perf_counter()
-    G = quarter_car_plant(qc, body_acc_weight, local_design)
+    G = quarter_car_plant(qc, body_acc_weight, local_design, comfort_scale)
     name, n_meas = _design_label(qc, local_design), len(qcd.measurement_kinds(local_design, qc.direction))
     d = synthesize_hinf(G, n_meas, 1, name=name, gamma_tol=1e-3, stable_controller=True)
     if local_design == "robust":  # the lowest order that stays verified: a cheaper cycle, the same design
@@ -108,7 +111,8 @@ def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["
 @functools.lru_cache(maxsize=64)
 def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s: float = 0.0,
                                      body_acc_weight: float = DEFAULTS["body_acc_weight"], local_design: str = "robust",
-                                     mass_range_kg=qcd.ROBUST_MASS_RANGE_KG):
+                                     mass_range_kg=qcd.ROBUST_MASS_RANGE_KG,
+                                     comfort_scale: float = DEFAULTS["comfort_scale"]):
     """Verified H-infinity design of one quarter car for a control period and latency [s]
     (:func:`chassiskit.ride.control.sampled.design`; a robust design must also be stable on the
     sampled quarter car for every body mass in ``mass_range_kg``,
@@ -116,7 +120,7 @@ def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s:
     from . import sampled
 
     t0 = time.perf_counter()
-    G = quarter_car_plant(qc, body_acc_weight, local_design)
+    G = quarter_car_plant(qc, body_acc_weight, local_design, comfort_scale)
     name, n_meas = _design_label(qc, local_design), len(qcd.measurement_kinds(local_design, qc.direction))
     accept = None
     if local_design == "robust":
@@ -127,9 +131,9 @@ def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s:
 
 
 def quarter_car_design(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_acc_weight"],
-                       local_design: str = "robust") -> HinfDesign:
+                       local_design: str = "robust", comfort_scale: float = DEFAULTS["comfort_scale"]) -> HinfDesign:
     """Verified H-infinity design of one quarter car (cached)."""
-    return quarter_car_design_timed(design_quarter_car(qc, local_design), body_acc_weight, local_design)[0]
+    return quarter_car_design_timed(design_quarter_car(qc, local_design), body_acc_weight, local_design, comfort_scale)[0]
 
 
 _SIGNALS = {"z": dict(susp_travel="susp_travel_{i}", body_vel="body_z_vel_{i}", tire_defl="tire_defl_{i}",
@@ -157,12 +161,13 @@ def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict, car
             d, sec = quarter_car_sampled_design_timed(design_quarter_car(qc, local_design), float(period_s),
                                                       float(options.get("latency_s", 0.0)),
                                                       _opt(options, "body_acc_weight"), local_design,
-                                                      qcd.sampled_mass_range(car, qc.direction))
+                                                      qcd.sampled_mass_range(car, qc.direction),
+                                                      float(_opt(options, "comfort_scale")))
             Ad, Bd, Cd, Dd = (np.ascontiguousarray(np.asarray(M, float)) for M in
                               (d.controller.A, d.controller.B, d.controller.C, d.controller.D))
         else:
             d, sec = quarter_car_design_timed(design_quarter_car(qc, local_design), _opt(options, "body_acc_weight"),
-                                              local_design)
+                                              local_design, float(_opt(options, "comfort_scale")))
             Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
         meas = tuple(signal(qc, k) for k in qcd.measurement_kinds(local_design, qc.direction))
         out = lti_law(name, meas, [act], Ad, Bd, Cd, Dd, period_s)
@@ -246,6 +251,7 @@ def designs(car: FullCar, strategy="hinf", **options) -> list[tuple[QuarterCar, 
     vert, lat = split(car)
     ld = _opt(options, "local_design")
     w = _opt(options, "body_acc_weight")
+    cs = float(_opt(options, "comfort_scale"))
     out, seen = [], set()
     for qc, s in zip(vert + lat, strat):
         if s != "hinf":
@@ -254,5 +260,5 @@ def designs(car: FullCar, strategy="hinf", **options) -> list[tuple[QuarterCar, 
         if dq in seen:
             continue
         seen.add(dq)
-        out.append((dq, quarter_car_design(qc, w, ld)))
+        out.append((dq, quarter_car_design(qc, w, ld, cs)))
     return out

@@ -98,8 +98,9 @@ def _weight(spec):
     return spec[0](*spec[1:]) if isinstance(spec, tuple) else spec
 
 
-def robust_plant(qc: QuarterCar) -> control.StateSpace:
-    """The robust generalized plant of ``qc``'s direction (its own body share is not used: see the module).
+def robust_plant(qc: QuarterCar, comfort_scale: float = 1.0) -> control.StateSpace:
+    """The robust generalized plant of ``qc``'s direction (its own body share is not used: see the module),
+    its comfort weight times ``comfort_scale`` (the weight a Pareto front sweeps).
 
     Inputs ``[road_vel, noise..., force]``; outputs ``[z_body_acc, z_susp_travel, z_tire_defl,
     z_force, y...]`` with one measurement and noise per entry of ``ROBUST[direction]["measurements"]``;
@@ -110,15 +111,19 @@ def robust_plant(qc: QuarterCar) -> control.StateSpace:
                                            qc.tire_stiffness)
     return generalized_plant(phys, disturbance_inputs=["road_vel"], control_inputs=["force"],
                              performance_outputs=["body_acc", "susp_travel", "tire_defl"],
-                             performance_weights=[_weight(r["comfort"]), _weight(r["travel"]), _weight(r["tyre"])],
+                             performance_weights=[comfort_scale * _weight(r["comfort"]), _weight(r["travel"]),
+                                                  _weight(r["tyre"])],
                              control_weights=[r["force"]], measurement_outputs=list(r["measurements"]),
                              sensor_noise=[r["noise"]] * len(r["measurements"]), disturbance_weights=[r["road_scale"]])
 
 
-def plant(qc: QuarterCar, local_design: str = "robust", body_acc_weight=0.6) -> control.StateSpace:
-    """The generalized plant of one local controller; ``body_acc_weight`` applies to ``"paper"`` only."""
+def plant(qc: QuarterCar, local_design: str = "robust", body_acc_weight=0.6, comfort_scale: float = 1.0) -> control.StateSpace:
+    """The generalized plant of one local controller; ``body_acc_weight`` applies to ``"paper"``
+    only, ``comfort_scale`` to ``"robust"`` only."""
+    if not (np.isfinite(comfort_scale) and comfort_scale > 0):
+        raise InputError(f"must be finite and > 0, got {comfort_scale!r}", where="comfort_scale")
     if local_design == "robust":
-        return robust_plant(qc)
+        return robust_plant(qc, comfort_scale)
     if local_design == "paper":
         return quarter_car_generalized_plant(qc.sprung_mass, qc.unsprung_mass, qc.susp_stiffness, qc.susp_damping,
                                              qc.tire_stiffness, body_acc_weight=body_acc_weight)

@@ -114,7 +114,8 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
         strategy = options.pop("strategy", "hinf")
         w = options.get("body_acc_weight", _h.DEFAULTS["body_acc_weight"])
         ld = options.get("local_design", _h.DEFAULTS["local_design"])
+        cs = float(options.get("comfort_scale", _h.DEFAULTS["comfort_scale"]))
         label = lambda qc: f"quarter_car_{'vertical' if qc.direction == 'z' else 'lateral'}" + (f"_{qc.corner}" if qc.corner else "")
-        return [(label(qc), _h.quarter_car_plant(qc, w, ld), d)
-                for qc, d in _h.designs(car, strategy, body_acc_weight=w, local_design=ld)]
+        return [(label(qc), _h.quarter_car_plant(qc, w, ld, cs), d)
+                for qc, d in _h.designs(car, strategy, body_acc_weight=w, local_design=ld, comfort_scale=cs)]
     raise InputError(f"controller '{name}' has no H-infinity design; choose hinf or hierarchical", where="--controller")

@@ -1,0 +1,119 @@
+"""Pareto fronts of paper A's two schemes: comfort against suspension travel and tyre deflection.
+
+One design at one weight says little about an architecture: a scheme that gives less seat
+acceleration for more travel or more tyre deflection has only been weighted differently. Here
+each scheme's main weight, its comfort weight, is swept over :data:`WEIGHT_SCALES` times its
+default (centralized: ``acc_weight``, 3.0; hierarchical: ``comfort_scale``, which multiplies both
+robust local designs' comfort weights), each design verified, on one road, both at the
+simulation step (1 ms, latency 0): equal timing, so what differs is the architecture and the
+weights. Rows (``summary.json`` ``paper_a.pareto``): ``scheme``, ``weight`` (the scale factor [-];
+``weight_value`` the weight itself), ``seat_z_aw`` [m/s^2], ``susp_travel_rms_m``,
+``tire_defl_rms_m`` [m] (quadratic means over the four corners, as in :mod:`.paper_a_periods`),
+``force_saturated_frac``.
+
+:func:`matched` states the comparison at matched constraints: the other scheme's seat a_w at the
+same travel (or tyre) rms, interpolated linearly along its front, only inside the range its
+front covers and only over designs with saturation under :data:`SATURATION_MAX`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .paper_a_periods import corner_rms
+
+#: Comfort-weight scale factors of the sweep [-] (1 = the scheme's default design).
+WEIGHT_SCALES = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0)
+#: A front point counts only below this force-saturation share [-] (the issue: under 1 %).
+SATURATION_MAX = 0.01
+SCHEMES = ("hinf", "hierarchical")
+
+
+def options(scheme: str, scale: float) -> tuple[dict, float]:
+    """``(controller options, the weight's value)`` of ``scheme`` at comfort-weight scale ``scale``."""
+    if scheme == "hinf":
+        from ..ride.control.centralized import DEFAULTS
+
+        v = DEFAULTS["acc_weight"] * scale
+        return {"acc_weight": v}, v
+    if scheme == "hierarchical":
+        return {"comfort_scale": float(scale)}, float(scale)
+    raise ValueError(f"no comfort weight for scheme {scheme!r}")
+
+
+def cases(schemes=SCHEMES, scales=WEIGHT_SCALES) -> list[tuple[str, dict]]:
+    """``(scheme, controller options)`` of every design of the fronts."""
+    return [(scheme, options(scheme, k)[0]) for scheme in schemes for k in scales]
+
+
+def run(car, wheel_input, schemes=SCHEMES, scales=WEIGHT_SCALES) -> list[dict]:
+    """The fronts' rows (see the module) on ``wheel_input``."""
+    from .case import Case, run_case
+
+    rows = []
+    for scheme in schemes:
+        for k in scales:
+            opts, value = options(scheme, k)
+            body = run_case(Case(car, scheme, wheel_input=wheel_input, controller_options=opts, time_cycle=False))[1]
+            rows.append({"scheme": scheme, "weight": float(k), "weight_value": value,
+                         "seat_z_aw": body["iso2631"]["seat_z_aw"], "susp_travel_rms_m": corner_rms(body, "susp_travel"),
+                         "tire_defl_rms_m": corner_rms(body, "tire_defl"),
+                         "force_saturated_frac": body["limits"]["force_saturated_frac"]})
+    return rows
+
+
+def front(rows: list[dict], scheme: str, x: str) -> tuple[np.ndarray, np.ndarray]:
+    """``(x, seat a_w)`` of ``scheme``'s designs under the saturation limit, sorted by ``x``."""
+    pts = sorted((r[x], r["seat_z_aw"]) for r in rows
+                 if r["scheme"] == scheme and r["force_saturated_frac"] < SATURATION_MAX)
+    return np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
+
+
+def matched(rows: list[dict], reference: str = "hinf", other: str = "hierarchical") -> dict:
+    """Seat a_w of ``other`` at the travel and tyre rms of ``reference``'s default design (weight 1).
+
+    Returns ``{x: {"at", "reference_seat_z_aw", "other_seat_z_aw", "ratio"}}`` for ``x`` in
+    ``susp_travel_rms_m`` and ``tire_defl_rms_m``; ``other_seat_z_aw`` is ``None`` when ``at`` is
+    outside the other front's range (no matched comparison exists there).
+    """
+    ref = next(r for r in rows if r["scheme"] == reference and r["weight"] == 1.0)
+    out = {}
+    for x in ("susp_travel_rms_m", "tire_defl_rms_m"):
+        xs, ys = front(rows, other, x)
+        at = ref[x]
+        inside = xs.size >= 2 and xs[0] <= at <= xs[-1]
+        v = float(np.interp(at, xs, ys)) if inside else None
+        out[x] = {"at": at, "reference_seat_z_aw": ref["seat_z_aw"], "other_seat_z_aw": v,
+                  "ratio": None if v is None else v / ref["seat_z_aw"]}
+    return out
+
+
+def verdicts(rows: list[dict], make) -> list[dict]:
+    """The matched comparison (:func:`matched`) as notes; ``make(id, section, status, text)``."""
+    sec = "Paper A's experiment, as run by the paper"
+    out = []
+    over = [r for r in rows if r["force_saturated_frac"] >= SATURATION_MAX]
+    for x, what in (("susp_travel_rms_m", "suspension-travel"), ("tire_defl_rms_m", "tyre-deflection")):
+        m = matched(rows)[x]
+        if m["other_seat_z_aw"] is None:
+            text = (f"At the centralized default design's {what} rms ({1e3 * m['at']:.2f} mm) the hierarchical front has "
+                    f"no design (its range does not reach it): no matched comparison on this road.")
+        else:
+            text = (f"At matched {what} rms ({1e3 * m['at']:.2f} mm, the centralized default design's), 1 ms both: seat "
+                    f"a_w hierarchical {m['other_seat_z_aw']:.4f} against centralized {m['reference_seat_z_aw']:.4f} m/s^2 "
+                    f"({100.0 * (m['ratio'] - 1.0):+.1f} %), interpolated along the hierarchical front.")
+        out.append(make(f"a.pareto.{x}", sec, "note", text))
+    out.append(make("a.pareto.saturation", sec, "note",
+                    f"Pareto fronts: {len(rows)} designs ({len(WEIGHT_SCALES)} comfort-weight scales per scheme), "
+                    f"{len(over)} with the force at its limit {100 * SATURATION_MAX:g} % of the time or more (left out of "
+                    "the fronts and the matched comparison)."))
+    return out
+
+
+def table(rows: list[dict], Table):
+    """The report's table of the fronts."""
+    lab = {"hinf": "centralized H-inf (acc_weight)", "hierarchical": "hierarchical (comfort_scale)"}
+    return Table(["scheme", "weight scale", "weight", "seat a_w [m/s^2]", "travel rms [mm]", "tyre rms [mm]", "saturated %"],
+                 [[lab[r["scheme"]], r["weight"], r["weight_value"], r["seat_z_aw"], 1e3 * r["susp_travel_rms_m"],
+                   1e3 * r["tire_defl_rms_m"], 100.0 * r["force_saturated_frac"]] for r in rows],
+                 "Pareto fronts: each scheme's comfort weight swept, 1 ms, latency 0, one road", digits=4)
