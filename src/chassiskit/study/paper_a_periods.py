@@ -157,11 +157,15 @@ def verdicts(rows: list[dict], paper_periods: dict, channels, make) -> list[dict
     if gone:
         where = ", ".join(f"{SCHEME_LABELS[r['scheme']]} {r['control_period_s'] * 1e3:g} ms / {r['latency_s'] * 1e3:g} ms"
                           for r in gone)
+        why = ""
+        if all(r["scheme"] == "hierarchical" and "lateral" in (r["design_error"] or "") for r in gone):
+            # measured on wu2014 at 20 and 40 ms (session notes of issue 11)
+            why = (" The hierarchical scheme's lateral local designs there are not stable on the car's lightest "
+                   "lateral modal mass (the yaw pattern, 43 kg on wu2014; tried: comfort weight down to 1/8, force "
+                   "weight up to 8x, design masses 43-150 kg).")
         out.append(make("a.period.missing", sec, "note",
-                        f"No verified design stable on the car's body-mass range at: {where} ({gone[0]['design_error']}). "
-                        "The hierarchical scheme's lateral local designs at 20-40 ms are not stable on the 43 kg yaw "
-                        "modal mass (tried: comfort weight down to 1/8, force weight up to 8x, design masses 43-150 kg); "
-                        "the paper's hierarchical period (12 ms) is not affected."))
+                        f"No verified design stable on the car's body-mass range at: {where} ({gone[0]['design_error']})."
+                        + why))
     for ch, label in channels:
         e = effects(rows, paper_periods, ch)
         if e is None:
