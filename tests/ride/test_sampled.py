@@ -73,6 +73,26 @@ def test_w_plane_has_the_discrete_frequency_response():
         np.testing.assert_allclose(Gw(1j * wv), Gd(z), rtol=1e-10, atol=1e-12)
 
 
+def test_balanced_keeps_the_input_output_map_and_evens_the_scales():
+    """TB01ID's diagonal similarity: the same frequency response (a similarity transform leaves it
+    unchanged), with row and column norms of [A B; C 0] closer than for a badly scaled realization."""
+    rng = np.random.default_rng(1)
+    A = np.diag([-1.0, -20.0, -300.0]) + 0.1 * rng.normal(size=(3, 3))
+    T = np.diag([1e-3, 1.0, 1e3])  # states in mm, m and km, say
+    G = control.ss(np.linalg.solve(T, A @ T), np.linalg.solve(T, rng.normal(size=(3, 2))),
+                   rng.normal(size=(2, 3)) @ T, rng.normal(size=(2, 2)))
+    Gb = sampled.balanced(G)
+    for w in (0.1, 5.0, 80.0, 2000.0):
+        np.testing.assert_allclose(Gb(1j * w), G(1j * w), rtol=1e-10, atol=1e-12)
+    def imbalance(S):  # max over states of |log10(row 1-norm / column 1-norm)| of [A B; C 0] (TB01ID's aim)
+        A, B, C = (np.abs(np.asarray(M)) for M in (S.A, S.B, S.C))
+        row = A.sum(axis=1) - np.diag(A) + B.sum(axis=1)
+        col = A.sum(axis=0) - np.diag(A) + C.sum(axis=0)
+        return float(np.max(np.abs(np.log10(row / col))))
+
+    assert imbalance(G) > 2.0 and imbalance(Gb) < 1.0
+
+
 def test_sampled_design_of_a_tustin_image_reaches_the_continuous_optimum():
     """Known optimum: the quarter car's verified continuous gamma (7.5 % above the invariant-point
     bound, tests/ride/test_hinf.py) is the optimum of its Tustin image too."""

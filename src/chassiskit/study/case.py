@@ -37,7 +37,9 @@ class Case:
     ``control_period_s`` (default: the road's time step) is the law's update period [s];
     ``ecu_slowdown`` instead sets it from the law's own measured cycle time times this factor
     (a slower target processor), rounded up to whole steps: paper A's mechanism, where a
-    slower scheme acts on a coarser grid.
+    slower scheme acts on a coarser grid. ``time_cycle=False`` skips timing the law's cycle
+    (``control_cycle_ns`` and ``plant_step_ns`` are then ``None``; timing compiles the law as
+    code, 0.2-4 s per new law); ``ecu_slowdown`` times it regardless, as it needs the cycle time.
     """
 
     car: FullCar

@@ -349,7 +349,6 @@ class DesignCache:
         self.pending[key] = job
         return [job]
 
-
     def prefetch_laws(self, car, dt_s: float, cases: list) -> list:
         """Start building the laws ``cases`` (``[(controller, options)]``, as
         :func:`chassiskit.study.case.build_law` takes them) in one worker process, so that their
@@ -475,7 +474,6 @@ def synthesize_centralized(car_dict: dict, options: dict, directory: str) -> dic
     with installed(cache):
         centralized.design_timed(from_mapping(car_dict), **options)
     return cache.stats.to_dict()
-
 
 
 def synthesize_laws(car_dict: dict, dt_s: float, cases: list, directory: str) -> dict:

@@ -93,8 +93,9 @@ def verdicts(rows: list[dict], make) -> list[dict]:
     sec = "Paper A's experiment, as run by the paper"
     out = []
     over = [r for r in rows if r["force_saturated_frac"] >= SATURATION_MAX]
+    both = matched(rows)
     for x, what in (("susp_travel_rms_m", "suspension-travel"), ("tire_defl_rms_m", "tyre-deflection")):
-        m = matched(rows)[x]
+        m = both[x]
         if m["other_seat_z_aw"] is None:
             text = (f"At the centralized default design's {what} rms ({1e3 * m['at']:.2f} mm) the hierarchical front has "
                     f"no design (its range does not reach it): no matched comparison on this road.")

@@ -150,7 +150,7 @@ def verdicts(rows: list[dict], paper_periods: dict, channels, make) -> list[dict
     out = []
     bad, gone = unstable(rows), missing(rows)
     n = len(rows) - len(gone)
-    radius = max(r["closed_loop_spectral_radius"] for r in rows if r["std"] is not None)
+    radius = max((r["closed_loop_spectral_radius"] for r in rows if r["std"] is not None), default=float("nan"))
     out.append(make("a.period.stable", sec, "agrees" if not bad else "differs",
                     f"Period study: {n} designs made for their period and latency, every one verified in discrete time; "
                     f"{len(bad)} unstable on the car (largest closed-loop spectral radius {radius:.5f})."))
