@@ -179,3 +179,21 @@ def test_simulate_at_paper_a_period_uses_the_design_for_it(capsys):
     assert body["std"]["seat_z_acc"] == pytest.approx(d["std"]["seat_z_acc"], rel=1e-9)
     code, _, err = run(capsys, "ride", "simulate", "--road-class", "D", "--controller", "skyhook", "--design", "sampled")
     assert code == 2 and "--design" in err
+
+
+def test_simulate_lqr_at_a_long_period_uses_the_sampled_lqr(capsys):
+    """``--controller lqr --control-period-s 0.04 --latency-s 0.04``: the gain designed for the
+    sampled, delayed loop (its closed loop's radius is the design's, tests/ride/test_sampled_lqr.py);
+    ``--design continuous`` applies the continuous gain there: unstable (measured radius 1.008)."""
+    from chassiskit import vehicle
+    from chassiskit.ride.control.lqr import fullcar_sampled
+
+    args = ("--road-class", "D", "--duration-s", "2", "--controller", "lqr", "--control-period-s", "0.04",
+            "--latency-s", "0.04", "--json")
+    code, out, _ = run(capsys, "ride", "simulate", *args)
+    assert code == 0
+    rho = json.loads(out)["closed_loop_spectral_radius"]
+    assert rho == pytest.approx(fullcar_sampled(vehicle.preset("wu2014"), 0.04, 0.04).closed_loop_radius, rel=1e-9)
+    assert rho < 1.0
+    code, out, _ = run(capsys, "ride", "simulate", *args, "--design", "continuous")
+    assert code == 0 and json.loads(out)["closed_loop_spectral_radius"] > 1.0

@@ -82,7 +82,7 @@ def simulate(
     ecu_slowdown: Optional[float] = typer.Option(None, "--ecu-slowdown",
                                                  help="Set the control period from the law's measured cycle time times this factor."),
     design: Optional[str] = typer.Option(None, "--design",
-                                         help="hinf, hierarchical: auto (default: designed for the control period and latency "
+                                         help="hinf, lqr, hierarchical: auto (default: designed for the control period and latency "
                                               "when they are not the time step and 0) | sampled | continuous."),
     road_sample_s: Optional[float] = typer.Option(None, "--road-sample-s",
                                                   help="Generated road known every this many seconds, interpolated between (paper A: 0.02)."),
@@ -108,8 +108,8 @@ def simulate(
                 raise InputError(f"{flag} applies to --controller hierarchical only", where=flag)
             opts[key] = value
     if design is not None:
-        if controller not in ("hinf", "hierarchical"):
-            raise InputError("--design applies to --controller hinf or hierarchical only", where="--design")
+        if controller not in ("hinf", "hierarchical", "lqr"):
+            raise InputError("--design applies to --controller hinf, lqr or hierarchical only", where="--design")
         opts["design"] = design
     if road_sample_s is not None and road_file is not None:
         raise InputError("--road-sample-s applies to a generated road (--road-class)", where="--road-sample-s")

@@ -55,7 +55,7 @@ from . import quarter_car_designs as qcd
 from .body_allocation import with_allocation
 from .hinf import HinfDesign, discretize_controller, synthesize_hinf
 from .laws import block_diagonal, lti_law, static_law
-from .lqr import quarter_car_gain
+from .lqr import quarter_car_gain, quarter_car_sampled, sampled_law
 from .reference import with_reference
 
 STRATEGIES = ("hinf", "lqr", "skyhook", "passive")
@@ -174,8 +174,11 @@ def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict, car
         out.info["synthesis_s"] = sec
         return out, d
     if strategy == "lqr":
-        K = quarter_car_gain(qc)
         meas = tuple(signal(qc, k) for k in ("susp_travel", "body_vel", "tire_defl", "wheel_vel"))
+        if options.get("design") == "sampled":
+            return sampled_law(name, meas, [act], quarter_car_sampled(qc, float(period_s),
+                                                                      float(options.get("latency_s", 0.0)))), None
+        K = quarter_car_gain(qc)
         return static_law(name, meas, {(act, m): -K[0, j] for j, m in enumerate(meas)}, period_s), None
     if strategy == "skyhook":
         c = _opt(options, "c_sky" if qc.direction == "z" else "c_sky_y")

@@ -6,6 +6,10 @@ suspension travels / ``travel_limit`` and tyre deflections / ``tire_limit``, and
 (``Q = C' W C``, ``R + D' W D``, cross term ``N = C' W D``). The state fed back is the design
 model's: positions relative to the quasi-static equilibrium on the current road (signals
 ``xi_<dof>``) and velocities.
+
+For a control period and latency (``design="sampled"``) the same cost is integrated exactly over
+the sampled, delayed loop and solved in discrete time (:mod:`.sampled_lqr`); the law then also
+feeds back the commands still on their way to the actuators.
 """
 
 from __future__ import annotations
@@ -17,29 +21,33 @@ import numpy as np
 
 from ...vehicle import FullCar
 from .. import fullcar
+from ..simulate import DiscreteLaw
+from . import sampled_lqr
 from .design_models import fullcar_velocity_model
-from .laws import static_law
+from .laws import lti_law, static_law
 
 #: ``force_scale`` plays the role of R: with paper A's 2000 N the gain asks for more than 2000 N on a
 #: class-D road (clipped 42 % of the time, body heave acceleration doubled: measured on wu2014, 60 km/h).
 DEFAULTS = dict(acc_weight=3.0, travel_limit=0.1, tire_limit=0.02, force_scale=100.0)
 
 
-def _lqr_gain(A, Bu, Cz, Dz, wz, force_scale):
+def _cost(Cz, Dz, wz, force_scale):
+    """``(Q, R, N)`` of ``z' W z + u' u / force_scale^2`` with ``z = Cz x + Dz u``, ``W = diag(wz^2)``."""
     W = np.diag(np.asarray(wz, float) ** 2)
     Q = Cz.T @ W @ Cz
     Q = 0.5 * (Q + Q.T)  # exactly symmetric (python-control checks to the last bit)
-    R = Dz.T @ W @ Dz + np.eye(Bu.shape[1]) / force_scale ** 2
+    R = Dz.T @ W @ Dz + np.eye(Dz.shape[1]) / force_scale ** 2
     R = 0.5 * (R + R.T)
-    N = Cz.T @ W @ Dz
-    K, _, _ = control.lqr(A, Bu, Q, R, N)
+    return Q, R, Cz.T @ W @ Dz
+
+
+def _lqr_gain(A, Bu, Cz, Dz, wz, force_scale):
+    K, _, _ = control.lqr(A, Bu, *_cost(Cz, Dz, wz, force_scale))
     return np.asarray(K)
 
 
-@functools.lru_cache(maxsize=16)
-def fullcar_gain(car: FullCar, acc_weight=DEFAULTS["acc_weight"], travel_limit=DEFAULTS["travel_limit"],
-                 tire_limit=DEFAULTS["tire_limit"], force_scale=DEFAULTS["force_scale"]) -> np.ndarray:
-    """LQR gain ``K`` (8 x 28), ``u = -K [xi; q']``."""
+def _fullcar_problem(car: FullCar, acc_weight, travel_limit, tire_limit):
+    """``(A, Bu, Cz, Dz, wz)`` of the full-car LQR on the road-velocity design model."""
     P = fullcar_velocity_model(car)
     names = list(P.output_labels)
     acc = ["seat_z_acc", "body_z_acc", "body_y_acc", "body_pitch_acc", "body_roll_acc", "body_yaw_acc"]
@@ -47,13 +55,50 @@ def fullcar_gain(car: FullCar, acc_weight=DEFAULTS["acc_weight"], travel_limit=D
     tyre = [f"tire_defl_{i}" for i in range(1, 5)] + [f"tire_y_defl_{i}" for i in range(1, 5)]
     rows = [names.index(n) for n in acc + lim + tyre]
     wz = [acc_weight] * 6 + [1 / travel_limit] * 8 + [1 / tire_limit] * 8
-    return _lqr_gain(P.A, P.B[:, 8:], P.C[rows], P.D[rows, 8:], wz, force_scale)
+    return np.asarray(P.A), np.asarray(P.B[:, 8:]), np.asarray(P.C[rows]), np.asarray(P.D[rows, 8:]), wz
 
 
-def law(car: FullCar, period_s: float, **options):
-    """Full-state LQR as a kernel law (``u = -K x`` on the signals ``xi_<dof>``, ``<dof>_dot``)."""
-    K = fullcar_gain(car, **options)
+@functools.lru_cache(maxsize=16)
+def fullcar_gain(car: FullCar, acc_weight=DEFAULTS["acc_weight"], travel_limit=DEFAULTS["travel_limit"],
+                 tire_limit=DEFAULTS["tire_limit"], force_scale=DEFAULTS["force_scale"]) -> np.ndarray:
+    """LQR gain ``K`` (8 x 28), ``u = -K [xi; q']``."""
+    return _lqr_gain(*_fullcar_problem(car, acc_weight, travel_limit, tire_limit), force_scale)
+
+
+@functools.lru_cache(maxsize=16)
+def fullcar_sampled(car: FullCar, period_s: float, latency_s: float = 0.0, acc_weight=DEFAULTS["acc_weight"],
+                    travel_limit=DEFAULTS["travel_limit"], tire_limit=DEFAULTS["tire_limit"],
+                    force_scale=DEFAULTS["force_scale"]):
+    """The full-car LQR of the same cost designed for ``period_s`` and ``latency_s``
+    (:func:`chassiskit.ride.control.sampled_lqr.design`)."""
+    A, Bu, Cz, Dz, wz = _fullcar_problem(car, acc_weight, travel_limit, tire_limit)
+    return sampled_lqr.design(A, Bu, *_cost(Cz, Dz, wz, force_scale), period_s, latency_s)
+
+
+def sampled_law(name: str, measurements, actuators, d) -> DiscreteLaw:
+    """A :class:`~chassiskit.ride.control.sampled_lqr.SampledLQR` as a kernel law: its states are the
+    past commands it issued, ``u[k] = -Kx m - Kq q``, ``q+ = [u[k], q_1, ..., q_(n-1)]``."""
+    m, nq = d.Kx.shape[0], d.Kq.shape[1]
+    Ac = np.zeros((nq, nq))
+    Bc = np.zeros((nq, d.Kx.shape[1]))
+    if nq:
+        Ac[:m], Bc[:m] = -d.Kq, -d.Kx
+        Ac[m:, :nq - m] = np.eye(nq - m)
+    return lti_law(name, measurements, actuators, Ac, Bc, -d.Kq, -d.Kx, d.period_s)
+
+
+def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: float = 0.0, **options):
+    """Full-state LQR as a kernel law (``u = -K x`` on the signals ``xi_<dof>``, ``<dof>_dot``).
+
+    ``design="sampled"``: the gain (and the past commands' gain when ``latency_s > 0``) of the
+    same cost designed for the period (:func:`fullcar_sampled`); else the continuous gain."""
     meas = [f"xi_{d}" for d in fullcar.DOF] + [f"{d}_dot" for d in fullcar.DOF]
+    if design == "sampled":
+        d = fullcar_sampled(car, float(period_s), float(latency_s), **options)
+        out = sampled_law("lqr", meas, range(8), d)
+        out.info.update(design="sampled", latency_s=float(latency_s))
+        return out
+    K = fullcar_gain(car, **options)
     gains = {(i, m): -K[i, j] for i in range(8) for j, m in enumerate(meas)}
     return static_law("lqr", meas, gains, period_s)
 
@@ -68,3 +113,17 @@ def quarter_car_gain(qc, acc_weight=DEFAULTS["acc_weight"], travel_limit=DEFAULT
     A, B, C, D = (np.asarray(M) for M in (P.A, P.B, P.C, P.D))
     rows = [0, 1, 2]  # body_acc, susp_travel, tire_defl
     return _lqr_gain(A, B[:, 1:], C[rows], D[rows, 1:], [acc_weight, 1 / travel_limit, 1 / tire_limit], force_scale)
+
+
+def quarter_car_sampled(qc, period_s: float, latency_s: float = 0.0, acc_weight=DEFAULTS["acc_weight"],
+                        travel_limit=DEFAULTS["travel_limit"], tire_limit=DEFAULTS["tire_limit"],
+                        force_scale=DEFAULTS["force_scale"]):
+    """:func:`quarter_car_gain`'s cost designed for ``period_s`` and ``latency_s``."""
+    from .hinf import quarter_car_road_velocity_model
+
+    P = quarter_car_road_velocity_model(qc.sprung_mass, qc.unsprung_mass, qc.susp_stiffness, qc.susp_damping,
+                                        qc.tire_stiffness)
+    A, B, C, D = (np.asarray(M) for M in (P.A, P.B, P.C, P.D))
+    rows = [0, 1, 2]
+    Q, R, N = _cost(C[rows], D[rows, 1:], [acc_weight, 1 / travel_limit, 1 / tire_limit], force_scale)
+    return sampled_lqr.design(A, B[:, 1:], Q, R, N, period_s, latency_s)

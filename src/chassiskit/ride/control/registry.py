@@ -15,7 +15,7 @@ def _period(dt: float, options: dict) -> float:
     return dt if p is None else float(p)
 
 
-#: ``design`` option of the designed laws (H-infinity): ``auto`` (default) designs for the control
+#: ``design`` option of the designed laws (H-infinity, LQR): ``auto`` (default) designs for the control
 #: period and latency whenever they are not the simulation step and 0, else in continuous time
 #: (Tustin-discretised); ``sampled`` always designs for them; ``continuous`` never does.
 DESIGNS = ("auto", "sampled", "continuous")
@@ -71,8 +71,8 @@ def groundhook(model, car, dt, options):
 def lqr(model, car, dt, options):
     from . import lqr as _lqr
 
-    p = _period(dt, options)
-    _check(options, set(_lqr.DEFAULTS), "lqr")
+    p = _designed_timing(dt, options)
+    _check(options, set(_lqr.DEFAULTS) | {"design", "latency_s"}, "lqr")
     return _lqr.law(car, p, **options)
 
 
