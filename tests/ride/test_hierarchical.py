@@ -85,7 +85,7 @@ def test_robust_designs_are_stable_for_every_body_mass_and_the_warp_gain_margin(
     """One design per direction: the closed loop splits into quarter cars with the modal masses, so
     stability for every mass 15 kg..fixed covers every yaw inertia; the fixed-body loop also under
     1.5 x warp_gain, and every mass under the pitch gain as well."""
-    g, gp = hierarchical.DEFAULTS["warp_gain"], hierarchical.DEFAULTS["pitch_gain"]
+    g, gp = hierarchical.WARP_GAINS[0], hierarchical.DEFAULTS["pitch_gain"]
     for qc, d in hierarchical.designs(car):
         wg = g if qc.direction == "z" else hierarchical.DEFAULTS["warp_gain_y"]
         gains = (gp, 1.0) if qc.direction == "z" else (1.0,)

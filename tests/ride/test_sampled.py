@@ -22,7 +22,7 @@ from scipy import signal
 from chassiskit import vehicle
 from chassiskit.errors import InputError
 from chassiskit.ride import fullcar
-from chassiskit.ride.control import centralized, hierarchical, sampled
+from chassiskit.ride.control import body_allocation, centralized, hierarchical, sampled
 from chassiskit.ride.control import quarter_car_designs as qcd
 from chassiskit.ride.control.hinf import quarter_car_generalized_plant, synthesize_hinf
 from chassiskit.ride.control.laws import spectral_radius
@@ -143,3 +143,31 @@ def test_unknown_design_mode_is_an_input_error(car):
 
     with pytest.raises(InputError, match="design"):
         build_law("hinf", fullcar.state_space(car), car, 0.001, {"design": "digital"})
+
+
+@pytest.mark.parametrize("period, latency, yaw, warp", [(0.02, 0.0, 0.75, 2.0), (0.02, 0.02, 0.5, 3.0),
+                                                       (0.04, 0.0, 0.5, 3.0), (0.04, 0.04, 0.25, 3.0)])
+def test_long_periods_have_a_stable_hierarchical_design_under_the_upper_levels_gains(car, period, latency, yaw, warp):
+    """At 20-40 ms no lateral design is stable on the 43 kg yaw mode at full gain, and at 20 ms / 0
+    no vertical one on the wheels alone (warp pattern) under warp gain 3: ``"auto"`` takes the first
+    gain of the ladders for which the design (checked under the gains) exists. The judge is the full
+    14-DOF car's sampled closed loop, a model the quarter-car checks do not use."""
+    model = fullcar.state_space(car)
+    law = hierarchical.law(car, period, design="sampled", latency_s=latency)
+    assert (law.info["yaw_gain"], law.info["warp_gain"]) == (yaw, warp)
+    assert spectral_radius(law, model, latency_s=latency) < 1.0
+    # the ladders' previous steps have no design
+    from chassiskit.errors import SynthesisError
+
+    _, lat = split(car)
+    prev = hierarchical.YAW_GAINS[hierarchical.YAW_GAINS.index(yaw) - 1]
+    with pytest.raises(SynthesisError):
+        hierarchical.local_law(lat[0], "hinf", period, {"design": "sampled", "latency_s": latency, "yaw_gain": prev}, car)
+
+
+def test_yaw_gain_scales_the_yaw_pattern_only(car):
+    T = body_allocation.allocation_matrix(car, yaw_gain=0.25)
+    mass, V = qcd.modal_corner_masses(car, "y")  # yaw 43 kg, translation 191 kg, two body-free
+    for k, g in zip(range(4), (0.25, 1.0, 1.0, 1.0)):
+        np.testing.assert_allclose(T[4:, 4:] @ V[:, k], g * V[:, k], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(T[:4, :4], body_allocation.allocation_matrix(car)[:4, :4], atol=0)

@@ -429,8 +429,7 @@ def _sampled_wrappers(cache: DesignCache, centralized, hierarchical) -> tuple:
         qc, ld = a["qc"], a["local_design"]
         accept = None
         if ld == "robust":
-            accept = lambda K: qcd.robust_margin(K, qc, ld, latency_s=a["latency_s"],
-                                                 mass_range_kg=a["mass_range_kg"]) < 0
+            accept = lambda K: qcd.sampled_margin(K, qc, a["latency_s"], a["mass_range_kg"], a["upper_gains"]) < 0
         return cache.load_sampled(key, plant, len(qcd.measurement_kinds(ld, qc.direction)), 1, a["period_s"],
                                   a["latency_s"], accept)
 

@@ -15,7 +15,9 @@ so each row is what
 prints (tested).
 
 Row fields (``summary.json`` ``paper_a.period_study``): ``scheme``, ``control_period_s``,
-``latency_s`` [s], ``std`` (the six paper-A channels), ``seat_z_aw`` [m/s^2, ISO 2631-1 Wk],
+``latency_s`` [s], ``upper_level_gains`` (hierarchical: the upper level's ``warp_gain`` and
+``yaw_gain``, which a design for a long period may need below their 1 ms values:
+:data:`chassiskit.ride.control.hierarchical.YAW_GAINS`), ``std`` (the six paper-A channels), ``seat_z_aw`` [m/s^2, ISO 2631-1 Wk],
 ``susp_travel_rms_m`` and ``tire_defl_rms_m`` (quadratic mean over the four corners of the
 vertical suspension travel and tyre deflection rms [m]), ``force_saturated_frac`` (share of
 actuator-samples at the force limit), ``closed_loop_spectral_radius`` (the linear loop with the
@@ -51,9 +53,13 @@ def corner_rms(body: dict, stem: str) -> float:
     return float(np.sqrt(np.mean([body["rms"][f"{stem}_{i}"] ** 2 for i in range(1, 5)])))
 
 
-def row(scheme: str, period_s: float, latency_s: float, body: dict | None, error: str | None = None) -> dict:
-    """One study row from a ``ride simulate --json`` body (``None`` with ``error``: no design)."""
+def row(scheme: str, period_s: float, latency_s: float, body: dict | None, error: str | None = None,
+        gains: dict | None = None) -> dict:
+    """One study row from a ``ride simulate --json`` body (``None`` with ``error``: no design);
+    ``gains``: the hierarchical upper level's ``warp_gain`` and ``yaw_gain`` (``"auto"`` resolved)."""
     out = {"scheme": scheme, "control_period_s": float(period_s), "latency_s": float(latency_s)}
+    if gains:
+        out["upper_level_gains"] = dict(gains)
     if body is None:
         return {**out, "design_error": error, "std": None, **{k: None for k in METRICS}}
     return {**out, "std": dict(body["std"]), "seat_z_aw": body["iso2631"]["seat_z_aw"],
@@ -79,12 +85,21 @@ def run(car, wheel_input, schemes=SCHEMES, latencies=LATENCIES, periods=None) ->
                 L = 0.0 if lat == "zero" else P
                 case = Case(car, scheme, wheel_input=wheel_input, control_period_s=P, latency_s=L, time_cycle=False)
                 try:
-                    body = run_case(case)[1]
+                    res, body = run_case(case)
                 except SynthesisError as exc:
                     rows.append(row(scheme, P, L, None, str(exc)))
                     continue
-                rows.append(row(scheme, P, L, body))
+                info = res.info["law"].info
+                rows.append(row(scheme, P, L, body, gains={k: info[k] for k in ("warp_gain", "yaw_gain") if k in info}))
     return rows
+
+
+def _lowered(r: dict) -> bool:
+    """Whether a hierarchical row's upper level runs below the first gains of its ladders."""
+    from ..ride.control.hierarchical import WARP_GAINS, YAW_GAINS
+
+    g = r.get("upper_level_gains")
+    return bool(g) and (g.get("warp_gain"), g.get("yaw_gain")) != (WARP_GAINS[0], YAW_GAINS[0])
 
 
 def missing(rows: list[dict]) -> list[dict]:
@@ -112,7 +127,11 @@ def table(rows: list[dict], Table, channels):
             "tyre rms [mm]", "saturated %", "radius"]
     body = []
     for r in rows:
-        lead = [SCHEME_LABELS[r["scheme"]], r["control_period_s"] * 1e3, r["latency_s"] * 1e3]
+        label = SCHEME_LABELS[r["scheme"]]
+        g = r.get("upper_level_gains") or {}
+        if g and _lowered(r):
+            label += f", warp {g['warp_gain']:g} / yaw {g['yaw_gain']:g}"
+        lead = [label, r["control_period_s"] * 1e3, r["latency_s"] * 1e3]
         if r["std"] is None:
             body.append(lead + ["no verified design"] + [""] * (len(head) - 4))
             continue
@@ -157,15 +176,18 @@ def verdicts(rows: list[dict], paper_periods: dict, channels, make) -> list[dict
     if gone:
         where = ", ".join(f"{SCHEME_LABELS[r['scheme']]} {r['control_period_s'] * 1e3:g} ms / {r['latency_s'] * 1e3:g} ms"
                           for r in gone)
-        why = ""
-        if all(r["scheme"] == "hierarchical" and "lateral" in (r["design_error"] or "") for r in gone):
-            # measured on wu2014 at 20 and 40 ms (session notes of issue 11)
-            why = (" The hierarchical scheme's lateral local designs there are not stable on the car's lightest "
-                   "lateral modal mass (the yaw pattern, 43 kg on wu2014; tried: comfort weight down to 1/8, force "
-                   "weight up to 8x, design masses 43-150 kg).")
         out.append(make("a.period.missing", sec, "note",
-                        f"No verified design stable on the car's body-mass range at: {where} ({gone[0]['design_error']})."
-                        + why))
+                        f"No verified design stable on the car's body-mass range at: {where} ({gone[0]['design_error']})."))
+    reduced = [r for r in rows if r["std"] is not None and _lowered(r)]
+    if reduced:
+        where = ", ".join(f"{r['control_period_s'] * 1e3:g} ms / {r['latency_s'] * 1e3:g} ms (warp "
+                          f"{r['upper_level_gains']['warp_gain']:g}, yaw {r['upper_level_gains']['yaw_gain']:g})"
+                          for r in reduced)
+        out.append(make("a.period.upper_gains", sec, "note",
+                        "The hierarchical upper level needs lower gains on the lightest body modes for a design at: "
+                        f"{where}. A local design for a long period is not stable on the 43 kg yaw mode (or the "
+                        "wheels alone under the warp gain) at full gain; the upper level scales those patterns "
+                        "down (yaw_gain / warp_gain 'auto': the largest step that has a verified design)."))
     for ch, label in channels:
         e = effects(rows, paper_periods, ch)
         if e is None:

@@ -22,6 +22,10 @@ eigenvectors of ``G = J M^-1 J^T``):
   cars' requests accelerate it 3.6 times more than they were designed to; halving them lowered
   the worst acceleration ratio by 2-3 % and raised the tyre-deflection exceedances by 5-10 %, still
   below the centralized design's (wu2014, class D/A, 60-120 km/h);
+* the yaw pattern (the lightest lateral modal corner mass, 43 kg on wu2014) is scaled by
+  ``yaw_gain``: 1 by default; a lateral design for a long control period (20-40 ms) is not stable
+  on that light a mode at full gain (:mod:`.quarter_car_designs`), and under a gain below 1 it is
+  (``yaw_gain="auto"`` of :func:`chassiskit.ride.control.hierarchical.law` picks the largest that works);
 * heave and roll pass as the quarter cars asked.
 
 With one local design per direction (:mod:`.quarter_car_designs`) the closed loop therefore still
@@ -66,27 +70,44 @@ def pitch_pattern(car: FullCar) -> np.ndarray:
     return V[:, int(np.argmax(share[1]))]
 
 
-def allocation_matrix(car: FullCar, warp_gain: float = 1.0, warp_gain_y: float = 1.0, pitch_gain: float = 1.0) -> np.ndarray:
+def yaw_pattern(car: FullCar) -> np.ndarray:
+    """The lateral corner-force pattern (4,) of the body's lightest lateral mode as the corners see it
+    (the yaw pattern: 43 kg on wu2014, against 191 kg for lateral translation)."""
+    from .quarter_car_designs import modal_corner_masses
+
+    return modal_corner_masses(car, "y")[1][:, 0]
+
+
+def _gain(g, name):
+    if not (np.isfinite(g) and g >= 0):
+        raise InputError(f"must be finite and >= 0, got {g!r}", where=name)
+
+
+def allocation_matrix(car: FullCar, warp_gain: float = 1.0, warp_gain_y: float = 1.0, pitch_gain: float = 1.0,
+                      yaw_gain: float = 1.0) -> np.ndarray:
     """``T`` (8 x 8, actuators fz_1..4, fy_1..4): ``I + (g_w - 1) N N^T + (g_p - 1) p p^T`` vertically
-    (``p`` :func:`pitch_pattern`), ``I + (g_wy - 1) N_y N_y^T`` laterally."""
+    (``p`` :func:`pitch_pattern`), ``I + (g_wy - 1) N_y N_y^T + (g_yaw - 1) p_y p_y^T`` laterally
+    (``p_y`` :func:`yaw_pattern`)."""
     T = np.eye(8)
     for sl, g, d, name in ((slice(0, 4), warp_gain, "z", "warp_gain"), (slice(4, 8), warp_gain_y, "y", "warp_gain_y")):
-        if not (np.isfinite(g) and g >= 0):
-            raise InputError(f"must be finite and >= 0, got {g!r}", where=name)
+        _gain(g, name)
         N = body_free_patterns(car, d)
         T[sl, sl] += (g - 1.0) * N @ N.T
-    if not (np.isfinite(pitch_gain) and pitch_gain >= 0):
-        raise InputError(f"must be finite and >= 0, got {pitch_gain!r}", where="pitch_gain")
+    _gain(pitch_gain, "pitch_gain")
+    _gain(yaw_gain, "yaw_gain")
     p = pitch_pattern(car)
     T[:4, :4] += (pitch_gain - 1.0) * np.outer(p, p)
+    if yaw_gain != 1.0:
+        q = yaw_pattern(car)
+        T[4:, 4:] += (yaw_gain - 1.0) * np.outer(q, q)
     return T
 
 
 def with_allocation(law: DiscreteLaw, car: FullCar, warp_gain: float = 1.0, warp_gain_y: float = 1.0,
-                    pitch_gain: float = 1.0) -> DiscreteLaw:
+                    pitch_gain: float = 1.0, yaw_gain: float = 1.0) -> DiscreteLaw:
     """``law`` (the quarter cars' requests ``f``) with the upper level's ``u = T f`` as its allocation."""
-    T = allocation_matrix(car, warp_gain, warp_gain_y, pitch_gain)
+    T = allocation_matrix(car, warp_gain, warp_gain_y, pitch_gain, yaw_gain)
     if law.allocation is not None:
         T = T @ law.allocation
     return replace(law, allocation=T, info=dict(law.info, warp_gain=warp_gain, warp_gain_y=warp_gain_y,
-                                                pitch_gain=pitch_gain))
+                                                pitch_gain=pitch_gain, yaw_gain=yaw_gain))

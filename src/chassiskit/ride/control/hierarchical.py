@@ -14,7 +14,10 @@ Upper level (``upper_level``):
 * ``"body"`` (default): the body equations (Eq. 15-24's role) as a constant allocation of the
   quarter cars' force requests, :mod:`.body_allocation`: the heave and roll patterns pass as
   asked, the pitch pattern (the lightest modal corner mass) is scaled by ``pitch_gain``, the
-  body-free (warp) pattern by ``warp_gain`` for road holding.
+  body-free (warp) pattern by ``warp_gain`` for road holding (``"auto"``: 3 unless a vertical
+  design for the control period needs less, :data:`WARP_GAINS`), the lateral yaw pattern by
+  ``yaw_gain`` (``"auto"``: 1 unless a lateral design for the control period needs less,
+  :data:`YAW_GAINS`).
 * ``"reference"``: ``"body"`` plus a reference body whose corner velocities the local
   controllers track (Eq. 59-63 and 39-50's role, the model-reference part), :mod:`.reference`.
 * ``"paper"``: Eq. 59-63, 15-24 (with ``gamma_ei = atan(y_ei / z_ei)``) and 39-50 as printed,
@@ -47,7 +50,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ...errors import InputError
+from ...errors import InputError, SynthesisError
 from ...vehicle import FullCar
 from ..allocation import parameter_vector
 from ..quartercar import QuarterCar, split
@@ -60,10 +63,23 @@ from .reference import with_reference
 
 STRATEGIES = ("hinf", "lqr", "skyhook", "passive")
 UPPER_LEVELS = ("body", "reference", "paper", "off")
-DEFAULTS = dict(upper_level="body", warp_gain=3.0, pitch_gain=0.5, warp_gain_y=1.0, local_design="robust",
+DEFAULTS = dict(upper_level="body", warp_gain="auto", pitch_gain=0.5, warp_gain_y=1.0, yaw_gain="auto", local_design="robust",
                 reference_damping_ratio=0.7, reference_frequency_hz=None,
                 prediction_time_s=0.5, feedforward_gain=1.0, body_acc_weight=0.6, comfort_scale=1.0, c_sky=2500.0,
                 c_sky_y=400.0)
+
+
+#: ``yaw_gain="auto"``: the first of these for which the lateral local design exists (a design for
+#: a control period must then be stable on the yaw mode under that gain, on every heavier mass at
+#: gain 1). Measured on wu2014 (robust lateral design, 43 kg yaw mode): 1 at 1-12 ms; at 20 ms the
+#: yaw mode is unstable at gain 1 (radius 1.16, 1.13 with 20 ms latency) and stable from 0.75 /
+#: 0.5; at 40 ms from 0.5, with 40 ms latency from 0.25.
+YAW_GAINS = (1.0, 0.75, 0.5, 0.35, 0.25, 0.15, 0.1)
+#: ``warp_gain="auto"``: likewise for the vertical design under the gain on the warp pattern
+#: (where the body does not move: the wheels alone). 3 everywhere on wu2014 except 20 ms / 0 ms,
+#: where the fixed-body loop is unstable under 3 (radius 1.148) and 2 works.
+WARP_GAINS = (3.0, 2.5, 2.0, 1.5, 1.0)
+_AUTO = {"warp_gain": (WARP_GAINS, "z"), "yaw_gain": (YAW_GAINS, "y")}
 
 
 def _opt(options: dict, key: str):
@@ -112,10 +128,11 @@ def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["
 def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s: float = 0.0,
                                      body_acc_weight: float = DEFAULTS["body_acc_weight"], local_design: str = "robust",
                                      mass_range_kg=qcd.ROBUST_MASS_RANGE_KG,
-                                     comfort_scale: float = DEFAULTS["comfort_scale"]):
+                                     comfort_scale: float = DEFAULTS["comfort_scale"], upper_gains=None):
     """Verified H-infinity design of one quarter car for a control period and latency [s]
     (:func:`chassiskit.ride.control.sampled.design`; a robust design must also be stable on the
-    sampled quarter car for every body mass in ``mass_range_kg``,
+    sampled quarter car for every body mass in ``mass_range_kg`` and under ``upper_gains``, the
+    upper level's ``(warp gain, mode gains, light gain)`` (:func:`_upper_gains`; None: all 1),
     :func:`~chassiskit.ride.control.quarter_car_designs.robust_margin`) and its synthesis time [s] (cached)."""
     from . import sampled
 
@@ -124,7 +141,7 @@ def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s:
     name, n_meas = _design_label(qc, local_design), len(qcd.measurement_kinds(local_design, qc.direction))
     accept = None
     if local_design == "robust":
-        accept = lambda K: qcd.robust_margin(K, qc, local_design, latency_s=latency_s, mass_range_kg=mass_range_kg) < 0
+        accept = lambda K: qcd.sampled_margin(K, qc, latency_s, mass_range_kg, upper_gains) < 0
     d = sampled.design(G, n_meas, 1, period_s, latency_s, name=name, gamma_tol=1e-3, reduce=local_design == "robust",
                        accept=accept)
     return d, time.perf_counter() - t0
@@ -147,12 +164,28 @@ def signal(qc: QuarterCar, kind: str) -> str:
     return _SIGNALS[qc.direction][kind].format(i=qc.corner)
 
 
+def _upper_gains(car: FullCar, qc: QuarterCar, options: dict):
+    """What the upper level does to ``qc``'s direction, for a design's stability check:
+    ``(warp gain, mode gains, light gain)`` (:func:`~chassiskit.ride.control.quarter_car_designs.robust_margin`'s
+    ``warp_gain``, ``mode_gains``, ``light_gain``): vertically ``(warp_gain, (pitch_gain, 1), None)``;
+    laterally ``(warp_gain_y, (1,), (lateral-translation modal mass, yaw_gain))`` (the masses below
+    it are the yaw mode's); None without an allocation (upper level ``paper`` or ``off``)."""
+    if _opt(options, "upper_level") not in ("body", "reference"):
+        return None
+    if qc.direction == "z":
+        g = _opt(options, "warp_gain")
+        return float(WARP_GAINS[0] if g == "auto" else g), (float(_opt(options, "pitch_gain")), 1.0), None
+    g = options.get("yaw_gain", 1.0)
+    light = None if g == "auto" or float(g) == 1.0 else (float(qcd.modal_corner_masses(car, "y")[0][1]), float(g))
+    return float(_opt(options, "warp_gain_y")), (1.0,), light
+
+
 def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict, car: FullCar | None = None):
     """The lower-level law of one quarter car, driving its own actuator only: ``(law, design or None)``.
 
     With ``options["design"] == "sampled"`` the H-infinity design is made for the period and
     ``options["latency_s"]``, robust over :func:`~chassiskit.ride.control.quarter_car_designs.sampled_mass_range`
-    of ``car`` (required then)."""
+    of ``car`` (required then) under the upper level's gains on the body modes (:func:`_upper_gains`)."""
     act = qc.corner - 1 + (0 if qc.direction == "z" else 4)
     name = f"{strategy}_{qc.direction}{qc.corner}"
     if strategy == "hinf":
@@ -162,7 +195,8 @@ def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict, car
                                                       float(options.get("latency_s", 0.0)),
                                                       _opt(options, "body_acc_weight"), local_design,
                                                       qcd.sampled_mass_range(car, qc.direction),
-                                                      float(_opt(options, "comfort_scale")))
+                                                      float(_opt(options, "comfort_scale")),
+                                                      _upper_gains(car, qc, options))
             Ad, Bd, Cd, Dd = (np.ascontiguousarray(np.asarray(M, float)) for M in
                               (d.controller.A, d.controller.B, d.controller.C, d.controller.D))
         else:
@@ -211,6 +245,42 @@ def strategies(spec) -> tuple[str, ...]:
     return tuple(items)
 
 
+def _gains(car: FullCar, period_s: float, strat, options: dict) -> dict:
+    """The upper level's ``warp_gain`` and ``yaw_gain``: as given, or for ``"auto"`` the first of
+    :data:`WARP_GAINS` / :data:`YAW_GAINS` for which the vertical / lateral local H-infinity design
+    exists (the first of each unless those laws are robust H-infinity designs for a control period
+    under the ``body`` or ``reference`` upper level: only those are checked under the gains)."""
+    out = {}
+    vert, lat = split(car)
+    for key, (ladder, direction) in _AUTO.items():
+        g = _opt(options, key)
+        if g != "auto":
+            try:
+                g = float(g)
+            except (TypeError, ValueError):
+                raise InputError(f"must be 'auto' or a number >= 0, got {g!r}", where=key) from None
+            if not (np.isfinite(g) and g >= 0):
+                raise InputError(f"must be 'auto' or a number >= 0, got {g!r}", where=key)
+            out[key] = g
+            continue
+        qcs = [qc for qc, s in zip(vert + lat, strat) if s == "hinf" and qc.direction == direction]
+        if (not qcs or options.get("design") != "sampled" or _opt(options, "local_design") != "robust"
+                or _opt(options, "upper_level") not in ("body", "reference")):
+            out[key] = ladder[0]
+            continue
+        err = None
+        for g in ladder:
+            try:
+                local_law(qcs[0], "hinf", period_s, dict(options, **{key: g}), car)
+                out[key] = g
+                break
+            except SynthesisError as e:
+                err = e
+        else:
+            raise err
+    return out
+
+
 def law(car: FullCar, period_s: float, strategy="hinf", **options):
     """The whole hierarchical controller as one kernel law (upper level + 8 local laws)."""
     strat = strategies(strategy)
@@ -221,6 +291,7 @@ def law(car: FullCar, period_s: float, strategy="hinf", **options):
         raise InputError(f"must be one of {', '.join(qcd.LOCAL_DESIGNS)}, got {options['local_design']!r}",
                          where="local_design")
     vert, lat = split(car)
+    options = dict(options, **_gains(car, period_s, strat, options))
     laws, designs = [], []
     for qc, s in zip(vert + lat, strat):
         lw, d = local_law(qc, s, period_s, options, car)
@@ -232,8 +303,8 @@ def law(car: FullCar, period_s: float, strategy="hinf", **options):
     else:
         out = block_diagonal("hierarchical", laws, carry_error=True)
         if upper in ("body", "reference"):
-            out = with_allocation(out, car, _opt(options, "warp_gain"), _opt(options, "warp_gain_y"),
-                                  _opt(options, "pitch_gain"))
+            out = with_allocation(out, car, options["warp_gain"], _opt(options, "warp_gain_y"),
+                                  _opt(options, "pitch_gain"), options["yaw_gain"])
         if upper == "reference":
             out = with_reference(out, car, _opt(options, "reference_damping_ratio"), _opt(options, "reference_frequency_hz"))
     # the quarter cars of one direction share one robust design: count its synthesis once
@@ -243,6 +314,7 @@ def law(car: FullCar, period_s: float, strategy="hinf", **options):
             secs[id(d)] = lw.info.get("synthesis_s", 0.0)
     out.info.update(designs=[(f"{qc.direction}{qc.corner} ({s})", d) for qc, s, d in designs if d is not None],
                     strategies=strat, upper_level=upper, local_design=_opt(options, "local_design"),
+                    warp_gain=options["warp_gain"], yaw_gain=options["yaw_gain"],
                     design=options.get("design", "continuous"),
                     synthesis_s=float(sum(secs.values())), synthesis_parallel_s=float(max(secs.values(), default=0.0)))
     return out

@@ -199,19 +199,36 @@ def quarter_car_poles(controller: control.StateSpace, qc: QuarterCar, sprung_mas
 
 
 def robust_margin(controller: control.StateSpace, qc: QuarterCar, local_design: str = "robust", warp_gain: float = 1.0,
-                  mode_gains=(1.0,), n: int = 60, latency_s: float = 0.0, mass_range_kg=ROBUST_MASS_RANGE_KG) -> float:
+                  mode_gains=(1.0,), n: int = 60, latency_s: float = 0.0, mass_range_kg=ROBUST_MASS_RANGE_KG,
+                  light_gain=None) -> float:
     """Largest real part [1/s] of the quarter-car poles over body masses in ``mass_range_kg``
     (default :data:`ROBUST_MASS_RANGE_KG`; log-spaced, ``n``) and a fixed body under each controller gain in ``mode_gains`` (the upper
     level's gains on the body modes, :mod:`.body_allocation`), the fixed body also under
     ``warp_gain`` (its gain on the pattern that moves no body DOF); < 0: stable for all. For a
-    discrete controller the sampled loop's ``max log|z| / period`` [1/s] (same sign rule)."""
+    discrete controller the sampled loop's ``max log|z| / period`` [1/s] (same sign rule).
+
+    ``light_gain = (mass_kg, gain)``, optional: the masses below ``mass_kg`` are checked under
+    ``gain`` instead (the lateral yaw mode under the upper level's ``yaw_gain``: the masses below
+    the lateral-translation modal mass are the yaw mode's, for every yaw inertia)."""
     masses = np.r_[np.geomspace(*mass_range_kg, n), np.inf]
+    if light_gain is not None:
+        masses = np.union1d(masses, [light_gain[0]])  # the split mass itself is checked at gain 1
     # discrete controller: log|z| / period is the continuous real part's counterpart
     growth = ((lambda z: np.log(np.abs(z)).max() / float(controller.dt)) if controller.isdtime(strict=True)
               else (lambda p: p.real.max()))
     poles = lambda m, g: quarter_car_poles(controller, qc, m, local_design, g, latency_s)
-    worst = max(growth(poles(m, g)) for m in masses for g in mode_gains)
+    gains = lambda m: (light_gain[1],) if light_gain is not None and m < light_gain[0] else mode_gains
+    worst = max(growth(poles(m, g)) for m in masses for g in gains(m))
     return float(max(worst, growth(poles(np.inf, warp_gain))))
+
+
+def sampled_margin(controller: control.StateSpace, qc: QuarterCar, latency_s: float, mass_range_kg,
+                   upper_gains=None) -> float:
+    """:func:`robust_margin` of a robust design for a control period over ``mass_range_kg`` under the
+    upper level's ``upper_gains = (warp gain, mode gains, light gain)`` (None: all 1)."""
+    warp, modes, light = upper_gains if upper_gains is not None else (1.0, (1.0,), None)
+    return robust_margin(controller, qc, "robust", warp_gain=warp, mode_gains=tuple(modes), latency_s=latency_s,
+                         mass_range_kg=mass_range_kg, light_gain=light)
 
 
 def reduced(design, plant: control.StateSpace, qc: QuarterCar, local_design: str = "robust", gamma_tol: float = 1e-4):
