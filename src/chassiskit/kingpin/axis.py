@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .geometry import axis_parameters, nearest_rotation, skew
+from .ground import centre_from_rows, ground_rows
 
 
 @dataclass
@@ -78,10 +79,12 @@ def fit_screw_axis(R, wc_mm, w0_rows_mm, weights=None) -> ScrewAxisFit:
         Wheel orientations (:func:`geometry.pose_from_angles`).
     wc_mm : array_like, shape (..., n, 3)
         Wheel-centre displacements from the straight-ahead position [mm].
-    w0_rows_mm : array_like, shape (..., n, 3)
-        Per-row estimates of the straight-ahead wheel centre W0 in the kingpin frame
-        [mm] (:meth:`SteerTest.straight_ahead_centre_per_row`); their weighted mean is
-        W0.
+    w0_rows_mm : array_like, shape (..., n, 3) or (..., 3)
+        The straight-ahead wheel centre W0 in the kingpin frame [mm], or per-row
+        estimates of it (:meth:`SteerTest.straight_ahead_centre_per_row`), from which W0
+        is taken on the straight-ahead ground plane (:mod:`chassiskit.kingpin.ground`:
+        x, y their weighted mean, z the ground polynomial at steer 0, the steer read from
+        ``R``), so that the result does not depend on how the rig's pad moved.
     weights : array_like, shape (..., n), optional
         Non-negative row weights (bootstrap counts); all ones by default.
 
@@ -102,7 +105,12 @@ def _fit(R, wc_mm, w0_rows_mm, weights):
     w0r = np.asarray(w0_rows_mm, dtype=float)
     w = np.ones(R.shape[:-2]) if weights is None else np.broadcast_to(np.asarray(weights, float), R.shape[:-2])
     wsum = w.sum(-1)
-    w0 = np.einsum("...n,...nk->...k", w, w0r) / wsum[..., None]
+    if w0r.ndim == R.ndim - 1:
+        steer = np.degrees(np.arctan2(-R[..., 0, 1], R[..., 1, 1]))
+        g = ground_rows(steer.ravel())
+        w0 = centre_from_rows(steer, w0r, np.abs(steer) <= g.window_deg, g.degree, w)
+    else:
+        w0 = np.broadcast_to(w0r, R.shape[:-3] + (3,))
     P = wc + w0[..., None, :]
 
     # Stage 1: the direction the rotations share, the mean pose, each row's angle.
@@ -190,4 +198,4 @@ def fit_steer_test(test, weights=None) -> ScrewAxisFit:
     -------
     ScrewAxisFit
     """
-    return fit_screw_axis(test.poses(), test.wheel_centre_displacement(), test.straight_ahead_centre_per_row(), weights)
+    return fit_screw_axis(test.poses(), test.wheel_centre_displacement(), test.straight_ahead_centre(), weights)

@@ -10,6 +10,7 @@ import numpy as np
 
 from ..errors import InputError
 from .geometry import pose_from_angles, wheel_centre_from_contact
+from .ground import ground_rows, straight_ahead_centre
 
 #: Canonical CSV columns, in the order they are written [deg or mm].
 CANONICAL_COLUMNS = (
@@ -153,9 +154,23 @@ class SteerTest:
         """One estimate of the straight-ahead wheel centre W0 per row, shape (n, 3) [mm].
 
         Each row's absolute wheel centre (contact patch plus loaded radius along the
-        wheel plane) minus that row's wheel-centre displacement.
+        wheel plane) minus that row's wheel-centre displacement. Horizontally exact on
+        any rig; vertically ``W0_z`` minus the row's pad height above the straight-ahead
+        ground, which is 0 only on a rig that keeps its pad fixed (see
+        :mod:`chassiskit.kingpin.ground`).
         """
         return self._w0_rows
+
+    def straight_ahead_centre(self):
+        """The straight-ahead wheel centre W0 on the straight-ahead ground plane, shape (3,) [mm].
+
+        See :func:`chassiskit.kingpin.ground.straight_ahead_centre`.
+        """
+        return straight_ahead_centre(self.steer_deg, self._w0_rows, self.ground_rows())
+
+    def ground_rows(self):
+        """The rows that set the straight-ahead ground height (:func:`ground.ground_rows`)."""
+        return ground_rows(self.steer_deg)
 
     @functools.cached_property
     def _w0_rows(self):

@@ -119,8 +119,12 @@ def percentile_intervals(estimate: dict, replicates: dict, scale: float, n: int,
     return out
 
 
-def axis_estimator(R, wc, w0_rows, weights=None):
+def axis_estimator(R, wc, w0_rows, weights=None, ground=None):
     """A vectorised estimator for :func:`run_bootstrap`: the screw fit on resampled rows.
+
+    Each replicate takes the straight-ahead wheel centre from its own rows (the ground
+    polynomial of :mod:`chassiskit.kingpin.ground`), so the intervals carry the
+    uncertainty of the straight-ahead ground height as well as that of the axis.
 
     Parameters
     ----------
@@ -128,7 +132,11 @@ def axis_estimator(R, wc, w0_rows, weights=None):
     wc, w0_rows : ndarray, shape (n, 3)
         [mm].
     weights : ndarray, shape (n,), optional
-        Row weights carried with the resampled rows.
+        Row weights of the axis fit carried with the resampled rows (0 for a row that
+        only sets the ground height).
+    ground : GroundRows, optional
+        Which rows set the ground height; :func:`ground.ground_rows` of the rows' steer
+        by default.
 
     Returns
     -------
@@ -136,9 +144,14 @@ def axis_estimator(R, wc, w0_rows, weights=None):
         ``idx -> dict`` of the :data:`RESULT_KEYS` plus ``residual_rms_mm``.
     """
     from .axis import fit_screw_axis
+    from .ground import centre_from_rows, ground_rows
+
+    steer = np.degrees(np.arctan2(-R[:, 0, 1], R[:, 1, 1]))
+    g = ground_rows(steer) if ground is None else ground
 
     def est(idx):
-        f = fit_screw_axis(R[idx], wc[idx], w0_rows[idx], None if weights is None else weights[idx])
+        w0 = centre_from_rows(steer[idx], w0_rows[idx], g.weights[idx], g.degree)
+        f = fit_screw_axis(R[idx], wc[idx], w0, None if weights is None else weights[idx])
         out = {k: f.parameters[k] for k in RESULT_KEYS}
         out["residual_rms_mm"] = f.residual_rms_mm
         out["pitch_mm_per_deg"] = f.pitch_mm_per_deg

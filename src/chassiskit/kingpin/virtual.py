@@ -11,6 +11,8 @@ straight-ahead C0 and W0), so a fixed axis gives flat curves and any slope is ax
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from ..errors import InputError
@@ -154,6 +156,11 @@ def virtual_axis(test, window_deg: float = DEFAULT_WINDOW_DEG, *, centres_deg=No
     R = test.poses()
     wc = test.wheel_centre_displacement()
     w0r = test.straight_ahead_centre_per_row()
+    # every window is measured from the one straight-ahead ground plane (W0 from the rows
+    # near steer 0); a window's bootstrap resamples its rows and the ground rows together
+    ground = test.ground_rows()
+    w0 = test.straight_ahead_centre()
+    near = ground.weights > 0
     hw = window_deg / 2.0
     nbc = (max(100, n_boot // 4) if n_boot else 0) if n_boot_curve is None else n_boot_curve
     rows, dirs, gs, hs = [], [], [], []
@@ -167,7 +174,7 @@ def virtual_axis(test, window_deg: float = DEFAULT_WINDOW_DEG, *, centres_deg=No
                 where=test.where(column="steer_deg"),
             )
         w = window_weights(s[sel], c)
-        f = fit_screw_axis(R[sel], wc[sel], w0r[sel], w)
+        f = fit_screw_axis(R[sel], wc[sel], w0, w)
         est = {k: float(f.parameters[k]) for k in RESULT_KEYS}
         if not all(np.isfinite(v) for v in est.values()):
             raise InputError(f"the window at steer {c:g} deg does not determine an axis; use a wider --window-deg",
@@ -177,7 +184,12 @@ def virtual_axis(test, window_deg: float = DEFAULT_WINDOW_DEG, *, centres_deg=No
         nb, mr = (n_boot, MAX_RESAMPLE_ROWS) if c == 0.0 else (nbc, CURVE_RESAMPLE_ROWS)
         ci = None
         if nb:
-            reps, scale = run_bootstrap(axis_estimator(R[sel], wc[sel], w0r[sel], w), sel.size, nb, max_rows=mr, seed=None if seed is None else [int(seed), j])
+            u = np.flatnonzero(near | np.isin(np.arange(s.size), sel))
+            fw = np.zeros(s.size)
+            fw[sel] = w
+            g_u = dataclasses.replace(ground, weights=ground.weights[u])
+            est_u = axis_estimator(R[u], wc[u], w0r[u], fw[u], g_u)
+            reps, scale = run_bootstrap(est_u, u.size, nb, max_rows=mr, seed=None if seed is None else [int(seed), j])
             n_eff = float(w.sum() ** 2 / (w**2).sum())
             ci = percentile_intervals(est, reps, scale, n_eff, SCREW_FIT_K)
             row["ci95"] = {k: list(v) for k, v in ci.items()}
@@ -194,7 +206,7 @@ def virtual_axis(test, window_deg: float = DEFAULT_WINDOW_DEG, *, centres_deg=No
     j0 = sa.pop("index")
     dirs, gs, hs = np.array(dirs), np.array(gs), np.array(hs)
     angle = np.degrees(np.arctan2(np.linalg.norm(np.cross(dirs, dirs[j0]), axis=-1), dirs @ dirs[j0]))
-    whole = fit_screw_axis(R, wc, w0r)
+    whole = fit_screw_axis(R, wc, w0)
     motion = {
         "range": {k: float(max(r[k] for r in rows) - min(r[k] for r in rows)) for k in RESULT_KEYS},
         "max_direction_change_deg": float(angle.max()),
