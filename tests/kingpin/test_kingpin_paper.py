@@ -32,16 +32,24 @@ def test_small_angle_limit_is_exact(geometry, side):
         np.testing.assert_allclose(agg[k], truth[k], atol=_tol(k) * (3 if k.endswith("mm") else 1), err_msg=k)
 
 
-def test_static_camber_first_order_error():
+def test_static_camber_first_order_error_and_its_correction():
     # the paper takes m ~ g (camber neglected); to first order in steer its caster then is
-    # tan(tau_p) = tan(tau) cos(g0)^2 / (cos(g0) - tan(sigma) sin(g0)) (closed form, derived in this frame)
+    # tan(tau_p) = tan(tau) cos(g0)^2 / (cos(g0) - tan(sigma) sin(g0)) (closed form, derived in this frame);
+    # parameters_from_slopes with the straight-ahead camber inverts that (reference: the design values)
     tau, sig, g0 = 14.0, 6.0, -2.5
     g = AxisGeometry.from_parameters(tau, sig, 2.0, 70.0, 340.0, static_camber_deg=g0)
-    agg = paper_method(synthesize(g, np.linspace(-1, 1, 9)), min_steer_deg=0.2)[0]
+    t = synthesize(g, np.linspace(-1, 1, 9))
+    pairs = pair_differences(t, min_steer_deg=0.2)
+    raw = parameters_from_slopes(aggregate_slopes(pairs)[0])  # the paper's equations, g0 = 0
     c, s = np.cos(np.radians(g0)), np.sin(np.radians(g0))
     ref = np.degrees(np.arctan(np.tan(np.radians(tau)) * c * c / (c - np.tan(np.radians(sig)) * s)))
-    np.testing.assert_allclose(agg["caster_deg"], ref, atol=0.002)
-    assert abs(agg["caster_deg"] - tau) > 0.05
+    np.testing.assert_allclose(raw["caster_deg"], ref, atol=0.002)
+    assert abs(raw["caster_deg"] - tau) > 0.05
+    np.testing.assert_allclose(pairs.static_camber_deg, g0, atol=1e-6)
+    agg = paper_method(t, min_steer_deg=0.2)[0]
+    truth = g.parameters()
+    for k in RESULT_KEYS:
+        np.testing.assert_allclose(agg[k], truth[k], atol=0.002 if k.endswith("_deg") else 0.01, err_msg=k)
 
 
 def test_bias_grows_with_steer_range():

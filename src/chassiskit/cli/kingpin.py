@@ -101,6 +101,9 @@ def synth(
     hysteresis_mm: float = typer.Option(0.0, "--hysteresis-mm", help="Down sweep turns about the axis moved inboard by this (mm)."),
     seed: Optional[int] = typer.Option(None, "--seed", help="Noise seed."),
     side: str = typer.Option("left", "--side", help="left, or right (written in the vehicle frame, y left)."),
+    rig: str = typer.Option("fixed-pad", "--rig", help="fixed-pad (loaded radius follows the wheel) or constant-load (pad follows, radius constant)."),
+    pad_drift_mm_per_deg: float = typer.Option(0.0, "--pad-drift-mm-per-deg", help="Pad height drift per deg of steer, added to the rig's (mm/deg)."),
+    pad_drift_mm_per_deg2: float = typer.Option(0.0, "--pad-drift-mm-per-deg2", help="Pad height drift per deg^2 of steer (mm/deg^2)."),
 ):
     """Write a synthetic steering test (the forward model) as canonical CSV."""
     from ..kingpin import AxisGeometry, MovingAxisGeometry, steer_sweep, synthesize
@@ -123,7 +126,8 @@ def synth(
         geom = MovingAxisGeometry(geom, rates)
     steer, direction = steer_sweep(steer_max_deg, steps, sweep, steer_min_deg)
     test = synthesize(geom, steer, direction=direction, noise_deg=noise_deg, noise_mm=noise_mm, seed=seed,
-                      side=side, hysteresis_mm=hysteresis_mm)
+                      side=side, hysteresis_mm=hysteresis_mm, rig=rig, pad_drift_mm_per_deg=pad_drift_mm_per_deg,
+                      pad_drift_mm_per_deg2=pad_drift_mm_per_deg2)
     text = format_csv(test)
     if out:
         with atomic_path(out) as tmp:

@@ -6,7 +6,7 @@ are mirrored before solving. See ``docs/kingpin.md``.
 
 Pipeline, one module each: :mod:`.data` (the canonical data set and its checks),
 :mod:`.io` (CSV files and column maps), :mod:`.geometry` (poses, frames, the parameter
-definitions), :mod:`.synth` (the forward model), :mod:`.axis` (the exact fixed screw
+definitions), :mod:`.synth` (the forward model's kinematics), :mod:`.rig` (rows as a rig writes them: fixed pad or constant load), :mod:`.ground` (the straight-ahead ground plane), :mod:`.axis` (the exact fixed screw
 axis), :mod:`.paper` (paper B's symmetric differences, signs re-derived),
 :mod:`.virtual` (the moving axis), :mod:`.uncertainty` (bootstrap intervals),
 :mod:`.pipeline` (choose the method, split up/down sweeps), :mod:`.results`,
@@ -31,7 +31,8 @@ from .plot import plot_parameters_vs_steer, plot_result, plot_sweep
 from .reproduce import PaperBReproduction, paper_b_geometry, reproduce_paper_b
 from .results import KingpinResult
 from .pipeline import METHODS, solve, split_sweeps
-from .synth import AxisGeometry, MovingAxisGeometry, steer_sweep, synthesize
+from .rig import RIGS, steer_sweep, synthesize
+from .synth import AxisGeometry, MovingAxisGeometry
 from .virtual import virtual_axis
 
 __all__ = [
@@ -43,6 +44,7 @@ __all__ = [
     "MovingAxisGeometry",
     "PaperBReproduction",
     "RESULT_KEYS",
+    "RIGS",
     "ScrewAxisFit",
     "SteerTest",
     "axis_parameters",

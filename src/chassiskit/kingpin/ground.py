@@ -180,3 +180,27 @@ def ground_height_fit(steer_deg, w0_rows_mm, ground: GroundRows):
         "fit_residual_rms_mm": float(np.sqrt(np.mean(res**2))),
         "pad_height_mm": float(coef[0]) - ez,
     }
+
+
+def value_at_straight_ahead(steer_deg, values, ground: GroundRows | None = None) -> float:
+    """Any column at steer 0, by the ground polynomial through the rows near straight-ahead.
+
+    Parameters
+    ----------
+    steer_deg : array_like, shape (n,)
+        [deg].
+    values : array_like, shape (n,)
+        The column (for example ``camber_deg``) [any unit].
+    ground : GroundRows, optional
+        :func:`ground_rows` of ``steer_deg`` by default.
+
+    Returns
+    -------
+    float
+        [unit of ``values``].
+    """
+    s = np.asarray(steer_deg, float)
+    g = ground_rows(s) if ground is None else ground
+    sel = g.weights > 0
+    coef, *_ = np.linalg.lstsq(_design(s[sel], g.degree), np.asarray(values, float)[sel], rcond=None)
+    return float(coef[0])

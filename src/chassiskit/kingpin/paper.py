@@ -46,6 +46,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from .geometry import up_in_wheel_plane
+from .ground import value_at_straight_ahead
 
 #: Pairs with |steer| below this are skipped: the differences are noise there [deg].
 MIN_PAIR_STEER_DEG = 1.0
@@ -70,6 +72,8 @@ class PairTable:
         ``sin(delta_l) - sin(delta_r)`` [-].
     diff : ndarray, shape (n_pairs, 6)
         Left-minus-right differences of :data:`CHANNELS` [-, -, mm, mm, mm, mm].
+    static_camber_deg : float
+        Camber at straight-ahead, for :func:`parameters_from_slopes` [deg].
     """
 
     left: np.ndarray
@@ -78,14 +82,30 @@ class PairTable:
     steer_right_deg: np.ndarray
     ds: np.ndarray
     diff: np.ndarray
+    static_camber_deg: float = 0.0
 
     @property
     def n_pairs(self) -> int:
         return int(self.left.size)
 
 
-def nominal_contact(test, *, as_printed: bool = False):
+def nominal_contact(test, *, as_printed: bool = False, radius0_mm: float | None = None):
     """The nominal contact point K (wheel-fixed point that was at C0), horizontal [mm].
+
+    ``K = W - R0 d`` with ``W`` the wheel centre, ``R0`` the straight-ahead loaded
+    radius and ``d`` the wheel-fixed line that pointed from C0 to W0 at straight-ahead.
+    In the wheel plane ``d`` is the in-plane up line ``up`` turned back by the in-plane
+    angle ``alpha``, whose horizontal part is ``up_xy - sin(alpha) (cos delta, sin delta)``
+    to first order in ``alpha`` (the paper's approximation), so::
+
+        K = W_xy - R0 up_xy + R0 sin(alpha) (cos delta, sin delta)
+          = C + (R - R0) up_xy + R0 sin(alpha) (cos delta, sin delta)
+
+    The second form is paper B's ``K = C + R sin(alpha) (cos, sin)`` (sign corrected)
+    when the loaded radius R stays at R0, as on a constant-load rig; on a rig whose
+    pad stays fixed R follows the wheel centre and the paper's form picks a wheel-fixed
+    point at the wrong distance. The first form is used: it needs the wheel centre, the
+    pose and R0 only, so it does not depend on how the pad moved.
 
     Parameters
     ----------
@@ -93,6 +113,9 @@ def nominal_contact(test, *, as_printed: bool = False):
         Data in the left-wheel frame.
     as_printed : bool
         Use the paper's printed ``K = C - R sin(theta_c) (cos delta, sin delta)``.
+    radius0_mm : float, optional
+        Straight-ahead loaded radius R0 [mm]; ``|W0 - C0|`` of
+        :meth:`SteerTest.straight_ahead_centre` by default.
 
     Returns
     -------
@@ -103,9 +126,14 @@ def nominal_contact(test, *, as_printed: bool = False):
     t = np.radians(test.spin_deg)
     if as_printed:
         off = -test.loaded_radius_mm * np.sin(t)
-    else:
-        off = test.loaded_radius_mm * np.sin(t) / np.cos(np.radians(test.camber_deg))
-    return test.contact_x_mm + off * np.cos(d), test.contact_y_mm + off * np.sin(d)
+        return test.contact_x_mm + off * np.cos(d), test.contact_y_mm + off * np.sin(d)
+    w0 = test.straight_ahead_centre()
+    r0 = float(np.linalg.norm(w0)) if radius0_mm is None else float(radius0_mm)
+    up = up_in_wheel_plane(test.poses()[:, :, 1])
+    sa = np.sin(t) / np.cos(np.radians(test.camber_deg))
+    kx = w0[0] + test.wc_x_mm - r0 * (up[:, 0] - sa * np.cos(d))
+    ky = w0[1] + test.wc_y_mm - r0 * (up[:, 1] - sa * np.sin(d))
+    return kx, ky
 
 
 def pair_rows(steer_deg, min_steer_deg: float = MIN_PAIR_STEER_DEG, tolerance: float = PAIR_TOLERANCE):
@@ -167,7 +195,8 @@ def pair_rows(steer_deg, min_steer_deg: float = MIN_PAIR_STEER_DEG, tolerance: f
     return left[order], right[order]
 
 
-def pair_differences(test, *, as_printed: bool = False, min_steer_deg: float = MIN_PAIR_STEER_DEG) -> PairTable:
+def pair_differences(test, *, as_printed: bool = False, min_steer_deg: float = MIN_PAIR_STEER_DEG,
+                     radius0_mm: float | None = None) -> PairTable:
     """Pair the rows and difference the six channels.
 
     Parameters
@@ -178,6 +207,8 @@ def pair_differences(test, *, as_printed: bool = False, min_steer_deg: float = M
         Use the printed nominal-contact formula and ``2 sin(delta_l)`` as denominator.
     min_steer_deg : float
         Smallest |steer| paired [deg].
+    radius0_mm : float, optional
+        Straight-ahead loaded radius for :func:`nominal_contact` [mm].
 
     Returns
     -------
@@ -195,7 +226,7 @@ def pair_differences(test, *, as_printed: bool = False, min_steer_deg: float = M
             "the paper method needs symmetric steps",
             where=test.where(column="steer_deg"),
         )
-    kx, ky = nominal_contact(test, as_printed=as_printed)
+    kx, ky = nominal_contact(test, as_printed=as_printed, radius0_mm=radius0_mm)
     ch = np.stack(
         [
             np.sin(np.radians(test.camber_deg)),
@@ -209,18 +240,37 @@ def pair_differences(test, *, as_printed: bool = False, min_steer_deg: float = M
     )
     sl, sr = np.sin(np.radians(test.steer_deg[l])), np.sin(np.radians(test.steer_deg[r]))
     ds = 2.0 * sl if as_printed else sl - sr
-    return PairTable(l, r, test.steer_deg[l], test.steer_deg[r], ds, ch[l] - ch[r])
+    g0 = 0.0 if as_printed else value_at_straight_ahead(test.steer_deg, test.camber_deg, test.ground_rows())
+    return PairTable(l, r, test.steer_deg[l], test.steer_deg[r], ds, ch[l] - ch[r], g0)
 
 
-def parameters_from_slopes(slopes, *, as_printed: bool = False):
+def parameters_from_slopes(slopes, *, as_printed: bool = False, static_camber_deg: float = 0.0):
     """The six paper parameters (plus the derived two) from the channel slopes.
+
+    Paper B's equations hold for zero static camber. With a static camber ``g0`` the
+    odd parts of the forward model (first order in the rotation ``theta`` about
+    ``w = [-a, -b, 1] / N``, ``a = tan(caster)``, ``b = tan(KPI)``; derived from
+    ``m = m0 + theta w x m0``, ``m0 = (0, cos g0, -sin g0)``) are
+    ``sin(delta) = theta (cos g0 - b sin g0) / (N cos g0)``,
+    ``sin(camber) = sin g0 + theta a cos g0 / N``, ``sin(spin) = theta b / N``, and the
+    horizontal motions of W and K are ``theta / N`` times the offsets. Solving the two
+    angle slopes ``S1, S2`` for ``a, b``::
+
+        tan(KPI)    = S2 cos g0 / (cos g0 + S2 sin g0)
+        tan(caster) = S1 / (cos g0 + S2 sin g0)
+        offsets     = (printed formulas) * cos g0 / (cos g0 + S2 sin g0)
+
+    which are the paper's equations at ``g0 = 0``. (Uncorrected, a static camber of
+    2 deg moved KPI by 0.19 deg and r_a by 1.4 mm at KPI 18 deg.)
 
     Parameters
     ----------
     slopes : ndarray, shape (..., 6)
         Differences of :data:`CHANNELS` divided by ``ds`` (per pair or aggregated).
     as_printed : bool
-        Use the printed sign of Eq. (2).
+        Use the printed sign of Eq. (2) (and no camber correction).
+    static_camber_deg : float
+        Straight-ahead camber g0 [deg].
 
     Returns
     -------
@@ -228,19 +278,23 @@ def parameters_from_slopes(slopes, *, as_printed: bool = False):
         :data:`~chassiskit.kingpin.geometry.RESULT_KEYS`.
     """
     b = np.asarray(slopes, float)
-    caster = np.arctan(b[..., 0])
-    kpi = -np.arctan(b[..., 1]) if as_printed else np.arctan(b[..., 1])
-    trail = -b[..., 3]
-    off_h = -b[..., 4]
+    if as_printed:
+        caster, kpi, f = np.arctan(b[..., 0]), -np.arctan(b[..., 1]), 1.0
+    else:
+        c0, s0 = np.cos(np.radians(static_camber_deg)), np.sin(np.radians(static_camber_deg))
+        den = c0 + b[..., 1] * s0
+        caster, kpi, f = np.arctan(b[..., 0] / den), np.arctan(b[..., 1] * c0 / den), c0 / den
+    trail = -b[..., 3] * f
+    off_h = -b[..., 4] * f
     return {
         "caster_deg": np.degrees(caster),
         "kpi_deg": np.degrees(kpi),
-        "scrub_radius_mm": -b[..., 2],
+        "scrub_radius_mm": -b[..., 2] * f,
         "caster_trail_mm": trail,
         "normal_trail_mm": trail * np.cos(caster),
         "kingpin_offset_wc_mm": off_h * np.cos(kpi),
         "kingpin_offset_wc_horizontal_mm": off_h,
-        "caster_offset_wc_mm": b[..., 5],
+        "caster_offset_wc_mm": b[..., 5] * f,
     }
 
 
@@ -303,9 +357,11 @@ def paper_method(test, *, as_printed: bool = False, min_steer_deg: float = MIN_P
     """
     pairs = pair_differences(test, as_printed=as_printed, min_steer_deg=min_steer_deg)
     slopes, rms = aggregate_slopes(pairs)
-    agg = {k: float(v) for k, v in parameters_from_slopes(slopes, as_printed=as_printed).items()}
+    agg = {k: float(v) for k, v in parameters_from_slopes(slopes, as_printed=as_printed,
+                                                                      static_camber_deg=pairs.static_camber_deg).items()}
     listed = np.unique(np.linspace(0, pairs.n_pairs - 1, min(pairs.n_pairs, MAX_LISTED_PAIRS)).round().astype(int))
-    each = parameters_from_slopes(pairs.diff[listed] / pairs.ds[listed, None], as_printed=as_printed)
+    each = parameters_from_slopes(pairs.diff[listed] / pairs.ds[listed, None], as_printed=as_printed,
+                                  static_camber_deg=pairs.static_camber_deg)
     per_pair = [
         {"steer_left_deg": float(pairs.steer_left_deg[i]), "steer_right_deg": float(pairs.steer_right_deg[i]),
          **{k: float(v[j]) for k, v in each.items()}}
@@ -314,7 +370,7 @@ def paper_method(test, *, as_printed: bool = False, min_steer_deg: float = MIN_P
     return agg, per_pair, pairs, float(rms)
 
 
-def slope_intervals(pairs: PairTable, level: float = 0.95):
+def slope_intervals(pairs: PairTable, level: float = 0.95, extra_var=None):
     """Residual-based intervals of the aggregated parameters.
 
     Each channel's aggregate is a least-squares slope through the origin of the pair
@@ -330,6 +386,10 @@ def slope_intervals(pairs: PairTable, level: float = 0.95):
         At least three pairs.
     level : float
         Coverage [-].
+    extra_var : dict of str to float, optional
+        Variance added to each parameter's from a source independent of the pair
+        differences (the straight-ahead loaded radius, :func:`radius0_variance`)
+        [deg^2 or mm^2].
 
     Returns
     -------
@@ -341,19 +401,55 @@ def slope_intervals(pairs: PairTable, level: float = 0.95):
     n = pairs.n_pairs
     e = pairs.diff - slopes[None, :] * pairs.ds[:, None]
     cov = (e.T @ e) / (n - 1) / float(np.sum(pairs.ds**2))
-    base = parameters_from_slopes(slopes)
+    g0 = pairs.static_camber_deg
+    base = parameters_from_slopes(slopes, static_camber_deg=g0)
     grads = {k: np.zeros(6) for k in base}
     for j in range(6):
         h = 1e-6 * max(1.0, abs(slopes[j]))
         up, dn = slopes.copy(), slopes.copy()
         up[j] += h
         dn[j] -= h
-        pu, pd = parameters_from_slopes(up), parameters_from_slopes(dn)
+        pu, pd = parameters_from_slopes(up, static_camber_deg=g0), parameters_from_slopes(dn, static_camber_deg=g0)
         for k in base:
             grads[k][j] = (pu[k] - pd[k]) / (2 * h)
     q = float(stdtrit(n - 1, 0.5 + level / 2.0))
     out = {}
     for k, v in base.items():
-        sd = float(np.sqrt(max(grads[k] @ cov @ grads[k], 0.0)))
+        sd = float(np.sqrt(max(grads[k] @ cov @ grads[k], 0.0) + (extra_var or {}).get(k, 0.0)))
         out[k] = (float(v) - q * sd, float(v) + q * sd)
     return out
+
+
+def radius0_variance(test, min_steer_deg: float = MIN_PAIR_STEER_DEG):
+    """Each parameter's variance from the uncertainty of the straight-ahead loaded radius.
+
+    The nominal contact point scales with R0 (:func:`nominal_contact`), so scrub and
+    trail carry the uncertainty of the straight-ahead ground height; R0 comes from the
+    ``loaded_radius_mm`` and ``wc_z_mm`` columns near straight-ahead, independent of
+    the differenced channels. Delta method: ``(dp/dR0 * sd(R0))^2`` with
+    ``sd(R0) = sd(W0_z) W0_z / R0`` (:func:`ground.ground_height_fit`).
+
+    Parameters
+    ----------
+    test : SteerTest
+        Data in the left-wheel frame.
+    min_steer_deg : float
+        Smallest |steer| paired [deg].
+
+    Returns
+    -------
+    dict of str to float
+        [deg^2 or mm^2]; empty when the ground fit has no residual degrees of freedom.
+    """
+    from .ground import ground_height_fit
+
+    w0 = test.straight_ahead_centre()
+    r0 = float(np.linalg.norm(w0))
+    sd_z = ground_height_fit(test.steer_deg, test.straight_ahead_centre_per_row(), test.ground_rows())["w0_z_sd_mm"]
+    if not np.isfinite(sd_z):
+        return {}
+    sd = sd_z * w0[2] / r0
+    h = 1.0
+    pairs = [pair_differences(test, min_steer_deg=min_steer_deg, radius0_mm=r0 + e) for e in (h, -h)]
+    at = [parameters_from_slopes(aggregate_slopes(p)[0], static_camber_deg=p.static_camber_deg) for p in pairs]
+    return {k: float(((at[0][k] - at[1][k]) / (2 * h) * sd) ** 2) for k in at[0]}

@@ -8,7 +8,8 @@ from ..errors import InputError
 from .axis import fit_screw_axis
 from .data import MIN_SIDE_DEG, SteerTest, validate
 from .geometry import RESULT_KEYS
-from .paper import paper_method, slope_intervals
+from .ground import ground_height_fit
+from .paper import paper_method, radius0_variance, slope_intervals
 from .results import KingpinResult
 from .uncertainty import DEFAULT_BOOTSTRAP, SCREW_FIT_K, axis_estimator, percentile_intervals, run_bootstrap
 from .virtual import DEFAULT_WINDOW_DEG, virtual_axis
@@ -77,13 +78,12 @@ def solve(
     validate(data)
     result = _SOLVERS[method](data, int(n_boot), seed, window_deg)
     result.side = side
-    w0r = data.straight_ahead_centre_per_row()
-    spread = float(np.sqrt(np.mean(np.sum((w0r - w0r.mean(0)) ** 2, -1))))
-    result.diagnostics["contact_consistency_rms_mm"] = spread
+    result.diagnostics.update(ground_diagnostics(data))
+    spread = result.diagnostics["contact_consistency_rms_mm"]
     if spread > CONSISTENCY_WARN_MM:
         result.warnings.append(
-            f"the contact-patch and loaded-radius columns place the straight-ahead wheel centre {spread:.1f} mm RMS "
-            "apart from row to row: check the signs and units of contact_*, wc_* and loaded_radius_mm"
+            f"the contact-patch columns place the straight-ahead wheel centre {spread:.1f} mm RMS apart "
+            "horizontally from row to row: check the signs and units of contact_*, wc_* and loaded_radius_mm"
         )
     if detect_sweeps:
         parts = split_sweeps(data.steer_deg)
@@ -92,16 +92,46 @@ def solve(
     return result
 
 
+def ground_diagnostics(data) -> dict:
+    """How the contact columns agree with the wheel pose, and where the pad was.
+
+    Parameters
+    ----------
+    data : SteerTest
+        Left-wheel frame.
+
+    Returns
+    -------
+    dict
+        ``contact_consistency_rms_mm``: horizontal RMS scatter of the per-row
+        straight-ahead wheel centres (0 on consistent columns on any rig; a wrong sign
+        or unit of ``contact_*`` shows here) [mm]; ``straight_ahead_ground``: the
+        ground polynomial's ``w0_z_mm``, ``w0_z_sd_mm``, ``fit_residual_rms_mm``, its
+        ``rows`` and ``degree``, and the range of the pad height the columns imply,
+        ``pad_height_min_mm`` / ``pad_height_max_mm`` (0 for a fixed pad; the wheel
+        centre's rise for a constant-load pad) [mm].
+    """
+    w0r = data.straight_ahead_centre_per_row()
+    g = data.ground_rows()
+    fit = ground_height_fit(data.steer_deg, w0r, g)
+    spread = float(np.sqrt(np.mean(np.sum((w0r[:, :2] - w0r[:, :2].mean(0)) ** 2, -1))))
+    pad = fit.pop("pad_height_mm")
+    fit.update(rows=int(g.weights.sum()), degree=g.degree, window_deg=g.window_deg,
+               pad_height_min_mm=float(pad.min()), pad_height_max_mm=float(pad.max()))
+    return {"contact_consistency_rms_mm": spread, "straight_ahead_ground": fit}
+
+
 def _axis(data, n_boot, seed, window_deg):
     R = data.poses()
     wc = data.wheel_centre_displacement()
     w0r = data.straight_ahead_centre_per_row()
-    f = fit_screw_axis(R, wc, w0r)
+    ground = data.ground_rows()
+    f = fit_screw_axis(R, wc, data.straight_ahead_centre())
     est = {k: float(f.parameters[k]) for k in RESULT_KEYS}
     _check_finite(est, data)
     ci = {}
     if n_boot:
-        reps, scale = run_bootstrap(axis_estimator(R, wc, w0r), data.n_rows, n_boot, seed)
+        reps, scale = run_bootstrap(axis_estimator(R, wc, w0r, ground=ground), data.n_rows, n_boot, seed)
         ci = percentile_intervals(est, reps, scale, data.n_rows, SCREW_FIT_K)
     res = KingpinResult(
         method="axis", side="left", parameters=est, ci95=ci, residual_rms_mm=float(f.residual_rms_mm),
@@ -159,10 +189,11 @@ def _paper(data, n_boot, seed, window_deg):
     agg, per_pair, pairs, rms = paper_method(data)
     # residual-based (the aggregate is a linear regression; a row bootstrap of ~15 pairs
     # under-covered at 0.89-0.93 in the Monte Carlo test): intervals whenever n_boot > 0
-    ci = slope_intervals(pairs) if (n_boot and pairs.n_pairs >= 3) else {}
+    ci = slope_intervals(pairs, extra_var=radius0_variance(data)) if (n_boot and pairs.n_pairs >= 3) else {}
     res = KingpinResult(
         method="paper", side="left", parameters=agg, ci95=ci, residual_rms_mm=rms, n_rows=data.n_rows,
-        source=data.source, diagnostics={"n_pairs": pairs.n_pairs, "interval": "residual-based, t"},
+        source=data.source, diagnostics={"n_pairs": pairs.n_pairs,
+                                                 "interval": "residual-based, t, plus the straight-ahead radius"},
         per_pair=per_pair,
     )
     if pairs.n_pairs < 3:

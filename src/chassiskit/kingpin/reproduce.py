@@ -13,7 +13,8 @@ import numpy as np
 
 from .geometry import RESULT_KEYS
 from .pipeline import solve
-from .synth import AxisGeometry, MovingAxisGeometry, steer_sweep, synthesize
+from .rig import steer_sweep, synthesize
+from .synth import AxisGeometry, MovingAxisGeometry
 
 #: Paper B Table 2 (Adams model): key -> (symbol, design value, value the paper solved).
 PAPER_B_TABLE2 = {

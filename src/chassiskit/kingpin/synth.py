@@ -1,10 +1,9 @@
-"""The forward model: a knuckle turning about a steering axis, written as canonical rows.
+"""The forward model's kinematics: a knuckle turning about a steering axis.
 
-The body is fixed, the ground is the plane z = 0, and the tyre is a disc whose lowest
-point touches the ground: as the wheel centre rises or falls with steer, the loaded
-radius (wheel centre to contact patch along the wheel plane) follows. A fixed axis gives
-the kinematics of a ball-joint kingpin; :class:`MovingAxisGeometry` integrates an
-instantaneous axis that moves with steer (the multi-link case).
+The body is fixed; :class:`AxisGeometry` turns the wheel about a fixed axis (a
+ball-joint kingpin), :class:`MovingAxisGeometry` integrates an instantaneous axis that
+moves with steer (the multi-link case). How a rig turns the resulting wheel poses into
+rows (its pad, noise, sweeps) is :mod:`chassiskit.kingpin.rig`.
 """
 
 from __future__ import annotations
@@ -14,14 +13,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
-from .data import SteerTest
 from .geometry import (
     angles_from_pose,
     axis_direction,
     axis_parameters,
     pose_from_angles,
     rotation_about,
-    up_in_wheel_plane,
 )
 
 
@@ -387,157 +384,3 @@ class MovingAxisGeometry:
         if np.any(np.diff(steer) <= 0):
             raise InputError("the moving axis' steer is not monotonic in its rotation", where="rates")
         return np.interp(target, steer, grid)
-
-
-def steer_sweep(steer_max_deg: float = 20.0, steps: int = 41, sweep: str = "single", steer_min_deg: float | None = None):
-    """Steer targets of a steering test, in test order.
-
-    Parameters
-    ----------
-    steer_max_deg : float
-        Largest left steer [deg], > 0.
-    steps : int
-        Number of steps across ``[steer_min_deg, steer_max_deg]``, >= 3.
-    sweep : {"single", "updown"}
-        ``"single"``: one pass from right to left lock. ``"updown"``: straight-ahead to
-        left lock, to right lock and back to straight-ahead (the up sweep, steer
-        increasing, then the down sweep, steer decreasing, then up again).
-    steer_min_deg : float, optional
-        Largest right steer (negative) [deg]; ``-steer_max_deg`` by default.
-
-    Returns
-    -------
-    steer_deg : ndarray
-        Targets [deg].
-    direction : ndarray of str
-        ``"up"`` or ``"down"`` for each row.
-    """
-    hi = _positive(steer_max_deg, "steer_max_deg")
-    lo = -hi if steer_min_deg is None else float(steer_min_deg)
-    if not lo < hi:
-        raise InputError(f"must be below steer_max_deg, got {lo!r}", where="steer_min_deg")
-    if int(steps) < 3:
-        raise InputError(f"need at least 3 steps, got {steps!r}", where="steps")
-    a = np.linspace(lo, hi, int(steps))
-    if sweep == "single":
-        return a, np.array(["up"] * a.size)
-    if sweep != "updown":
-        raise InputError(f"unknown sweep {sweep!r}; use 'single' or 'updown'", where="sweep")
-    if lo >= 0:
-        raise InputError("an up-down sweep needs steer_min_deg < 0", where="steer_min_deg")
-    i0 = int(np.argmin(np.abs(a)))
-    up1 = a[i0:]
-    down = a[::-1][1:]
-    up2 = a[1 : i0 + 1]
-    steer = np.concatenate([up1, down, up2])
-    direction = np.array(["up"] * up1.size + ["down"] * down.size + ["up"] * up2.size)
-    return steer, direction
-
-
-def rows_from_poses(R, W, wheel_centre0_mm):
-    """The nine canonical columns of a set of exact poses.
-
-    Parameters
-    ----------
-    R : ndarray, shape (k, 3, 3)
-        Wheel orientations.
-    W : ndarray, shape (k, 3)
-        Wheel-centre positions [mm].
-    wheel_centre0_mm : array_like, shape (3,)
-        Straight-ahead wheel centre [mm].
-
-    Returns
-    -------
-    dict of str to ndarray
-        Canonical columns; the contact patch is where the wheel plane's downward line
-        from the centre meets z = 0, the loaded radius the length of that line.
-    """
-    steer, camber, spin = angles_from_pose(R)
-    up = up_in_wheel_plane(R[..., :, 1])
-    radius = W[:, 2] / up[:, 2]
-    c = W - radius[:, None] * up
-    wc = W - np.asarray(wheel_centre0_mm, float)
-    return {
-        "steer_deg": steer,
-        "camber_deg": camber,
-        "spin_deg": spin,
-        "wc_x_mm": wc[:, 0],
-        "wc_y_mm": wc[:, 1],
-        "wc_z_mm": wc[:, 2],
-        "contact_x_mm": c[:, 0],
-        "contact_y_mm": c[:, 1],
-        "loaded_radius_mm": radius,
-    }
-
-
-def synthesize(
-    geometry,
-    steer_deg=None,
-    *,
-    direction=None,
-    noise_deg: float = 0.0,
-    noise_mm: float = 0.0,
-    seed=None,
-    side: str = "left",
-    hysteresis_mm: float = 0.0,
-    source: str = "<synth>",
-) -> SteerTest:
-    """Canonical steering-test rows from a geometry (the test bed of the solvers).
-
-    Parameters
-    ----------
-    geometry : AxisGeometry or MovingAxisGeometry
-        The kinematics.
-    steer_deg : array_like, optional
-        Wheel steer targets in test order [deg]; ``steer_sweep()`` by default.
-    direction : array_like of str, optional
-        ``"up"``/``"down"`` per row (from :func:`steer_sweep`); used by ``hysteresis_mm``.
-    noise_deg : float
-        Standard deviation of Gaussian noise added to steer, camber and spin [deg].
-    noise_mm : float
-        Standard deviation of Gaussian noise added to the five displacements and the
-        loaded radius [mm].
-    seed : int or numpy.random.Generator, optional
-        Noise seed.
-    side : {"left", "right"}
-        ``"right"`` writes a right wheel in the vehicle frame (the left-wheel rows
-        mirrored), as a rig reports it.
-    hysteresis_mm : float
-        Simple hysteresis: the down-sweep rows turn about the axis moved inboard by this
-        much [mm] (fixed axes only).
-    source : str
-        Name used in messages.
-
-    Returns
-    -------
-    SteerTest
-    """
-    if side not in ("left", "right"):
-        raise InputError(f"unknown side {side!r}; use 'left' or 'right'", where="side")
-    for v, name in ((noise_deg, "noise_deg"), (noise_mm, "noise_mm")):
-        if not (np.isfinite(v) and v >= 0):
-            raise InputError(f"must be a finite number >= 0, got {v!r}", where=name)
-    if steer_deg is None:
-        steer_deg, direction = steer_sweep()
-    steer = np.asarray(steer_deg, float).reshape(-1)
-    theta = geometry.theta_for_steer(steer)
-    R, W = geometry.pose(theta)
-    if hysteresis_mm:
-        if not isinstance(geometry, AxisGeometry):
-            raise InputError("hysteresis is modelled for fixed axes only", where="hysteresis_mm")
-        if direction is None:
-            raise InputError("hysteresis needs the sweep direction of each row", where="hysteresis_mm")
-        down = np.asarray(direction) == "down"
-        if down.any():
-            g2 = geometry.shifted(hysteresis_mm)
-            th2 = g2.theta_for_steer(steer[down])
-            R2, W2 = g2.pose(th2)
-            R[down], W[down] = R2, W2
-    cols = rows_from_poses(R, W, geometry.wheel_centre0_mm)
-    if noise_deg or noise_mm:
-        rng = np.random.default_rng(seed)
-        for c in cols:
-            s = noise_deg if c.endswith("_deg") else noise_mm
-            cols[c] = cols[c] + rng.normal(0.0, s, cols[c].shape)
-    test = SteerTest.from_columns(cols, source=source)
-    return test.mirrored() if side == "right" else test
