@@ -84,11 +84,12 @@ def test_default_hierarchical_is_stable_for_every_yaw_inertia(car, strategy, yaw
 def test_robust_designs_are_stable_for_every_body_mass_and_the_warp_gain_margin(car):
     """One design per direction: the closed loop splits into quarter cars with the modal masses, so
     stability for every mass 15 kg..fixed covers every yaw inertia; the fixed-body loop also under
-    1.5 x warp_gain, and every mass under the pitch gain as well."""
+    1.5 x warp_gain, and every mass under the pitch gain (vertically) or the yaw gain (laterally) as well."""
     g, gp = hierarchical.WARP_GAINS[0], hierarchical.DEFAULTS["pitch_gain"]
+    yg = hierarchical.law(car, 0.001).info["yaw_gain"]  # auto: 0.5 at 1 ms on wu2014
     for qc, d in hierarchical.designs(car):
         wg = g if qc.direction == "z" else hierarchical.DEFAULTS["warp_gain_y"]
-        gains = (gp, 1.0) if qc.direction == "z" else (1.0,)
+        gains = (gp, 1.0) if qc.direction == "z" else (yg, 1.0)
         assert qcd.robust_margin(d.controller, qc, warp_gain=1.5 * wg, mode_gains=gains) < -1e-3, qc.direction
         assert np.linalg.eigvals(d.controller.A).real.max() < 0  # stable controllers
     (qz, dz), (qy, dy) = hierarchical.designs(car)
@@ -133,12 +134,13 @@ def test_paper_literal_scheme_is_unstable_and_the_margin_over_yaw_inertia(car):
 
 
 def test_hierarchical_cheaper_than_centralized_in_multiply_adds(car):
-    """The law's arithmetic per cycle (nonzeros, the allocation's: 16 vertical + 4 lateral), counted, not timed."""
+    """The law's arithmetic per cycle (nonzeros, the allocation's: 16 vertical + 16 lateral, the auto yaw gain 0.5
+    at 1 ms filling the lateral block), counted, not timed."""
     h = laws.multiply_adds(hierarchical.law(car, 0.001))
     c = laws.multiply_adds(centralized.law(car, 0.001))
     assert h / c < 0.3
     T = hierarchical.law(car, 0.001).allocation
-    assert laws.multiply_adds(hierarchical.law(car, 0.001, upper_level="off")) == h - np.count_nonzero(T) == h - 20
+    assert laws.multiply_adds(hierarchical.law(car, 0.001, upper_level="off")) == h - np.count_nonzero(T) == h - 32
 
 
 @pytest.fixture(scope="module")

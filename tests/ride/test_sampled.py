@@ -145,24 +145,45 @@ def test_unknown_design_mode_is_an_input_error(car):
         build_law("hinf", fullcar.state_space(car), car, 0.001, {"design": "digital"})
 
 
-@pytest.mark.parametrize("period, latency, yaw, warp", [(0.02, 0.0, 0.75, 2.0), (0.02, 0.02, 0.5, 3.0),
-                                                       (0.04, 0.0, 0.5, 3.0), (0.04, 0.04, 0.25, 3.0)])
-def test_long_periods_have_a_stable_hierarchical_design_under_the_upper_levels_gains(car, period, latency, yaw, warp):
+@pytest.mark.parametrize("period, latency, first_yaw, warp", [(0.02, 0.0, 0.75, 2.0), (0.02, 0.02, 0.5, 3.0),
+                                                             (0.04, 0.0, 0.5, 3.0), (0.04, 0.04, 0.25, 3.0)])
+def test_long_periods_have_a_stable_hierarchical_design_under_the_upper_levels_gains(car, period, latency, first_yaw,
+                                                                                    warp):
     """At 20-40 ms no lateral design is stable on the 43 kg yaw mode at full gain, and at 20 ms / 0
-    no vertical one on the wheels alone (warp pattern) under warp gain 3: ``"auto"`` takes the first
-    gain of the ladders for which the design (checked under the gains) exists. The judge is the full
-    14-DOF car's sampled closed loop, a model the quarter-car checks do not use."""
-    model = fullcar.state_space(car)
-    law = hierarchical.law(car, period, design="sampled", latency_s=latency)
-    assert (law.info["yaw_gain"], law.info["warp_gain"]) == (yaw, warp)
-    assert spectral_radius(law, model, latency_s=latency) < 1.0
-    # the ladders' previous steps have no design
+    no vertical one on the wheels alone (warp pattern) under warp gain 3: ``"auto"`` finds the first
+    gain of each ladder for which the design (checked under the gains) exists, and the yaw gain
+    used is at or below it. The judge is the full 14-DOF car's sampled closed loop, a model the
+    quarter-car checks do not use."""
     from chassiskit.errors import SynthesisError
 
+    model = fullcar.state_space(car)
+    law = hierarchical.law(car, period, design="sampled", latency_s=latency)
+    assert law.info["warp_gain"] == warp and law.info["yaw_gain"] <= first_yaw
+    assert spectral_radius(law, model, latency_s=latency) < 1.0
     _, lat = split(car)
-    prev = hierarchical.YAW_GAINS[hierarchical.YAW_GAINS.index(yaw) - 1]
-    with pytest.raises(SynthesisError):
-        hierarchical.local_law(lat[0], "hinf", period, {"design": "sampled", "latency_s": latency, "yaw_gain": prev}, car)
+    opts = {"design": "sampled", "latency_s": latency}
+    hierarchical.local_law(lat[0], "hinf", period, dict(opts, yaw_gain=first_yaw), car)
+    prev = hierarchical.YAW_GAINS[hierarchical.YAW_GAINS.index(first_yaw) - 1]
+    with pytest.raises(SynthesisError):  # the ladder's step above has no design
+        hierarchical.local_law(lat[0], "hinf", period, dict(opts, yaw_gain=prev), car)
+
+
+def test_auto_yaw_gain_quiets_the_yaw_mode_on_the_full_car(car):
+    """12 ms / 12 ms (paper A's hierarchical period): the lateral design exists at yaw gain 1, but
+    the quarter car on the 43 kg yaw mode responds least to the road at a lower gain, and the full
+    car agrees: body yaw acceleration under the auto gain is below the passive car's, at gain 1 above
+    it (measured, 20 s, seeds 1-2: 0.53-0.55 / 0.59-0.61 / 0.86-0.87 rad/s^2; on this 8 s road 0.527 / 0.540)."""
+    from chassiskit.ride import road as _road
+    from chassiskit.study.case import Case, run_case
+
+    w = _road.generate(_road.RoadSpec(road_class="D", lateral_class="A", speed_kmh=60, duration_s=8, seed=1, dt_s=0.001),
+                       car.wheelbase)
+    yaw = lambda c, **o: run_case(Case(car, c, wheel_input=w, time_cycle=False, control_period_s=0.012,
+                                       latency_s=0.012, controller_options=o))[1]["std"]["body_yaw_acc"]
+    auto = hierarchical.law(car, 0.012, design="sampled", latency_s=0.012).info["yaw_gain"]
+    assert auto < 0.5
+    passive = run_case(Case(car, "passive", wheel_input=w, time_cycle=False))[1]["std"]["body_yaw_acc"]
+    assert yaw("hierarchical") < passive < 0.8 * yaw("hierarchical", yaw_gain=1.0)
 
 
 def test_yaw_gain_scales_the_yaw_pattern_only(car):

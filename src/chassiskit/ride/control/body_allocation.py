@@ -32,7 +32,7 @@ With one local design per direction (:mod:`.quarter_car_designs`) the closed loo
 splits into quarter cars: a mode of modal mass ``m_k`` under ``g_k`` times the controller
 (:func:`chassiskit.ride.control.quarter_car_designs.robust_margin` checks every mass under each
 gain). ``T`` is the law's ``allocation`` (applied to the quarter cars' commands each cycle: 16
-multiply-adds vertically, the lateral block is the identity), so the eight local laws stay eight
+multiply-adds vertically, and 16 laterally once the yaw gain is not 1), so the eight local laws stay eight
 small blocks in the kernel.
 """
 

@@ -222,6 +222,33 @@ def robust_margin(controller: control.StateSpace, qc: QuarterCar, local_design: 
     return float(max(worst, growth(poles(np.inf, warp_gain))))
 
 
+def quarter_car_h2(controller: control.StateSpace, qc: QuarterCar, sprung_mass: float, gain: float = 1.0,
+                   latency_s: float = 0.0) -> float:
+    """Body-acceleration response of ``qc``'s sampled quarter car (body mass ``sprung_mass`` [kg])
+    under ``gain`` times the discrete ``controller`` (period ``controller.dt``, commands
+    ``latency_s`` late): the discrete H2 norm from the held road velocity to the body acceleration,
+    ``sqrt(C X C' + D D')`` with ``X`` the closed loop's controllability Gramian; ``inf`` when the loop
+    is unstable. Used to rank gains on one mode (:data:`chassiskit.ride.control.hierarchical.YAW_GAINS`),
+    not as a ride figure."""
+    from .sampled import closed_loop_discrete, zoh_plant
+
+    P = quarter_car_road_velocity_model(sprung_mass, qc.unsprung_mass, qc.susp_stiffness, qc.susp_damping,
+                                        qc.tire_stiffness)
+    names = list(P.output_labels)
+    rows = [names.index("body_acc")] + [names.index(k) for k in measurement_kinds("robust", qc.direction)]
+    Gd = zoh_plant(control.ss(P.A, P.B, np.asarray(P.C)[rows], np.asarray(P.D)[rows]), float(controller.dt), 1,
+                   latency_s)
+    K = control.ss(controller.A, controller.B, gain * np.asarray(controller.C), gain * np.asarray(controller.D),
+                   controller.dt)
+    cl = closed_loop_discrete(Gd, K, len(rows) - 1, 1)
+    A = np.asarray(cl.A, float)
+    if np.abs(np.linalg.eigvals(A)).max() >= 1.0:
+        return float("inf")
+    B, C, D = np.asarray(cl.B, float)[:, :1], np.asarray(cl.C, float)[:1], np.asarray(cl.D, float)[:1, :1]
+    X = control.dlyap(A, B @ B.T)
+    return float(np.sqrt((C @ X @ C.T + D @ D.T)[0, 0]))
+
+
 def sampled_margin(controller: control.StateSpace, qc: QuarterCar, latency_s: float, mass_range_kg,
                    upper_gains=None) -> float:
     """:func:`robust_margin` of a robust design for a control period over ``mass_range_kg`` under the
