@@ -21,7 +21,7 @@ import time
 
 import numpy as np
 
-from chassiskit.kingpin import RESULT_KEYS, AxisGeometry, solve, synthesize
+from chassiskit.kingpin import RESULT_KEYS, AxisGeometry, solve, synthesize, virtual_axis
 
 #: rig behaviour -> keyword arguments of :func:`synthesize`. The drifting pad sits on a
 #: fixed-pad rig whose pad height drifts 0.1 mm/deg + 0.005 mm/deg^2 (4 mm at 20 deg).
@@ -75,7 +75,10 @@ def coverage(method: str, rig: str, trials: int, seed: int = 0, n_boot: int = 20
         nd, nm = rng.uniform(0.01, 0.02), rng.uniform(0.05, 0.2)
         t = synthesize(g, SWEEPS[method], noise_deg=nd, noise_mm=nm, seed=rng.integers(2**32),
                        **RIG_BEHAVIOURS[rig])
-        ci = solve(t, method, n_boot=n_boot, seed=i, detect_sweeps=False).ci95
+        if method == "virtual":  # the reported (straight-ahead) window only: the curves' windows are not needed
+            ci = virtual_axis(t, centres_deg=[0.0], n_boot=n_boot, seed=i)[1]["ci95"]
+        else:
+            ci = solve(t, method, n_boot=n_boot, seed=i, detect_sweeps=False).ci95
         truth = g.parameters()
         for k in RESULT_KEYS:
             hits[k] += ci[k][0] <= truth[k] <= ci[k][1]

@@ -8,12 +8,19 @@ cost fixed for 10^5-row files.
 
 The intervals are percentile intervals widened by ``sqrt(n / (n - k))``: the row
 bootstrap, like the HC0 sandwich it approximates, under-states the spread of a
-least-squares fit by about that factor in short sweeps. For the screw fit ``k`` =
-:data:`SCREW_FIT_K` = 4, calibrated by Monte Carlo (plain percentile intervals covered
-0.89-0.93 with 9-21 rows, k = 6, the count of linear location parameters, over-covered
-at 0.97-0.99 with 9-11 rows). The paper method's aggregate is a linear regression and
-gets residual-based Student-t intervals instead (:func:`paper.slope_intervals`).
-``tests/kingpin/test_kingpin_uncertainty.py`` checks the coverage of all three methods.
+least-squares fit by about that factor in short sweeps. Every replicate re-estimates
+the straight-ahead ground height from its own rows (:mod:`.ground`), so that
+uncertainty is in the intervals. ``k`` was calibrated by Monte Carlo
+(``tests/kingpin/coverage_study.py``: random geometries, noise 0.01-0.02 deg and
+0.05-0.2 mm, fixed-pad, constant-load and drifting-pad rigs, 200 sweeps each): for the
+screw fit :data:`SCREW_FIT_K` = 5 (mean coverage 0.944 with 21 rows, 0.956 with 11,
+0.947 with 41; k = 4 gave 0.936 with 21 rows, k = 6 0.970 with 11), for the virtual
+method's weighted windows :data:`WINDOW_FIT_K` = 3 on the effective row count (0.968
+with 9-row windows, 0.944 with 17). The paper method's aggregate is a linear regression
+and gets residual-based Student-t intervals instead (:func:`paper.slope_intervals`),
+widened by the straight-ahead radius' uncertainty (:func:`paper.radius0_variance`).
+``tests/kingpin/test_kingpin_uncertainty.py`` and ``test_kingpin_coverage.py`` check the
+coverage of all three methods.
 
 The intervals cover sampling noise only: not a bias of the method (the paper method's
 small-angle error, or a moving axis fitted as fixed), nor a rig calibration error.
@@ -161,4 +168,6 @@ def axis_estimator(R, wc, w0_rows, weights=None, ground=None):
 
 
 #: Small-sample widening constant of the screw-fit intervals (see the module text).
-SCREW_FIT_K = 4
+SCREW_FIT_K = 5
+#: The same for the virtual method's windows (weighted rows, effective count).
+WINDOW_FIT_K = 3

@@ -18,7 +18,7 @@ import numpy as np
 from ..errors import InputError
 from .axis import fit_screw_axis
 from .geometry import RESULT_KEYS
-from .uncertainty import MAX_RESAMPLE_ROWS, SCREW_FIT_K, axis_estimator, percentile_intervals, run_bootstrap
+from .uncertainty import MAX_RESAMPLE_ROWS, WINDOW_FIT_K, axis_estimator, percentile_intervals, run_bootstrap
 
 #: Default full window width [deg].
 DEFAULT_WINDOW_DEG = 8.0
@@ -191,7 +191,7 @@ def virtual_axis(test, window_deg: float = DEFAULT_WINDOW_DEG, *, centres_deg=No
             est_u = axis_estimator(R[u], wc[u], w0r[u], fw[u], g_u)
             reps, scale = run_bootstrap(est_u, u.size, nb, max_rows=mr, seed=None if seed is None else [int(seed), j])
             n_eff = float(w.sum() ** 2 / (w**2).sum())
-            ci = percentile_intervals(est, reps, scale, n_eff, SCREW_FIT_K)
+            ci = percentile_intervals(est, reps, scale, n_eff, WINDOW_FIT_K)
             row["ci95"] = {k: list(v) for k, v in ci.items()}
         rows.append(row)
         dirs.append(f.direction)
