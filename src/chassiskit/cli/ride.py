@@ -264,3 +264,52 @@ def compare_cmd(
                    fmt(v["control_cycle_ns"], ".0f"), fmt(v["control_period_s"], "g"), fmt(v["synthesis_s"], ".2f"))
     c.print(t2)
     c.print(f"paper per-cycle time: {out['paper_cycle_ms']['hinf']} ms full car, {out['paper_cycle_ms']['hierarchical']} ms hierarchical (Matlab 6.5, 1 GHz)")
+
+
+@app.command("export-c")
+def export_c_cmd(
+    vehicle: Optional[str] = _VEHICLE,
+    vehicle_file: Optional[Path] = _VEHICLE_FILE,
+    controller: str = typer.Option(..., "--controller", help=f"Control law: {', '.join(controller_names())}."),
+    control_period_s: Optional[float] = typer.Option(None, "--control-period-s",
+                                                     help="Control period [s] (default: 0.001, ride simulate's time step)."),
+    latency_s: float = typer.Option(0.0, "--latency-s", help="Control latency the law is designed for [s]."),
+    design: Optional[str] = typer.Option(None, "--design", help="hinf, lqr, hierarchical: auto (default) | sampled | continuous."),
+    force_limit: float = typer.Option(2000.0, "--force-limit-n", help="Actuator force limit built into the code [N]."),
+    precision: str = typer.Option("double", "--precision", help="float | double: the C type of the code."),
+    out: Path = typer.Option(..., "--out", help="Folder for <prefix>.c, <prefix>.h and README (created)."),
+) -> None:
+    """A controller as C99 code for an ECU: source, header and a README with its I/O order, units and period."""
+    import math
+
+    from ..ride import export_c
+    from ..study.case import build_law
+
+    if precision not in export_c.PRECISIONS:
+        raise InputError(f"must be one of {', '.join(export_c.PRECISIONS)}, got {precision!r}", where="--precision")
+    if out.exists() and not out.is_dir():
+        raise InputError("exists and is not a folder", where=f"--out {out}")
+    if control_period_s is not None and not (math.isfinite(control_period_s) and control_period_s > 0):
+        raise InputError(f"must be > 0 [s], got {control_period_s}", where="--control-period-s")
+    if not (math.isfinite(latency_s) and latency_s >= 0):
+        raise InputError(f"must be >= 0 [s], got {latency_s}", where="--latency-s")
+    if not (math.isfinite(force_limit) and force_limit >= 0):
+        raise InputError(f"must be >= 0 [N], got {force_limit}", where="--force-limit-n")
+    opts = {"latency_s": latency_s}
+    if control_period_s is not None:
+        opts["control_period_s"] = control_period_s
+    if design is not None:
+        if controller not in ("hinf", "hierarchical", "lqr"):
+            raise InputError("--design applies to --controller hinf, lqr or hierarchical only", where="--design")
+        opts["design"] = design
+    car = resolve_vehicle(vehicle, vehicle_file)
+    dt = 0.001  # ride simulate's default step: the same law as `ride simulate --control-period-s P`
+    law = build_law(controller, fullcar.state_space(car), car, dt, opts)
+    code = export_c.c_code(law, precision=precision, force_limit=force_limit,
+                           period_s=control_period_s if control_period_s is not None else dt)
+    files = code.files()
+    with atomic_outputs(*(out / name for name in files)) as tmps:
+        for tmp, text in zip(tmps, files.values()):
+            tmp.write_text(text)
+    print(f"{controller}: {', '.join(str(out / n) for n in files)} ({precision}, period {code.period_s:g} s, "
+          f"{len(code.measurements)} measurements, {code.multiply_adds} multiply-adds)")

@@ -1,0 +1,618 @@
+"""A control law as C99 code for an ECU: the export, a compile-and-compare harness, the timing of its step.
+
+:func:`c_code` writes one law (:class:`chassiskit.ride.simulate.DiscreteLaw`) as a C99 source and
+header with its coefficients in the code, static state, no allocation and no libm, in ``double``
+or ``float``: ``<p>_init()``, ``<p>_reset()`` and ``<p>_step(const <p>_meas *, <p>_cmd *)`` with
+``<p>`` the law's prefix (``ck_hinf``, ...). One step is one cycle of the kernel's law
+(:func:`chassiskit.ride.kernel._law_cycle`) in the same order of operations:
+
+1. ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]``, each row summed over its nonzeros in
+   ascending column order of the law as :func:`chassiskit.ride.simulate.grouped` orders it (the
+   kernel's and :mod:`chassiskit.ride.lawgen`'s order): small blocks written out term by term, a large
+   dense block (the centralized law) as a loop over a constant array, column by column;
+2. the upper level's constant allocation ``c <- T c`` when the law has one (paper A's hierarchical
+   scheme: its body equations);
+3. per actuator: the carried shortfall of the previous cycle added (paper A step 6, when the law
+   carries it), the semi-active rule (a damper's command kept only if ``c v <= 0``, ``v`` its
+   extension velocity, one of the measurements), the force limit ``|c| <= u_max``; the new
+   shortfall is ``cmd - clip(cmd)`` of this cycle's own command (:func:`chassiskit.ride.kernel._shortfall`).
+
+The ``double`` code sums in the kernel's order and agrees with the Python law to rounding (the
+kernel's fused multiply-adds are plain ones in ``cc -std=c99``). The ``float`` code steps the law's
+state in delta form, ``xc+ = xc + ((Ac - I) xc + Bc m)``: the discrete H-infinity laws' slowest poles
+at 1 ms are at ``|z| = 0.998-0.999``, where float32 rounding of ``Ac``'s diagonal (near 1) would move
+them by ``6e-8`` and the static gain by up to ``6e-8 / (1 - |z|)``; in delta form ``Ac - I`` is
+rounded relative to itself (the hierarchical law's largest difference from the Python law fell from
+1.15e-5 to the figure measured in ``tests/ride/test_export_c.py``). The same arithmetic in exact terms.
+
+Paper A's literal upper level (``upper_level="paper"``: a feedforward from the road with
+trigonometry and a 5x5 solve, least squares when it is singular) is not exported:
+:func:`c_code` raises :class:`~chassiskit.errors.InputError` for a law with a feedforward.
+
+The harness: :func:`recorded_measurements` recomputes, from a simulation's applied forces, the
+measurements its law saw at each control instant; :func:`run_c` drives the compiled step with
+them, :func:`python_commands` drives the Python/numba law (:mod:`chassiskit.ride.lawgen`, equal
+to the kernel's law bit for bit) with the same ones. :func:`c_cycle_ns` times the compiled step.
+The C compiler is ``$CC`` or ``cc`` (:func:`find_compiler`), run as ``cc -O2 -std=c99``.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ChassiskitError, InputError
+from .simulate import DEFAULT_FORCE_LIMIT_N, DiscreteLaw, block_groups, grouped, law_matrix
+
+#: Precisions of the exported code: C type and the literal suffix of its constants.
+PRECISIONS = {"double": ("double", ""), "float": ("float", "f")}
+
+#: Blocks of ``L`` with at most this many nonzeros are written out term by term; larger ones loop
+#: over a constant array (as :data:`chassiskit.ride.lawgen.STRAIGHT_LINE_MAX`).
+STRAIGHT_LINE_MAX = 400
+
+#: The flags the harness and the timing compile with (the issue's ``cc -O2 -std=c99``), warnings on.
+CFLAGS = ("-O2", "-std=c99", "-Wall", "-Wextra", "-pedantic")
+
+N_CMD = 8
+
+
+class CompilerError(ChassiskitError, RuntimeError):
+    """The C compiler is missing or rejected the generated code."""
+
+
+@dataclass(frozen=True)
+class CCode:
+    """One law as C: file texts and the interface they define.
+
+    Attributes
+    ----------
+    prefix : str
+        Prefix of every public C name (``ck_hinf``); the files are ``<prefix>.c`` and ``<prefix>.h``.
+    precision : {"double", "float"}
+    measurements : tuple of str
+        The law's measurements, in the order of the input array ``meas.m`` [SI].
+    period_s : float
+        Sample period the law was designed / discretised for [s].
+    force_limit : float
+        Actuator force limit built into the code [N].
+    header, source, readme : str
+        The texts of ``<prefix>.h``, ``<prefix>.c`` and ``README``.
+    multiply_adds : int
+        Multiply-adds of one step's linear part (the law's nonzeros and its allocation's).
+    """
+
+    prefix: str
+    precision: str
+    measurements: tuple
+    period_s: float
+    force_limit: float
+    header: str
+    source: str
+    readme: str
+    multiply_adds: int
+
+    def files(self) -> dict:
+        """``{file name: text}`` of the three files."""
+        return {f"{self.prefix}.h": self.header, f"{self.prefix}.c": self.source, "README": self.readme}
+
+
+def _literal(v: float, precision: str) -> str:
+    # float: the shortest decimal of the float32 value itself (exact, so the compiler's rounding is moot)
+    return repr(float(np.float32(v))) + "f" if precision == "float" else repr(float(v))
+
+
+def _check_precision(precision: str) -> None:
+    if precision not in PRECISIONS:
+        raise InputError(f"must be one of {', '.join(PRECISIONS)}, got {precision!r}", where="--precision")
+
+
+def _c_ident(name: str) -> str:
+    return "".join(ch if ch.isalnum() else "_" for ch in name).upper()
+
+
+def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: float = DEFAULT_FORCE_LIMIT_N,
+           prefix: str | None = None, period_s: float | None = None) -> CCode:
+    """The C99 source, header and README of ``law`` (``None``: the passive car, zero commands).
+
+    Parameters
+    ----------
+    law : DiscreteLaw or None
+        The law (e.g. from :func:`chassiskit.study.case.build_law`).
+    precision : {"double", "float"}
+        C type of the coefficients, states and arithmetic.
+    force_limit : float
+        Actuator force limit [N], built into the code.
+    prefix : str, optional
+        Prefix of the C names; default ``ck_<law name>``.
+    period_s : float, optional
+        Sample period for the passive car's README [s] (a law carries its own).
+
+    Raises
+    ------
+    InputError
+        Unknown precision, a negative force limit, or a law with paper A's literal feedforward.
+    """
+    _check_precision(precision)
+    if not (np.isfinite(force_limit) and force_limit >= 0):
+        raise InputError(f"must be >= 0 [N], got {force_limit}", where="--force-limit-n")
+    name = "passive" if law is None else law.name
+    if law is not None and law.feedforward is not None:
+        raise InputError(f"controller '{name}' has paper A's literal upper level (a feedforward from the road with a "
+                         "5x5 solve); it is not exported to C: use the default upper level", where="--controller")
+    p = prefix or f"ck_{''.join(ch if ch.isalnum() else '_' for ch in name).lower()}"
+    P = p.upper()
+    real, _ = PRECISIONS[precision]
+    lit = lambda v: _literal(v, precision)  # noqa: E731
+    meas = () if law is None else tuple(law.measurements)
+    nm, nc = len(meas), (0 if law is None else law.Ac.shape[0])
+    period = float(law.period_s if law is not None else (period_s if period_s is not None else 0.001))
+    body, consts, macs = [], [], 0
+    # float code steps the law's state in delta form (see the module docstring); double keeps the kernel's sums
+    delta = precision == "float"
+    carry = law is not None and bool(law.carry_error)
+    if law is not None:
+        g = grouped(law)
+        M = law_matrix(g)
+        gm = [meas.index(s) for s in g.measurements]  # grouped measurement j is the caller's m[gm[j]]
+        src = lambda j: f"xc[{j}]" if j < nc else f"m[{gm[j - nc]}]"  # noqa: E731
+        macs = int(np.count_nonzero(M)) + (0 if g.allocation is None else int(np.count_nonzero(g.allocation)))
+        covered = set()
+        for k, group in enumerate(block_groups(g)):
+            for b, (rb, cb) in enumerate(group):
+                covered.update(int(r) for r in rb)
+                B = M[np.ix_(rb, cb)].copy()
+                own = {}  # float: state row i -> its own state, stepped in delta form xc + ((Ac - I) xc + Bc m)
+                if delta:
+                    for i, r in enumerate(rb):
+                        hit = np.flatnonzero(cb == r - N_CMD) if r >= N_CMD else []
+                        if len(hit):
+                            own[i] = int(r) - N_CMD
+                            B[i, hit[0]] -= 1.0  # exact in double for |Ac_ii| near 1; rounded to float relative to itself
+                if np.count_nonzero(B) <= STRAIGHT_LINE_MAX or own:
+                    for i, r in enumerate(rb):
+                        terms = [f"{lit(B[i, j])} * {src(int(cb[j]))}" for j in np.flatnonzero(B[i])]
+                        expr = " +\n        ".join(terms) if terms else lit(0.0)
+                        body.append(f"    o[{int(r)}] = " + (f"xc[{own[i]}] + ({expr})" if i in own else expr) + ";")
+                else:  # a dense block: column by column over a constant array, the rows contiguous (vectorises)
+                    nr, ncb = rb.size, cb.size
+                    V = np.ascontiguousarray(B.T)  # (ncb, nr)
+                    consts.append(f"static const {real} V{k}_{b}[{ncb}][{nr}] = {{\n" + ",\n".join(
+                        "    {" + ", ".join(lit(v) for v in row) + "}" for row in V) + "\n};")
+                    consts.append(f"static const int R{k}_{b}[{nr}] = {{" + ", ".join(str(int(r)) for r in rb) + "};")
+                    # the inputs of the block in column order: states, then the caller's measurements
+                    cols = [f"xc[{int(c)}]" if c < nc else f"m[{gm[int(c) - nc]}]" for c in cb]
+                    body += [f"    {{", f"        {real} t[{nr}] = {{{lit(0.0)}}};",
+                             f"        const {real} x[{ncb}] = {{" + ", ".join(cols) + "};",
+                             f"        int j, q;",
+                             f"        for (j = 0; j < {ncb}; ++j)",
+                             f"            for (q = 0; q < {nr}; ++q)",
+                             f"                t[q] += V{k}_{b}[j][q] * x[j];",
+                             f"        for (q = 0; q < {nr}; ++q)",
+                             f"            o[R{k}_{b}[q]] = t[q];",
+                             f"    }}"]
+        for r in sorted(set(range(M.shape[0])) - covered):
+            body.append(f"    o[{r}] = {lit(0.0)};")
+        body.append(f"    for (i = 0; i < {N_CMD}; ++i) cmd[i] = o[i];")
+        if nc:
+            body.append(f"    for (i = 0; i < {nc}; ++i) xc[i] = o[{N_CMD} + i];")
+        if g.allocation is not None:  # the upper level: c <- T c, zero coefficients skipped (as the kernel's sum)
+            T = np.asarray(g.allocation, dtype=float)
+            body.append("    /* upper level: the constant allocation of the local laws' requests, c <- T c */")
+            for i in range(N_CMD):
+                terms = [f"{lit(T[i, j])} * cmd[{j}]" for j in np.flatnonzero(T[i])]
+                body.append(f"    t8[{i}] = " + (" +\n        ".join(terms) if terms else lit(0.0)) + ";")
+            body.append(f"    for (i = 0; i < {N_CMD}; ++i) cmd[i] = t8[i];")
+        semi = [i for i in range(N_CMD) if law.semi_active[i]]
+        vrel = {i: meas.index(law.vrel[i]) for i in semi}
+    else:
+        body.append(f"    for (i = 0; i < {N_CMD}; ++i) cmd[i] = {lit(0.0)};")
+        semi, vrel = [], {}
+    limit = lit(force_limit)
+    body.append("    /* per actuator: " + ("carried shortfall, " if carry else "") + ("semi-active rule, " if semi else "")
+                + "force limit */")
+    body.append(f"    for (i = 0; i < {N_CMD}; ++i) {{")
+    body.append(f"        {real} c = {'cmd[i] + err[i]' if carry else 'cmd[i]'};")
+    if semi:
+        body.append("        if (SEMI_ACTIVE[i] && c * m[VREL[i]] > " + lit(0.0) + ") c = " + lit(0.0) + ";")
+    body.append(f"        f = clip(c);")
+    body.append("        out->force[i] = f;")
+    body.append("        if (f != c) sat = 1;")
+    if carry:
+        body.append("        err[i] = cmd[i] - clip(cmd[i]);  /* this cycle's own cut, carried once */")
+    body.append("    }")
+    body.append("    out->saturated = sat;")
+
+    n_state = max(nc, 1)
+    enum = ",\n".join(f"    {P}_M_{_c_ident(s)} = {j}" for j, s in enumerate(meas))
+    header = f"""/* {p}.h: chassiskit controller '{name}' as C99 ({precision}). Generated by chassiskit.ride.export_c; do not edit.
+ *
+ * Call {p}_init() once, then {p}_step() every {period:g} s with the measurements of that instant;
+ * {p}_reset() returns the law to its initial state. No allocation, no libm, static state (one instance).
+ * Measurements and forces in SI units (m, m/s, m/s^2, rad, N); see README for the order and signs.
+ */
+#ifndef {P}_H
+#define {P}_H
+
+typedef {real} {p}_real;
+
+#define {P}_N_MEAS {nm}
+#define {P}_N_CMD {N_CMD}
+#define {P}_N_STATES {nc}
+#define {P}_PERIOD_S {period!r}
+#define {P}_FORCE_LIMIT_N {float(force_limit)!r}
+#define {P}_MULTIPLY_ADDS {macs}
+""" + (f"""
+/* index of each measurement in {p}_meas.m */
+enum {{
+{enum}
+}};
+""" if nm else "") + f"""
+typedef struct {{
+    {p}_real m[{max(nm, 1)}];  /* the measurements in the order above{' (unused: the passive car reads none)' if not nm else ''} */
+}} {p}_meas;
+
+typedef struct {{
+    {p}_real force[{P}_N_CMD];  /* actuator forces fz_1..fz_4, fy_1..fy_4 [N] */
+    int saturated;  /* 1 if the force limit clipped a command this step */
+}} {p}_cmd;
+
+void {p}_init(void);
+void {p}_reset(void);
+void {p}_step(const {p}_meas *in, {p}_cmd *out);
+
+#endif
+"""
+    tables = []
+    if semi:
+        tables.append(f"static const int SEMI_ACTIVE[{N_CMD}] = {{" + ", ".join("1" if i in semi else "0" for i in range(N_CMD)) + "};")
+        tables.append(f"static const int VREL[{N_CMD}] = {{" + ", ".join(str(vrel.get(i, 0)) for i in range(N_CMD)) + "};")
+    decl = [f"    {real} cmd[{N_CMD}];", f"    {real} f;", "    int i, sat = 0;"]
+    if law is not None:
+        decl.insert(0, f"    {real} o[{N_CMD + nc}];")
+        if law.allocation is not None:
+            decl.insert(1, f"    {real} t8[{N_CMD}];")
+        decl.append(f"    const {p}_real *m = in->m;")
+    else:
+        decl.append("    (void)in;")
+    source = f"""/* {p}.c: chassiskit controller '{name}' as C99 ({precision}). Generated by chassiskit.ride.export_c; do not edit.
+ * One step = one control cycle of chassiskit's kernel law, in its order of operations:
+ * law products [cmd; xc+] = [[Cc, Dc], [Ac, Bc]] [xc; m]{', upper-level allocation cmd <- T cmd' if law is not None and law.allocation is not None else ''},
+ * {'carried shortfall (paper A step 6), ' if carry else ''}{'semi-active rule, ' if semi else ''}force limit |f| <= {force_limit:g} N.
+ */
+#include "{p}.h"
+
+static {real} xc[{n_state}];  /* the law's state{' (unused: a static law)' if not nc else ''} */
+static {real} err[{N_CMD}];  /* the force limit's cut of the previous command, carried once{' (unused)' if not carry else ''} */
+{chr(10).join(consts)}
+{chr(10).join(tables)}
+
+static {real} clip({real} c)
+{{
+    if (c > {limit}) return {limit};
+    if (c < -{limit}) return -{limit};
+    return c;
+}}
+
+void {p}_reset(void)
+{{
+    int i;
+    for (i = 0; i < {n_state}; ++i) xc[i] = {lit(0.0)};
+    for (i = 0; i < {N_CMD}; ++i) err[i] = {lit(0.0)};
+}}
+
+void {p}_init(void)
+{{
+    {p}_reset();
+}}
+
+void {p}_step(const {p}_meas *in, {p}_cmd *out)
+{{
+{chr(10).join(decl)}
+{chr(10).join(body)}
+}}
+"""
+    readme = _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry,
+                     law is not None and law.allocation is not None)
+    return CCode(p, precision, meas, period, float(force_limit), header, source, readme, macs)
+
+
+def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry, allocation) -> str:
+    from .fullcar import ACTUATORS, OUTPUT_UNITS
+
+    lines = [f"chassiskit controller '{name}' as C99 ({precision})", "",
+             f"Files: {p}.h, {p}.c (C99, no allocation, no libm, static state: one instance per program).",
+             f"Build: cc -O2 -std=c99 -c {p}.c", "",
+             f"Sample period: {period:g} s. Call {p}_init() once, then {p}_step(&meas, &cmd) every {period:g} s",
+             f"with the measurements of that instant; the forces hold until the next step. {p}_reset() zeroes the state.",
+             f"Force limit: |force| <= {force_limit:g} N on every actuator, built in.",
+             f"States: {nc}; multiply-adds per step: {macs}.", "",
+             "Inputs (meas.m[i], SI units: m, m/s, m/s^2, rad, rad/s; signals as chassiskit names them,",
+             "chassiskit.ride.fullcar.StateSpaceModel.signal_rows and chassiskit.conventions):"]
+    for j, s in enumerate(meas):
+        u = OUTPUT_UNITS.get(s) or _unit(s)
+        lines.append(f"  m[{j:2d}]  {s}  [{u}]")
+    if not meas:
+        lines.append("  none (the passive car: every force is 0)")
+    lines += ["", "Outputs (cmd.force[i], N; positive as chassiskit's actuator forces):"]
+    lines += [f"  force[{i}]  {a}" for i, a in enumerate(ACTUATORS)]
+    lines.append("  saturated: 1 when the force limit clipped a command this step")
+    steps = ["[cmd; xc+] = [[Cc, Dc], [Ac, Bc]] [xc; m]"]
+    if allocation:
+        steps.append("upper level: cmd <- T cmd (the body equations' constant allocation of the eight local laws)")
+    if carry:
+        steps.append("c = cmd + err (the force limit's cut of the previous command, paper A step 6)")
+    if semi:
+        steps.append("semi-active actuators (" + ", ".join(f"force[{i}] on m[{vrel[i]}]" for i in semi)
+                     + "): c = 0 when c * v > 0 (a damper cannot push along its extension velocity v)")
+    steps.append(f"force = clip(c, +-{force_limit:g} N)" + ("; err = cmd - clip(cmd)" if carry else ""))
+    lines += ["", "Order of operations in one step (as chassiskit.ride.kernel._law_cycle):"]
+    lines += [f"  {i}. {s}" for i, s in enumerate(steps, 1)]
+    return "\n".join(lines) + "\n"
+
+
+def _unit(signal: str) -> str:
+    """The unit of a measurement that is not an output channel (a state or a derived signal)."""
+    angle = any(a in signal for a in ("pitch", "roll", "yaw", "phi", "theta", "psi"))
+    if "acc" in signal:
+        return "rad/s^2" if angle else "m/s^2"
+    if "vel" in signal or "dot" in signal:
+        return "rad/s" if angle else "m/s"
+    return "rad" if angle else "m"
+
+
+def find_compiler() -> str | None:
+    """The C compiler: ``$CC`` or ``cc`` on the PATH, or None."""
+    return shutil.which(os.environ.get("CC") or "cc")
+
+
+def _compile(code: CCode, main: str, folder: Path, extra: tuple = ()) -> Path:
+    cc = find_compiler()
+    if cc is None:
+        raise CompilerError("no C compiler found (set CC or install cc, e.g. apt-get install gcc)")
+    for fname, text in code.files().items():
+        (folder / fname).write_text(text)
+    (folder / "main.c").write_text(main)
+    exe = folder / "law"
+    # two translation units, as on an ECU: the step is called, not inlined into the loop that drives it
+    cmd = [cc, *CFLAGS, *extra, "-o", str(exe), str(folder / f"{code.prefix}.c"), str(folder / "main.c")]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise CompilerError(f"{' '.join(cmd)} failed: {r.stderr.strip()[:2000]}")
+    (folder / "warnings.txt").write_text(r.stderr)
+    return exe
+
+
+def compile_warnings(code: CCode) -> str:
+    """What the compiler says about the law's source with ``-Wall -Wextra -pedantic`` ('' when nothing)."""
+    cc = find_compiler()
+    if cc is None:
+        raise CompilerError("no C compiler found (set CC or install cc, e.g. apt-get install gcc)")
+    with tempfile.TemporaryDirectory(prefix="chassiskit-c-") as d:
+        for fname, text in code.files().items():
+            (Path(d) / fname).write_text(text)
+        r = subprocess.run([cc, *CFLAGS, "-c", "-o", os.devnull, str(Path(d) / f"{code.prefix}.c")],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            raise CompilerError(r.stderr.strip()[:2000])
+        return r.stderr
+
+
+_RUN_MAIN = """#include <stdio.h>
+#include <stdlib.h>
+#include "{p}.h"
+/* reads n rows of {nm} doubles (measurements), writes n rows of {nu} doubles (forces) and one saturation byte */
+int main(int argc, char **argv)
+{{
+    long n, k;
+    int i;
+    FILE *fi, *fo;
+    {p}_meas in;
+    {p}_cmd out;
+    double row[{nm1}], f[{nu}];
+    unsigned char s;
+    long reset_every;
+    if (argc != 5) return 2;
+    n = atol(argv[3]);
+    reset_every = atol(argv[4]);
+    fi = fopen(argv[1], "rb");
+    fo = fopen(argv[2], "wb");
+    if (!fi || !fo) return 3;
+    {p}_init();
+    for (k = 0; k < n; ++k) {{
+        if ({nm} > 0 && fread(row, sizeof(double), {nm}, fi) != {nm}) return 4;
+        for (i = 0; i < {nm}; ++i) in.m[i] = ({p}_real)row[i];
+        if (reset_every > 0 && k > 0 && k % reset_every == 0) {p}_reset();
+        {p}_step(&in, &out);
+        for (i = 0; i < {nu}; ++i) f[i] = (double)out.force[i];
+        s = (unsigned char)out.saturated;
+        if (fwrite(f, sizeof(double), {nu}, fo) != {nu} || fwrite(&s, 1, 1, fo) != 1) return 5;
+    }}
+    fclose(fi);
+    fclose(fo);
+    return 0;
+}}
+"""
+
+
+def run_c(code: CCode, meas: np.ndarray, reset_every: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Compile ``code`` with a driver and run its step once per row of ``meas`` (n, n_meas), from init
+    (and, with ``reset_every`` > 0, calling its reset before every ``reset_every``-th row).
+
+    Returns the forces (n, 8) [N] and the saturation flags (n,). Compiled in a temporary folder.
+    """
+    meas = np.ascontiguousarray(meas, dtype=np.float64)
+    if meas.ndim != 2 or meas.shape[1] != len(code.measurements):
+        raise InputError(f"expected (n, {len(code.measurements)}) measurements, got shape {meas.shape}", where="meas")
+    n = meas.shape[0]
+    main = _RUN_MAIN.format(p=code.prefix, nm=len(code.measurements), nm1=max(len(code.measurements), 1), nu=N_CMD)
+    with tempfile.TemporaryDirectory(prefix="chassiskit-c-") as d:
+        folder = Path(d)
+        exe = _compile(code, main, folder)
+        meas.tofile(folder / "meas.bin")
+        r = subprocess.run([str(exe), str(folder / "meas.bin"), str(folder / "cmd.bin"), str(n), str(int(reset_every))], capture_output=True)
+        if r.returncode != 0:
+            raise CompilerError(f"the compiled law's driver exited with status {r.returncode}")
+        raw = np.fromfile(folder / "cmd.bin", dtype=np.uint8)
+    rec = raw.reshape(n, N_CMD * 8 + 1)
+    forces = rec[:, :N_CMD * 8].copy().view(np.float64).reshape(n, N_CMD)
+    return forces, rec[:, -1].astype(bool)
+
+
+def recorded_measurements(model, road, law: DiscreteLaw, applied: np.ndarray, start: str = "equilibrium") -> np.ndarray:
+    """The measurements ``law`` saw at each control instant of a simulation whose applied forces were ``applied``.
+
+    The plant is stepped again in its own coordinates with the simulation's applied forces
+    (``SimulationResult.u``), from the same start, and the law's measurements formed at each
+    control instant ``k`` (every ``period_s / dt`` steps) as the kernel forms them: ``m = Cm x_k +
+    Dm_w w_k + Dm_u u_(k-1)`` (the force applied up to that instant). The plant is stable and
+    open-loop here, so these equal the kernel's to rounding (checked by :func:`python_commands`
+    reproducing the simulation's commands). Returns (n_control, n_meas), in ``law.measurements`` order.
+    """
+    from .discretize import discretize
+    from .simulate import equilibrium_state
+
+    nu = model.n_actuators
+    W = np.asarray(road.r, dtype=float)
+    dt = road.dt
+    every = int(round(law.period_s / dt))
+    Ad, Bu, Bw0, Bw1 = discretize(model.A, model.B[:, :nu], model.B[:, nu:], dt)
+    Cm, Dm = model.signal_rows(law.measurements)
+    x = equilibrium_state(model, W[0]) if start == "equilibrium" else np.zeros(model.A.shape[0])
+    rows = []
+    prev = np.zeros(nu)
+    n = W.shape[0]
+    for k in range(n):
+        if k % every == 0:
+            rows.append(Cm @ x + Dm[:, :nu] @ prev + Dm[:, nu:] @ W[k])
+        x = Ad @ x + Bu @ applied[k] + Bw0 @ W[k] + Bw1 @ W[min(k + 1, n - 1)]
+        prev = applied[k]
+    return np.array(rows)
+
+
+def python_commands(law: DiscreteLaw | None, meas: np.ndarray, force_limit: float = DEFAULT_FORCE_LIMIT_N):
+    """The Python/numba law's forces for the measurement rows ``meas`` (n, n_meas), from a zero state.
+
+    The law is :mod:`chassiskit.ride.lawgen`'s generated cycle (its commands equal the simulation
+    kernel's bit for bit). Returns forces (n, 8) [N] and saturation flags (n,).
+    """
+    n = meas.shape[0]
+    if law is None:
+        return np.zeros((n, N_CMD)), np.zeros(n, dtype=bool)
+    from .lawgen import law_module
+
+    mod, g = law_module(law)
+    order = [law.measurements.index(s) for s in g.measurements]
+    nc = law.Ac.shape[0]
+    passive_mask = np.array(g.semi_active, dtype=np.bool_)
+    vrel_index = np.array([g.measurements.index(v) if s else 0 for s, v in zip(g.semi_active, g.vrel)], dtype=np.int64)
+    ffP = np.zeros(1) if g.feedforward is None else np.asarray(g.feedforward, dtype=float)
+    z = np.zeros
+    xc, o, t, t8, cmd, ff, err, out = z(nc), z(N_CMD + nc), z(N_CMD + nc), z(N_CMD), z(N_CMD), z(N_CMD), z(N_CMD), z(N_CMD)
+    u_max = np.full(N_CMD, float(force_limit))
+    wk = np.zeros(8)
+    forces = np.zeros((n, N_CMD))
+    sat = np.zeros(n, dtype=bool)
+    M = np.ascontiguousarray(meas[:, order], dtype=float)
+    for k in range(n):
+        sat[k] = mod.cycle(wk, xc, M[k], o, t, t8, cmd, ff, err, out, u_max, passive_mask, vrel_index, ffP,
+                           bool(g.carry_error), mod.DIMS)
+        forces[k] = out
+    return forces, sat
+
+
+def relative_difference(c: np.ndarray, p: np.ndarray) -> float:
+    """``max |c - p| / max |p|`` over every actuator and cycle (0 when both are all zero)."""
+    scale = float(np.max(np.abs(p))) if p.size else 0.0
+    d = float(np.max(np.abs(np.asarray(c) - p))) if p.size else 0.0
+    return d / scale if scale > 0 else d
+
+
+_TIME_MAIN = """#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+#include "{p}.h"
+/* n steps back to back on fixed non-zero measurements, repeated; prints ns per step of each batch */
+int main(int argc, char **argv)
+{{
+    long n, r, reps, k;
+    int i;
+    {p}_meas in;
+    {p}_cmd out;
+    struct timespec a, b;
+    volatile double sink = 0.0;
+    if (argc != 3) return 2;
+    n = atol(argv[1]);
+    reps = atol(argv[2]);
+    for (i = 0; i < {nm1}; ++i) in.m[i] = ({p}_real)(1e-3 * ((i * 7919) % 13 - 6));
+    {p}_init();
+    for (k = 0; k < n; ++k) {{ {p}_step(&in, &out); sink += out.force[0]; }}  /* warm-up */
+    for (r = 0; r < reps; ++r) {{
+        clock_gettime(CLOCK_MONOTONIC, &a);
+        for (k = 0; k < n; ++k) {{ {p}_step(&in, &out); sink += out.force[k & 7]; }}
+        clock_gettime(CLOCK_MONOTONIC, &b);
+        printf("%.6f\\n", ((b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec)) / (double)n);
+    }}
+    return sink == 12345.678 ? 1 : 0;
+}}
+"""
+
+
+class CTimer:
+    """A law's step compiled once with a timing driver; call :meth:`ns` for the median ns per step.
+
+    Use as a context manager (the executable lives in a temporary folder until it closes).
+    """
+
+    def __init__(self, code: CCode):
+        self.code = code
+        self._dir = tempfile.TemporaryDirectory(prefix="chassiskit-c-")
+        main = _TIME_MAIN.format(p=code.prefix, nm1=max(len(code.measurements), 1))
+        self.exe = _compile(code, main, Path(self._dir.name))
+
+    def times(self, n: int = 20000, repeats: int = 15) -> np.ndarray:
+        """ns per step of each of ``repeats`` batches of ``n`` steps."""
+        r = subprocess.run([str(self.exe), str(int(n)), str(int(repeats))], capture_output=True, text=True)
+        if r.returncode != 0:
+            raise CompilerError(f"the timing driver exited with status {r.returncode}")
+        return np.array([float(v) for v in r.stdout.split()])
+
+    def ns(self, n: int = 20000, repeats: int = 15) -> float:
+        return float(np.median(self.times(n, repeats)))
+
+    def close(self) -> None:
+        self._dir.cleanup()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+
+def c_cycle_ns(law: DiscreteLaw | None, model=None, precision: str = "double", n: int = 20000, repeats: int = 15,
+               force_limit: float = DEFAULT_FORCE_LIMIT_N) -> float:
+    """Median time of one step of ``law`` exported to C and compiled with ``cc -O2 -std=c99`` [ns].
+
+    The law's C code (:func:`c_code`) is compiled with a small timing driver in a temporary
+    folder (the step in its own translation unit, called once per cycle as an ECU's scheduler
+    would), run ``repeats`` batches of ``n`` steps back to back on fixed non-zero measurements
+    after one warm-up batch, and the median of the batches' ns per step returned. ``model`` is
+    accepted for symmetry with :func:`chassiskit.ride.control.laws.control_cycle_ns` and unused
+    (the step's cost does not depend on the plant). Compiling takes 0.1-1 s.
+
+    Raises
+    ------
+    CompilerError
+        No C compiler, or it failed.
+    """
+    with CTimer(c_code(law, precision=precision, force_limit=force_limit)) as t:
+        return t.ns(n, repeats)
+
