@@ -6,11 +6,13 @@ are mirrored before solving. See ``docs/kingpin.md``.
 
 Pipeline, one module each: :mod:`.data` (the canonical data set and its checks),
 :mod:`.io` (CSV files and column maps), :mod:`.geometry` (poses, frames, the parameter
-definitions), :mod:`.synth` (the forward model's kinematics), :mod:`.rig` (rows as a rig writes them: fixed pad or constant load), :mod:`.ground` (the straight-ahead ground plane), :mod:`.axis` (the exact fixed screw
-axis), :mod:`.paper` (paper B's symmetric differences, signs re-derived),
-:mod:`.virtual` (the moving axis), :mod:`.uncertainty` (bootstrap intervals),
-:mod:`.pipeline` (choose the method, split up/down sweeps), :mod:`.results`,
-:mod:`.plot`, :mod:`.reproduce` (paper B's tables).
+definitions), :mod:`.synth` (the forward model's kinematics), :mod:`.rig` (rows as a rig
+writes them: fixed pad, constant load, drifting pad), :mod:`.ground` (the straight-ahead
+ground plane), :mod:`.axis` (the exact fixed screw axis), :mod:`.paper` (paper B's
+symmetric differences, signs re-derived) and :mod:`.paper_intervals`, :mod:`.virtual`
+(the moving axis), :mod:`.uncertainty` (bootstrap intervals), :mod:`.pipeline` (choose
+the method, split up/down sweeps), :mod:`.results`, :mod:`.plot`, :mod:`.reproduce`
+(paper B's tables).
 
 Examples
 --------

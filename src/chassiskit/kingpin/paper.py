@@ -12,7 +12,8 @@ sin(delta_r)``. For a pair of rows (l: steer > 0, r: steer < 0), with
     r_a         = -(W_xl - W_xr) / ds * cos(KPI)                     paper Eq. (5)
     n_tau       =  (W_yl - W_yr) / ds                                paper Eq. (6)
     K           = C + R sin(alpha) (cos delta, sin delta),
-                  sin(alpha) = sin(t) / cos(g)                       paper Sec. 3.1, sign replaced
+                  sin(alpha) = sin(t) / cos(g)                       paper Sec. 3.1, sign replaced,
+                                                                     taken from W (below)
 
 (g camber, t spin, C contact patch, W wheel centre, R loaded radius). What changed
 against the print, and why:
@@ -34,9 +35,15 @@ against the print, and why:
   The paper's approximation ``sin(alpha) ~ sin(theta_c)`` is replaced by the exact
   ``sin(alpha) = sin(theta_c) / cos(gamma)`` from its own Fig. 3 relation.
 
-The remaining approximations (``sin(delta) ~ sin(theta) / N``, camber neglected, the
-axis' ground point taken as fixed) are the paper's, and make the method biased at large
-steer; :mod:`chassiskit.kingpin.axis` is exact.
+* K is computed as ``W - R0 d`` from the wheel centre, the pose and the straight-ahead
+  loaded radius R0 (:func:`nominal_contact`): the same as the paper's form on a
+  constant-load rig, and independent of how the rig's pad moved.
+* Static camber: the paper's equations hold for zero static camber; the solved angles
+  and offsets are corrected for it (:func:`parameters_from_slopes`).
+
+The remaining approximations (``sin(delta) ~ sin(theta) / N``, the axis' ground point
+taken as fixed) are the paper's, and make the method biased at large steer;
+:mod:`chassiskit.kingpin.axis` is exact. Intervals: :mod:`.paper_intervals`.
 """
 
 from __future__ import annotations
@@ -368,88 +375,3 @@ def paper_method(test, *, as_printed: bool = False, min_steer_deg: float = MIN_P
         for j, i in enumerate(listed)
     ]
     return agg, per_pair, pairs, float(rms)
-
-
-def slope_intervals(pairs: PairTable, level: float = 0.95, extra_var=None):
-    """Residual-based intervals of the aggregated parameters.
-
-    Each channel's aggregate is a least-squares slope through the origin of the pair
-    differences on ``ds``; with residuals ``e`` (pairs x channels) the slopes'
-    covariance is ``(e^T e) / (n - 1) / sum(ds^2)`` and the parameters' follows by the
-    delta method (numerical gradient of :func:`parameters_from_slopes`). Student-t
-    quantiles with ``n - 1`` degrees of freedom; exact for a linear model with Gaussian
-    noise of equal size in every pair, which is what differencing symmetric rows gives.
-
-    Parameters
-    ----------
-    pairs : PairTable
-        At least three pairs.
-    level : float
-        Coverage [-].
-    extra_var : dict of str to float, optional
-        Variance added to each parameter's from a source independent of the pair
-        differences (the straight-ahead loaded radius, :func:`radius0_variance`)
-        [deg^2 or mm^2].
-
-    Returns
-    -------
-    dict of str to (float, float)
-    """
-    from scipy.special import stdtrit  # the t quantile, without importing all of scipy.stats
-
-    slopes, _ = aggregate_slopes(pairs)
-    n = pairs.n_pairs
-    e = pairs.diff - slopes[None, :] * pairs.ds[:, None]
-    cov = (e.T @ e) / (n - 1) / float(np.sum(pairs.ds**2))
-    g0 = pairs.static_camber_deg
-    base = parameters_from_slopes(slopes, static_camber_deg=g0)
-    grads = {k: np.zeros(6) for k in base}
-    for j in range(6):
-        h = 1e-6 * max(1.0, abs(slopes[j]))
-        up, dn = slopes.copy(), slopes.copy()
-        up[j] += h
-        dn[j] -= h
-        pu, pd = parameters_from_slopes(up, static_camber_deg=g0), parameters_from_slopes(dn, static_camber_deg=g0)
-        for k in base:
-            grads[k][j] = (pu[k] - pd[k]) / (2 * h)
-    q = float(stdtrit(n - 1, 0.5 + level / 2.0))
-    out = {}
-    for k, v in base.items():
-        sd = float(np.sqrt(max(grads[k] @ cov @ grads[k], 0.0) + (extra_var or {}).get(k, 0.0)))
-        out[k] = (float(v) - q * sd, float(v) + q * sd)
-    return out
-
-
-def radius0_variance(test, min_steer_deg: float = MIN_PAIR_STEER_DEG):
-    """Each parameter's variance from the uncertainty of the straight-ahead loaded radius.
-
-    The nominal contact point scales with R0 (:func:`nominal_contact`), so scrub and
-    trail carry the uncertainty of the straight-ahead ground height; R0 comes from the
-    ``loaded_radius_mm`` and ``wc_z_mm`` columns near straight-ahead, independent of
-    the differenced channels. Delta method: ``(dp/dR0 * sd(R0))^2`` with
-    ``sd(R0) = sd(W0_z) W0_z / R0`` (:func:`ground.ground_height_fit`).
-
-    Parameters
-    ----------
-    test : SteerTest
-        Data in the left-wheel frame.
-    min_steer_deg : float
-        Smallest |steer| paired [deg].
-
-    Returns
-    -------
-    dict of str to float
-        [deg^2 or mm^2]; empty when the ground fit has no residual degrees of freedom.
-    """
-    from .ground import ground_height_fit
-
-    w0 = test.straight_ahead_centre()
-    r0 = float(np.linalg.norm(w0))
-    sd_z = ground_height_fit(test.steer_deg, test.straight_ahead_centre_per_row(), test.ground_rows())["w0_z_sd_mm"]
-    if not np.isfinite(sd_z):
-        return {}
-    sd = sd_z * w0[2] / r0
-    h = 1.0
-    pairs = [pair_differences(test, min_steer_deg=min_steer_deg, radius0_mm=r0 + e) for e in (h, -h)]
-    at = [parameters_from_slopes(aggregate_slopes(p)[0], static_camber_deg=p.static_camber_deg) for p in pairs]
-    return {k: float(((at[0][k] - at[1][k]) / (2 * h) * sd) ** 2) for k in at[0]}

@@ -9,7 +9,8 @@ from .axis import fit_screw_axis
 from .data import MIN_SIDE_DEG, SteerTest, validate
 from .geometry import RESULT_KEYS
 from .ground import ground_height_fit
-from .paper import paper_method, radius0_variance, slope_intervals
+from .paper import paper_method
+from .paper_intervals import radius0_variance, slope_intervals
 from .results import KingpinResult
 from .uncertainty import DEFAULT_BOOTSTRAP, SCREW_FIT_K, axis_estimator, percentile_intervals, run_bootstrap
 from .virtual import DEFAULT_WINDOW_DEG, virtual_axis

@@ -17,8 +17,8 @@ screw fit :data:`SCREW_FIT_K` = 5 (mean coverage 0.944 with 21 rows, 0.956 with 
 0.947 with 41; k = 4 gave 0.936 with 21 rows, k = 6 0.970 with 11), for the virtual
 method's weighted windows :data:`WINDOW_FIT_K` = 3 on the effective row count (0.968
 with 9-row windows, 0.944 with 17). The paper method's aggregate is a linear regression
-and gets residual-based Student-t intervals instead (:func:`paper.slope_intervals`),
-widened by the straight-ahead radius' uncertainty (:func:`paper.radius0_variance`).
+and gets residual-based Student-t intervals instead (:func:`paper_intervals.slope_intervals`),
+widened by the straight-ahead radius' uncertainty (:func:`paper_intervals.radius0_variance`).
 ``tests/kingpin/test_kingpin_uncertainty.py`` and ``test_kingpin_coverage.py`` check the
 coverage of all three methods.
 
