@@ -91,3 +91,12 @@ def test_intervals_are_reproducible_and_contain_the_estimate():
     assert a.ci95 == b.ci95
     for k in RESULT_KEYS:
         assert a.ci95[k][0] < a.parameters[k] < a.ci95[k][1]
+
+
+def test_too_few_rows_for_the_bootstrap_give_no_interval_and_say_so():
+    # 4 distinct steps: a resample holds all four (needed by the ground cubic through them) with
+    # probability 4!/4^4 = 0.094 < MIN_FINITE_FRACTION, so the surviving replicates only repeat the data
+    g = AxisGeometry.from_parameters(6.0, 12.0, 15.0, 20.0, 300.0)
+    r = solve(synthesize(g, np.array([-20.0, -10.0, 10.0, 20.0]), noise_deg=0.01, noise_mm=0.05, seed=1), n_boot=200)
+    assert np.all(np.isnan(r.ci95["scrub_radius_mm"]))
+    assert any("no 95 % interval" in w and "scrub_radius_mm" in w for w in r.warnings)

@@ -79,6 +79,12 @@ def solve(
     validate(data)
     result = _SOLVERS[method](data, int(n_boot), seed, window_deg)
     result.side = side
+    missing = [k for k, v in result.ci95.items() if not np.all(np.isfinite(v))]
+    if missing:
+        result.warnings.append(
+            f"no 95 % interval for {', '.join(missing)}: most bootstrap resamples of these {data.n_rows} rows "
+            "hold too few distinct steer steps (near straight-ahead, for the ground height)"
+        )
     result.diagnostics.update(ground_diagnostics(data))
     spread = result.diagnostics["contact_consistency_rms_mm"]
     if spread > CONSISTENCY_WARN_MM:

@@ -116,6 +116,10 @@ class KingpinResult:
         for k in ("residual_rot_rms_deg", "pitch_mm_per_deg", "contact_consistency_rms_mm", "n_pairs"):
             if k in self.diagnostics:
                 lines.append(f"{k:<44} {self.diagnostics[k]:10.4g}")
+        g = self.diagnostics.get("straight_ahead_ground")
+        if g:
+            lines.append(f"straight-ahead ground: W0_z {g['w0_z_mm']:.3f} mm (sd {g['w0_z_sd_mm']:.3f}) from "
+                         f"{g['rows']} rows; pad height {g['pad_height_min_mm']:.2f} to {g['pad_height_max_mm']:.2f} mm")
         if self.axis_motion:
             m = self.axis_motion
             lines.append(

@@ -36,6 +36,8 @@ from .geometry import RESULT_KEYS
 DEFAULT_BOOTSTRAP = 400
 #: Rows drawn per replicate at most (m-out-of-n above this).
 MAX_RESAMPLE_ROWS = 500
+#: Intervals need at least this fraction of finite replicates.
+MIN_FINITE_FRACTION = 0.5
 #: Replicates x rows evaluated per batch (memory bound).
 BATCH_ROWS = 200_000
 
@@ -110,7 +112,8 @@ def percentile_intervals(estimate: dict, replicates: dict, scale: float, n: int,
     Returns
     -------
     dict of str to (float, float)
-        ``(low, high)``; ``(nan, nan)`` where the replicates are not finite.
+        ``(low, high)``; ``(nan, nan)`` where fewer than 10 or than
+        :data:`MIN_FINITE_FRACTION` of the replicates are finite.
     """
     a = (1.0 - level) / 2.0
     widen = scale * np.sqrt(n / max(n - k, 1))
@@ -118,7 +121,9 @@ def percentile_intervals(estimate: dict, replicates: dict, scale: float, n: int,
     for key, est in estimate.items():
         r = np.asarray(replicates[key], float)
         r = r[np.isfinite(r)]
-        if r.size < 10 or not np.isfinite(est):
+        # most resamples degenerate (a 3- or 4-row sweep): the survivors are the ones that
+        # repeat the data, and their spread says nothing
+        if r.size < max(10, MIN_FINITE_FRACTION * np.size(replicates[key])) or not np.isfinite(est):
             out[key] = (float("nan"), float("nan"))
             continue
         lo, hi = np.quantile(r - est, [a, 1.0 - a])
