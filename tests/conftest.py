@@ -1,3 +1,7 @@
+from chassiskit.threads import limit_blas_threads
+
+limit_blas_threads()  # as the command line does (chassiskit.threads)
+
 import numpy as np
 import pytest
 

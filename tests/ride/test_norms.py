@@ -171,3 +171,31 @@ def test_zero_transfer_with_states_has_zero_norm():
     # C A^k B = 0 for all k and D = 0 (B excites a mode C does not see): G = 0, norm 0.
     G = control.ss(np.diag([-1.0, -2.0]), [[1.0], [0.0]], [[0.0, 1.0]], [[0.0]])
     assert hinf_norm(G)[0] == 0.0
+
+
+@pytest.mark.parametrize("p, m", [(3, 5), (5, 3), (4, 4), (1, 6)])
+def test_schur_frequency_response_equals_the_direct_solve(p, m):
+    """The norm routines evaluate G(jw) from A's complex Schur form by triangular substitution over a
+    batch of frequencies (norms._Response); the reference is the direct complex solve per frequency
+    (norms._sigma_max, LU), on random stable systems with clustered, lightly damped and fast poles,
+    both orientations of the substitution (p < m and p >= m), w = 0 and w = inf included. The Schur
+    evaluator only locates the sweep's peaks (every value returned is a direct solve), so 1e-6
+    relative is what it needs; measured here: 2e-9 (the similarity that fills A costs digits)."""
+    from chassiskit.ride.control import norms
+
+    rng = np.random.default_rng(p * 10 + m)
+    n = 40
+    poles = np.r_[-rng.uniform(0.01, 1e4, 10), -1e-3 * np.ones(4)]
+    pairs = [(-z * w, w * np.sqrt(1 - z * z)) for z, w in zip(rng.uniform(1e-3, 0.3, 13), rng.uniform(1, 1e3, 13))]
+    A = np.zeros((n, n))
+    A[:14, :14] = np.diag(poles)
+    for k, (re, im) in enumerate(pairs):
+        i = 14 + 2 * k
+        A[i:i + 2, i:i + 2] = [[re, im], [-im, re]]
+    S = rng.normal(size=(n, n))
+    A = S @ A @ np.linalg.inv(S)  # a full matrix with those poles
+    B, C, D = rng.normal(size=(n, m)), rng.normal(size=(p, n)), 0.1 * rng.normal(size=(p, m))
+    w = np.r_[0.0, np.logspace(-4, 5, 700), np.inf]
+    ref = norms._sigma_max(A, B, C, D, w)
+    got = norms._Response(A, B, C, D)(w)
+    np.testing.assert_allclose(got, ref, rtol=1e-6)

@@ -47,6 +47,9 @@ def _register() -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``chassiskit`` script; returns the exit status."""
+    from ..threads import limit_blas_threads
+
+    limit_blas_threads()  # one BLAS thread here and in the workers started: see chassiskit.threads
     _register()
     debug = bool(os.environ.get("CHASSISKIT_DEBUG"))
     try:

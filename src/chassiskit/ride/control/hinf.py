@@ -43,6 +43,7 @@ import control
 import numpy as np
 
 from ...errors import ChassiskitError, InputError, SynthesisError
+from ...threads import single_blas_thread
 from .norms import NormResult, hinf_norm_report
 
 __all__ = [
@@ -648,6 +649,7 @@ def _verify(plant, K, n_meas, n_con, gamma, routine, tol, margin, norm_rtol, rco
 _STRUCTURAL_INFO = {1, 2, 3, 4, 5}
 
 
+@single_blas_thread
 def synthesize_hinf(plant: control.StateSpace, n_meas: int, n_con: int, *,
                     gamma_tol: float = 1e-3, gamma_max: float = 1e6, gamma_start: float = 1.0,
                     name: str = "plant", stability_margin: float = 1e-6,
@@ -829,6 +831,7 @@ def synthesize_hinf(plant: control.StateSpace, n_meas: int, n_con: int, *,
                       plant_name=name, norm=r, rcond=rcond)
 
 
+@single_blas_thread
 def reduce_verified(design: "HinfDesign", plant: control.StateSpace, n_meas: int, n_con: int, *,
                     gamma_tol: float = 1e-4, accept=None) -> "HinfDesign":
     """``design`` with its controller cut by balanced truncation to the lowest order that stays verified.

@@ -38,6 +38,7 @@ import numpy as np
 import scipy.optimize
 
 from ...errors import ChassiskitError, InputError
+from ...threads import single_blas_thread
 
 #: Frequencies evaluated per batch of the frequency response (bounds the memory of the batched
 #: solve to ``_CHUNK * n_states**2`` complex numbers).
@@ -214,6 +215,79 @@ def _sigma_max(A, B, C, D, w: np.ndarray) -> np.ndarray:
     return out
 
 
+class _Response:
+    """``sigma_max(G(j w))`` of one system at many frequencies, from its complex Schur form.
+
+    ``A = U T U^H`` (unitary ``U``, upper-triangular ``T``; backward stable) is computed once, so
+    each frequency costs a triangular substitution, ``O(n^2)`` per right-hand side, instead of an LU
+    factorisation, ``O(n^3)``: ``G(j w) = (C U) (j w I - T)^-1 (U^H B) + D``, the substitution run
+    for a batch of frequencies at once. Same values as :func:`_sigma_max` to ~1e-13 on well-scaled
+    systems (tested), but not on stiff ones (a pole at -6e8 rad/s beside one at -0.01: 4e-5 off,
+    because the Schur form's error is relative to ``||A||``), so only the dense sweep's grid uses it
+    (:func:`_sweep_peak`), to find where the peaks are; every value the module returns is a direct solve.
+    """
+
+    def __init__(self, A, B, C, D):
+        import scipy.linalg
+
+        self.D = D
+        p, m = D.shape
+        self.n = A.shape[0]
+        self.d_norm = float(np.linalg.norm(D, 2)) if D.size else 0.0
+        if self.n == 0 or p == 0 or m == 0:
+            return
+        T, U = scipy.linalg.schur(A, output="complex")
+        self.T = T
+        self.Bt = U.conj().T @ B
+        self.Ct = C @ U
+
+    def _responses(self, ws: np.ndarray) -> np.ndarray:
+        """``G(j w)`` for each of ``ws`` (finite): shape ``(len(ws), p, m)``.
+
+        The frequencies are the last, contiguous axis, so each substitution step is one
+        matrix-vector product over all of them."""
+        T, n, N = self.T, self.n, ws.shape[0]
+        den = 1j * ws[None, :] - np.diag(T)[:, None]  # (n, N): j w - T_ii
+        p, m = self.D.shape
+        if p < m:  # Y = Ct (j w I - T)^-1 by forward substitution over its columns, then G = Y Bt + D
+            Y = np.empty((n, p, N), dtype=complex)
+            for j in range(n):
+                acc = np.broadcast_to(self.Ct[:, j:j + 1], (p, N)).copy()
+                if j:
+                    acc += (T[:j, j] @ Y[:j].reshape(j, p * N)).reshape(p, N)
+                Y[j] = acc / den[j]
+            G = np.tensordot(Y, self.Bt, axes=(0, 0))  # (p, N, m)
+            return np.transpose(G, (1, 0, 2)) + self.D
+        X = np.empty((n, m, N), dtype=complex)  # X = (j w I - T)^-1 Bt by back substitution
+        for i in range(n - 1, -1, -1):
+            acc = np.broadcast_to(self.Bt[i][:, None], (m, N)).copy()
+            k = n - i - 1
+            if k:
+                acc += (T[i, i + 1:] @ X[i + 1:].reshape(k, m * N)).reshape(m, N)
+            X[i] = acc / den[i]
+        G = np.tensordot(self.Ct, X, axes=(1, 0))  # (p, m, N)
+        return np.transpose(G, (2, 0, 1)) + self.D
+
+    def __call__(self, w) -> np.ndarray:
+        w = np.atleast_1d(np.asarray(w, dtype=float)).ravel()
+        out = np.empty(w.shape[0])
+        p, m = self.D.shape
+        if p == 0 or m == 0:
+            out[:] = 0.0
+            return out
+        fin = np.isfinite(w)
+        out[~fin] = self.d_norm
+        if self.n == 0:
+            out[fin] = self.d_norm
+            return out
+        wf = w[fin]
+        vals = np.empty(wf.shape[0])
+        for k in range(0, wf.shape[0], _CHUNK):
+            vals[k:k + _CHUNK] = np.linalg.svd(self._responses(wf[k:k + _CHUNK]), compute_uv=False)[:, 0]
+        out[fin] = vals
+        return out
+
+
 def _pole_frequencies(A: np.ndarray) -> np.ndarray:
     """Frequencies where peaks live: the poles' moduli and imaginary parts [rad/s]."""
     if A.shape[0] == 0:
@@ -329,8 +403,12 @@ def _loose_upper(A, B, C, D, rtol: float, gamma_lb: float) -> tuple[float, int]:
     return np.inf, tried
 
 
-def _sweep_peak(A, B, C, D, points_per_decade: int = 100, n_refine: int = 8) -> tuple[float, float]:
-    """Dense log sweep (plus the pole frequencies), top local maxima refined; (peak, w)."""
+def _sweep_peak(A, B, C, D, points_per_decade: int = 100, n_refine: int = 8, grid_sig=None) -> tuple[float, float]:
+    """Dense log sweep (plus the pole frequencies), top local maxima refined; (peak, w).
+
+    ``grid_sig(w)``, optional: a faster evaluator for the dense grid only (:class:`_Response`);
+    the grid's maximum and every refined value are evaluated by the direct solve (:func:`_sigma_max`),
+    so the peak returned is one, as everywhere in this module."""
     sig = lambda w: _sigma_max(A, B, C, D, np.atleast_1d(np.asarray(w, dtype=float)))
     pf = _pole_frequencies(A)
     if pf.size == 0:
@@ -339,9 +417,10 @@ def _sweep_peak(A, B, C, D, points_per_decade: int = 100, n_refine: int = 8) -> 
     grid = np.logspace(lo, hi, int(np.ceil((hi - lo) * points_per_decade)) + 1)
     near_poles = (pf[:, None] * np.array([0.98, 0.995, 1.0, 1.005, 1.02])).ravel()
     w = np.unique(np.concatenate([[0.0], grid, near_poles]))
-    s = sig(w)
-    best_v, best_w = float(s.max()), float(w[np.argmax(s)])
-    d_norm = float(_sigma_max(A, B, C, D, np.array([np.inf]))[0])
+    s = (grid_sig or sig)(w)
+    best_w = float(w[np.argmax(s)])
+    best_v = float(sig(best_w)[0])
+    d_norm = float(sig(np.array([np.inf]))[0])
     if d_norm > best_v:
         best_v, best_w = d_norm, np.inf
     # Local maxima of the sampled curve, largest first.
@@ -353,6 +432,7 @@ def _sweep_peak(A, B, C, D, points_per_decade: int = 100, n_refine: int = 8) -> 
     return best_v, best_w
 
 
+@single_blas_thread
 def hinf_norm_report(sys: control.StateSpace, *, rtol: float = 1e-6) -> NormResult:
     """H-infinity norm of a continuous-time system, with both methods' evidence.
 
@@ -399,7 +479,7 @@ def hinf_norm_report(sys: control.StateSpace, *, rtol: float = 1e-6) -> NormResu
     s0 = sig(w0)
     k = int(np.argmax(s0))
     gamma_lb, w_lb = float(s0[k]), float(w0[k])
-    s_peak, s_w = _sweep_peak(A, B, C, D)
+    s_peak, s_w = _sweep_peak(A, B, C, D, grid_sig=_Response(A, B, C, D))
     if gamma_lb == 0.0:
         if s_peak == 0.0:   # zero at every sampled frequency: the zero transfer
             return NormResult(0.0, 0.0, 0.0, True, 0.0, 0.0, 0.0, 0.0, 0, True)

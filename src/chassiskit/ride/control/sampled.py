@@ -40,6 +40,7 @@ import numpy as np
 from scipy.linalg import expm
 
 from ...errors import InputError, SynthesisError
+from ...threads import single_blas_thread
 from ..discretize import hold_matrices
 
 
@@ -224,6 +225,7 @@ class SampledDesign:
         return self.check.norm
 
 
+@single_blas_thread
 def design(plant: control.StateSpace, n_meas: int, n_con: int, period_s: float, latency_s: float = 0.0, *,
            name: str = "plant", gamma_tol: float = 1e-3, reduce: bool = True, accept=None) -> SampledDesign:
     """Verified H-infinity design of the continuous generalized plant ``plant`` for a period and latency.
