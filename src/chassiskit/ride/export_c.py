@@ -8,8 +8,9 @@ or ``float``: ``<p>_init()``, ``<p>_reset()`` and ``<p>_step(const <p>_meas *, <
 
 1. ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]``, each row summed over its nonzeros in
    ascending column order of the law as :func:`chassiskit.ride.simulate.grouped` orders it (the
-   kernel's and :mod:`chassiskit.ride.lawgen`'s order): small blocks written out term by term, a large
-   dense block (the centralized law) as a loop over a constant array, column by column;
+   kernel's and :mod:`chassiskit.ride.lawgen`'s order): written out term by term, or for a large dense
+   block in float (the centralized law) a loop over a constant array, column by column
+   (:data:`STRAIGHT_LINE_MAX`);
 2. the upper level's constant allocation ``c <- T c`` when the law has one (paper A's hierarchical
    scheme: its body equations);
 3. per actuator: the carried shortfall of the previous cycle added (paper A step 6, when the law
@@ -17,13 +18,12 @@ or ``float``: ``<p>_init()``, ``<p>_reset()`` and ``<p>_step(const <p>_meas *, <
    extension velocity, one of the measurements), the force limit ``|c| <= u_max``; the new
    shortfall is ``cmd - clip(cmd)`` of this cycle's own command (:func:`chassiskit.ride.kernel._shortfall`).
 
-The ``double`` code sums in the kernel's order and agrees with the Python law to rounding (the
-kernel's fused multiply-adds are plain ones in ``cc -std=c99``). The ``float`` code steps the law's
-state in delta form, ``xc+ = xc + ((Ac - I) xc + Bc m)``: the discrete H-infinity laws' slowest poles
-at 1 ms are at ``|z| = 0.998-0.999``, where float32 rounding of ``Ac``'s diagonal (near 1) would move
-them by ``6e-8`` and the static gain by up to ``6e-8 / (1 - |z|)``; in delta form ``Ac - I`` is
-rounded relative to itself (the hierarchical law's largest difference from the Python law fell from
-1.15e-5 to the figure measured in ``tests/ride/test_export_c.py``). The same arithmetic in exact terms.
+Both precisions sum in the kernel's order (``cc -std=c99`` makes no fused multiply-adds, so the
+``double`` code agrees with the Python law to rounding, not bit for bit). ``float`` rounds every
+coefficient, measurement, state and product to float32; tried on the hierarchical law, a delta form of
+the state update (``xc + ((Ac - I) xc + Bc m)``), a real Schur, a modal and a balanced realization did
+not lower its difference from the Python law reliably (rounding the measurements alone accounts for
+2.5e-6 of the largest force, the coefficients alone for 2.5e-6), so the law's own realization is kept.
 
 Paper A's literal upper level (``upper_level="paper"``: a feedforward from the road with
 trigonometry and a 5x5 solve, least squares when it is singular) is not exported:
@@ -53,9 +53,12 @@ from .simulate import DEFAULT_FORCE_LIMIT_N, DiscreteLaw, block_groups, grouped,
 #: Precisions of the exported code: C type and the literal suffix of its constants.
 PRECISIONS = {"double": ("double", ""), "float": ("float", "f")}
 
-#: Blocks of ``L`` with at most this many nonzeros are written out term by term; larger ones loop
-#: over a constant array (as :data:`chassiskit.ride.lawgen.STRAIGHT_LINE_MAX`).
-STRAIGHT_LINE_MAX = 400
+#: Per precision: blocks of ``L`` with at most this many nonzeros are written out term by term, larger
+#: ones loop over a constant array, column by column. Measured on the centralized law (1584 multiply-adds,
+#: x86-64, gcc 12 -O2, best of 9 alternated rounds): double straight-line 221 ns, loop 642 ns (gcc leaves
+#: that loop scalar); float loop 206 ns (vectorised, 4 lanes), straight-line 495 ns. Each the faster.
+#: The sums are in the same order either way.
+STRAIGHT_LINE_MAX = {"double": 10**6, "float": 400}
 
 #: The flags the harness and the timing compile with (the issue's ``cc -O2 -std=c99``), warnings on.
 CFLAGS = ("-O2", "-std=c99", "-Wall", "-Wextra", "-pedantic")
@@ -154,8 +157,6 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
     nm, nc = len(meas), (0 if law is None else law.Ac.shape[0])
     period = float(law.period_s if law is not None else (period_s if period_s is not None else 0.001))
     body, consts, macs = [], [], 0
-    # float code steps the law's state in delta form (see the module docstring); double keeps the kernel's sums
-    delta = precision == "float"
     carry = law is not None and bool(law.carry_error)
     if law is not None:
         g = grouped(law)
@@ -167,19 +168,11 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
         for k, group in enumerate(block_groups(g)):
             for b, (rb, cb) in enumerate(group):
                 covered.update(int(r) for r in rb)
-                B = M[np.ix_(rb, cb)].copy()
-                own = {}  # float: state row i -> its own state, stepped in delta form xc + ((Ac - I) xc + Bc m)
-                if delta:
-                    for i, r in enumerate(rb):
-                        hit = np.flatnonzero(cb == r - N_CMD) if r >= N_CMD else []
-                        if len(hit):
-                            own[i] = int(r) - N_CMD
-                            B[i, hit[0]] -= 1.0  # exact in double for |Ac_ii| near 1; rounded to float relative to itself
-                if np.count_nonzero(B) <= STRAIGHT_LINE_MAX or own:
+                B = M[np.ix_(rb, cb)]
+                if np.count_nonzero(B) <= STRAIGHT_LINE_MAX[precision]:
                     for i, r in enumerate(rb):
                         terms = [f"{lit(B[i, j])} * {src(int(cb[j]))}" for j in np.flatnonzero(B[i])]
-                        expr = " +\n        ".join(terms) if terms else lit(0.0)
-                        body.append(f"    o[{int(r)}] = " + (f"xc[{own[i]}] + ({expr})" if i in own else expr) + ";")
+                        body.append(f"    o[{int(r)}] = " + (" +\n        ".join(terms) if terms else lit(0.0)) + ";")
                 else:  # a dense block: column by column over a constant array, the rows contiguous (vectorises)
                     nr, ncb = rb.size, cb.size
                     V = np.ascontiguousarray(B.T)  # (ncb, nr)
