@@ -9,18 +9,18 @@ meaningful relative error; it is the accuracy a force actuator sees.
 
 Why 1e-5 in float (the issue's figure): float32 rounds each coefficient, measurement, state and
 product by up to 2^-24 = 6e-8. A static law (skyhook, groundhook, LQR) sums a few dozen such terms:
-measured 0.7-1.5e-7 of the largest force. A dynamic law carries its rounding in its state, whose
-slowest poles at 1 ms sit at |z| = 0.998-0.999; the hierarchical law's allocation then multiplies the
-local laws' errors (the warp pattern by 3). Measured on this run, largest over actuators: centralized
-H-infinity 2.4e-6, hierarchical 7.5e-6 (on three seeds 5.8-7.5e-6). Rounding only the measurements
-of the hierarchical law, in double otherwise, already gives 2.5e-6, rounding only its coefficients
-2.5e-6: this is float32's own floor for that law, not a defect of the code, and 1e-5 has little
-margin above it. The hierarchical law is compared at a 1000 N limit (it clips on 2 % of the cycles):
-at 500 N it clips on 40 %, the largest applied force (the denominator) halves while the law's
-internal signals, whose rounding makes the error, do not, and the measure reaches 1.5e-5.
+measured 0.6-2.2e-7 of the largest force (this run and seeds 1, 2). A dynamic law carries its
+rounding in its state, whose slowest poles at 1 ms sit at |z| = 0.998-0.999, and the hierarchical
+law's allocation multiplies the local laws' errors (the warp pattern by 3): measured, centralized
+H-infinity 2.6-2.9e-6, hierarchical 4.2-5.8e-6. Rounding only the hierarchical law's measurements
+to float32, in double otherwise, already gives 2.5e-6, only its coefficients 2.5e-6: that is
+float32's own floor for the law, so 1e-5 is about twice what it reaches, no more. The hierarchical
+law is compared at a 1000 N limit (it clips on 2 % of the cycles); at 500 N it clips on 40 %, the
+largest applied force (the denominator) halves while the internal signals whose rounding makes the
+error do not, and the measure is 9.7e-6: at the edge.
 
-The double code sums in the kernel's order without fused multiply-adds: agreement to rounding
-(measured <= 3e-14).
+The double code sums in the kernel's order, without fused multiply-adds: agreement to rounding
+(measured <= 1.2e-14).
 
 Skipped, with the reason, only where no C compiler exists (CI installs one).
 """
