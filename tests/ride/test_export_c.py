@@ -118,7 +118,7 @@ def test_code_shape():
     assert set(code.files()) == {"ck_skyhook.h", "ck_skyhook.c", "README"}
 
 
-def test_feedforward_and_bad_precision_are_input_errors(setting):
+def test_feedforward_and_bad_precision_are_input_errors():
     from dataclasses import replace
 
     from chassiskit.ride.control import semiactive

@@ -50,8 +50,8 @@ import numpy as np
 from ..errors import ChassiskitError, InputError
 from .simulate import DEFAULT_FORCE_LIMIT_N, DiscreteLaw, block_groups, grouped, law_matrix
 
-#: Precisions of the exported code: C type and the literal suffix of its constants.
-PRECISIONS = {"double": ("double", ""), "float": ("float", "f")}
+#: Precisions of the exported code -> the C type of its coefficients, states and arithmetic.
+PRECISIONS = {"double": "double", "float": "float"}
 
 #: Per precision: blocks of ``L`` with at most this many nonzeros are written out term by term, larger
 #: ones loop over a constant array, column by column. Measured on the centralized law (1584 multiply-adds,
@@ -151,7 +151,7 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
                          "5x5 solve); it is not exported to C: use the default upper level", where="--controller")
     p = prefix or f"ck_{''.join(ch if ch.isalnum() else '_' for ch in name).lower()}"
     P = p.upper()
-    real, _ = PRECISIONS[precision]
+    real = PRECISIONS[precision]
     lit = lambda v: _literal(v, precision)  # noqa: E731
     meas = () if law is None else tuple(law.measurements)
     nm, nc = len(meas), (0 if law is None else law.Ac.shape[0])
@@ -378,7 +378,6 @@ def _compile(code: CCode, main: str, folder: Path, extra: tuple = ()) -> Path:
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         raise CompilerError(f"{' '.join(cmd)} failed: {r.stderr.strip()[:2000]}")
-    (folder / "warnings.txt").write_text(r.stderr)
     return exe
 
 
