@@ -179,3 +179,9 @@ def test_cli_export_c_out_is_a_file(capsys, tmp_path):
     err = capsys.readouterr().err
     assert "--out" in err and err.count("\n") == 1 and f.read_text() == "x"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["taken"]
+
+
+def test_doctests():
+    import doctest
+
+    assert doctest.testmod(export_c).failed == 0

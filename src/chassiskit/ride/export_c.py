@@ -141,6 +141,13 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
     ------
     InputError
         Unknown precision, a negative force limit, or a law with paper A's literal feedforward.
+
+    Examples
+    --------
+    >>> from chassiskit.ride.control import semiactive
+    >>> code = c_code(semiactive.skyhook(0.002), precision="float")
+    >>> sorted(code.files()), code.measurements[:2], code.multiply_adds
+    (['README', 'ck_skyhook.c', 'ck_skyhook.h'], ('body_z_vel_1', 'susp_vel_1'), 8)
     """
     _check_precision(precision)
     if not (np.isfinite(force_limit) and force_limit >= 0):
@@ -283,9 +290,7 @@ void {p}_step(const {p}_meas *in, {p}_cmd *out);
 
 static {real} xc[{n_state}];  /* the law's state{' (unused: a static law)' if not nc else ''} */
 static {real} err[{N_CMD}];  /* the force limit's cut of the previous command, carried once{' (unused)' if not carry else ''} */
-{chr(10).join(consts)}
-{chr(10).join(tables)}
-
+{"".join(x + chr(10) for x in consts + tables)}
 static {real} clip({real} c)
 {{
     if (c > {limit}) return {limit};
