@@ -48,6 +48,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ChassiskitError, InputError
+from .fullcar import ACTUATORS
 from .simulate import DEFAULT_FORCE_LIMIT_N, DiscreteLaw, block_groups, grouped, law_matrix
 
 #: Precisions of the exported code -> the C type of its coefficients, states and arithmetic.
@@ -176,6 +177,10 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
             for b, (rb, cb) in enumerate(group):
                 covered.update(int(r) for r in rb)
                 B = M[np.ix_(rb, cb)]
+                drives = [ACTUATORS[int(r)] for r in rb if r < N_CMD]
+                n_states = int(np.sum(rb >= N_CMD))
+                body.append(f"    /* {'local law' if len(drives) == 1 else 'law'} for {', '.join(drives) or 'no command'}: "
+                            f"{n_states} states */")
                 if np.count_nonzero(B) <= STRAIGHT_LINE_MAX[precision]:
                     for i, r in enumerate(rb):
                         terms = [f"{lit(B[i, j])} * {src(int(cb[j]))}" for j in np.flatnonzero(B[i])]
@@ -322,7 +327,7 @@ void {p}_step(const {p}_meas *in, {p}_cmd *out)
 
 
 def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry, allocation) -> str:
-    from .fullcar import ACTUATORS, OUTPUT_UNITS
+    from .fullcar import OUTPUT_UNITS
 
     lines = [f"chassiskit controller '{name}' as C99 ({precision})", "",
              f"Files: {p}.h, {p}.c (C99, no allocation, no libm, static state: one instance per program).",
