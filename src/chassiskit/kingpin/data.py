@@ -10,7 +10,7 @@ import numpy as np
 
 from ..errors import InputError
 from .geometry import pose_from_angles, wheel_centre_from_contact
-from .ground import ground_rows, straight_ahead_centre
+from .ground import ground_rows, straight_ahead_centre, value_at_straight_ahead
 
 #: Canonical CSV columns, in the order they are written [deg or mm].
 CANONICAL_COLUMNS = (
@@ -166,10 +166,26 @@ class SteerTest:
 
         See :func:`chassiskit.kingpin.ground.straight_ahead_centre`.
         """
-        return straight_ahead_centre(self.steer_deg, self._w0_rows, self.ground_rows())
+        return self._w0.copy()
+
+    @functools.cached_property
+    def _w0(self):
+        return straight_ahead_centre(self.steer_deg, self._w0_rows, self._ground)
+
+    def straight_ahead_camber_deg(self) -> float:
+        """Camber at steer 0 by the ground polynomial (:func:`ground.value_at_straight_ahead`) [deg]."""
+        return self._camber0
+
+    @functools.cached_property
+    def _camber0(self):
+        return value_at_straight_ahead(self.steer_deg, self.camber_deg, self._ground)
 
     def ground_rows(self):
         """The rows that set the straight-ahead ground height (:func:`ground.ground_rows`)."""
+        return self._ground
+
+    @functools.cached_property
+    def _ground(self):
         return ground_rows(self.steer_deg)
 
     @functools.cached_property

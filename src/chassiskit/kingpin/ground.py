@@ -84,7 +84,10 @@ def ground_rows(steer_deg, window_deg: float = GROUND_WINDOW_DEG, degree: int = 
 
 def _design(steer_deg, degree):
     u = np.asarray(steer_deg, float) / GROUND_WINDOW_DEG
-    return u[..., None] ** np.arange(degree + 1)
+    cols = [np.ones_like(u)]
+    for _ in range(degree):
+        cols.append(cols[-1] * u)
+    return np.stack(cols, -1)
 
 
 def straight_ahead_centre(steer_deg, w0_rows_mm, ground: GroundRows | None = None):

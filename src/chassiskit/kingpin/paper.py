@@ -54,7 +54,6 @@ import numpy as np
 
 from ..errors import InputError
 from .geometry import up_in_wheel_plane
-from .ground import value_at_straight_ahead
 
 #: Pairs with |steer| below this are skipped: the differences are noise there [deg].
 MIN_PAIR_STEER_DEG = 1.0
@@ -247,7 +246,7 @@ def pair_differences(test, *, as_printed: bool = False, min_steer_deg: float = M
     )
     sl, sr = np.sin(np.radians(test.steer_deg[l])), np.sin(np.radians(test.steer_deg[r]))
     ds = 2.0 * sl if as_printed else sl - sr
-    g0 = 0.0 if as_printed else value_at_straight_ahead(test.steer_deg, test.camber_deg, test.ground_rows())
+    g0 = 0.0 if as_printed else test.straight_ahead_camber_deg()
     return PairTable(l, r, test.steer_deg[l], test.steer_deg[r], ds, ch[l] - ch[r], g0)
 
 
