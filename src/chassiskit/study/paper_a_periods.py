@@ -178,16 +178,16 @@ def verdicts(rows: list[dict], paper_periods: dict, channels, make) -> list[dict
                           for r in gone)
         out.append(make("a.period.missing", sec, "note",
                         f"No verified design stable on the car's body-mass range at: {where} ({gone[0]['design_error']})."))
-    reduced = [r for r in rows if r["std"] is not None and _lowered(r)]
-    if reduced:
-        where = ", ".join(f"{r['control_period_s'] * 1e3:g} ms / {r['latency_s'] * 1e3:g} ms (warp "
-                          f"{r['upper_level_gains']['warp_gain']:g}, yaw {r['upper_level_gains']['yaw_gain']:g})"
-                          for r in reduced)
+    gains = [r for r in rows if r["std"] is not None and r.get("upper_level_gains")]
+    if gains:
+        where = ", ".join(f"{r['control_period_s'] * 1e3:g}/{r['latency_s'] * 1e3:g} ms: "
+                          f"{r['upper_level_gains']['warp_gain']:g}/{r['upper_level_gains']['yaw_gain']:g}" for r in gains)
         out.append(make("a.period.upper_gains", sec, "note",
-                        "The hierarchical upper level needs lower gains on the lightest body modes for a design at: "
-                        f"{where}. A local design for a long period is not stable on the 43 kg yaw mode (or the "
-                        "wheels alone under the warp gain) at full gain; the upper level scales those patterns "
-                        "down (yaw_gain / warp_gain 'auto': the largest step that has a verified design)."))
+                        "The hierarchical upper level's warp / yaw gains per period / latency (yaw_gain and warp_gain "
+                        f"'auto'): {where}. The yaw gain is the one under which the quarter car on the 43 kg yaw mode "
+                        "responds least to the road, among those with a verified lateral design (at 20-40 ms there is "
+                        "none at full gain); the warp gain is below 3 only where no vertical design is stable on the "
+                        "wheels alone under 3."))
     for ch, label in channels:
         e = effects(rows, paper_periods, ch)
         if e is None:
