@@ -199,8 +199,9 @@ def _paper(data, n_boot, seed, window_deg):
     ci = slope_intervals(pairs, extra_var=radius0_variance(data)) if (n_boot and pairs.n_pairs >= 3) else {}
     res = KingpinResult(
         method="paper", side="left", parameters=agg, ci95=ci, residual_rms_mm=rms, n_rows=data.n_rows,
-        source=data.source, diagnostics={"n_pairs": pairs.n_pairs,
-                                                 "interval": "residual-based, t, plus the straight-ahead radius"},
+        source=data.source,
+        diagnostics={"n_pairs": pairs.n_pairs, "interval": "residual-based, t, plus the straight-ahead radius",
+                     "static_camber_deg": pairs.static_camber_deg},
         per_pair=per_pair,
     )
     if pairs.n_pairs < 3:
