@@ -85,6 +85,13 @@ def test_summary_paper_a_structure_and_values(quick_run):
     ratio = s["paper_a"]["cycle_ratio_hier_over_hinf"]
     assert ratio["paper"] == pytest.approx(11.63 / 39.52, rel=1e-12)
     assert ratio["ours"] == pytest.approx(cyc["hierarchical"] / cyc["hinf"], rel=1e-12)
+    # the same laws exported to C99 and timed (ride export-c; the compare-to-Python checks are
+    # tests/ride/test_export_c.py); CI installs a compiler, so the C times are there
+    c_ns = s["paper_a"]["c_cycle_ns"]
+    assert set(c_ns) == {"hinf", "hierarchical"} and all(1.0 < v < 1e6 for v in c_ns.values())
+    assert ratio["ours_c"] == pytest.approx(c_ns["hierarchical"] / c_ns["hinf"], rel=1e-12)
+    agree = abs(ratio["ours_c"] / ratio["paper"] - 1) <= 0.1  # the rule of relative_verdict, as for a.fig5.ratio
+    assert _v(s, "a.fig5.c")["status"] == ("agrees" if agree else "differs")
     sch = s["paper_a"]["schemes"]
     assert set(sch) == {"passive", "hinf", "hierarchical", "hierarchical_variant"}
     for k, v in sch.items():

@@ -72,7 +72,7 @@ def paper_a_time_history(results: dict, channel: str, path, t_max: float | None 
     _save(fig, path)
 
 
-def control_cycle_times(ours_ns: dict, paper_ms: dict, path) -> None:
+def control_cycle_times(ours_ns: dict, paper_ms: dict, path, c_ns: dict | None = None) -> None:
     """Paper A Fig. 5 beside ours: time of one control cycle per scheme, and the ratio
     hierarchical / centralized that the two can be compared by.
 
@@ -85,12 +85,19 @@ def control_cycle_times(ours_ns: dict, paper_ms: dict, path) -> None:
         The paper's per-cycle time [ms] (Matlab 6.5, 1 GHz), keys ``"hinf"``, ``"hierarchical"``.
     path : path-like
         PNG to write.
+    c_ns : dict of str -> float, optional
+        The same laws exported to C99 and compiled (``ride export-c``) [ns], keys ``"hinf"`` and
+        ``"hierarchical"``: drawn beside ours, with their ratio.
     """
     plt = _pyplot()
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(11.0, 3.4))
     names = list(ours_ns)
-    a1.bar(names, [ours_ns[n] / 1e3 for n in names], color=[f"C{i + 1}" for i in range(len(names))])
-    a1.set_ylabel("ours: one cycle [µs]\n(numba kernel, this machine)")
+    a1.bar(names, [ours_ns[n] / 1e3 for n in names], color=[f"C{i + 1}" for i in range(len(names))],
+           label="numba (generated code)")
+    if c_ns:
+        a1.bar([f"{n}\n(C99)" for n in c_ns], [c_ns[n] / 1e3 for n in c_ns], color="C9", label="C99, cc -O2")
+        a1.legend(fontsize=7)
+    a1.set_ylabel("ours: one cycle [µs]\n(this machine)")
     a1.set_title("ours", fontsize=9)
     a2.bar(list(paper_ms), list(paper_ms.values()), color=["C1", "C2"])
     a2.set_ylabel("paper: one cycle [ms]\n(Matlab 6.5, 1 GHz CPU)")
@@ -99,6 +106,8 @@ def control_cycle_times(ours_ns: dict, paper_ms: dict, path) -> None:
     for n in names:
         if n != "hinf":
             ratios[f"ours {n}"] = ours_ns[n] / ours_ns["hinf"]
+    if c_ns:
+        ratios["ours hierarchical, C99"] = c_ns["hierarchical"] / c_ns["hinf"]
     a3.bar(list(ratios), list(ratios.values()), color=["C7"] + [f"C{i + 2}" for i in range(len(ratios) - 1)])
     a3.axhline(1.0, color="k", lw=0.8, ls=":")
     a3.set_yscale("log")

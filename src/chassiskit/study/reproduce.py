@@ -26,7 +26,7 @@ import numpy as np
 
 from .. import __version__
 from ..errors import InputError
-from . import paper_a_experiment, paper_a_hierarchical, paper_a_pareto, paper_a_periods, paper_a_signals
+from . import paper_a_ccode, paper_a_experiment, paper_a_hierarchical, paper_a_pareto, paper_a_periods, paper_a_signals
 from .compare import PAPER_TABLE2
 from .paper_a_signals import std_standard_error
 from .design_cache import GAMMA_RTOL
@@ -176,7 +176,10 @@ def run_paper_a(s: Settings, step=lambda i: None, background=()) -> dict:
     pareto = paper_a_pareto.run(car, w)
     model = fullcar.state_space(car)
     channels = [r["channel"] for r in cmp["table2"]]
-    return {"car": car, "spec": spec, "compare": cmp, "experiment": experiment, "periods": periods, "pareto": pareto, "variant": {"body": var["schemes"]["hierarchical"]},
+    ccode = paper_a_ccode.c_cycle_times({k: cmp["results"][k].info["law"] for k in ("hinf", "hierarchical")},
+                                        cmp["results"]["hinf"].force_limit)
+    return {"car": car, "spec": spec, "compare": cmp, "experiment": experiment, "periods": periods, "pareto": pareto,
+            "ccode": ccode, "variant": {"body": var["schemes"]["hierarchical"]},
             "results": results, "diagnosis": diag, "modes": fullcar.modes(car),
             "frf": paper_a_signals.frequency_responses(car, spec, results, w), "road": paper_a_signals.road_psd(car, spec, w),
             "stationary": stationary_std(model, spec, car.wheelbase, outputs=channels),
@@ -256,6 +259,14 @@ def paper_a_verdicts(a: dict) -> list[dict]:
                f"controller states: centralized {law_c.Ac.shape[0]}, hierarchical {law_h.Ac.shape[0]} in total"]
     out.append(relative_verdict("a.fig5.ratio", "paper A Fig. 5",
                                 "control-cycle time ratio hierarchical / centralized", ratio, pratio, reasons))
+    cc = a["ccode"]
+    if cc["ns"] is None:
+        out.append(_verdict("a.fig5.c", "paper A Fig. 5", "note", f"C step not timed: {cc['reason']}."))
+    else:
+        out.append(relative_verdict("a.fig5.c", "paper A Fig. 5", "control-cycle time ratio hierarchical / centralized "
+                                    "of the laws exported to C99 (ride export-c, double)", cc["ratio"], pratio,
+                                    [f"C step {cc['ns']['hinf']:.0f} ns centralized, {cc['ns']['hierarchical']:.0f} ns "
+                                     f"hierarchical ({cc['compiler']} {cc['flags']}, best of alternated rounds)"]))
     syn_c = bodies["hinf"].get("synthesis_s")
     syn_par = law_h.info.get("synthesis_parallel_s")
     if syn_c and syn_par:
@@ -439,7 +450,7 @@ def _figures(a: dict, b: dict, fig_dir: Path) -> dict:
             "hierarchical variant": a["variant"]["body"]["control_cycle_ns"],
             "paper's upper level only": a["diagnosis"]["paper_upper_level_cycle_ns"]}
     p = fig_dir / "a_fig05_cycle_time.png"
-    pf.control_cycle_times(ours, cmp["paper_cycle_ms"], p)
+    pf.control_cycle_times(ours, cmp["paper_cycle_ms"], p, c_ns=a["ccode"]["ns"])
     figs["fig5"] = (p, "Paper A Fig. 5 beside ours: one control cycle per scheme (ours: compiled kernel, ns; paper: "
                        "Matlab 6.5, 1 GHz, ms) and the ratio hierarchical / centralized.")
     rows = cmp["table2"]
@@ -548,7 +559,9 @@ def summary(a: dict, b: dict, verdicts: list, fixed_axis: dict, s: Settings, tim
                      "match_tol_pct": MATCH_TOL_PCT, "reduction_tol_pp": REDUCTION_TOL_PP, "paper_b_tol": PAPER_B_TOL},
         "paper_a": {"table2": rows, "control_cycle_ns": cyc, "paper_cycle_ms": cmp["paper_cycle_ms"],
                     "cycle_ratio_hier_over_hinf": {"paper": cmp["paper_cycle_ms"]["hierarchical"] / cmp["paper_cycle_ms"]["hinf"],
-                                                   "ours": cyc["hierarchical"] / cyc["hinf"]},
+                                                   "ours": cyc["hierarchical"] / cyc["hinf"],
+                                                   "ours_c": a["ccode"].get("ratio")},
+                    "c_cycle_ns": a["ccode"]["ns"],
                     "schemes": schemes, "spectral_radius_by_mix": diag["spectral_radius"],
                     "yaw_inertia_sweep": {f"{k:g}": v for k, v in diag["yaw_inertia_sweep"].items()},
                     "ablation": diag["ablation"],
@@ -831,17 +844,23 @@ def _page(a: dict, b: dict, summ: dict, figs: dict):
     law_h, law_c = a["results"]["hierarchical"].info["law"], a["results"]["hinf"].info["law"]
     law_v = bodies["hierarchical_variant"]
     cyc = summ["paper_a"]["control_cycle_ns"]
-    tc = Table(["scheme", "ours: one cycle [ns]", "paper: one cycle [ms]", "controller states", "synthesis [s]"],
-               [["centralized H-inf", cyc["hinf"], cmp["paper_cycle_ms"]["hinf"], law_c.Ac.shape[0], bodies["hinf"].get("synthesis_s")],
-                ["hierarchical (ours)", cyc["hierarchical"], cmp["paper_cycle_ms"]["hierarchical"], law_h.Ac.shape[0],
-                 bodies["hierarchical"].get("synthesis_s")],
-                ["hierarchical, ours with lateral skyhook", cyc["hierarchical_variant"], None,
+    c_ns = summ["paper_a"]["c_cycle_ns"] or {}
+    tc = Table(["scheme", "ours: one cycle [ns]", "ours, C99 -O2 [ns]", "paper: one cycle [ms]", "controller states",
+                "synthesis [s]"],
+               [["centralized H-inf", cyc["hinf"], c_ns.get("hinf"), cmp["paper_cycle_ms"]["hinf"], law_c.Ac.shape[0],
+                 bodies["hinf"].get("synthesis_s")],
+                ["hierarchical (ours)", cyc["hierarchical"], c_ns.get("hierarchical"), cmp["paper_cycle_ms"]["hierarchical"],
+                 law_h.Ac.shape[0], bodies["hierarchical"].get("synthesis_s")],
+                ["hierarchical, ours with lateral skyhook", cyc["hierarchical_variant"], None, None,
                  a["results"]["hierarchical_variant"].info["law"].Ac.shape[0], law_v.get("synthesis_s")],
-                ["paper's printed upper level only (all local laws passive)", cyc["paper_upper_level_only"], None, 0, None],
+                ["paper's printed upper level only (all local laws passive)", cyc["paper_upper_level_only"], None, None, 0,
+                 None],
                 ["ratio hierarchical / centralized", summ["paper_a"]["cycle_ratio_hier_over_hinf"]["ours"],
+                 summ["paper_a"]["cycle_ratio_hier_over_hinf"]["ours_c"],
                  summ["paper_a"]["cycle_ratio_hier_over_hinf"]["paper"], None, None]],
                "Fig. 5: control-cycle compute time (ours: the law alone, measurements in, commands out, generated as "
-               "code and compiled on its own, median over 15 batches of 2000 cycles, "
+               "code and compiled on its own, median over 15 batches of 2000 cycles; C99: the same law exported by "
+               "ride export-c, double, compiled once, best of alternated rounds; "
                "in this run on this machine, so they move with the machine's load; "
                "paper: 100 cycles / 100 on Matlab 6.5, 1 GHz). Synthesis times are those measured when each design "
                "was made (it may come from the design cache).")

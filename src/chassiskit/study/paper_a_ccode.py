@@ -1,0 +1,36 @@
+"""Paper A's Fig. 5 on the code an ECU would run: each scheme's law exported to C99, compiled, timed.
+
+:func:`c_cycle_times` exports the report's centralized and hierarchical laws
+(:func:`chassiskit.ride.export_c.c_code`, double precision, the kernel's force limit), compiles each
+once with ``cc -O2 -std=c99`` and times them alternately, round by round, keeping each one's best
+round (the least disturbed by the machine's other work): the hierarchical / centralized ratio of the
+C step is then a ratio measured side by side, as ``benchmarks/bench_c.py`` does for every controller.
+Without a C compiler the result is ``None`` with the reason, and the report says so.
+"""
+
+from __future__ import annotations
+
+#: Alternated rounds, and steps per batch / batches per round of the timing driver.
+ROUNDS, N_STEPS, REPEATS = 5, 20000, 5
+
+
+def c_cycle_times(laws: dict, force_limit: float, precision: str = "double") -> dict:
+    """``{"ns": {label: ns per step}, "ratio": hierarchical / hinf, "compiler": path}`` for ``laws``
+    (label -> DiscreteLaw, with ``"hinf"`` and ``"hierarchical"``), or ``{"ns": None, "reason": text}``."""
+    from ..ride import export_c
+
+    cc = export_c.find_compiler()
+    if cc is None:
+        return {"ns": None, "reason": "no C compiler (cc or $CC) on this machine"}
+    timers = {k: export_c.CTimer(export_c.c_code(law, precision=precision, force_limit=force_limit))
+              for k, law in laws.items()}
+    try:
+        best = {k: float("inf") for k in timers}
+        for _ in range(ROUNDS):
+            for k, t in timers.items():
+                best[k] = min(best[k], t.ns(N_STEPS, REPEATS))
+    finally:
+        for t in timers.values():
+            t.close()
+    return {"ns": best, "ratio": best["hierarchical"] / best["hinf"], "compiler": cc,
+            "flags": " ".join(export_c.CFLAGS), "precision": precision}
