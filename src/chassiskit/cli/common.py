@@ -76,3 +76,21 @@ def write_json(obj, path: str | os.PathLike) -> None:
     """Write ``obj`` as JSON atomically."""
     with atomic_path(path) as tmp:
         tmp.write_text(dumps(obj) + "\n")
+
+
+def design_cached(fn):
+    """Run a command with the on-disk cache of verified H-infinity designs in place
+    (:mod:`chassiskit.study.design_cache`: a design made once is loaded and re-verified, about
+    40 ms, instead of synthesized again, 0.1-6 s). ``CHASSISKIT_DESIGN_CACHE`` names another
+    folder, or ``off`` to synthesize every design in the command."""
+    import functools
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        from ..study.design_cache import DesignCache, installed
+
+        where = os.environ.get("CHASSISKIT_DESIGN_CACHE", "")
+        with installed(None if where == "off" else DesignCache(where or None)):
+            return fn(*args, **kwargs)
+
+    return wrapper

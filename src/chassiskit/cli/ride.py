@@ -11,7 +11,7 @@ from ..errors import InputError
 from ..ride import fullcar
 from ..ride import road as _road
 from ..study.case import Case, controller_names, run_case
-from .common import atomic_outputs, atomic_path, dumps, print_json
+from .common import atomic_outputs, atomic_path, design_cached, dumps, print_json
 from .common_options import resolve_vehicle
 
 NAME = "ride"
@@ -65,6 +65,7 @@ def model(
 
 
 @app.command("simulate")
+@design_cached
 def simulate(
     vehicle: Optional[str] = _VEHICLE,
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
@@ -161,6 +162,7 @@ def _print_table(body: dict) -> None:
 
 
 @app.command("design")
+@design_cached
 def design(
     vehicle: Optional[str] = _VEHICLE,
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
@@ -214,6 +216,7 @@ def design(
 
 
 @app.command("compare")
+@design_cached
 def compare_cmd(
     vehicle: Optional[str] = _VEHICLE,
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
@@ -267,6 +270,7 @@ def compare_cmd(
 
 
 @app.command("export-c")
+@design_cached
 def export_c_cmd(
     vehicle: Optional[str] = _VEHICLE,
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
