@@ -8,9 +8,7 @@ from typing import Optional
 import typer
 
 from ..errors import InputError
-from ..ride import fullcar
-from ..ride import road as _road
-from ..study.case import Case, controller_names, run_case
+from ..ride.control.registry import BUILDERS
 from .common import atomic_outputs, atomic_path, design_cached, dumps, print_json
 from .common_options import resolve_vehicle
 
@@ -22,6 +20,8 @@ _VEHICLE_FILE = typer.Option(None, "--vehicle-file", help="Vehicle TOML file (sa
 
 
 def model_dict(car) -> dict:
+    from ..ride import fullcar
+
     ss = fullcar.state_space(car)
     return {
         "dof": list(ss.dof), "states": list(ss.states), "inputs": list(ss.inputs), "outputs": list(ss.outputs),
@@ -69,7 +69,7 @@ def model(
 def simulate(
     vehicle: Optional[str] = _VEHICLE,
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
-    controller: str = typer.Option("passive", "--controller", help=f"Control law: {', '.join(controller_names())}."),
+    controller: str = typer.Option("passive", "--controller", help=f"Control law: {', '.join(BUILDERS)}."),
     road_file: Optional[Path] = typer.Option(None, "--road", help="Wheel-input CSV (t_s, zr_1..zr_4, yr_1..yr_4)."),
     road_class: Optional[str] = typer.Option(None, "--road-class", help="ISO 8608 class A-H of a generated road."),
     lateral_class: str = typer.Option("A", "--lateral-class", help="ISO 8608 class of the lateral input."),
@@ -98,6 +98,9 @@ def simulate(
     plot: Optional[Path] = typer.Option(None, "--plot", help="Write a PNG of paper A's six acceleration channels."),
 ) -> None:
     """Simulate the full car on a road file or a generated ISO 8608 road; print ride metrics."""
+    from ..ride import road as _road
+    from ..study.case import Case, run_case
+
     car = resolve_vehicle(vehicle, vehicle_file)
     if (road_file is None) == (road_class is None):
         raise InputError("give exactly one of --road FILE or --road-class A-H", where="--road")
@@ -140,6 +143,8 @@ def simulate(
 
 def _print_table(body: dict) -> None:
     from rich.console import Console
+
+    from ..ride import fullcar
     from rich.table import Table
 
     t = Table(title=f"{body['controller']}: {body['duration_s']:g} s at dt {body['dt_s']:g} s")
@@ -232,6 +237,7 @@ def compare_cmd(
     json_: bool = typer.Option(False, "--json", help="Print the comparison as JSON."),
 ) -> None:
     """Passive, centralized H-infinity and hierarchical 4WIV on the same road: paper A's Table 2."""
+    from ..ride import road as _road
     from ..study.compare import compare
 
     car = resolve_vehicle(vehicle, vehicle_file)
@@ -274,7 +280,7 @@ def compare_cmd(
 def export_c_cmd(
     vehicle: Optional[str] = _VEHICLE,
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
-    controller: str = typer.Option(..., "--controller", help=f"Control law: {', '.join(controller_names())}."),
+    controller: str = typer.Option(..., "--controller", help=f"Control law: {', '.join(BUILDERS)}."),
     control_period_s: Optional[float] = typer.Option(None, "--control-period-s",
                                                      help="Control period [s] (default: 0.001, ride simulate's time step)."),
     latency_s: float = typer.Option(0.0, "--latency-s", help="Control latency the law is designed for [s]."),
@@ -287,6 +293,7 @@ def export_c_cmd(
     import math
 
     from ..ride import export_c
+    from ..ride import fullcar
     from ..study.case import build_law
 
     if precision not in export_c.PRECISIONS:

@@ -7,7 +7,6 @@ from typing import Optional
 
 import typer
 
-from ..ride import road as _road
 from .common import atomic_path
 from .common_options import resolve_vehicle
 
@@ -30,6 +29,8 @@ def generate(
     coherence: float = typer.Option(0.0, "--track-coherence", help="Left/right track coherence 0..1 (0: independent)."),
 ) -> None:
     """Generate wheel inputs on two ISO 8608 tracks, rear wheels delayed by the wheelbase."""
+    from ..ride import road as _road
+
     car = resolve_vehicle(vehicle, vehicle_file)
     spec = _road.RoadSpec(road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh,
                           duration_s=duration_s, dt_s=dt_s, seed=seed, gd0=gd0, track_coherence=coherence)
