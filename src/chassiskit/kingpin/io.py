@@ -19,7 +19,6 @@ without one, the file must hold exactly the canonical columns.
 
 from __future__ import annotations
 
-import csv
 import difflib
 import io as _io
 import os
@@ -29,6 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..csvread import read_text
+from ..csvread import records as csv_records
 from ..errors import InputError
 from .data import CANONICAL_COLUMNS, SteerTest
 
@@ -86,6 +87,15 @@ class ColumnMap:
     skip_rows: int = 0
     comment: str | None = None
     source: str = "<column map>"
+
+    def __post_init__(self):
+        seen = {}
+        for c in CANONICAL_COLUMNS:  # two canonical columns from one rig column would fit nonsense
+            n = self.spec(c).name
+            if n in seen:
+                raise InputError(f"{seen[n]} and {c} both read the export's column {n!r}; map each to its own column",
+                                 where=f"{self.source}, [columns]")
+            seen[n] = c
 
     def spec(self, column: str) -> ColumnSpec:
         """The spec of a canonical column (identity when the map has no entry)."""
@@ -197,18 +207,7 @@ def read_steer_test(path, columns=None) -> SteerTest:
     """
     src = str(path)
     cmap = columns if isinstance(columns, ColumnMap) or columns is None else load_column_map(columns)
-    p = Path(path)
-    if not p.exists():
-        raise InputError("no such file", where=src)
-    if not p.is_file():
-        raise InputError("not a file", where=src)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError:
-        raise InputError("not a UTF-8 text file", where=src) from None
-    except OSError as exc:
-        raise InputError(f"cannot read: {exc.strerror}", where=src) from None
-    return parse_steer_test(text, src, cmap)
+    return parse_steer_test(read_text(path), src, cmap)
 
 
 def parse_steer_test(text: str, source: str = "<text>", columns: ColumnMap | None = None) -> SteerTest:
@@ -222,11 +221,9 @@ def parse_steer_test(text: str, source: str = "<text>", columns: ColumnMap | Non
     fast = _parse_fast(text, lines, source, cmap)
     if fast is not None:
         return fast
-    reader = csv.reader(lines[start:], delimiter=delim, skipinitialspace=True)
     header, hline = None, None
     records, line_no = [], []
-    for rec in reader:
-        ln = start + reader.line_num
+    for ln, rec in csv_records(lines[start:], source, delimiter=delim, skipinitialspace=True, first_line=start + 1):
         if not rec or all(not f.strip() for f in rec):
             continue
         if cmap.comment and rec[0].lstrip().startswith(cmap.comment):
@@ -298,8 +295,9 @@ def _parse_fast(text, lines, source, cmap):
         tail = tail[:-1]
     if any(not line.strip() for line in tail):
         return None
-    header = [h.strip() for h in next(csv.reader([body[first]], delimiter=cmap.delimiter, skipinitialspace=True))]
     try:
+        header = [h.strip() for h in next(csv_records([body[first]], source, delimiter=cmap.delimiter,
+                                                      skipinitialspace=True))[1]]
         _check_header(header, start + first + 1, body[first], source, cmap)
     except InputError:
         return None

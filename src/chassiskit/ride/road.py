@@ -9,16 +9,17 @@ waviness ``w = 2``; class geometric means ``Gd(n0) = 16e-6 * 4^k m^3`` for class
 
 from __future__ import annotations
 
-import csv
 import difflib
+import io
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from scipy import fft as _fft
 
 from ..conventions import CORNER_IS_REAR, CORNER_TRACK
+from ..csvread import read_text
+from ..csvread import records as csv_records
 from ..errors import InputError
 
 N0 = 0.1  #: ISO 8608 reference spatial frequency [cycles/m]
@@ -191,6 +192,13 @@ class WheelInput:
         np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.10g")
 
 
+#: Largest wheel input a road file may hold [m]: ISO 8608 class H over 10 km stays within a few metres.
+MAX_ABS_INPUT_M = 100.0
+#: Largest time a road file may hold [s] (about 30 years).
+MAX_ABS_TIME_S = 1e9
+#: Smallest time step of a road file [s].
+MIN_STEP_S = 1e-7
+
 WHEEL_INPUT_COLUMNS = ("t_s", "zr_1", "zr_2", "zr_3", "zr_4", "yr_1", "yr_2", "yr_3", "yr_4")
 
 
@@ -280,55 +288,52 @@ def read_wheel_input(path) -> WheelInput:
     Raises
     ------
     InputError
-        Missing file, missing/extra/duplicate columns, ragged rows, empty cells, text or
-        non-finite values, fewer than 2 rows, time not increasing or not uniform; the message
-        names the file, line and column.
+        Missing file, not UTF-8, missing/extra/duplicate columns, ragged rows, empty cells,
+        text, non-finite or absurd values (beyond :data:`MAX_ABS_INPUT_M`, :data:`MAX_ABS_TIME_S`),
+        fields over :data:`chassiskit.csvread.FIELD_LIMIT` characters, fewer than 2 rows, time
+        not increasing or not uniform; the message names the file, line and column.
     """
-    p = Path(path)
-    where = str(p)
+    where = str(path)
+    recs = csv_records(io.StringIO(read_text(path), newline=""), where)
     try:
-        fh = open(p, newline="")
-    except FileNotFoundError:
-        raise InputError("no such file", where=where) from None
-    except OSError as exc:
-        raise InputError(f"cannot read: {exc.strerror}", where=where) from None
-    with fh:
-        reader = csv.reader(fh)
-        try:
-            header = next(reader)
-        except StopIteration:
-            raise InputError("file is empty", where=where) from None
-        header = [h.strip() for h in header]
-        if len(header) == 1 and (";" in header[0] or "\t" in header[0]):
-            raise InputError("wrong delimiter: columns must be separated by commas", where=f"{where}, line 1")
-        for h in header:
-            if h not in WHEEL_INPUT_COLUMNS:
-                close = difflib.get_close_matches(h, WHEEL_INPUT_COLUMNS, n=1)
-                hint = f" (did you mean '{close[0]}'?)" if close else ""
-                raise InputError(f"unknown column '{h}'{hint}; expected {', '.join(WHEEL_INPUT_COLUMNS)}",
-                                 where=f"{where}, line 1")
-        if len(set(header)) != len(header):
-            dup = next(h for h in header if header.count(h) > 1)
-            raise InputError(f"column '{dup}' appears twice", where=f"{where}, line 1")
-        missing = [c for c in WHEEL_INPUT_COLUMNS if c not in header]
-        if missing:
-            raise InputError(f"missing column(s): {', '.join(missing)}", where=f"{where}, line 1")
-        rows = []
-        for lineno, row in enumerate(reader, start=2):
-            if not row or all(not c.strip() for c in row):
-                continue
-            if len(row) != len(header):
-                raise InputError(f"expected {len(header)} fields, got {len(row)}", where=f"{where}, line {lineno}")
-            vals = []
-            for col, cell in zip(header, row):
-                try:
-                    v = float(cell)
-                except ValueError:
-                    raise InputError(f"not a number: {cell.strip()!r}", where=f"{where}, line {lineno}, column {col}") from None
-                if not math.isfinite(v):
-                    raise InputError(f"not finite: {cell.strip()!r}", where=f"{where}, line {lineno}, column {col}")
-                vals.append(v)
-            rows.append((lineno, vals))
+        _, header = next(recs)
+    except StopIteration:
+        raise InputError("file is empty", where=where) from None
+    header = [h.strip() for h in header]
+    if len(header) == 1 and (";" in header[0] or "\t" in header[0]):
+        raise InputError("wrong delimiter: columns must be separated by commas", where=f"{where}, line 1")
+    for h in header:
+        if h not in WHEEL_INPUT_COLUMNS:
+            close = difflib.get_close_matches(h, WHEEL_INPUT_COLUMNS, n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise InputError(f"unknown column {h!r}{hint}; expected {', '.join(WHEEL_INPUT_COLUMNS)}",
+                             where=f"{where}, line 1")
+    if len(set(header)) != len(header):
+        dup = next(h for h in header if header.count(h) > 1)
+        raise InputError(f"column '{dup}' appears twice", where=f"{where}, line 1")
+    missing = [c for c in WHEEL_INPUT_COLUMNS if c not in header]
+    if missing:
+        raise InputError(f"missing column(s): {', '.join(missing)}", where=f"{where}, line 1")
+    rows = []
+    for lineno, row in recs:
+        if not row or all(not c.strip() for c in row):
+            continue
+        if len(row) != len(header):
+            raise InputError(f"expected {len(header)} fields, got {len(row)}", where=f"{where}, line {lineno}")
+        vals = []
+        for col, cell in zip(header, row):
+            try:
+                v = float(cell)
+            except ValueError:
+                raise InputError(f"not a number: {cell.strip()!r}", where=f"{where}, line {lineno}, column {col}") from None
+            if not math.isfinite(v):
+                raise InputError(f"not finite: {cell.strip()!r}", where=f"{where}, line {lineno}, column {col}")
+            limit = MAX_ABS_TIME_S if col == "t_s" else MAX_ABS_INPUT_M
+            if abs(v) > limit:
+                unit = "s" if col == "t_s" else "m"
+                raise InputError(f"{v:g} {unit} is beyond +-{limit:g} {unit}", where=f"{where}, line {lineno}, column {col}")
+            vals.append(v)
+        rows.append((lineno, vals))
     if len(rows) < 2:
         raise InputError("needs at least 2 data rows", where=where)
     data = np.array([v for _, v in rows])
@@ -342,6 +347,8 @@ def read_wheel_input(path) -> WheelInput:
         k = bad[0] + 1
         raise InputError(f"time not increasing ({t[k - 1]:g} then {t[k]:g})", where=f"{where}, line {lines[k]}, column t_s")
     step = float(np.median(dt))
+    if step < MIN_STEP_S:
+        raise InputError(f"time step {step:g} s is below {MIN_STEP_S:g} s", where=f"{where}, column t_s")
     dev = np.abs(dt - step)
     bad = np.flatnonzero(dev > 1e-6 * step + 1e-12)
     if bad.size:
