@@ -55,8 +55,8 @@ def solve(
     json_: bool = typer.Option(False, "--json", help="Print the result as JSON."),
     json_out: Optional[str] = typer.Option(None, "--json-out", help="Also write the JSON result to this file."),
     plot: Optional[str] = typer.Option(None, "--plot", help="Write the figure (angles, displacements, parameters vs steer)."),
-    bootstrap: int = typer.Option(400, "--bootstrap", help="Bootstrap replicates for the 95 % intervals (0: none)."),
-    seed: int = typer.Option(0, "--seed", help="Bootstrap seed."),
+    bootstrap: int = typer.Option(400, "--bootstrap", min=0, help="Bootstrap replicates for the 95 % intervals (0: none)."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Bootstrap seed."),
     window_deg: float = typer.Option(8.0, "--window-deg", help="virtual: full steer window of each fit (deg)."),
 ):
     """Solve caster, KPI, scrub, trails and wheel-centre offsets from a steering test."""
@@ -81,13 +81,13 @@ def solve(
 @app.command()
 def synth(
     out: Optional[str] = typer.Option(None, "--out", help="CSV to write (default: standard output)."),
-    caster_deg: float = typer.Option(5.06, "--caster-deg", help="Caster, top rearward (deg)."),
-    kpi_deg: float = typer.Option(12.68, "--kpi-deg", help="Kingpin inclination, top inboard (deg)."),
-    scrub_mm: float = typer.Option(16.30, "--scrub-mm", help="Scrub radius C0_y - G_y (mm)."),
-    trail_mm: float = typer.Option(13.26, "--trail-mm", help="Caster trail G_x - C0_x (mm)."),
+    caster_deg: Optional[float] = typer.Option(None, "--caster-deg", help="Caster, top rearward (deg); default 5.06."),
+    kpi_deg: Optional[float] = typer.Option(None, "--kpi-deg", help="Kingpin inclination, top inboard (deg); default 12.68."),
+    scrub_mm: Optional[float] = typer.Option(None, "--scrub-mm", help="Scrub radius C0_y - G_y (mm); default 16.30."),
+    trail_mm: Optional[float] = typer.Option(None, "--trail-mm", help="Caster trail G_x - C0_x (mm); default 13.26."),
     loaded_radius_mm: float = typer.Option(300.0, "--loaded-radius-mm", help="Straight-ahead loaded radius (mm)."),
     static_camber_deg: float = typer.Option(0.0, "--static-camber-deg", help="Straight-ahead camber (deg)."),
-    pitch_mm_per_deg: float = typer.Option(0.0, "--pitch-mm-per-deg", help="Screw pitch of the axis (mm/deg)."),
+    pitch_mm_per_deg: Optional[float] = typer.Option(None, "--pitch-mm-per-deg", help="Screw pitch of the axis (mm/deg); default 0.0."),
     lower_ball_joint: Optional[str] = typer.Option(None, "--lower-ball-joint", help="Hardpoint X,Y,Z (mm), vehicle frame of the --side wheel."),
     upper_ball_joint: Optional[str] = typer.Option(None, "--upper-ball-joint", help="Hardpoint X,Y,Z (mm)."),
     wheel_centre: Optional[str] = typer.Option(None, "--wheel-centre", help="Straight-ahead wheel centre X,Y,Z (mm)."),
@@ -99,7 +99,7 @@ def synth(
     noise_deg: float = typer.Option(0.0, "--noise-deg", help="Noise on the angles, 1 sigma (deg)."),
     noise_mm: float = typer.Option(0.0, "--noise-mm", help="Noise on displacements and radius, 1 sigma (mm)."),
     hysteresis_mm: float = typer.Option(0.0, "--hysteresis-mm", help="Down sweep turns about the axis moved inboard by this (mm)."),
-    seed: Optional[int] = typer.Option(None, "--seed", help="Noise seed."),
+    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Noise seed."),
     side: str = typer.Option("left", "--side", help="left, or right (written in the vehicle frame, y left)."),
     rig: str = typer.Option("fixed-pad", "--rig", help="fixed-pad (loaded radius follows the wheel) or constant-load (pad follows, radius constant)."),
     pad_drift_mm_per_deg: float = typer.Option(0.0, "--pad-drift-mm-per-deg", help="Pad height drift per deg of steer, added to the rig's (mm/deg)."),
@@ -114,13 +114,20 @@ def synth(
         if any(v is None for v in hp):
             raise InputError("hardpoints need all of --lower-ball-joint, --upper-ball-joint, --wheel-centre",
                              where="option --wheel-centre")
+        params = {"--caster-deg": caster_deg, "--kpi-deg": kpi_deg, "--scrub-mm": scrub_mm, "--trail-mm": trail_mm,
+                  "--pitch-mm-per-deg": pitch_mm_per_deg}
+        given = [f for f, v in params.items() if v is not None]
+        if given:
+            raise InputError("give the axis by hardpoints or by parameters, not both", where=f"option {given[0]}")
         geom = AxisGeometry.from_hardpoints(_vec(lower_ball_joint, "--lower-ball-joint"),
                                             _vec(upper_ball_joint, "--upper-ball-joint"),
                                             _vec(wheel_centre, "--wheel-centre"), loaded_radius_mm, static_camber_deg,
                                             side=side)
     else:
-        geom = AxisGeometry.from_parameters(caster_deg, kpi_deg, scrub_mm, trail_mm, loaded_radius_mm,
-                                            static_camber_deg, pitch_mm_per_deg)
+        pick = lambda v, default: default if v is None else v  # noqa: E731
+        geom = AxisGeometry.from_parameters(pick(caster_deg, 5.06), pick(kpi_deg, 12.68), pick(scrub_mm, 16.30),
+                                            pick(trail_mm, 13.26), loaded_radius_mm, static_camber_deg,
+                                            pick(pitch_mm_per_deg, 0.0))
     rates = _rates(axis_rate)
     if rates:
         geom = MovingAxisGeometry(geom, rates)
@@ -139,7 +146,7 @@ def synth(
 @app.command()
 def reproduce(
     json_: bool = typer.Option(False, "--json", help="Print everything as JSON."),
-    seed: int = typer.Option(0, "--seed", help="Seed of the rig-like sweep's noise."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed of the rig-like sweep's noise."),
     plot: Optional[str] = typer.Option(None, "--plot", help="Write the moving-axis figure."),
 ):
     """Reproduce paper B: Table 2, a rig-like sweep for Table 3, and a moving axis."""

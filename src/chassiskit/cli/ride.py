@@ -75,7 +75,7 @@ def simulate(
     lateral_class: str = typer.Option("A", "--lateral-class", help="ISO 8608 class of the lateral input."),
     speed_kmh: float = typer.Option(60.0, "--speed-kmh", help="Speed [km/h]."),
     duration_s: float = typer.Option(20.0, "--duration-s", help="Duration [s]."),
-    seed: int = typer.Option(1, "--seed", help="Road seed."),
+    seed: int = typer.Option(1, "--seed", min=0, help="Road seed."),
     dt_s: float = typer.Option(0.001, "--dt-s", help="Time step of a generated road [s]."),
     force_limit: float = typer.Option(2000.0, "--force-limit-n", help="Actuator force limit [N]."),
     latency_s: float = typer.Option(0.0, "--latency-s", help="Control latency [s]."),
@@ -229,7 +229,7 @@ def compare_cmd(
     lateral_class: str = typer.Option("A", "--lateral-class", help="ISO 8608 class of the lateral input."),
     speed_kmh: float = typer.Option(60.0, "--speed-kmh", help="Speed [km/h]."),
     duration_s: float = typer.Option(20.0, "--duration-s", help="Duration [s]."),
-    seed: int = typer.Option(1, "--seed", help="Road seed."),
+    seed: int = typer.Option(1, "--seed", min=0, help="Road seed."),
     dt_s: float = typer.Option(0.001, "--dt-s", help="Time step [s]."),
     control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period [s]."),
     latency_s: float = typer.Option(0.0, "--latency-s", help="Control latency [s]."),
@@ -240,6 +240,9 @@ def compare_cmd(
     from ..ride import road as _road
     from ..study.compare import compare
 
+    if control_period_s is not None and ecu_slowdown is not None:
+        raise InputError("give one of them: the slowdown sets the control period",
+                         where="--ecu-slowdown with --control-period-s")
     car = resolve_vehicle(vehicle, vehicle_file)
     spec = _road.RoadSpec(road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh,
                           duration_s=duration_s, dt_s=dt_s, seed=seed)

@@ -25,7 +25,7 @@ def generate(
     speed_kmh: float = typer.Option(60.0, "--speed-kmh", help="Vehicle speed [km/h]."),
     duration_s: float = typer.Option(20.0, "--duration-s", help="Duration [s]."),
     dt_s: float = typer.Option(0.001, "--dt-s", help="Time step [s]."),
-    seed: int = typer.Option(1, "--seed", help="Random seed (same seed, same road, bit for bit)."),
+    seed: int = typer.Option(1, "--seed", min=0, help="Random seed (same seed, same road, bit for bit)."),
     coherence: float = typer.Option(0.0, "--track-coherence", help="Left/right track coherence 0..1 (0: independent)."),
 ) -> None:
     """Generate wheel inputs on two ISO 8608 tracks, rear wheels delayed by the wheelbase."""

@@ -30,6 +30,12 @@ from .synth import AxisGeometry
 RIGS = ("fixed-pad", "constant-load")
 
 
+#: Largest steer of a steering test [deg], either way: a road wheel's lock is about 45 deg.
+MAX_STEER_DEG = 90.0
+#: Most steer steps of one synthetic test.
+MAX_STEPS = 1_000_000
+
+
 def steer_sweep(steer_max_deg: float = 20.0, steps: int = 41, sweep: str = "single", steer_min_deg: float | None = None):
     """Steer targets of a steering test, in test order.
 
@@ -57,10 +63,13 @@ def steer_sweep(steer_max_deg: float = 20.0, steps: int = 41, sweep: str = "sing
         raise InputError(f"must be a finite number > 0, got {steer_max_deg!r}", where="steer_max_deg")
     hi = float(steer_max_deg)
     lo = -hi if steer_min_deg is None else float(steer_min_deg)
+    for name, v in (("steer_max_deg", hi), ("steer_min_deg", lo)):
+        if not (np.isfinite(v) and abs(v) <= MAX_STEER_DEG):  # beyond, the angles wrap and the data lie
+            raise InputError(f"must be within +-{MAX_STEER_DEG:g} deg (a road wheel's steer), got {v!r}", where=name)
     if not lo < hi:
         raise InputError(f"must be below steer_max_deg, got {lo!r}", where="steer_min_deg")
-    if int(steps) < 3:
-        raise InputError(f"need at least 3 steps, got {steps!r}", where="steps")
+    if not 3 <= int(steps) <= MAX_STEPS:
+        raise InputError(f"need 3 to {MAX_STEPS} steps, got {steps!r}", where="steps")
     a = np.linspace(lo, hi, int(steps))
     if sweep == "single":
         return a, np.array(["up"] * a.size)

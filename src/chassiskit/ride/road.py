@@ -141,6 +141,11 @@ class RoadSpec:
                              f"got {self.sample_s!r}", where="road-sample-s")
         if not 0.0 <= self.track_coherence <= 1.0:
             raise InputError(f"must be in [0, 1], got {self.track_coherence}", where="track_coherence")
+        if self.dt_s > self.duration_s:
+            raise InputError(f"the time step {self.dt_s:g} s is longer than the duration {self.duration_s:g} s",
+                             where="--dt-s")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
+            raise InputError(f"must be an integer >= 0, got {self.seed!r}", where="--seed")
         if self.duration_s / self.dt_s > 5e7:
             raise InputError("duration / dt exceeds 5e7 steps", where="duration-s")
         for name in ("gd0", "lateral_gd0"):

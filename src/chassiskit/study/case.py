@@ -54,6 +54,11 @@ class Case:
     kernel: str = "numba"
     time_cycle: bool = True
 
+    def __post_init__(self):
+        if self.control_period_s is not None and self.ecu_slowdown is not None:
+            raise InputError("give one of them: the slowdown sets the control period",
+                             where="--ecu-slowdown with --control-period-s")
+
     def wheel_inputs(self) -> _road.WheelInput:
         if self.wheel_input is not None:
             return self.wheel_input
