@@ -31,6 +31,23 @@ app = typer.Typer(
 
 _REGISTERED = False
 
+#: Longest error line [characters]; longer ones keep their start (where) and end.
+MAX_LINE = 400
+
+
+def one_line(text: str) -> str:
+    """``text`` as one printable line: control characters (a newline in a quoted CSV header, a
+    TOML key, a library's multi-line message) escaped, and cut to :data:`MAX_LINE` characters."""
+    out = "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii") for c in str(text))
+    if len(out) > MAX_LINE:
+        cut = len(out) - MAX_LINE + 40
+        out = f"{out[:MAX_LINE - 140]} ... [{cut} characters left out] ... {out[-100:]}"
+    return out
+
+
+def _say(text: str) -> None:
+    sys.stderr.write(one_line(text) + "\n")
+
 
 def _register() -> None:
     """Attach the sub-commands once per process (main() may be called many times, e.g. by tests)."""
@@ -57,30 +74,28 @@ def main(argv: list[str] | None = None) -> int:
     except typer.Exit as exc:  # --help, or typer.Exit
         return int(getattr(exc, "exit_code", 0) or 0)
     except _NoArgsIsHelp as exc:  # a group called bare: its help is the answer
-        sys.stderr.write(exc.format_message() + "\n")
+        sys.stderr.write(exc.format_message() + "\n")  # our own help text: several lines on purpose
         return 2
     except _ClickException as exc:  # usage errors: exit 2, one line
-        sys.stderr.write(f"chassiskit: error: {exc.format_message()}\n")
+        _say(f"chassiskit: error: {exc.format_message()}")
         return exc.exit_code if exc.exit_code else 2
     except typer.Abort:
-        sys.stderr.write("chassiskit: aborted\n")
+        _say("chassiskit: aborted")
         return 1
     except InputError as exc:
         if debug:
             raise
-        sys.stderr.write(f"chassiskit: error: {exc}\n")
+        _say(f"chassiskit: error: {exc}")
         return 2
     except ChassiskitError as exc:
         if debug:
             raise
-        sys.stderr.write(f"chassiskit: failed: {exc}\n")
+        _say(f"chassiskit: failed: {exc}")
         return 1
     except Exception as exc:  # internal error: one line, the traceback with CHASSISKIT_DEBUG=1
         if debug:
             raise
-        sys.stderr.write(
-            f"chassiskit: internal error: {type(exc).__name__}: {exc} (set CHASSISKIT_DEBUG=1 for the traceback)\n"
-        )
+        _say(f"chassiskit: internal error: {type(exc).__name__}: {exc} (set CHASSISKIT_DEBUG=1 for the traceback)")
         return 1
     return 0
 

@@ -12,6 +12,54 @@ from typing import Iterator
 
 import numpy as np
 
+from ..errors import InputError
+
+
+#: Figure formats ``--plot`` accepts, chosen by the file's extension (matplotlib's writers).
+PLOT_FORMATS = ("png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp")
+
+
+def check_outputs(outputs: dict, inputs: dict | None = None, plots: tuple = ("--plot",)) -> None:
+    """Refuse, before any work, outputs that cannot be written or would clobber something.
+
+    ``outputs`` and ``inputs`` map an option name to a path (or ``None``). Refused, with exit 2
+    naming the option: a folder, a dangling symbolic link, something other than a regular
+    file, a place that cannot be created or written, two options naming one file, an output
+    naming an input, and for the options in ``plots`` an extension not in :data:`PLOT_FORMATS`.
+    """
+    seen = {}
+    for opt, path in outputs.items():
+        if path is None:
+            continue
+        p = Path(path)
+        where = f"{opt} {p}"
+        if p.is_symlink() and not p.exists():
+            raise InputError("a symbolic link to nothing", where=where)
+        if p.is_dir():
+            raise InputError("is a folder; give a file name", where=where)
+        if p.exists() and not p.is_file():
+            raise InputError("exists and is not a regular file", where=where)
+        up = p.absolute().parent
+        while not up.exists() and not up.is_symlink():
+            up = up.parent
+        if not up.is_dir():
+            raise InputError(f"cannot create it: {up} is not a folder", where=where)
+        if not os.access(up, os.W_OK | os.X_OK):
+            raise InputError(f"cannot write in {up}", where=where)
+        if opt in plots:
+            ext = p.suffix[1:].lower()
+            if ext not in PLOT_FORMATS:
+                got = f"'.{ext}'" if ext else "none"
+                raise InputError(f"the extension sets the format; one of {', '.join(PLOT_FORMATS)}, got {got}", where=where)
+        key = os.path.realpath(p)
+        if key in seen:
+            raise InputError(f"the same file as {seen[key]}", where=where)
+        seen[key] = opt
+    for opt, path in (inputs or {}).items():
+        if path is not None and os.path.realpath(path) in seen:
+            out = seen[os.path.realpath(path)]
+            raise InputError(f"would overwrite the input {opt}", where=f"{out} {outputs[out]}")
+
 
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
@@ -21,8 +69,11 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     command never leaves a partial output that looks valid.
     """
     final = Path(path)
-    final.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{final.name}.", suffix=final.suffix or ".tmp", dir=final.parent)
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{final.name}.", suffix=final.suffix or ".tmp", dir=final.parent)
+    except OSError as exc:
+        raise InputError(f"cannot write: {exc.strerror}", where=str(final)) from None
     os.close(fd)
     tmp_path = Path(tmp)
     umask = os.umask(0)

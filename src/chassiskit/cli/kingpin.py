@@ -11,7 +11,7 @@ from typing import List, Optional
 import typer
 
 from ..errors import InputError
-from .common import atomic_path, print_json, write_json
+from .common import atomic_path, check_outputs, print_json, write_json
 
 NAME = "kingpin"
 app = typer.Typer(
@@ -63,6 +63,7 @@ def solve(
     from ..kingpin import read_steer_test
     from ..kingpin import solve as solve_
 
+    check_outputs({"--json-out": json_out, "--plot": plot}, {"FILE": file, "--columns": columns})
     test = read_steer_test(file, columns)
     result = solve_(test, method=method, side=side, n_boot=bootstrap, seed=seed, window_deg=window_deg)
     if plot:
@@ -109,6 +110,7 @@ def synth(
     from ..kingpin import AxisGeometry, MovingAxisGeometry, steer_sweep, synthesize
     from ..kingpin.io import format_csv
 
+    check_outputs({"--out": out})
     hp = [lower_ball_joint, upper_ball_joint, wheel_centre]
     if any(v is not None for v in hp):
         if any(v is None for v in hp):
@@ -152,6 +154,7 @@ def reproduce(
     """Reproduce paper B: Table 2, a rig-like sweep for Table 3, and a moving axis."""
     from ..kingpin import reproduce_paper_b
 
+    check_outputs({"--plot": plot})
     r = reproduce_paper_b(noise_seed=seed)
     if plot:
         with atomic_path(plot) as tmp:

@@ -9,7 +9,7 @@ import typer
 
 from ..errors import InputError
 from ..ride.control.registry import BUILDERS
-from .common import atomic_outputs, atomic_path, design_cached, dumps, print_json
+from .common import atomic_outputs, atomic_path, check_outputs, design_cached, dumps, print_json
 from .common_options import resolve_vehicle
 
 NAME = "ride"
@@ -39,6 +39,7 @@ def model(
     mat: Optional[Path] = typer.Option(None, "--mat", help="Write the model to a MATLAB/Octave .mat file."),
 ) -> None:
     """The 14-DOF full-car state space (SI) and its modes."""
+    check_outputs({"--mat": mat}, {"--vehicle-file": vehicle_file})
     car = resolve_vehicle(vehicle, vehicle_file)
     d = model_dict(car)
     if mat is not None:
@@ -95,12 +96,14 @@ def simulate(
     out: Optional[Path] = typer.Option(None, "--out", help="Write t_s and every channel to this CSV."),
     json_: bool = typer.Option(False, "--json", help="Print the metrics as JSON."),
     json_out: Optional[Path] = typer.Option(None, "--json-out", help="Write the JSON metrics to this file."),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="Write a PNG of paper A's six acceleration channels."),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="Write a figure of paper A's six acceleration channels (.png, .pdf, .svg, ...)."),
 ) -> None:
     """Simulate the full car on a road file or a generated ISO 8608 road; print ride metrics."""
     from ..ride import road as _road
     from ..study.case import Case, run_case
 
+    check_outputs({"--out": out, "--json-out": json_out, "--plot": plot},
+                  {"--road": road_file, "--vehicle-file": vehicle_file})
     car = resolve_vehicle(vehicle, vehicle_file)
     if (road_file is None) == (road_class is None):
         raise InputError("give exactly one of --road FILE or --road-class A-H", where="--road")
@@ -134,7 +137,7 @@ def simulate(
         if tmp_png is not None:
             from ..report.figures import plot_time_histories
 
-            plot_time_histories({controller: res}).savefig(tmp_png, format="png", dpi=110, bbox_inches="tight")
+            plot_time_histories({controller: res}).savefig(tmp_png, format=plot.suffix[1:].lower(), dpi=110, bbox_inches="tight")
     if json_:
         print_json(body)
     else:

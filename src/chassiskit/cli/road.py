@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import atomic_path
+from .common import atomic_path, check_outputs
 from .common_options import resolve_vehicle
 
 NAME = "road"
@@ -31,6 +31,7 @@ def generate(
     """Generate wheel inputs on two ISO 8608 tracks, rear wheels delayed by the wheelbase."""
     from ..ride import road as _road
 
+    check_outputs({"--out": out}, {"--vehicle-file": vehicle_file})
     car = resolve_vehicle(vehicle, vehicle_file)
     spec = _road.RoadSpec(road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh,
                           duration_s=duration_s, dt_s=dt_s, seed=seed, gd0=gd0, track_coherence=coherence)
