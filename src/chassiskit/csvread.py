@@ -65,7 +65,9 @@ def records(lines: Iterable[str], source: str, *, delimiter: str = ",", skipinit
         except StopIteration:
             return
         except csv.Error as exc:
-            raise InputError(f"malformed CSV: {exc}", where=f"{source}, line {first_line + reader.line_num - 1}") from None
+            big = "field limit" in str(exc)
+            what = f"a field over {csv.field_size_limit()} characters (at most {FIELD_LIMIT})" if big else f"malformed CSV: {exc}"
+            raise InputError(what, where=f"{source}, line {first_line + reader.line_num - 1}") from None
         ln = first_line + reader.line_num - 1
         for f in rec:
             if len(f) > FIELD_LIMIT:

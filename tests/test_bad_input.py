@@ -1,0 +1,244 @@
+"""Issue 13: bad input, hostile files and contradictory options, class by class, through the CLI.
+
+Each refused case must exit 2 with exactly one stderr line (no traceback, no control
+characters from the input) that names the file and line/column or the option, and must leave
+the working folder exactly as it was (no output, no temporary file, nothing overwritten).
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+
+from chassiskit.cli import main
+from chassiskit.ride.road import WHEEL_INPUT_COLUMNS
+from chassiskit.vehicle import PRESETS_DIR
+
+HEADER = ",".join(WHEEL_INPUT_COLUMNS)
+
+
+def road_text(rows: int = 201, dt: float = 0.001) -> str:
+    t = np.arange(rows) * dt
+    z = 0.01 * np.sin(2 * np.pi * 3 * t)
+    lines = [HEADER] + [",".join([f"{ti:.6g}"] + [f"{z[i]:.6g}"] * 4 + ["0"] * 4) for i, ti in enumerate(t)]
+    return "\n".join(lines) + "\n"
+
+
+def snapshot(folder) -> dict:
+    """Every entry under ``folder`` (links not followed) with its bytes or link target."""
+    out = {}
+    for root, dirs, files in os.walk(folder):
+        for name in dirs + files:
+            p = os.path.join(root, name)
+            if os.path.islink(p):
+                out[p] = ("link", os.readlink(p))
+            elif os.path.isfile(p):
+                with open(p, "rb") as fh:
+                    out[p] = ("file", fh.read())
+            else:
+                out[p] = ("dir", None)
+    return out
+
+
+def assert_refused(capsys, folder, args, *names, code=2):
+    before = snapshot(folder)
+    got = main([str(a) for a in args])
+    out, err = capsys.readouterr()
+    assert got == code, (args, err)
+    lines = err.splitlines()
+    assert len(lines) == 1 and err.endswith("\n"), err
+    assert "Traceback" not in err and all(c.isprintable() for c in lines[0]), err
+    for n in names:
+        assert str(n) in err, (n, err)
+    assert snapshot(folder) == before, "the folder changed"
+    return lines[0]
+
+
+@pytest.fixture
+def road(tmp_path):
+    p = tmp_path / "road.csv"
+    p.write_text(road_text())
+    return p
+
+
+def _mutate(text: str, line: int, col: int, cell: str) -> str:
+    rows = text.splitlines()
+    f = rows[line - 1].split(",")
+    f[col] = cell
+    rows[line - 1] = ",".join(f)
+    return "\n".join(rows) + "\n"
+
+
+# (id, file bytes from the valid text, substrings the message must hold)
+ROAD_FILES = [
+    ("utf16", lambda t: t.encode("utf-16"), ["UTF-16", "line 1"]),
+    ("latin1-byte", lambda t: _mutate(t, 5, 2, "0.01").encode().replace(b"0.01", b"0.0\xe91", 1), ["not UTF-8", "line 5"]),
+    ("nul-byte", lambda t: (t[:200] + "\x00" + t[200:]).encode(), ["NUL"]),
+    ("huge-field", lambda t: _mutate(t, 3, 1, "1" * 200_000).encode(), ["line 3", "characters"]),
+    ("huge-field-csv-limit", lambda t: _mutate(t, 3, 1, '"' + "1" * 140_000 + '"').encode(), ["line 3", "characters"]),
+    ("height-1e300", lambda t: _mutate(t, 4, 2, "1e300").encode(), ["line 4, column zr_2", "beyond"]),
+    ("lateral-200m", lambda t: _mutate(t, 6, 7, "-200").encode(), ["line 6, column yr_3"]),
+    ("time-1e300", lambda t: _mutate(t, 202, 0, "1e300").encode(), ["line 202, column t_s"]),
+    ("inf", lambda t: _mutate(t, 3, 4, "inf").encode(), ["line 3, column zr_4", "not finite"]),
+    ("nan", lambda t: _mutate(t, 3, 4, "nan").encode(), ["line 3, column zr_4"]),
+    ("text", lambda t: _mutate(t, 9, 1, "abc").encode(), ["line 9, column zr_1"]),
+    ("tiny-step", lambda t: road_text(rows=50, dt=1e-9).encode(), ["column t_s", "below"]),
+    ("newline-in-header", lambda t: t.replace("t_s", '"t_s\nX\x1b[31m"', 1).encode(), ["unknown column", "line 1"]),
+    ("semicolons", lambda t: t.replace(",", ";").encode(), ["delimiter", "line 1"]),
+    ("empty", lambda t: b"", ["empty"]),
+]
+
+
+@pytest.mark.parametrize("make, names", [pytest.param(m, n, id=i) for i, m, n in ROAD_FILES])
+def test_road_file_refused(capsys, tmp_path, make, names):
+    p = tmp_path / "road.csv"
+    p.write_bytes(make(road_text()))
+    line = assert_refused(capsys, tmp_path, ["ride", "simulate", "--road", p, "--json-out", tmp_path / "m.json"],
+                          str(p), *names)
+    assert len(line) <= 400
+
+
+def test_road_and_steer_readers_agree_on_bom(capsys, tmp_path):
+    from chassiskit.csvread import read_text
+    from chassiskit.kingpin import read_steer_test
+    from chassiskit.ride.road import read_wheel_input
+
+    p = tmp_path / "road.csv"
+    p.write_bytes(b"\xef\xbb\xbf" + road_text().encode())
+    assert read_wheel_input(p).t.size == 201
+    assert read_text(p).startswith("t_s")
+    code = main(["kingpin", "synth", "--out", str(tmp_path / "s.csv")])
+    assert code == 0
+    s = tmp_path / "s.csv"
+    s.write_bytes(b"\xef\xbb\xbf" + s.read_bytes())
+    assert read_steer_test(s).steer_deg.size == 41
+    s.write_bytes(s.read_bytes().decode("utf-8-sig").encode("utf-16"))
+    capsys.readouterr()
+    assert_refused(capsys, tmp_path, ["kingpin", "solve", s], str(s), "UTF-16")
+
+
+def test_steer_file_huge_field_and_header_newline(capsys, tmp_path):
+    main(["kingpin", "synth", "--out", str(tmp_path / "s.csv")])
+    s = tmp_path / "s.csv"
+    good = s.read_text()
+    rows = good.splitlines()
+    rows[3] = "1" * 200_000 + rows[3][rows[3].index(","):]
+    s.write_text("\n".join(rows) + "\n")
+    capsys.readouterr()
+    assert_refused(capsys, tmp_path, ["kingpin", "solve", s], str(s), "line 4", "characters")
+    s.write_text('"steer\ndeg",' + good[good.index(",") + 1:])
+    assert_refused(capsys, tmp_path, ["kingpin", "solve", s], str(s), "unknown column", "(header)")
+
+
+def _columns_map(tmp_path):
+    p = tmp_path / "map.toml"
+    p.write_text('[columns]\nsteer_deg = "Toe"\ncamber_deg = "Toe"\n')
+    return p
+
+
+def _hardpoints():
+    return ["--lower-ball-joint", "0,700,100", "--upper-ball-joint", "-20,650,400", "--wheel-centre", "0,760,300"]
+
+
+# (id, argv after "chassiskit" with {tmp} for the folder, names the message must hold)
+OPTIONS = [
+    ("dt-above-duration", ["ride", "simulate", "--road-class", "D", "--dt-s", "1", "--duration-s", "0.5",
+                           "--json-out", "{tmp}/m.json"], ["--dt-s", "0.5"]),
+    ("road-dt-above-duration", ["road", "generate", "--out", "{tmp}/r.csv", "--dt-s", "2", "--duration-s", "1"], ["--dt-s"]),
+    ("simulate-negative-seed", ["ride", "simulate", "--road-class", "D", "--seed", "-1", "--json-out", "{tmp}/m.json"],
+     ["--seed"]),
+    ("road-negative-seed", ["road", "generate", "--out", "{tmp}/r.csv", "--seed", "-3"], ["--seed"]),
+    ("synth-negative-seed", ["kingpin", "synth", "--out", "{tmp}/s.csv", "--seed", "-1"], ["--seed"]),
+    ("solve-negative-seed", ["kingpin", "solve", "{tmp}/none.csv", "--seed", "-1"], ["--seed"]),
+    ("compare-negative-seed", ["ride", "compare", "--seed", "-1"], ["--seed"]),
+    ("ecu-and-period", ["ride", "simulate", "--road-class", "D", "--duration-s", "0.5", "--controller", "lqr",
+                        "--ecu-slowdown", "2", "--control-period-s", "0.01", "--json-out", "{tmp}/m.json"],
+     ["--ecu-slowdown", "--control-period-s"]),
+    ("compare-ecu-and-period", ["ride", "compare", "--ecu-slowdown", "2", "--control-period-s", "0.01"],
+     ["--ecu-slowdown", "--control-period-s"]),
+    ("steer-400", ["kingpin", "synth", "--out", "{tmp}/s.csv", "--steer-max-deg", "400"], ["steer_max_deg", "90"]),
+    ("steer-min-400", ["kingpin", "synth", "--out", "{tmp}/s.csv", "--steer-min-deg", "-400"], ["steer_min_deg"]),
+    ("steps-1e9", ["kingpin", "synth", "--out", "{tmp}/s.csv", "--steps", "1000000000"], ["steps"]),
+    ("hardpoints-and-caster", ["kingpin", "synth", "--out", "{tmp}/s.csv", "--caster-deg", "3", *_hardpoints()],
+     ["--caster-deg", "hardpoints"]),
+    ("hardpoints-and-pitch", ["kingpin", "synth", "--out", "{tmp}/s.csv", "--pitch-mm-per-deg", "0.1", *_hardpoints()],
+     ["--pitch-mm-per-deg"]),
+    ("map-two-to-one", ["kingpin", "solve", "{tmp}/none.csv", "--columns", "{map}"], ["map.toml", "steer_deg", "camber_deg"]),
+]
+
+
+@pytest.mark.parametrize("argv, names", [pytest.param(a, n, id=i) for i, a, n in OPTIONS])
+def test_option_refused(capsys, tmp_path, argv, names):
+    m = _columns_map(tmp_path)
+    args = [a.format(tmp=tmp_path, map=m) for a in argv]
+    assert_refused(capsys, tmp_path, args, *names)
+
+
+def test_synth_hardpoints_alone_still_work(capsys, tmp_path):
+    assert main(["kingpin", "synth", "--out", str(tmp_path / "s.csv"), *_hardpoints()]) == 0
+    assert (tmp_path / "s.csv").stat().st_size > 0
+
+
+def _outputs(tmp_path, road):
+    (tmp_path / "folder").mkdir()
+    (tmp_path / "plain.txt").write_text("x")
+    os.symlink(tmp_path / "nowhere" / "x.json", tmp_path / "dangling.json")
+    sim = ["ride", "simulate", "--road", str(road)]
+    return [
+        ("json-out-folder", sim + ["--json-out", tmp_path / "folder"], ["--json-out", "folder"]),
+        ("out-folder", sim + ["--out", tmp_path / "folder"], ["--out"]),
+        ("out-under-a-file", sim + ["--out", tmp_path / "plain.txt" / "ts.csv"], ["--out", "not a folder"]),
+        ("dangling-link", sim + ["--json-out", tmp_path / "dangling.json"], ["--json-out", "symbolic link"]),
+        ("device", sim + ["--json-out", "/dev/null"], ["--json-out", "regular file"]),
+        ("plot-no-extension", sim + ["--plot", tmp_path / "fig"], ["--plot", "none"]),
+        ("plot-tmp", sim + ["--plot", tmp_path / "fig.tmp"], ["--plot", "'.tmp'"]),
+        ("out-is-json-out", sim + ["--out", tmp_path / "a.csv", "--json-out", tmp_path / "a.csv"], ["--json-out", "--out"]),
+        ("out-is-input", sim + ["--out", road], ["--out", "--road"]),
+        ("json-out-is-input-via-dots", sim + ["--json-out", tmp_path / "folder" / ".." / "road.csv"], ["--road"]),
+        ("road-out-is-vehicle", ["road", "generate", "--out", tmp_path / "car.toml", "--vehicle-file", tmp_path / "car.toml"],
+         ["--out", "--vehicle-file"]),
+        ("road-out-folder", ["road", "generate", "--out", tmp_path / "folder"], ["--out"]),
+        ("model-mat-folder", ["ride", "model", "--mat", tmp_path / "folder"], ["--mat"]),
+        ("synth-out-folder", ["kingpin", "synth", "--out", tmp_path / "folder"], ["--out"]),
+        ("solve-json-out-is-input", ["kingpin", "solve", tmp_path / "s.csv", "--json-out", tmp_path / "s.csv"], ["FILE"]),
+        ("solve-plot-unknown", ["kingpin", "solve", tmp_path / "s.csv", "--plot", tmp_path / "f.xyz"], ["--plot"]),
+        ("reproduce-plot-none", ["kingpin", "reproduce", "--plot", tmp_path / "f"], ["--plot"]),
+    ]
+
+
+OUTPUT_IDS = [  # the ids of _outputs (which needs the folder to build its paths)
+    "json-out-folder", "out-folder", "out-under-a-file", "dangling-link", "device", "plot-no-extension", "plot-tmp",
+    "out-is-json-out", "out-is-input", "json-out-is-input-via-dots", "road-out-is-vehicle", "road-out-folder",
+    "model-mat-folder", "synth-out-folder", "solve-json-out-is-input", "solve-plot-unknown", "reproduce-plot-none"]
+
+
+@pytest.mark.parametrize("case", OUTPUT_IDS)
+def test_output_refused(capsys, tmp_path, road, case):
+    main(["kingpin", "synth", "--out", str(tmp_path / "s.csv")])
+    (tmp_path / "car.toml").write_bytes((PRESETS_DIR / "wu2014.toml").read_bytes())
+    capsys.readouterr()
+    table = {i: (a, n) for i, a, n in _outputs(tmp_path, road)}
+    args, names = table[case]
+    assert_refused(capsys, tmp_path, args, *names)
+
+
+# (id, vehicle TOML text, names)
+VEHICLES = [
+    ("newline-key", '"sprung\\nmass\\u001b[2J" = 1\n', ["car.toml"]),
+    ("100k-string", 'sprung_mass = "' + "x" * 100_000 + '"\n', ["car.toml", "sprung_mass"]),
+    ("not-toml", "= = =\n", ["car.toml"]),
+    ("latin1", None, ["car.toml"]),
+]
+
+
+@pytest.mark.parametrize("text, names", [pytest.param(t, n, id=i) for i, t, n in VEHICLES])
+def test_vehicle_file_message_one_short_line(capsys, tmp_path, text, names):
+    p = tmp_path / "car.toml"
+    if text is None:
+        p.write_bytes(b"sprung_mass = 1\xe9\n")
+    else:
+        p.write_text(text)
+    line = assert_refused(capsys, tmp_path, ["ride", "model", "--vehicle-file", p, "--json"], *names)
+    assert len(line) <= 400
