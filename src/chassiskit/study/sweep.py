@@ -39,6 +39,8 @@ from typing import Annotated, Any, Callable, Iterable, Mapping, Optional, Sequen
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
 
 from ..errors import InputError
+from .sweep_folder import (check_case_count, check_no_links, check_same_study, open_lock, read_table, seed_range,
+                           write_spec_copy)
 from ..ride import road as _road
 from ..vehicle import ALIASES, GLOSSARY
 
@@ -252,6 +254,7 @@ def parse_spec(data: Mapping[str, Any], source: str = "<spec>", root: str | os.P
     _check_duplicate_overrides(list(base) + list(grid), where)
     spec = SweepSpec(base={**{k: v for k, v in BaseCase().model_dump().items()}, **base}, grid=grid, mode=mode,
                      source=source, root=Path(root), text=text)
+    check_case_count(spec.n_combinations, where)  # before anything is expanded or checked per value
     _check_names(spec)
     return spec
 
@@ -275,7 +278,7 @@ def _grid_values(name: str, value: Any, where: str) -> list:
         parts = [value.get("start", 0), value["stop"], value.get("step", 1)]
         if any(isinstance(p, bool) or not isinstance(p, int) for p in parts) or parts[2] <= 0:
             raise InputError(f"start, stop and step must be integers with step > 0, got {value}", where=where)
-        value = list(range(*parts))
+        value = list(seed_range(*parts, where))
     if not isinstance(value, list):
         raise InputError(f"a [grid] entry must be a list of values, got {value!r}", where=where)
     if not value:
@@ -708,12 +711,11 @@ def _part_files(out: Path) -> list[Path]:
 def _merged_table(out: Path, order: Sequence[str] | None = None):
     """results.parquet and every part, one row per case id: the newest ``ok`` row, else the newest row."""
     import pyarrow as pa
-    import pyarrow.parquet as pq
 
     sources = ([out / RESULTS_FILE] if (out / RESULTS_FILE).exists() else []) + _part_files(out)
     if not sources:
         return None, []
-    tables = [pq.read_table(p) for p in sources]
+    tables = [read_table(p) for p in sources]
     merged = pa.concat_tables(tables, promote_options="permissive")
     ids = merged.column("case_id").to_pylist()
     ok = [s == "ok" for s in merged.column("status").to_pylist()]
@@ -773,7 +775,7 @@ def _lock(out: Path):
     except ImportError:  # pragma: no cover (Windows: no lock)
         yield
         return
-    fh = open(out / ".lock", "w")
+    fh = open_lock(out)
     try:
         try:
             fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -913,6 +915,7 @@ def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike, *, sc
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise InputError("exists and is not a folder", where=f"--out {out}")
+    check_no_links(out)
     out.mkdir(parents=True, exist_ok=True)
     (out / PARTS_DIR).mkdir(exist_ok=True)
     order = [cs.case_id for cs in cases]
@@ -926,12 +929,13 @@ def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike, *, sc
             if not resume:
                 raise InputError("already holds sweep results; pass --resume to finish them, or choose another --out",
                                  where=str(out))
+            check_same_study(out, spec.text)
             consolidate(out, order)
             table, _ = _merged_table(out, order)
             done = {cid for cid, st in zip(table.column("case_id").to_pylist(), table.column("status").to_pylist())
                     if st == "ok"}
         if spec.text is not None:
-            (out / SPEC_COPY).write_text(spec.text)
+            write_spec_copy(out, spec.text)
         todo = [cs for cs in cases if cs.case_id not in done]
         report.n_skipped = len(cases) - len(todo)
         plan = _column_types(cases)

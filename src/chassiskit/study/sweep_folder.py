@@ -1,0 +1,115 @@
+"""What a sweep may do in its results folder and how big it may be: the case limit, a foreign
+spec on ``--resume``, symbolic links planted in the folder, unreadable result files.
+
+Every check raises :class:`~chassiskit.errors.InputError` before the folder is touched.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+import tomllib
+from pathlib import Path
+from typing import Any, Mapping
+
+from ..errors import InputError
+
+#: Most cases one sweep spec may expand to; a larger grid is refused before it is expanded
+#: (the product of the list lengths is checked, not built). Split a larger study in several specs.
+MAX_CASES = 100_000
+
+#: Entries of a results folder that a sweep writes: none may be a symbolic link.
+FOLDER_ENTRIES = (".lock", "spec.toml", "parts", "results.parquet")
+
+
+def check_case_count(n: int, where: str) -> None:
+    """Refuse a sweep of more than :data:`MAX_CASES` cases."""
+    if n > MAX_CASES:
+        raise InputError(f"the grid has {n:.4g} combinations, more than the limit of {MAX_CASES}; "
+                         "split the study into several specs", where=f"{where}: [grid]")
+
+
+def seed_range(start: int, stop: int, step: int, where: str) -> range:
+    """A Monte Carlo seed range, refused before it is listed when it is longer than the case limit."""
+    r = range(start, stop, step)
+    if len(r) > MAX_CASES:
+        raise InputError(f"{len(r):.4g} seeds, more than the limit of {MAX_CASES} cases", where=where)
+    if r and r[0] < 0:
+        raise InputError(f"seeds must be >= 0, got start = {start}", where=where)
+    return r
+
+
+def check_no_links(out: Path) -> None:
+    """Refuse a results folder in which an entry the sweep writes is a symbolic link."""
+    for name in FOLDER_ENTRIES:
+        if (out / name).is_symlink():
+            raise InputError("is a symbolic link; a sweep does not write through links", where=f"--out {out / name}")
+    parts = out / "parts"
+    if parts.is_dir():
+        for p in parts.iterdir():
+            if p.is_symlink():
+                raise InputError("is a symbolic link; a sweep does not write through links", where=f"--out {p}")
+
+
+def open_lock(out: Path):
+    """The folder's lock file, opened without following a link and without truncating anything."""
+    flags = os.O_WRONLY | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
+    try:
+        fd = os.open(out / ".lock", flags, 0o644)
+    except OSError as exc:
+        raise InputError(f"cannot open the lock file: {exc.strerror}", where=f"--out {out / '.lock'}") from None
+    return os.fdopen(fd, "w")
+
+
+def write_spec_copy(out: Path, text: str) -> None:
+    """Write ``spec.toml`` whole, by rename: a link planted at its name is replaced, never followed."""
+    fd, tmp = tempfile.mkstemp(prefix=".spec.toml.", suffix=".tmp", dir=out)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, out / "spec.toml")
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def _shape(doc: Mapping[str, Any]) -> tuple:
+    """What makes two specs one study: the base case and the names of the swept parameters."""
+    base = {k: v for k, v in doc.items() if k != "grid"}
+    grid = dict(doc.get("grid") or {})
+    if "mode" in grid:
+        base["mode"] = grid.pop("mode")
+    names = sorted(f"{k}.{n}" if isinstance(v, dict) and k in ("vehicle_overrides", "controller_options") else k
+                   for k, v in grid.items() for n in (v if isinstance(v, dict) else [None]))
+    return base, names
+
+
+def check_same_study(out: Path, spec_text: str | None) -> None:
+    """On ``--resume``: refuse a spec whose base case or swept parameters differ from the folder's
+    ``spec.toml`` (its results would be merged with another study's). Grid values may change."""
+    old = out / "spec.toml"
+    if spec_text is None or not old.is_file():
+        return
+    try:
+        before = tomllib.loads(old.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+        raise InputError("the folder's spec.toml is unreadable: not a sweep folder of this spec", where=f"--out {out}") from None
+    (b_base, b_names), (n_base, n_names) = _shape(before), _shape(tomllib.loads(spec_text))
+    if b_base != n_base or b_names != n_names:
+        what = "swept parameters" if b_base == n_base else "base case"
+        raise InputError(f"holds results of another spec (its {what} differ); --resume continues the same study, "
+                         "choose another --out", where=f"--out {out}")
+
+
+def read_table(path: Path):
+    """A Parquet file of the folder, or an InputError naming it when it is corrupt."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    try:
+        return pq.read_table(path)
+    except (pa.ArrowException, OSError) as exc:
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InputError(f"not a readable Parquet file ({first}); move it away to start over", where=str(path)) from None

@@ -1,0 +1,115 @@
+"""Issue 13, sweeps: the case limit, a foreign spec on --resume, links planted in --out, corrupt results.
+
+Each refusal: exit 2, one stderr line naming the spec or folder entry, nothing written anywhere.
+"""
+
+import os
+import shutil
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+from chassiskit.cli import main
+from chassiskit.study.sweep_folder import MAX_CASES
+
+SPEC = textwrap.dedent("""
+    duration_s = 1
+    dt_s = 0.01
+    [grid]
+    seed = [1, 2]
+    """)
+
+
+def snapshot(folder) -> dict:
+    out = {}
+    for root, dirs, files in os.walk(folder):
+        for name in dirs + files:
+            p = Path(root, name)
+            out[p] = ("link", os.readlink(p)) if p.is_symlink() else (
+                ("file", p.read_bytes()) if p.is_file() else ("dir", None))
+    return out
+
+
+def refused(capsys, folder, args, *names):
+    before = snapshot(folder)
+    code = main([str(a) for a in args])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    for n in names:
+        assert str(n) in err, (n, err)
+    assert snapshot(folder) == before
+    return err
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    """One small sweep, run once; tests work on copies of its folder."""
+    root = tmp_path_factory.mktemp("sweep")
+    (root / "a.toml").write_text(SPEC)
+    assert main(["sweep", str(root / "a.toml"), "--out", str(root / "out"), "--workers", "1", "--no-progress"]) == 0
+    return root
+
+
+@pytest.fixture
+def study(finished, tmp_path, capsys):
+    shutil.copy(finished / "a.toml", tmp_path / "a.toml")
+    shutil.copytree(finished / "out", tmp_path / "out", symlinks=True)
+    capsys.readouterr()
+    return tmp_path
+
+
+@pytest.mark.parametrize("grid, names", [
+    ("speed_kmh = [%s]\nseed = { stop = 1000 }" % ", ".join(str(40 + i % 50) for i in range(1000)), ["combinations"]),
+    ("seed = { stop = 1000000000000 }", ["seeds", "limit"]),
+    ("seed = { start = 0, stop = %d }" % (MAX_CASES + 1), ["seeds"]),
+], ids=["product-1e6", "seed-range-1e12", "one-over"])
+def test_grid_over_the_case_limit_refused_fast(capsys, tmp_path, grid, names):
+    (tmp_path / "big.toml").write_text(f"duration_s = 1\n[grid]\n{grid}\n")
+    t0 = time.perf_counter()
+    refused(capsys, tmp_path, ["sweep", tmp_path / "big.toml", "--out", tmp_path / "out"], "big.toml", str(MAX_CASES), *names)
+    assert time.perf_counter() - t0 < 1.0
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("text, what", [
+    (SPEC.replace("duration_s = 1", "duration_s = 2"), "base case"),
+    (SPEC.replace("seed = [1, 2]", "speed_kmh = [40, 80]"), "swept parameters"),
+], ids=["other-base", "other-grid"])
+def test_resume_over_a_foreign_spec_refused(capsys, study, text, what):
+    (study / "b.toml").write_text(text)
+    refused(capsys, study, ["sweep", study / "b.toml", "--out", study / "out", "--resume", "--workers", "1", "--no-progress"],
+            "another spec", what, study / "out")
+
+
+def test_resume_with_more_values_of_the_same_grid_runs(capsys, study):
+    (study / "a.toml").write_text(SPEC.replace("seed = [1, 2]", "seed = [1, 2, 3]"))
+    assert main(["sweep", str(study / "a.toml"), "--out", str(study / "out"), "--resume", "--workers", "1",
+                 "--no-progress"]) == 0
+
+
+@pytest.mark.parametrize("entry, target", [
+    ("spec.toml", "victim"), (".lock", "victim"), ("parts", "outside"), ("results.parquet", "victim"),
+])
+def test_links_planted_in_out_refused(capsys, study, entry, target):
+    (study / "victim").write_text("precious\n")
+    (study / "outside").mkdir()
+    link = study / "out" / entry
+    if link.is_dir():
+        shutil.rmtree(link)
+    elif link.exists():
+        link.unlink()
+    os.symlink(study / target, link)
+    refused(capsys, study, ["sweep", study / "a.toml", "--out", study / "out", "--resume", "--workers", "1", "--no-progress"],
+            entry, "symbolic link")
+    assert (study / "victim").read_text() == "precious\n" and not any((study / "outside").iterdir())
+
+
+@pytest.mark.parametrize("command", ["resume", "summarize"])
+def test_corrupt_results_refused(capsys, study, command):
+    (study / "out" / "results.parquet").write_bytes(b"PAR1 this is not parquet")
+    args = (["sweep", "summarize", study / "out"] if command == "summarize" else
+            ["sweep", study / "a.toml", "--out", study / "out", "--resume", "--workers", "1", "--no-progress"])
+    refused(capsys, study, args, "results.parquet", "Parquet")
