@@ -113,3 +113,18 @@ def test_corrupt_results_refused(capsys, study, command):
     args = (["sweep", "summarize", study / "out"] if command == "summarize" else
             ["sweep", study / "a.toml", "--out", study / "out", "--resume", "--workers", "1", "--no-progress"])
     refused(capsys, study, args, "results.parquet", "Parquet")
+
+
+@pytest.mark.parametrize("option", [["--workers", "0"], ["--scheduler", "nonsense://x"], ["--dashboard", "nonsense:xx"],
+                                    ["--dashboard", "8787"]], ids=["workers-0", "scheduler-scheme", "dashboard-port", "dashboard-no-host"])
+def test_failed_start_leaves_nothing(capsys, tmp_path, option):
+    (tmp_path / "a.toml").write_text(SPEC)
+    refused(capsys, tmp_path, ["sweep", tmp_path / "a.toml", "--out", tmp_path / "out", "--no-progress", *option], option[0])
+    assert not (tmp_path / "out").exists()
+
+
+def test_failed_start_in_a_finished_folder_keeps_it_as_it_was(capsys, study):
+    (study / "out" / "spec.toml").write_text(SPEC + "# the copy as it was\n")
+    (study / "a.toml").write_text(SPEC.replace("seed = [1, 2]", "seed = [1, 2, 3]"))  # one case to run: needs the scheduler
+    refused(capsys, study, ["sweep", study / "a.toml", "--out", study / "out", "--resume", "--scheduler", "nonsense://x",
+                            "--no-progress"], "--scheduler")

@@ -113,3 +113,47 @@ def read_table(path: Path):
     except (pa.ArrowException, OSError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise InputError(f"not a readable Parquet file ({first}); move it away to start over", where=str(path)) from None
+
+
+def check_start(workers: int | None, dashboard_address: str | None) -> bool:
+    """Options of the local cluster checked before the folder is touched; True when the dashboard
+    would listen beyond this machine (the caller says so: it is unauthenticated)."""
+    if workers is not None and workers < 1:
+        raise InputError(f"must be >= 1, got {workers}", where="--workers")
+    if dashboard_address is None:
+        return False
+    host, sep, port = dashboard_address.rpartition(":")
+    if not sep or not port.isdigit() or not 0 <= int(port) <= 65535:
+        raise InputError(f"expected HOST:PORT (e.g. 127.0.0.1:8787), got {dashboard_address!r}", where="--dashboard")
+    return host.strip("[]") not in ("127.0.0.1", "localhost", "::1") and not host.startswith("127.")
+
+
+@contextlib.contextmanager
+def undo_failed_start(out: Path):
+    """Remove what a sweep that failed before writing any result created in ``out`` (the folder,
+    ``parts/``, ``.lock``, ``spec.toml``; an earlier ``spec.toml`` is put back)."""
+    out = Path(out)
+    existed = {name: (out / name).exists() or (out / name).is_symlink() for name in (".", *FOLDER_ENTRIES)}
+    spec = out / "spec.toml"
+    old_spec = spec.read_bytes() if existed["spec.toml"] and spec.is_file() and not spec.is_symlink() else None
+    try:
+        yield
+    except BaseException:
+        parts = out / "parts"
+        wrote = (out / "results.parquet").exists() != existed["results.parquet"] or (
+            parts.is_dir() and not parts.is_symlink() and any(parts.glob("part-*.parquet")))
+        if not wrote:
+            with contextlib.suppress(OSError):
+                if old_spec is not None:
+                    spec.write_bytes(old_spec)
+                elif not existed["spec.toml"]:
+                    spec.unlink(missing_ok=True)
+                if not existed[".lock"]:
+                    (out / ".lock").unlink(missing_ok=True)
+                if not existed["parts"]:
+                    for tmp in parts.glob(".part-*.tmp"):
+                        tmp.unlink()
+                    parts.rmdir()
+                if not existed["."]:
+                    out.rmdir()
+        raise
