@@ -107,6 +107,16 @@ def test_seed_range_for_monte_carlo(tmp_path):
     assert [c.params["seed"] for c in cases] == [10, 12, 14]
 
 
+def test_top_level_key_is_the_base_case_the_grid_varies(tmp_path):
+    cases = load_spec(write(tmp_path, """
+        seed = 4
+        speed_kmh = 50
+        [grid]
+        seed = [1, 2]
+        """)).cases()
+    assert [(c.params["seed"], c.params["speed_kmh"]) for c in cases] == [(1, 50), (2, 50)]
+
+
 @pytest.mark.parametrize("text, where, message", [
     ('sped_kmh = 50', "spec.toml", "unknown key 'sped_kmh'; did you mean 'speed_kmh'?"),
     ('[grid]\nsed = [1, 2]', "[grid] sed", "unknown key 'sed'; did you mean 'seed'?"),
@@ -122,7 +132,6 @@ def test_seed_range_for_monte_carlo(tmp_path):
     ('[grid]\nspeed_kmh = 60', "[grid] speed_kmh", "must be a list of values, got 60"),
     ('[grid]\nmode = "zip"\nspeed_kmh = [40, 60]\nseed = [1, 2, 3]', "[grid]", "speed_kmh has 2, seed has 3"),
     ('[grid]\nmode = "pairs"\nseed = [1]', "mode", "must be 'product' or 'zip'"),
-    ('seed = 4\n[grid]\nseed = [1, 2]', "[grid] seed", "'seed' is set at top level and in [grid]"),
     ('vehicle = "wu2014"\nvehicle_file = "car.toml"', "vehicle_file", "give vehicle or vehicle_file, not both"),
     ('[grid]\nvehicle_overrides.kz = [1.0]\n"vehicle_overrides.k_z" = [2.0]', "vehicle_overrides", "given twice"),
     ('vehicle_file = "missing.toml"', "missing.toml", "no such file"),

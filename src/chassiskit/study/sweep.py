@@ -242,9 +242,6 @@ def parse_spec(data: Mapping[str, Any], source: str = "<spec>", root: str | os.P
             raise InputError(f"'{name}' appears twice in [grid]", where=f"{where}: [grid] {key}")
         values = _grid_values(name, value, f"{where}: [grid] {key}")
         grid[name] = tuple(_check_key(name, v, f"{where}: [grid] {key}[{i}]") for i, v in enumerate(values))
-    for name in grid:
-        if name in base:
-            raise InputError(f"'{name}' is set at top level and in [grid]; give it in one place", where=f"{where}: [grid] {name}")
     if mode == "zip" and grid:
         lengths = {k: len(v) for k, v in grid.items()}
         if len(set(lengths.values())) > 1:
