@@ -192,3 +192,21 @@ def test_yaw_gain_scales_the_yaw_pattern_only(car):
     for k, g in zip(range(4), (0.25, 1.0, 1.0, 1.0)):
         np.testing.assert_allclose(T[4:, 4:] @ V[:, k], g * V[:, k], rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(T[:4, :4], body_allocation.allocation_matrix(car)[:4, :4], atol=0)
+
+
+def test_auto_design_replaces_a_continuous_design_its_discretisation_destabilises(car):
+    """comfort_scale 0.8: the vertical local design (a pole at -2610 rad/s) is stable in continuous time
+    and on every quarter car, but its Tustin image at 1 ms makes the full car unstable (measured radius
+    1.205, a 250 Hz oscillation at the force limit). design="auto" checks the law on the car and designs
+    for the period instead; design="continuous" keeps what was asked for."""
+    from chassiskit.ride.control.registry import BUILDERS
+
+    model = fullcar.state_space(car)
+    opts = {"comfort_scale": 0.8}
+    cont = BUILDERS["hierarchical"](model, car, 0.001, dict(opts, design="continuous"))
+    assert spectral_radius(cont, model) == pytest.approx(1.2048, abs=2e-3)
+    auto = BUILDERS["hierarchical"](model, car, 0.001, dict(opts))
+    assert auto.info["design"] == "sampled" and "unstable on the car" in auto.info["design_note"]
+    assert spectral_radius(auto, model) < 1.0
+    # the default design is not touched: its continuous design is stable at 1 ms
+    assert BUILDERS["hierarchical"](model, car, 0.001, {}).info["design"] == "continuous"

@@ -17,7 +17,8 @@ def _period(dt: float, options: dict) -> float:
 
 #: ``design`` option of the designed laws (H-infinity, LQR): ``auto`` (default) designs for the control
 #: period and latency whenever they are not the simulation step and 0, else in continuous time
-#: (Tustin-discretised); ``sampled`` always designs for them; ``continuous`` never does.
+#: (Tustin-discretised) unless that law is unstable on the car (:func:`_auto_checked`); ``sampled``
+#: always designs for them; ``continuous`` never does.
 DESIGNS = ("auto", "sampled", "continuous")
 
 
@@ -68,28 +69,52 @@ def groundhook(model, car, dt, options):
     return semiactive.groundhook(p, **options)
 
 
+def _auto_checked(make, model, options: dict, auto: bool):
+    """``make(options)``; when ``design`` was ``auto`` and resolved to ``continuous``, the law is
+    also checked on the car (:func:`chassiskit.ride.control.laws.spectral_radius`) and, if the
+    Tustin-discretised continuous design is not stable there, designed for the period instead.
+
+    Measured on wu2014: the hierarchical scheme with ``comfort_scale=0.8`` at 1 ms has a vertical
+    local design with a pole at -2610 rad/s, stable in continuous time and on every quarter car,
+    whose Tustin image at 1 ms gives the full car spectral radius 1.205 (a 250 Hz oscillation at
+    the force limit); the design for 1 ms is stable."""
+    law = make(options)
+    if auto and options.get("design") == "continuous" and law is not None:
+        from .laws import spectral_radius
+
+        rho = spectral_radius(law, model)
+        if not rho < 1.0:
+            law = make(dict(options, design="sampled"))
+            law.info["design_note"] = (f"the continuous design, Tustin-discretised, is unstable on the car "
+                                       f"(spectral radius {rho:.4g}): designed for the period instead")
+    return law
+
+
 def lqr(model, car, dt, options):
     from . import lqr as _lqr
 
+    auto = options.get("design", "auto") == "auto"
     p = _designed_timing(dt, options)
     _check(options, set(_lqr.DEFAULTS) | {"design", "latency_s"}, "lqr")
-    return _lqr.law(car, p, **options)
+    return _auto_checked(lambda o: _lqr.law(car, p, **o), model, options, auto)
 
 
 def hinf(model, car, dt, options):
     from . import centralized
 
+    auto = options.get("design", "auto") == "auto"
     p = _designed_timing(dt, options)
     _check(options, set(centralized.DEFAULTS) | {"design", "latency_s"}, "hinf")
-    return centralized.law(car, p, **options)
+    return _auto_checked(lambda o: centralized.law(car, p, **o), model, options, auto)
 
 
 def hierarchical(model, car, dt, options):
     from . import hierarchical as _h
 
+    auto = options.get("design", "auto") == "auto"
     p = _designed_timing(dt, options)
     _check(options, set(_h.DEFAULTS) | {"strategy", "design", "latency_s"}, "hierarchical")
-    return _h.law(car, p, **options)
+    return _auto_checked(lambda o: _h.law(car, p, **o), model, options, auto)
 
 
 BUILDERS = {"passive": passive, "skyhook": skyhook, "groundhook": groundhook, "lqr": lqr, "hinf": hinf,
