@@ -230,6 +230,9 @@ VEHICLES = [
     ("100k-string", 'sprung_mass = "' + "x" * 100_000 + '"\n', ["car.toml", "sprung_mass"]),
     ("not-toml", "= = =\n", ["car.toml"]),
     ("latin1", None, ["car.toml"]),
+    ("int-400-digits", (PRESETS_DIR / "wu2014.toml").read_text().replace("sprung_mass = 730.0", "sprung_mass = " + "1" * 400),
+     ["car.toml", "sprung_mass", "1e308"]),
+    ("int-5000-digits", "sprung_mass = " + "1" * 5000 + "\n", ["car.toml", "4300 digits"]),
 ]
 
 

@@ -1,4 +1,5 @@
-"""Issue 13, property tests: any bytes into a reader give a result or an InputError, nothing else.
+"""Issue 13, property tests: any bytes into a reader (road CSV, vehicle TOML, sweep spec) give a
+result or an InputError, nothing else.
 
 Each reader gets 2,000 generated inputs (derandomized, so CI sees the same ones every run):
 random bytes, and mutations of a valid file (bytes replaced, inserted, deleted; a cell or a
@@ -29,12 +30,26 @@ ROAD = ("\n".join([",".join(WHEEL_INPUT_COLUMNS)]
                   + [",".join([f"{0.001 * i:g}"] + [f"{0.01 * (i % 7) - 0.03:g}"] * 4 + ["0"] * 4) for i in range(12)])
         + "\n").encode()
 VEHICLE = (PRESETS_DIR / "wu2014.toml").read_bytes()
+SPEC = b"""controller = "skyhook"
+road_class = "D"
+duration_s = 2
+dt_s = 0.005
+mode = "product"
+[vehicle_overrides]
+kz = 21000
+[controller_options]
+c_sky = 1500.0
+[grid]
+speed_kmh = [40, 60, 80]
+seed = { start = 1, stop = 4 }
+"vehicle_overrides.c_z" = [1000, 1500]
+"""
 
 #: Tokens a hostile or careless file holds: non-numbers, extremes, quotes, separators, other encodings.
 TOKENS = [b"", b"nan", b"inf", b"-inf", b"1e300", b"-1e308", b"1e-320", b"0", b"-0", b"1e999", b"0x10", b"1_0",
           b'"', b'""', b'"a\nb"', b",", b";", b"\t", b"\r", b"\r\n", b"\n", b"\x00", b"\xef\xbb\xbf", b"\xff\xfe",
           b"\xe9", b"\xc3", b"\x1b[31m", b"[", b"]", b"{", b"}", b"=", b"#", b"'", b"true", b"[1, 2]", b"{a = 1}",
-          b"1979-05-27", b"\"x\"", b"t_s", b"zr_1", b"sprung_mass", b"1" * 2000, b"9" * 400]
+          b"1979-05-27", b"\"x\"", b"t_s", b"zr_1", b"sprung_mass", b"1" * 2000, b"9" * 400, b"1" * 5000]
 
 
 #: Short edits: mostly text (numbers, printable ASCII), sometimes any bytes.
@@ -88,6 +103,18 @@ def _read(reader, data: bytes, folder: str, name: str):
     except InputError as exc:
         assert str(exc)
         return None
+
+
+def test_sweep_spec_any_bytes(scratch):
+    from chassiskit.study.sweep import SweepSpec, load_spec
+
+    @SETTINGS
+    @given(_inputs(SPEC))
+    def check(data):
+        spec = _read(load_spec, data, scratch, "spec.toml")
+        assert spec is None or (isinstance(spec, SweepSpec) and 1 <= spec.n_combinations)
+
+    check()
 
 
 def test_road_reader_any_bytes(scratch):

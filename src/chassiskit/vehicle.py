@@ -90,7 +90,10 @@ class FullCar:
             v = getattr(self, f.name)
             if isinstance(v, bool) or not isinstance(v, (int, float)):
                 raise InputError(f"must be a number, got {v!r}", where=f"field '{f.name}'")
-            v = float(v)
+            try:
+                v = float(v)
+            except OverflowError:  # an integer of hundreds of digits
+                raise InputError(f"must be finite, got an integer beyond 1e308", where=f"field '{f.name}'") from None
             object.__setattr__(self, f.name, v)
             if not math.isfinite(v):
                 raise InputError(f"must be finite, got {v}", where=f"field '{f.name}'")
@@ -187,7 +190,7 @@ def load_toml(path: str | Path) -> FullCar:
         raise InputError(f"cannot read: {exc.strerror}", where=str(p)) from None
     try:
         data = tomllib.loads(text.decode("utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+    except (ValueError, UnicodeDecodeError) as exc:  # ValueError: TOML errors, an integer over 4300 digits
         raise InputError(f"not valid TOML: {exc}", where=str(p)) from None
     data.pop("description", None)
     data.pop("source", None)

@@ -128,3 +128,14 @@ def test_failed_start_in_a_finished_folder_keeps_it_as_it_was(capsys, study):
     (study / "a.toml").write_text(SPEC.replace("seed = [1, 2]", "seed = [1, 2, 3]"))  # one case to run: needs the scheduler
     refused(capsys, study, ["sweep", study / "a.toml", "--out", study / "out", "--resume", "--scheduler", "nonsense://x",
                             "--no-progress"], "--scheduler")
+
+
+@pytest.mark.parametrize("text, names", [
+    ("seed = " + "1" * 400, ["seed"]),
+    ("[vehicle_overrides]\nkz = " + "1" * 400, ["kz", "1e308"]),
+    ("controller = 'skyhook'\n[controller_options]\nc_sky = " + "1" * 400, ["c_sky", "64 bits"]),
+    ("duration_s = " + "1" * 5000, ["4300 digits"]),
+], ids=["seed", "override", "controller-option", "toml-int-limit"])
+def test_huge_integers_in_a_spec_refused(capsys, tmp_path, text, names):
+    (tmp_path / "s.toml").write_text(text + "\n")
+    refused(capsys, tmp_path, ["sweep", tmp_path / "s.toml", "--out", tmp_path / "out"], "s.toml", *names)

@@ -131,7 +131,7 @@ def load_column_map(path) -> ColumnMap:
         raise InputError("no such file" if not p.exists() else "not a file", where=src)
     try:
         doc = tomllib.loads(p.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+    except (ValueError, UnicodeDecodeError) as exc:  # ValueError: TOML errors, an integer over 4300 digits
         raise InputError(f"not a valid TOML file: {exc}", where=src) from None
     allowed = {"delimiter", "skip_rows", "comment", "columns"}
     for k in doc:

@@ -144,8 +144,8 @@ class RoadSpec:
         if self.dt_s > self.duration_s:
             raise InputError(f"the time step {self.dt_s:g} s is longer than the duration {self.duration_s:g} s",
                              where="--dt-s")
-        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or self.seed < 0:
-            raise InputError(f"must be an integer >= 0, got {self.seed!r}", where="--seed")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or not 0 <= self.seed < 2**63:
+            raise InputError(f"must be an integer from 0 to 2^63 - 1, got {self.seed!r}", where="--seed")
         if self.duration_s / self.dt_s > 5e7:
             raise InputError("duration / dt exceeds 5e7 steps", where="duration-s")
         for name in ("gd0", "lateral_gd0"):

@@ -87,7 +87,7 @@ class BaseCase(BaseModel):
     speed_kmh: _Positive = 60.0  # [km/h]
     duration_s: _Positive = 20.0  # [s]
     dt_s: _Positive = 0.001  # [s]
-    seed: Annotated[int, Field(ge=0)] = 1
+    seed: Annotated[int, Field(ge=0, lt=2**63)] = 1
     force_limit_n: Annotated[float, Field(ge=0)] = 2000.0  # [N]
     latency_s: _NonNegative = 0.0  # [s]
     control_period_s: Optional[_Positive] = None  # [s]
@@ -128,6 +128,8 @@ def _canonical_vehicle_key(name: str, where: str) -> str:
 def _check_override(name: str, value: Any, where: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise InputError(f"must be a number, got {value!r}", where=where)
+    if isinstance(value, int) and abs(value) > 1e308:
+        raise InputError("must be finite, got an integer beyond 1e308", where=where)
     return float(value)
 
 
@@ -138,6 +140,8 @@ def _check_key(key: str, value: Any, where: str) -> Any:
         if head == "vehicle_overrides":
             _canonical_vehicle_key(tail, where)
             return _check_override(tail, value, where)
+        if isinstance(value, int) and not isinstance(value, bool) and not -2**63 <= value < 2**63:
+            raise InputError("an integer beyond 64 bits", where=where)  # no Parquet column holds it
         return value  # controller_options: the law's builder checks them
     return _check_scalar(key, value, where)
 
@@ -345,6 +349,8 @@ def load_spec(path: str | os.PathLike) -> SweepSpec:
         if "end of document" in msg:
             raise InputError(f"not valid TOML: {msg}", where=f"{p}, line {text.count(chr(10)) + 1}") from None
         raise InputError(f"not valid TOML: {msg}", where=str(p)) from None
+    except ValueError as exc:  # tomllib on an integer of over 4300 digits
+        raise InputError(f"not valid TOML: {exc}", where=str(p)) from None
     return parse_spec(data, source=str(p), root=p.parent, text=text)
 
 

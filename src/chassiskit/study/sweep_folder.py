@@ -94,7 +94,7 @@ def check_same_study(out: Path, spec_text: str | None) -> None:
         return
     try:
         before = tomllib.loads(old.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+    except (OSError, ValueError):
         raise InputError("the folder's spec.toml is unreadable: not a sweep folder of this spec", where=f"--out {out}") from None
     (b_base, b_names), (n_base, n_names) = _shape(before), _shape(tomllib.loads(spec_text))
     if b_base != n_base or b_names != n_names:
