@@ -99,12 +99,18 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
     as code and compiled on its own, measurements in, commands out; ``None`` for the passive car),
     ``control_period_s`` and ``synthesis_s``; with a law also ``plant_step_ns`` (forming its
     measurements from the plant state, timed apart), ``multiply_adds`` (the law's nonzeros per
-    cycle) and ``closed_loop_spectral_radius``.
+    cycle) and ``closed_loop_spectral_radius``; ``warnings`` (a list of text) when the step is
+    doubtful for the model or the road (:func:`chassiskit.ride.step_check.check_step`, which
+    refuses, with a SimulationError, a step that cannot represent the model at all).
     """
     from ..ride import fullcar
 
+    from ..ride.step_check import check_step
+
     w = case.wheel_inputs()
     model = fullcar.state_space(case.car)
+    road_hz = case.road.speed_ms * case.road.band[1] if case.road is not None else None
+    warnings = check_step(model.A, w.dt, road_hz)  # before any design: a step that cannot represent the car is refused
     law, cycle, build_s = _law_for(case, model, w.dt)
     res = simulate(model, w, law, force_limit=case.force_limit, latency_s=case.latency_s, kernel=case.kernel)
     res.controller = case.controller
@@ -121,5 +127,7 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
         body["closed_loop_spectral_radius"] = spectral_radius(law, model, case.latency_s)
         if "gamma" in law.info:
             body["gamma"] = law.info["gamma"]
+    if warnings:
+        body["warnings"] = warnings
     res.info["law"] = law
     return res, body
