@@ -245,3 +245,25 @@ def test_vehicle_file_message_one_short_line(capsys, tmp_path, text, names):
         p.write_text(text)
     line = assert_refused(capsys, tmp_path, ["ride", "model", "--vehicle-file", p, "--json"], *names)
     assert len(line) <= 400
+
+
+def _noise_test(path, seed=1, n=41):
+    from chassiskit.kingpin.data import CANONICAL_COLUMNS
+
+    rng = np.random.default_rng(seed)
+    cols = {c: rng.normal(0.0, 10.0, n) for c in CANONICAL_COLUMNS}
+    cols["steer_deg"] = np.linspace(-20.0, 20.0, n)
+    cols["loaded_radius_mm"] = 300.0 + rng.normal(0.0, 1.0, n)
+    rows = [",".join(f"{cols[c][i]:.6g}" for c in CANONICAL_COLUMNS) for i in range(n)]
+    path.write_text(",".join(CANONICAL_COLUMNS) + "\n" + "\n".join(rows) + "\n")
+    return path
+
+
+@pytest.mark.parametrize("method", ["axis", "paper", "virtual"])
+def test_kingpin_on_noise_refused_unless_forced(capsys, tmp_path, method):
+    f = _noise_test(tmp_path / "noise.csv")
+    line = assert_refused(capsys, tmp_path, ["kingpin", "solve", f, "--method", method, "--bootstrap", "0",
+                                             "--json-out", tmp_path / "r.json"], str(f), "mm RMS", "--force", code=1)
+    assert line.startswith("chassiskit: failed:")
+    assert main(["kingpin", "solve", str(f), "--method", method, "--bootstrap", "0", "--force", "--json"]) == 0
+    assert "solved anyway" in capsys.readouterr().out

@@ -33,3 +33,8 @@ class SimulationError(ChassiskitError, RuntimeError):
 
 class SynthesisError(ChassiskitError, RuntimeError):
     """A controller design failed or could not be verified."""
+
+
+class FitError(ChassiskitError, RuntimeError):
+    """The data do not fit the model within its stated tolerance (for example a steering test
+    that is not one rigid rotation of the wheel); the numbers would be meaningless."""

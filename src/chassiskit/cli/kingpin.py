@@ -58,6 +58,7 @@ def solve(
     bootstrap: int = typer.Option(400, "--bootstrap", min=0, help="Bootstrap replicates for the 95 % intervals (0: none)."),
     seed: int = typer.Option(0, "--seed", min=0, help="Bootstrap seed."),
     window_deg: float = typer.Option(8.0, "--window-deg", help="virtual: full steer window of each fit (deg)."),
+    force: bool = typer.Option(False, "--force", help="Solve data that are not one rigid rotation of the wheel anyway."),
 ):
     """Solve caster, KPI, scrub, trails and wheel-centre offsets from a steering test."""
     from ..kingpin import read_steer_test
@@ -65,7 +66,7 @@ def solve(
 
     check_outputs({"--json-out": json_out, "--plot": plot}, {"FILE": file, "--columns": columns})
     test = read_steer_test(file, columns)
-    result = solve_(test, method=method, side=side, n_boot=bootstrap, seed=seed, window_deg=window_deg)
+    result = solve_(test, method=method, side=side, n_boot=bootstrap, seed=seed, window_deg=window_deg, force=force)
     if plot:
         data = test.mirrored() if side == "right" else test
         with atomic_path(plot) as tmp:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import FitError, InputError
 from .axis import fit_screw_axis
 from .data import MIN_SIDE_DEG, SteerTest, validate
 from .geometry import RESULT_KEYS
@@ -24,6 +24,11 @@ RESIDUAL_WARN_MM = 1.0
 #: ... and so does one above this floor that is smooth in steer (lag-1 correlation).
 RESIDUAL_FLOOR_MM = 0.02
 AUTOCORR_WARN = 0.5
+#: A fixed-axis residual above this that is not smooth in steer (lag-1 correlation below
+#: AUTOCORR_WARN) is not a steering test: the data are refused unless ``force`` [mm]. A moving
+#: axis leaves a smooth residual (7.7 mm, correlation 0.88, at 0.3 deg/deg over +-35 deg);
+#: rig noise a small one (0.9 mm at 0.5 mm and 0.05 deg); pure noise 16 mm at correlation -0.2.
+RIGID_TOLERANCE_MM = 5.0
 
 
 def solve(
@@ -35,6 +40,7 @@ def solve(
     seed=0,
     window_deg: float = DEFAULT_WINDOW_DEG,
     detect_sweeps: bool = True,
+    force: bool = False,
 ) -> KingpinResult:
     """Steering-axis parameters of a steering test.
 
@@ -58,6 +64,8 @@ def solve(
         Virtual method: full window width [deg].
     detect_sweeps : bool
         Detect up and down sweeps and solve each as well.
+    force : bool
+        Solve data that do not fit one rigid rotation (see :func:`check_rigid`) anyway, with a warning.
 
     Returns
     -------
@@ -68,6 +76,9 @@ def solve(
     InputError
         Unknown method or side, or data the method cannot use (see
         :func:`data.validate`).
+    FitError
+        The data are not one rigid rotation of the wheel within :data:`RIGID_TOLERANCE_MM`
+        (not a steering test), unless ``force``.
     """
     if method not in METHODS:
         raise InputError(f"unknown method {method!r}; use one of {', '.join(METHODS)}", where="method")
@@ -77,7 +88,12 @@ def solve(
         raise InputError(f"must be >= 0, got {n_boot!r}", where="n_boot")
     data = test.mirrored() if side == "right" else test
     validate(data)
+    not_rigid = check_rigid(data)
+    if not_rigid and not force:
+        raise FitError(f"{data.source}: {not_rigid}; --force gives the numbers anyway")
     result = _SOLVERS[method](data, int(n_boot), seed, window_deg)
+    if not_rigid:
+        result.warnings.append(f"{not_rigid}; solved anyway (force)")
     result.side = side
     missing = [k for k, v in result.ci95.items() if not np.all(np.isfinite(v))]
     if missing:
@@ -157,11 +173,27 @@ def _axis(data, n_boot, seed, window_deg):
     rho = residual_autocorrelation(data.steer_deg, f.residual_mm)
     res.diagnostics["residual_autocorrelation"] = rho
     if f.residual_rms_mm > RESIDUAL_WARN_MM or (f.residual_rms_mm > RESIDUAL_FLOOR_MM and rho > AUTOCORR_WARN):
-        res.warnings.append(
-            f"one fixed axis leaves {f.residual_rms_mm:.3g} mm RMS, smooth in steer (lag-1 correlation {rho:.2f}): "
-            "the axis moves with steer (try --method virtual) or the columns are inconsistent"
-        )
+        smooth = "smooth in steer" if rho > AUTOCORR_WARN else "not smooth in steer"
+        why = ("the axis moves with steer (try --method virtual) or the columns are inconsistent" if rho > AUTOCORR_WARN
+               else "noise above the rig's usual level, or inconsistent columns")
+        res.warnings.append(f"one fixed axis leaves {f.residual_rms_mm:.3g} mm RMS, {smooth} (lag-1 correlation {rho:.2f}): {why}")
     return res
+
+
+def check_rigid(data) -> str:
+    """Why ``data`` are not a steering test, or ``""``: one fixed screw axis leaves more than
+    :data:`RIGID_TOLERANCE_MM` RMS of the wheel-centre motion, and not smoothly in steer
+    (a moving axis is smooth; noise, or columns that are not a wheel's pose, are not)."""
+    f = fit_screw_axis(data.poses(), data.wheel_centre_displacement(), data.straight_ahead_centre())
+    rms = float(f.residual_rms_mm)
+    if not (rms > RIGID_TOLERANCE_MM):
+        return "" if np.isfinite(rms) else "the wheel poses do not determine a rotation"
+    rho = residual_autocorrelation(data.steer_deg, f.residual_mm)
+    if rho >= AUTOCORR_WARN:
+        return ""
+    return (f"not one rigid rotation of the wheel: a fixed screw axis leaves {rms:.3g} mm RMS of the wheel-centre "
+            f"motion (tolerance {RIGID_TOLERANCE_MM:g} mm), not smooth in steer (lag-1 correlation {rho:.2f}), "
+            f"{float(f.residual_rot_rms_deg):.3g} deg RMS of its rotation: noise or columns that are not a steering test")
 
 
 def residual_autocorrelation(steer_deg, residual_mm) -> float:
