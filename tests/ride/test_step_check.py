@@ -64,3 +64,15 @@ def test_doubtful_step_is_warned_about_in_the_json(capsys):
     assert any("steps per period" in w for w in body["warnings"])
     assert main(["ride", "simulate", "--road-class", "D", "--duration-s", "2", "--json"]) == 0
     assert "warnings" not in json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.parametrize("fields", [
+    {"seat_mass": 1e-300, "sprung_mass": 1e-300, "unsprung_mass": 1e-300},
+    {"sprung_mass": 1e300},
+], ids=["masses-1e-300", "sprung-1e300"])
+def test_model_whose_modes_overflow_is_refused(capsys, tmp_path, fields):
+    car = _car(tmp_path, **fields)
+    code = main(["ride", "model", "--vehicle-file", str(car), "--json", "--mat", str(tmp_path / "m.mat")])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.splitlines()) == 1 and "car.toml" in err and "physical range" in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["car.toml"]

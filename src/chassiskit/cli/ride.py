@@ -39,9 +39,16 @@ def model(
     mat: Optional[Path] = typer.Option(None, "--mat", help="Write the model to a MATLAB/Octave .mat file."),
 ) -> None:
     """The 14-DOF full-car state space (SI) and its modes."""
+    import numpy as np
+
     check_outputs({"--mat": mat}, {"--vehicle-file": vehicle_file})
     car = resolve_vehicle(vehicle, vehicle_file)
-    d = model_dict(car)
+    try:
+        with np.errstate(over="raise", divide="raise", invalid="raise"):  # overflow in the modes: a vehicle no step or table can represent
+            d = model_dict(car)
+    except (FloatingPointError, np.linalg.LinAlgError) as exc:
+        raise InputError(f"the model's modes cannot be computed ({exc}): masses, inertias or stiffnesses out of any "
+                         "physical range", where=str(vehicle_file or f"--vehicle {vehicle}")) from None
     if mat is not None:
         from scipy.io import savemat
 
