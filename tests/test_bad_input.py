@@ -267,3 +267,20 @@ def test_kingpin_on_noise_refused_unless_forced(capsys, tmp_path, method):
     assert line.startswith("chassiskit: failed:")
     assert main(["kingpin", "solve", str(f), "--method", method, "--bootstrap", "0", "--force", "--json"]) == 0
     assert "solved anyway" in capsys.readouterr().out
+
+
+def test_temporary_left_by_a_killed_command_is_removed(capsys, tmp_path):
+    import subprocess
+    import sys
+
+    p = subprocess.Popen([sys.executable, "-c", "pass"])
+    p.wait()  # its pid is free now: a command killed with SIGKILL
+    stale = tmp_path / f".s.csv.{p.pid}.abcd_123.csv"
+    stale.write_bytes(b"x" * 1000)
+    alive = tmp_path / f".s.csv.{os.getpid()}.abcd_456.csv"  # a running command's: kept
+    alive.write_bytes(b"y")
+    other = tmp_path / ".notes.1.abcd_123.csv"  # another output's name: kept
+    other.write_bytes(b"z")
+    assert main(["kingpin", "synth", "--out", str(tmp_path / "s.csv")]) == 0
+    assert not stale.exists() and alive.exists() and other.exists()
+    assert sorted(q.name for q in tmp_path.iterdir()) == sorted([alive.name, other.name, "s.csv"])

@@ -139,3 +139,14 @@ def test_failed_start_in_a_finished_folder_keeps_it_as_it_was(capsys, study):
 def test_huge_integers_in_a_spec_refused(capsys, tmp_path, text, names):
     (tmp_path / "s.toml").write_text(text + "\n")
     refused(capsys, tmp_path, ["sweep", tmp_path / "s.toml", "--out", tmp_path / "out"], "s.toml", *names)
+
+
+def test_temporaries_of_a_killed_sweep_are_removed(capsys, study):
+    left = [study / "out" / ".results.parquet.k1ll3d__.tmp", study / "out" / ".spec.toml.k1ll3d__.tmp",
+            study / "out" / "parts" / ".part-1-k1ll3d.tmp"]
+    (study / "out" / "parts").mkdir(exist_ok=True)
+    for p in left:
+        p.write_bytes(b"half")
+    assert main(["sweep", str(study / "a.toml"), "--out", str(study / "out"), "--resume", "--workers", "1",
+                 "--no-progress"]) == 0
+    assert not any(p.exists() for p in left)

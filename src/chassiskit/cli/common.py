@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import sys
 import tempfile
 from pathlib import Path
@@ -69,9 +70,11 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
     command never leaves a partial output that looks valid.
     """
     final = Path(path)
+    suffix = final.suffix or ".tmp"
     try:
         final.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{final.name}.", suffix=final.suffix or ".tmp", dir=final.parent)
+        remove_stale_temporaries(final, suffix)
+        fd, tmp = tempfile.mkstemp(prefix=f".{final.name}.{os.getpid()}.", suffix=suffix, dir=final.parent)
     except OSError as exc:
         raise InputError(f"cannot write: {exc.strerror}", where=str(final)) from None
     os.close(fd)
@@ -86,6 +89,29 @@ def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
         with contextlib.suppress(FileNotFoundError):
             tmp_path.unlink()
         raise
+
+
+def remove_stale_temporaries(final: Path, suffix: str) -> None:
+    """Remove the temporaries of ``final`` left by a command that was killed (SIGKILL, power
+    loss): ``.NAME.PID.XXXXXXXX.SUFFIX`` whose process no longer runs (one was 3.8 GB)."""
+    pattern = re.compile(rf"\.{re.escape(final.name)}\.(\d+)\.[A-Za-z0-9_]{{8}}{re.escape(suffix)}")
+    with contextlib.suppress(OSError):
+        for entry in os.scandir(final.parent):
+            m = pattern.fullmatch(entry.name)
+            if m is None or not entry.is_file(follow_symlinks=False) or _alive(int(m.group(1))):
+                continue
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(entry.path)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return True
+    return True
 
 
 @contextlib.contextmanager

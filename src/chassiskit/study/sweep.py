@@ -40,7 +40,7 @@ from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationErr
 
 from ..errors import InputError
 from .sweep_folder import (check_case_count, check_no_links, check_same_study, open_lock, read_table, seed_range,
-                           write_spec_copy)
+                           stale_temporaries, write_spec_copy)
 from ..ride import road as _road
 from ..vehicle import ALIASES, GLOSSARY
 
@@ -924,7 +924,7 @@ def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike, *, sc
     order = [cs.case_id for cs in cases]
     report = SweepReport(n_cases=len(cases), n_skipped=0)
     with _lock(out):
-        for stale in (out / PARTS_DIR).glob(".part-*.tmp"):  # half-written by a killed sweep: never renamed, never read
+        for stale in stale_temporaries(out):  # half-written by a killed sweep: never renamed, never read
             stale.unlink(missing_ok=True)
         existing = (out / RESULTS_FILE).exists() or bool(_part_files(out))
         done: set[str] = set()

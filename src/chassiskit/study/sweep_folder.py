@@ -62,6 +62,13 @@ def open_lock(out: Path):
     return os.fdopen(fd, "w")
 
 
+def stale_temporaries(out: Path) -> list[Path]:
+    """Temporaries a killed sweep left (called under the folder's lock, so none is in use):
+    half-written parts, results and spec copies, never renamed into place."""
+    found = [*(out / "parts").glob(".part-*.tmp"), *out.glob(".results.parquet.*.tmp"), *out.glob(".spec.toml.*.tmp")]
+    return [p for p in found if p.is_file() and not p.is_symlink()]
+
+
 def write_spec_copy(out: Path, text: str) -> None:
     """Write ``spec.toml`` whole, by rename: a link planted at its name is replaced, never followed."""
     fd, tmp = tempfile.mkstemp(prefix=".spec.toml.", suffix=".tmp", dir=out)
