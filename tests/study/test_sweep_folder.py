@@ -150,3 +150,14 @@ def test_temporaries_of_a_killed_sweep_are_removed(capsys, study):
     assert main(["sweep", str(study / "a.toml"), "--out", str(study / "out"), "--resume", "--workers", "1",
                  "--no-progress"]) == 0
     assert not any(p.exists() for p in left)
+
+
+@pytest.mark.parametrize("plot, names", [("fig", ["--plot", "none"]), ("fig.tmp", ["--plot", "'.tmp'"]),
+                                         ("out/results.parquet", ["--plot"])])
+def test_summarize_plot_checked_before_any_work(capsys, study, plot, names):
+    refused(capsys, study, ["sweep", "summarize", study / "out", "--plot", study / plot], *names)
+
+
+def test_summarize_plot_format_follows_the_extension(capsys, study):
+    assert main(["sweep", "summarize", str(study / "out"), "--plot", str(study / "f.pdf"), "--x", "seed", "--json"]) == 0
+    assert (study / "f.pdf").read_bytes().startswith(b"%PDF")

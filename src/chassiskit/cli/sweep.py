@@ -12,7 +12,7 @@ from typing import Optional
 import typer
 from typer.core import TyperGroup
 
-from .common import atomic_path, print_json
+from .common import atomic_path, check_outputs, print_json
 
 NAME = "sweep"
 
@@ -70,7 +70,7 @@ def summarize(
     folder: Path = typer.Argument(..., help="A sweep results folder."),
     by: Optional[str] = typer.Option(None, "--by", help="Parameters to group by, comma-separated (default: the swept ones but seed)."),
     metrics: Optional[str] = typer.Option(None, "--metrics", help="Metrics to summarize, comma-separated."),
-    plot: Optional[Path] = typer.Option(None, "--plot", help="Write a PNG of --metric against --x (one line per --by group)."),
+    plot: Optional[Path] = typer.Option(None, "--plot", help="Write a figure (.png, .pdf, .svg, ...) of --metric against --x (one line per --by group)."),
     x: Optional[str] = typer.Option(None, "--x", help="Parameter on the plot's horizontal axis (default: the first swept)."),
     metric: str = typer.Option("aw_seat_z", "--metric", help="Metric on the plot's vertical axis."),
     json_: bool = typer.Option(False, "--json", help="Print the table as JSON records."),
@@ -79,6 +79,7 @@ def summarize(
     from ..study import summarize as _s
     from ..study.sweep import read_results
 
+    check_outputs({"--plot": plot}, {"FOLDER": folder / "results.parquet"})
     df = read_results(folder)
     by_list = None if by is None else [b for b in by.split(",") if b.strip()]
     metric_list = None if metrics is None else [m for m in metrics.split(",") if m.strip()]

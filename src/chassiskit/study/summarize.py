@@ -153,5 +153,5 @@ def plot_metric(results, x: str | None = None, metric: str = "aw_seat_z", by: Se
         ax.legend(fontsize="small")
     if path is not None:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, format="png", dpi=110, bbox_inches="tight")
+        fig.savefig(path, format=Path(path).suffix[1:].lower() or "png", dpi=110, bbox_inches="tight")
     return fig
