@@ -4,7 +4,9 @@ The tool a user would use instead is ``control.hinfsyn(P, 2, 1)`` (SLICOT SB10AD
 on the paper-A quarter car (:func:`quarter_car_generalized_plant`), best of ``--repeat``
 alternately in one process; the norms of both closed loops are measured with
 :func:`hinf_norm` and printed beside each routine's own claim. The Hamiltonian/sweep norm
-itself is timed too (it runs once per bisection trial).
+itself is timed too. Then the same for the centralized full-car plant (wu2014, 28 states), and
+the whole centralized design as ``ride simulate --controller hinf`` makes it (bisection and model
+reduction). BLAS runs on one thread for both contenders (:mod:`chassiskit.threads`).
 
     .venv/bin/python benchmarks/bench_hinf.py [--repeat 5]
 """
@@ -18,7 +20,10 @@ import control
 
 from chassiskit.ride.control.hinf import (quarter_car_generalized_plant, synthesize_hinf,
                                           wheel_hop_invariant_bound)
+from chassiskit.ride.control import centralized
 from chassiskit.ride.control.norms import hinf_norm
+from chassiskit.threads import limit_blas_threads
+from chassiskit.vehicle import preset
 
 
 def best_of(fn, repeat: int) -> tuple[float, object]:
@@ -34,6 +39,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
+    limit_blas_threads()
 
     P = quarter_car_generalized_plant(730.0 / 4, 40.0, 19000.0, 1300.0, 175500.0)
     bound, w1 = wheel_hop_invariant_bound(730.0 / 4, 40.0, 175500.0, 0.6)
@@ -41,6 +47,8 @@ def main() -> None:
     t_raw, (K, CL, gam, _) = best_of(lambda: control.hinfsyn(P, 2, 1), args.repeat)
     t_ver, design = best_of(lambda: synthesize_hinf(P, 2, 1, name="quarter car",
                                                     compare_hinfsyn=False), args.repeat)
+    t_quick, dq = best_of(lambda: synthesize_hinf(P, 2, 1, name="quarter car", compare_hinfsyn=False,
+                                                  quick_trials=True), args.repeat)
     t_norm, (peak_raw, _) = best_of(lambda: hinf_norm(CL), args.repeat)
 
     print(f"invariant-point lower bound (closed form): {bound:.4f} at {w1:.2f} rad/s")
@@ -51,6 +59,22 @@ def main() -> None:
           f"({design.lower_gamma:.4f}, {design.gamma_target:.4f}])")
     print(f"hinf_norm (8-state closed loop): {t_norm * 1e3:.1f} ms per call")
     print(f"time ratio synthesize_hinf / control.hinfsyn: {t_ver / t_raw:.2f}")
+    print(f"synthesize_hinf, quick trials: {t_quick * 1e3:8.1f} ms  verified gamma {dq.gamma_verified:.4f}; "
+          f"ratio to control.hinfsyn {t_quick / t_raw:.2f}")
+
+    car = preset("wu2014")
+    G = centralized.centralized_plant(car)
+    n_meas = len(centralized.measurements(centralized.DEFAULTS["measure_travel"])[0])
+    t_raw_c, (_, CLc, gam_c, _) = best_of(lambda: control.hinfsyn(G, n_meas, 8), 1)
+    t_ver_c, dc = best_of(lambda: synthesize_hinf(G, n_meas, 8, name="full car", gamma_tol=1e-2,
+                                                  stable_controller=True, compare_hinfsyn=False,
+                                                  quick_trials=True), args.repeat)
+    t_full, _ = best_of(lambda: centralized.design_timed.__wrapped__(car), args.repeat)
+    print(f"centralized, control.hinfsyn : {t_raw_c:6.2f} s  claims gamma {gam_c:.4f}, closed loop measures "
+          f"{hinf_norm(CLc)[0]:.4f}")
+    print(f"centralized, synthesize_hinf : {t_ver_c:6.2f} s  verified gamma {dc.gamma_verified:.4f} "
+          f"({len(dc.trials)} trials); ratio {t_ver_c / t_raw_c:.2f}")
+    print(f"centralized design with model reduction (what ride simulate makes): {t_full:.2f} s")
 
 
 if __name__ == "__main__":

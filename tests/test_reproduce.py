@@ -432,6 +432,24 @@ def test_summary_pareto_contract_and_default_designs(quick_run):
     assert {"a.pareto.susp_travel_rms_m", "a.pareto.tire_defl_rms_m", "a.period.stable"} <= ids
 
 
+def test_pareto_weight_without_a_design_is_a_gap():
+    """A weight whose design cannot be verified is a row without metrics: left out of the fronts
+    and the matched comparison, counted in the verdict (hand-made rows)."""
+    from chassiskit.study import paper_a_pareto as pa
+
+    mk = lambda scheme, k, aw, tv: {"scheme": scheme, "weight": k, "weight_value": k, "seat_z_aw": aw,
+                                    "susp_travel_rms_m": tv, "tire_defl_rms_m": tv / 2, "force_saturated_frac": 0.0}
+    gap = {"scheme": "hierarchical", "weight": 3.0, "weight_value": 3.0, "design_error": "no design", "seat_z_aw": None,
+           "susp_travel_rms_m": None, "tire_defl_rms_m": None, "force_saturated_frac": None}
+    rows = [mk("hinf", 1.0, 0.2, 0.015), mk("hierarchical", 0.5, 0.25, 0.010), mk("hierarchical", 1.0, 0.21, 0.020), gap]
+    xs, ys = pa.front(rows, "hierarchical", "susp_travel_rms_m")
+    assert list(xs) == [0.010, 0.020] and list(ys) == [0.25, 0.21]
+    m = pa.matched(rows)["susp_travel_rms_m"]
+    assert m["other_seat_z_aw"] == pytest.approx(0.23)  # halfway along the front, linear
+    texts = [v[3] for v in pa.verdicts(rows, lambda *a: a)]
+    assert any("1 weights without a verified design" in t for t in texts)
+
+
 def test_period_effects_split_is_multiplicative():
     """effects(): (1 - total) = (1 - sample rate)(1 - architecture), from hand-made rows."""
     from chassiskit.study import paper_a_periods as pp

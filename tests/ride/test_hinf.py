@@ -194,6 +194,21 @@ def test_design_records_the_raw_hinfsyn_failure_and_rejected_trials(design):
     assert len(design.to_pandas()) == len(design.trials)
 
 
+def test_quick_trials_verify_the_returned_design_in_full(plant, design):
+    """quick_trials: each bisection trial decided by one Hamiltonian test at gamma (1 + tol); the design
+    returned is measured in full all the same, and it is the full search's to the tolerance (same
+    bracket rule). Reference norm: the independent closed-loop evaluation of this file."""
+    quick = synthesize_hinf(plant, 2, 1, name="quarter car (quick)", compare_hinfsyn=False, quick_trials=True)
+    assert quick.norm.certified and quick.norm.upper_bound <= quick.gamma_target * (1 + 1e-3)
+    assert quick.gamma_verified == pytest.approx(independent_norm(plant, quick.controller), rel=1e-5)
+    assert quick.gamma_verified == pytest.approx(design.gamma_verified, rel=2e-3)
+    assert quick.gamma_target / quick.lower_gamma <= 1 + 1e-3
+    # rejected trials carry a certified norm above their gamma, as in the full search
+    rejected = [t for t in quick.trials if t.outcome == "norm above gamma"]
+    assert rejected and all(t.closed_loop_norm > t.gamma * (1 + 1e-3) for t in rejected)
+    assert all(t.closed_loop_norm >= BOUND * (1 - 1e-9) for t in rejected)
+
+
 def test_stable_controller_option(plant, design):
     # Near the optimum the controller is unstable (measured: poles ~+180 and ~+700 rad/s);
     # with stable_controller=True the best stable one measures ~8.9 (bisection on this plant).

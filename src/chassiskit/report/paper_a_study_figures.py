@@ -70,7 +70,8 @@ def pareto(rows: list, path, saturation_max: float) -> None:
     for ax, (x, xlabel) in zip(axes, (("susp_travel_rms_m", "suspension travel rms [mm]"),
                                       ("tire_defl_rms_m", "tyre deflection rms [mm]"))):
         for scheme, c in _COLOURS.items():
-            rs = sorted((r for r in rows if r["scheme"] == scheme), key=lambda r: r["weight"])
+            rs = sorted((r for r in rows if r["scheme"] == scheme and r["seat_z_aw"] is not None),
+                        key=lambda r: r["weight"])  # a weight without a verified design is a gap
             if not rs:
                 continue
             xs = np.array([1e3 * r[x] for r in rs])

@@ -50,11 +50,19 @@ def run(car, wheel_input, schemes=SCHEMES, scales=WEIGHT_SCALES) -> list[dict]:
     """The fronts' rows (see the module) on ``wheel_input``."""
     from .case import Case, run_case
 
+    from ..errors import SynthesisError
+
     rows = []
     for scheme in schemes:
         for k in scales:
             opts, value = options(scheme, k)
-            body = run_case(Case(car, scheme, wheel_input=wheel_input, controller_options=opts, time_cycle=False))[1]
+            try:
+                body = run_case(Case(car, scheme, wheel_input=wheel_input, controller_options=opts, time_cycle=False))[1]
+            except SynthesisError as exc:  # no verified design at this weight: a gap in the front, reported
+                rows.append({"scheme": scheme, "weight": float(k), "weight_value": value, "design_error": str(exc),
+                             "seat_z_aw": None, "susp_travel_rms_m": None, "tire_defl_rms_m": None,
+                             "force_saturated_frac": None})
+                continue
             rows.append({"scheme": scheme, "weight": float(k), "weight_value": value,
                          "seat_z_aw": body["iso2631"]["seat_z_aw"], "susp_travel_rms_m": corner_rms(body, "susp_travel"),
                          "tire_defl_rms_m": corner_rms(body, "tire_defl"),
@@ -65,7 +73,7 @@ def run(car, wheel_input, schemes=SCHEMES, scales=WEIGHT_SCALES) -> list[dict]:
 def front(rows: list[dict], scheme: str, x: str) -> tuple[np.ndarray, np.ndarray]:
     """``(x, seat a_w)`` of ``scheme``'s designs under the saturation limit, sorted by ``x``."""
     pts = sorted((r[x], r["seat_z_aw"]) for r in rows
-                 if r["scheme"] == scheme and r["force_saturated_frac"] < SATURATION_MAX)
+                 if r["scheme"] == scheme and r["seat_z_aw"] is not None and r["force_saturated_frac"] < SATURATION_MAX)
     return np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
 
 
@@ -92,7 +100,8 @@ def verdicts(rows: list[dict], make) -> list[dict]:
     """The matched comparison (:func:`matched`) as notes; ``make(id, section, status, text)``."""
     sec = "Paper A's experiment, as run by the paper"
     out = []
-    over = [r for r in rows if r["force_saturated_frac"] >= SATURATION_MAX]
+    over = [r for r in rows if r["force_saturated_frac"] is not None and r["force_saturated_frac"] >= SATURATION_MAX]
+    gone = [r for r in rows if r["seat_z_aw"] is None]
     both = matched(rows)
     for x, what in (("susp_travel_rms_m", "suspension-travel"), ("tire_defl_rms_m", "tyre-deflection")):
         m = both[x]
@@ -107,7 +116,8 @@ def verdicts(rows: list[dict], make) -> list[dict]:
     out.append(make("a.pareto.saturation", sec, "note",
                     f"Pareto fronts: {len(rows)} designs ({len(WEIGHT_SCALES)} comfort-weight scales per scheme), "
                     f"{len(over)} with the force at its limit {100 * SATURATION_MAX:g} % of the time or more (left out of "
-                    "the fronts and the matched comparison)."))
+                    "the fronts and the matched comparison)"
+                    + (f"; {len(gone)} weights without a verified design" if gone else "") + "."))
     return out
 
 
@@ -116,5 +126,6 @@ def table(rows: list[dict], Table):
     lab = {"hinf": "centralized H-inf (acc_weight)", "hierarchical": "hierarchical (comfort_scale)"}
     return Table(["scheme", "weight scale", "weight", "seat a_w [m/s^2]", "travel rms [mm]", "tyre rms [mm]", "saturated %"],
                  [[lab[r["scheme"]], r["weight"], r["weight_value"], r["seat_z_aw"], 1e3 * r["susp_travel_rms_m"],
-                   1e3 * r["tire_defl_rms_m"], 100.0 * r["force_saturated_frac"]] for r in rows],
+                   1e3 * r["tire_defl_rms_m"], 100.0 * r["force_saturated_frac"]] if r["seat_z_aw"] is not None
+                  else [lab[r["scheme"]], r["weight"], r["weight_value"], "no verified design", "", "", ""] for r in rows],
                  "Pareto fronts: each scheme's comfort weight swept, 1 ms, latency 0, one road", digits=4)

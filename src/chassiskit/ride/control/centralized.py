@@ -98,8 +98,12 @@ def design_timed(car: FullCar, **options) -> tuple[HinfDesign, float]:
     t0 = time.perf_counter()
     G = centralized_plant(car, **options)
     n_meas = len(measurements(options.get("measure_travel", DEFAULTS["measure_travel"]))[0])
+    # control.hinfsyn's own result is not compared here (compare_hinfsyn=False): on this plant SB10AD
+    # took 3.3 s of the 4.7 s design, to report gamma 9.23 for a closed loop measuring 326 (never the
+    # design kept); the quarter-car designs keep the comparison (tests/ride/test_hinf.py). Its trials are
+    # decided by the quick Hamiltonian test (the same design as the full search, gamma 28.3924)
     d = synthesize_hinf(G, n_meas, 8, name="full car (centralized H-infinity)", gamma_tol=1e-2,
-                        stable_controller=True)
+                        stable_controller=True, compare_hinfsyn=False, quick_trials=True)
     # the lowest order that stays verified, as for the hierarchical scheme's local designs: a fair cycle cost
     d = reduce_verified(d, G, n_meas, 8)
     return d, time.perf_counter() - t0

@@ -44,7 +44,7 @@ import numpy as np
 
 from ...errors import ChassiskitError, InputError, SynthesisError
 from ...threads import single_blas_thread
-from .norms import NormResult, hinf_norm_report
+from .norms import NormResult, below_level, hinf_norm_report
 
 __all__ = [
     "GammaTrial",
@@ -600,8 +600,12 @@ class HinfDesign:
 
 
 def _verify(plant, K, n_meas, n_con, gamma, routine, tol, margin, norm_rtol, rcond,
-            stable_controller):
+            stable_controller, quick=False):
     """Form the closed loop of ``K`` and judge it against ``gamma``.
+
+    ``quick``: decide with one Hamiltonian test at ``gamma (1 + tol)``
+    (:func:`~chassiskit.ride.control.norms.below_level`) instead of the whole norm computation; a
+    pass then has no NormResult (the design chosen is measured in full by the caller).
 
     Returns (trial, closed loop or None, NormResult or None).
     """
@@ -621,6 +625,17 @@ def _verify(plant, K, n_meas, n_con, gamma, routine, tol, margin, norm_rtol, rco
     if not re < -margin:
         msg = f"closed-loop pole with real part {re:.3g} rad/s (need < {-margin:.3g})"
         return trial("unstable closed loop", np.inf, re, msg), cl, None
+    if quick:
+        verdict, norm = below_level(cl, gamma * (1.0 + tol), rtol=norm_rtol)
+        if verdict == "above":
+            return trial("norm above gamma", norm, re, f"closed-loop norm {norm:.6g} exceeds gamma "
+                         f"{gamma:.6g}"), cl, None
+        if verdict == "below":
+            ok, why = _controller_ok(K, margin, stable_controller)
+            if not ok:
+                return trial("unstable controller", np.nan, re, why), cl, None
+            return trial("verified", np.nan, re, f"closed-loop norm proven < gamma (1 + tol) = "
+                         f"{gamma * (1.0 + tol):.6g} (measured in full if chosen)"), cl, None
     try:
         r = hinf_norm_report(cl, rtol=norm_rtol)
     except ChassiskitError as e:
@@ -635,14 +650,18 @@ def _verify(plant, K, n_meas, n_con, gamma, routine, tol, margin, norm_rtol, rco
                      f"closed-loop norm {at}, but the Hamiltonian test proves only "
                      f"<= {r.upper_bound:.6g}, not <= gamma (1 + tol) = "
                      f"{gamma * (1.0 + tol):.6g}"), cl, r
-    if stable_controller:
-        Ak = np.asarray(K.A, dtype=float)
-        rek = float(np.max(np.linalg.eigvals(Ak).real)) if Ak.size else -np.inf
-        if not rek < -margin:
-            return trial("unstable controller", r.peak, re,
-                         f"closed-loop norm {at}, but a controller pole has real part "
-                         f"{rek:.3g} rad/s (stable controller required)"), cl, r
+    ok, why = _controller_ok(K, margin, stable_controller)
+    if not ok:
+        return trial("unstable controller", r.peak, re, f"closed-loop norm {at}, but {why}"), cl, r
     return trial("verified", r.peak, re, f"closed-loop norm {at} <= gamma {gamma:.6g}"), cl, r
+
+
+def _controller_ok(K, margin, stable_controller) -> tuple[bool, str]:
+    if not stable_controller:
+        return True, ""
+    Ak = np.asarray(K.A, dtype=float)
+    rek = float(np.max(np.linalg.eigvals(Ak).real)) if Ak.size else -np.inf
+    return rek < -margin, f"a controller pole has real part {rek:.3g} rad/s (stable controller required)"
 
 
 #: SB10 error codes that no other gamma can cure (rank and structure conditions).
@@ -654,7 +673,7 @@ def synthesize_hinf(plant: control.StateSpace, n_meas: int, n_con: int, *,
                     gamma_tol: float = 1e-3, gamma_max: float = 1e6, gamma_start: float = 1.0,
                     name: str = "plant", stability_margin: float = 1e-6,
                     norm_rtol: float = 1e-6, stable_controller: bool = False,
-                    compare_hinfsyn: bool = True, max_trials: int = 80) -> HinfDesign:
+                    compare_hinfsyn: bool = True, max_trials: int = 80, quick_trials: bool = False) -> HinfDesign:
     """Verified (sub)optimal H-infinity output-feedback controller, gamma by bisection.
 
     1. SB10FD (fixed-gamma synthesis) at ``gamma_start``, then by factors of 10 up (until a
@@ -668,10 +687,17 @@ def synthesize_hinf(plant: control.StateSpace, n_meas: int, n_con: int, *,
        on plants without a solution (python-control issue #152).
 
     A trial passes when the closed loop (:func:`closed_loop`) has all poles left of
-    ``-stability_margin`` and its H-infinity norm, measured by
-    :func:`~chassiskit.ride.control.norms.hinf_norm_report`, is proven (Hamiltonian upper
-    bound) to be ``<= gamma (1 + gamma_tol)``.
-    Of the passing designs, the one with the smallest measured norm is returned.
+    ``-stability_margin`` and its H-infinity norm is proven (Hamiltonian test) to be
+    ``<= gamma (1 + gamma_tol)``. With ``quick_trials`` each trial is decided by one
+    Hamiltonian eigenvalue problem at that level (:func:`~chassiskit.ride.control.norms.below_level`;
+    a failing one is then measured without the sweep), and the passing trials are measured in full
+    by :func:`~chassiskit.ride.control.norms.hinf_norm_report`, smallest gamma first, until one
+    verifies (if none does, the search is run again with every trial measured in full); without
+    it (default) every trial is measured in full. Of the designs measured in full and passing, the
+    one with the smallest measured norm is returned. The two can return different designs, both
+    verified: on the robust vertical quarter car with comfort weight x2-3 the quick search kept a
+    design closer to the optimum whose Tustin image at 1 ms destabilises the full car (radius
+    1.03-1.17), where the default's did not.
 
     Parameters
     ----------
@@ -703,6 +729,10 @@ def synthesize_hinf(plant: control.StateSpace, n_meas: int, n_con: int, *,
         Also run and verify :func:`control.hinfsyn` (see step 3).
     max_trials : int, optional
         Cap on SB10FD calls.
+    quick_trials : bool, optional
+        Decide each bisection trial by one Hamiltonian test (see above); the returned design is
+        measured in full either way. The centralized design uses it (the same design, 0.32 s
+        instead of about 1 s of search: ``benchmarks/bench_hinf.py``).
 
     Returns
     -------
@@ -771,10 +801,10 @@ def synthesize_hinf(plant: control.StateSpace, n_meas: int, n_con: int, *,
             return False
         K = control.ss(Ak, Bk, Ck, Dk)
         trial, cl, r = _verify(plant, K, n_meas, n_con, gamma, "sb10fd", gamma_tol,
-                               stability_margin, norm_rtol, np.asarray(rcond), stable_controller)
+                               stability_margin, norm_rtol, np.asarray(rcond), stable_controller, quick=quick_trials)
         trials.append(trial)
         if trial.passed:
-            passing.append((r.peak, trial, K, cl, r, np.asarray(rcond)))
+            passing.append((np.nan if r is None else r.peak, trial, K, cl, r, np.asarray(rcond)))
         return trial.passed
 
     # 1. Bracket: lo is the largest gamma seen to fail, hi the smallest seen to pass.
@@ -823,7 +853,24 @@ def synthesize_hinf(plant: control.StateSpace, n_meas: int, n_con: int, *,
             if trial.passed:
                 passing.append((r.peak, trial, K, cl, r, np.asarray(rcond)))
 
-    _, trial, K, cl, r, rcond = min(passing, key=lambda item: item[0])
+    # 4. Trials passed by the quick test are measured in full, smallest gamma first, until one verifies.
+    measured = [item for item in passing if item[4] is not None]
+    for item in sorted((it for it in passing if it[4] is None), key=lambda it: it[1].gamma):
+        _, t, K, _, _, rc = item
+        full, cl, r = _verify(plant, K, n_meas, n_con, t.gamma, t.routine, gamma_tol, stability_margin, norm_rtol,
+                              rc, stable_controller)
+        trials[next(i for i, x in enumerate(trials) if x is t)] = full
+        if full.passed:
+            measured.append((r.peak, full, K, cl, r, rc))
+            break
+    if not measured:
+        if quick_trials:  # every quick pass failed its full measurement: search again the slow way
+            return synthesize_hinf(plant, n_meas, n_con, gamma_tol=gamma_tol, gamma_max=gamma_max,
+                                   gamma_start=gamma_start, name=name, stability_margin=stability_margin,
+                                   norm_rtol=norm_rtol, stable_controller=stable_controller,
+                                   compare_hinfsyn=compare_hinfsyn, max_trials=max_trials, quick_trials=False)
+        raise SynthesisError(_failure_message(name, trials, gamma_max))
+    _, trial, K, cl, r, rcond = min(measured, key=lambda item: item[0])
     return HinfDesign(controller=K, closed_loop=cl, gamma_verified=float(r.peak),
                       peak_frequency=float(r.frequency), gamma_target=float(trial.gamma),
                       gamma_reported=gamma_reported, gamma_reported_actual=float(reported_actual),

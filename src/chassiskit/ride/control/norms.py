@@ -501,6 +501,52 @@ def hinf_norm_report(sys: control.StateSpace, *, rtol: float = 1e-6) -> NormResu
                       float(h_w), float(s_peak), float(s_w), iters, True)
 
 
+@single_blas_thread
+def below_level(sys: control.StateSpace, level: float, *, rtol: float = 1e-6):
+    """Whether the H-infinity norm of a *stable* continuous system is below ``level``, decided cheaply.
+
+    One Hamiltonian eigenvalue problem at ``level`` (:func:`_axis_crossings`) instead of a whole
+    norm computation: no imaginary eigenvalue (and ``sigma_max(D) < level``) proves
+    ``||G||_inf < level``, because ``sigma_max(G(j w))`` is continuous, tends to ``sigma_max(D)``
+    and never equals ``level``. A crossing that evaluation confirms (``sigma_max >= level`` at it,
+    at an interval midpoint or nearby) proves the norm is at least ``level``; the norm is then
+    measured without the sweep (the Hamiltonian iteration from that value, certified). What a
+    synthesis needs for each trial gamma; the design it returns is measured in full
+    (:func:`hinf_norm_report`).
+
+    Returns
+    -------
+    (verdict, norm) : (str, float)
+        ``("below", nan)``; ``("above", certified peak)``; or ``("unsure", nan)`` when the
+        eigenvalue test reports crossings that evaluation refutes (decide with :func:`hinf_norm_report`).
+    """
+    A, B, C, D = _matrices(sys, "argument 'sys'")
+    d_norm = float(np.linalg.norm(D, 2)) if D.size else 0.0
+    if A.shape[0] == 0 or not (np.any(B) and np.any(C)):
+        return ("below", float("nan")) if d_norm < level else ("above", d_norm)
+    A, B, C = _balance(A, B, C)
+    sig = lambda w: _sigma_max(A, B, C, D, np.atleast_1d(np.asarray(w, dtype=float)))
+    if d_norm >= level:
+        best = (d_norm, np.inf)
+    else:
+        crossings = _axis_crossings(A, B, C, D, level)
+        if crossings.size == 0:
+            return "below", float("nan")
+        edges = np.concatenate([[0.0], crossings])
+        cand = np.concatenate([0.5 * (edges[:-1] + edges[1:]), crossings, [2.0 * crossings[-1]]])
+        vals = sig(cand)
+        k = int(np.argmax(vals))
+        best = (float(vals[k]), float(cand[k]))
+        if best[0] < level:
+            for wc in crossings:
+                if wc > 0:
+                    best = max(best, _refine(sig, wc / 1.05, wc * 1.05))
+        if best[0] < level * (1.0 - 1e-9):
+            return "unsure", float("nan")
+    peak, _, upper, certified, _ = _hamiltonian_peak(A, B, C, D, _check_rtol(rtol), best[0], best[1])
+    return "above", float(peak)
+
+
 def hinf_norm(sys: control.StateSpace, *, rtol: float = 1e-6) -> tuple[float, float]:
     """H-infinity norm of a continuous-time system and the frequency where it is reached.
 
