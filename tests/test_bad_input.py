@@ -284,3 +284,20 @@ def test_temporary_left_by_a_killed_command_is_removed(capsys, tmp_path):
     assert main(["kingpin", "synth", "--out", str(tmp_path / "s.csv")]) == 0
     assert not stale.exists() and alive.exists() and other.exists()
     assert sorted(q.name for q in tmp_path.iterdir()) == sorted([alive.name, other.name, "s.csv"])
+
+
+def test_error_line_of_a_multiline_library_message(capsys, monkeypatch):
+    """A library's multi-line message (SLICOT's were 6 lines) and a 100 KB one print as one short line."""
+    from chassiskit.cli import MAX_LINE, one_line
+    from chassiskit.errors import SynthesisError
+
+    text = one_line("SB10AD: info = 5\n  The X-Riccati equation\n\twas not solved\x1b[0m" + "x" * 100_000 + "END")
+    assert text.isprintable() and len(text) <= MAX_LINE and text.endswith("END") and "\\n" in text
+
+    def fail(*args, **kwargs):
+        raise SynthesisError("line one\nline two\nline three")
+
+    monkeypatch.setattr("chassiskit.cli.ride.resolve_vehicle", fail)
+    assert main(["ride", "model", "--json"]) == 1
+    err = capsys.readouterr().err
+    assert err == "chassiskit: failed: line one\\nline two\\nline three\n"
