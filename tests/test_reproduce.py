@@ -425,8 +425,13 @@ def test_summary_pareto_contract_and_default_designs(quick_run):
         assert len({r["weight"] for r in mine}) >= 6
         default = next(r for r in mine if r["weight"] == 1.0)
         assert default["seat_z_aw"] == pytest.approx(s["schemes"][scheme]["iso2631"]["seat_z_aw"], rel=1e-9)
-        # a larger comfort weight buys comfort: the heaviest weight rides better than the lightest
-        lo, hi = min(mine, key=lambda r: r["weight"]), max(mine, key=lambda r: r["weight"])
+        # a larger comfort weight buys comfort: the heaviest weight with a design rides better than the
+        # lightest (hierarchical x3 has none: its continuous design is unstable on the car at 1 ms and no
+        # design for 1 ms passes the quarter-car checks; session 5 had reported that unstable law's numbers)
+        made = [r for r in mine if r["seat_z_aw"] is not None]
+        assert len(made) >= 5
+        assert all(r["design_error"] for r in mine if r["seat_z_aw"] is None)
+        lo, hi = min(made, key=lambda r: r["weight"]), max(made, key=lambda r: r["weight"])
         assert hi["seat_z_aw"] < lo["seat_z_aw"]
     ids = {v["id"] for v in quick_run["summary"]["verdicts"]}
     assert {"a.pareto.susp_travel_rms_m", "a.pareto.tire_defl_rms_m", "a.period.stable"} <= ids
