@@ -341,6 +341,28 @@ def _refine(f, w_lo: float, w_hi: float) -> tuple[float, float]:
     return value(w), w
 
 
+def _largest_near_crossings(sig, crossings: np.ndarray, level: float) -> tuple[float, float]:
+    """``(sigma_max, w)``, the largest of ``sig`` at the crossings of ``level`` and the midpoints of the
+    intervals between them (geometric and arithmetic), of ``[0, first crossing]`` and beyond the last
+    one: ``sigma_max`` exceeds ``level`` in some of them when the crossings are genuine. With no value
+    above ``level`` there, each crossing is refined locally first, so a narrow peak is not missed."""
+    edges = np.concatenate([[0.0], crossings])
+    mids = [0.5 * (edges[:-1] + edges[1:])]
+    inner = edges[1:]
+    if inner.size > 1:
+        mids.append(np.sqrt(inner[:-1] * inner[1:]))
+    mids.append(np.array([2.0 * crossings[-1]]))
+    cand = np.concatenate(mids + [crossings])
+    vals = sig(cand)
+    k = int(np.argmax(vals))
+    best = (float(vals[k]), float(cand[k]))
+    if best[0] < level:
+        for wc in crossings:
+            if wc > 0:
+                best = max(best, _refine(sig, wc / 1.05, wc * 1.05))
+    return best
+
+
 def _hamiltonian_peak(A, B, C, D, rtol: float, gamma_lb: float, w_lb: float, max_iter: int = 100):
     """Bruinsma-Steinbuch iteration from a lower bound ``gamma_lb`` reached at ``w_lb``.
 
@@ -360,24 +382,7 @@ def _hamiltonian_peak(A, B, C, D, rtol: float, gamma_lb: float, w_lb: float, max
         iterations += 1
         if crossings.size == 0:
             return gamma_lb, w_lb, gamma, True, iterations
-        # Midpoints of the intervals between consecutive crossings (geometric and arithmetic),
-        # of [0, first crossing] and beyond the last one: sigma_max exceeds gamma in some of them.
-        edges = np.concatenate([[0.0], crossings])
-        mids = [0.5 * (edges[:-1] + edges[1:])]
-        inner = edges[1:]
-        if inner.size > 1:
-            mids.append(np.sqrt(inner[:-1] * inner[1:]))
-        mids.append(np.array([2.0 * crossings[-1]]))
-        cand = np.concatenate(mids + [crossings])
-        vals = sig(cand)
-        k = int(np.argmax(vals))
-        best = (float(vals[k]), float(cand[k]))
-        if best[0] < gamma:
-            # No midpoint above gamma: refine around each crossing before judging, so that a
-            # narrow peak is not declared absent.
-            for wc in crossings:
-                if wc > 0:
-                    best = max(best, _refine(sig, wc / 1.05, wc * 1.05))
+        best = _largest_near_crossings(sig, crossings, gamma)
         if best[0] > gamma_lb:
             gamma_lb, w_lb = best
             continue
@@ -532,15 +537,7 @@ def below_level(sys: control.StateSpace, level: float, *, rtol: float = 1e-6):
         crossings = _axis_crossings(A, B, C, D, level)
         if crossings.size == 0:
             return "below", float("nan")
-        edges = np.concatenate([[0.0], crossings])
-        cand = np.concatenate([0.5 * (edges[:-1] + edges[1:]), crossings, [2.0 * crossings[-1]]])
-        vals = sig(cand)
-        k = int(np.argmax(vals))
-        best = (float(vals[k]), float(cand[k]))
-        if best[0] < level:
-            for wc in crossings:
-                if wc > 0:
-                    best = max(best, _refine(sig, wc / 1.05, wc * 1.05))
+        best = _largest_near_crossings(sig, crossings, level)
         if best[0] < level * (1.0 - 1e-9):
             return "unsure", float("nan")
     peak, _, upper, certified, _ = _hamiltonian_peak(A, B, C, D, _check_rtol(rtol), best[0], best[1])
