@@ -121,6 +121,19 @@ def test_sampled_full_car_lqr_is_stable_where_the_continuous_gain_is_not(car, pe
         assert spectral_radius(lqr.law(car, period), model, latency) > 1.05
 
 
+def test_auto_hierarchical_lqr_is_checked_under_the_upper_level(car):
+    """Local LQRs made for 12 ms / 12 ms are not stable under the body upper level's warp gain 3
+    (measured radius 1.013); design="auto" checks the law on the car and uses the continuous gains,
+    which are (0.987)."""
+    model = fullcar.state_space(car)
+    opts = {"control_period_s": 0.012, "latency_s": 0.012, "strategy": "lqr"}
+    sampled_law = BUILDERS["hierarchical"](model, car, 0.001, dict(opts, design="sampled"))
+    assert spectral_radius(sampled_law, model, 0.012) == pytest.approx(1.013, abs=2e-3)
+    auto = BUILDERS["hierarchical"](model, car, 0.001, dict(opts))
+    assert "unstable on the car" in auto.info["design_note"]
+    assert spectral_radius(auto, model, 0.012) == pytest.approx(0.987, abs=2e-3)
+
+
 def test_sampled_local_lqr_runs_in_the_hierarchical_law(car):
     model = fullcar.state_space(car)
     opts = {"control_period_s": 0.02, "latency_s": 0.02, "strategy": "lqr", "upper_level": "off"}

@@ -22,13 +22,16 @@ def c_cycle_times(laws: dict, force_limit: float, precision: str = "double") -> 
     cc = export_c.find_compiler()
     if cc is None:
         return {"ns": None, "reason": "no C compiler (cc or $CC) on this machine"}
-    timers = {k: export_c.CTimer(export_c.c_code(law, precision=precision, force_limit=force_limit))
-              for k, law in laws.items()}
+    timers = {}
     try:
+        for k, law in laws.items():
+            timers[k] = export_c.CTimer(export_c.c_code(law, precision=precision, force_limit=force_limit))
         best = {k: float("inf") for k in timers}
         for _ in range(ROUNDS):
             for k, t in timers.items():
                 best[k] = min(best[k], t.ns(N_STEPS, REPEATS))
+    except export_c.CompilerError as exc:  # a compiler that fails is a note in the report, not a failed run
+        return {"ns": None, "reason": f"the C compiler failed: {' '.join(str(exc).split())[:300]}"}
     finally:
         for t in timers.values():
             t.close()

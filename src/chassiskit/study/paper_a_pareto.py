@@ -88,8 +88,8 @@ def matched(rows: list[dict], reference: str = "hinf", other: str = "hierarchica
     out = {}
     for x in ("susp_travel_rms_m", "tire_defl_rms_m"):
         xs, ys = front(rows, other, x)
-        at = ref[x]
-        inside = xs.size >= 2 and xs[0] <= at <= xs[-1]
+        at = ref[x]  # None when the reference design itself could not be made
+        inside = at is not None and xs.size >= 2 and xs[0] <= at <= xs[-1]
         v = float(np.interp(at, xs, ys)) if inside else None
         out[x] = {"at": at, "reference_seat_z_aw": ref["seat_z_aw"], "other_seat_z_aw": v,
                   "ratio": None if v is None else v / ref["seat_z_aw"]}
@@ -105,7 +105,9 @@ def verdicts(rows: list[dict], make) -> list[dict]:
     both = matched(rows)
     for x, what in (("susp_travel_rms_m", "suspension-travel"), ("tire_defl_rms_m", "tyre-deflection")):
         m = both[x]
-        if m["other_seat_z_aw"] is None:
+        if m["at"] is None:
+            text = "The centralized default design has no verified design on this road: no matched comparison."
+        elif m["other_seat_z_aw"] is None:
             text = (f"At the centralized default design's {what} rms ({1e3 * m['at']:.2f} mm) the hierarchical front has "
                     f"no design (its range does not reach it): no matched comparison on this road.")
         else:

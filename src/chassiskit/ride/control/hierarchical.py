@@ -299,10 +299,10 @@ def _quietest_yaw_gain(car: FullCar, qc: QuarterCar, period_s: float, options: d
     checked under the chosen gain (else ``first``).
 
     Measured on wu2014: the quarter-car ranking is the full car's. At 12 ms / 12 ms the 43 kg loop's
-    norm is 539 at gain 1, 328 at gain 0 (the passive corner) and least, 258, at 0.15; simulated
+    norm is 59.0 at gain 1, 35.9 at gain 0 (the passive corner) and least, 28.2, at 0.15; simulated
     (class D/A, 60 km/h, 20 s, seeds 1-2) body yaw acceleration std 0.86-0.87 rad/s^2 at gain 1
-    against 0.59-0.61 passive and 0.53-0.55 at 0.1. At 1 ms (continuous design) 241 at 1, least
-    at 0.5 (215).
+    against 0.59-0.61 passive and 0.53-0.55 at 0.1. At 1 ms (continuous design) 7.64 at 1, least
+    at 0.5 (6.79).
     """
     lw, _ = local_law(qc, "hinf", period_s, dict(options, yaw_gain=first), car)
     act = qc.corner - 1 + 4

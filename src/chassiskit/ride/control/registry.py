@@ -17,7 +17,8 @@ def _period(dt: float, options: dict) -> float:
 
 #: ``design`` option of the designed laws (H-infinity, LQR): ``auto`` (default) designs for the control
 #: period and latency whenever they are not the simulation step and 0, else in continuous time
-#: (Tustin-discretised) unless that law is unstable on the car (:func:`_auto_checked`); ``sampled``
+#: (Tustin-discretised); either is checked on the car and swapped for the other when only that one is
+#: stable there (:func:`_auto_checked`); ``sampled``
 #: always designs for them; ``continuous`` never does.
 DESIGNS = ("auto", "sampled", "continuous")
 
@@ -70,24 +71,39 @@ def groundhook(model, car, dt, options):
 
 
 def _auto_checked(make, model, options: dict, auto: bool):
-    """``make(options)``; when ``design`` was ``auto`` and resolved to ``continuous``, the law is
-    also checked on the car (:func:`chassiskit.ride.control.laws.spectral_radius`) and, if the
-    Tustin-discretised continuous design is not stable there, designed for the period instead.
+    """``make(options)``, and when ``design`` was ``auto`` the law is also checked on the car
+    (:func:`chassiskit.ride.control.laws.spectral_radius`, with the latency): if it is not stable
+    there, the other kind of design is made and used when it is (a continuous design's Tustin image
+    replaced by a design for the period; a design for the period by the continuous one). A design for
+    the period that cannot be made raises (:class:`~chassiskit.errors.SynthesisError`); with neither
+    stable the law asked for is returned and its spectral radius says so.
 
-    Measured on wu2014: the hierarchical scheme with ``comfort_scale=0.8`` at 1 ms has a vertical
-    local design with a pole at -2610 rad/s, stable in continuous time and on every quarter car,
-    whose Tustin image at 1 ms gives the full car spectral radius 1.205 (a 250 Hz oscillation at
-    the force limit); the design for 1 ms is stable."""
+    Measured on wu2014:
+
+    * hierarchical, ``comfort_scale=0.8``, 1 ms: a vertical local design with a pole at -2610 rad/s,
+      stable in continuous time and on every quarter car, whose Tustin image gives the full car
+      radius 1.205 (a 250 Hz oscillation at the force limit); the design for 1 ms is stable;
+    * hierarchical with local LQR, 12 ms / 12 ms: the local LQRs made for the period are not stable
+      under the upper level's warp gain 3 (radius 1.013; 1.023 at 12 / 5 ms), the continuous gains
+      are (0.987).
+    """
     law = make(options)
-    if auto and options.get("design") == "continuous" and law is not None:
-        from .laws import spectral_radius
+    if not auto or law is None:
+        return law
+    from .laws import spectral_radius
 
-        rho = spectral_radius(law, model)
-        if not rho < 1.0:
-            law = make(dict(options, design="sampled"))
-            law.info["design_note"] = (f"the continuous design, Tustin-discretised, is unstable on the car "
-                                       f"(spectral radius {rho:.4g}): designed for the period instead")
-    return law
+    latency = float(options.get("latency_s", 0.0))
+    rho = spectral_radius(law, model, latency)
+    if rho < 1.0:
+        return law
+    other = "sampled" if options.get("design") == "continuous" else "continuous"
+    alt = make(dict(options, design=other))
+    rho_alt = spectral_radius(alt, model, latency)
+    if not rho_alt < 1.0:
+        return law
+    alt.info["design_note"] = (f"the {options.get('design')} design is unstable on the car (spectral radius "
+                               f"{rho:.4g}); the {other} one is used (radius {rho_alt:.4g})")
+    return alt
 
 
 def lqr(model, car, dt, options):
