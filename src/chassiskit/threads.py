@@ -9,7 +9,8 @@ sweep's workers, a second job) they wait for each other. Measured on the 2-core 
 closed loop 9.9 s against 0.6 s.
 
 :func:`limit_blas_threads` sets one thread for this process (``threadpoolctl``) and for the
-processes it starts (``OPENBLAS_NUM_THREADS``, ``MKL_NUM_THREADS``), unless the user set them;
+processes it starts (``OPENBLAS_NUM_THREADS``, ``MKL_NUM_THREADS``), unless the user set them
+(then their count is kept, here and around the routines below);
 the command line calls it first thing. :func:`single_blas_thread` does the same around one call
 (the synthesis and norm routines), for scripts and notebooks that never call the first.
 ``CHASSISKIT_BLAS_THREADS=N`` chooses another count for both.
@@ -21,23 +22,29 @@ import functools
 import os
 
 _VARS = ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+#: The user's own BLAS thread count, if the environment had one when chassiskit was imported.
+_USER = next((os.environ[v] for v in _VARS if v in os.environ), None)
 
 
 def _count() -> int:
-    try:
-        return max(1, int(os.environ.get("CHASSISKIT_BLAS_THREADS", "1")))
-    except ValueError:
-        return 1
+    """``CHASSISKIT_BLAS_THREADS``, else the user's ``OPENBLAS_NUM_THREADS`` / ``MKL_NUM_THREADS``,
+    else 1 (a value that is not a positive integer counts as 1)."""
+    for v in (os.environ.get("CHASSISKIT_BLAS_THREADS"), _USER):
+        if v is not None:
+            try:
+                return max(1, int(v))
+            except ValueError:
+                return 1
+    return 1
 
 
 def limit_blas_threads() -> None:
     """One BLAS thread (or ``CHASSISKIT_BLAS_THREADS``) for this process and the ones it starts,
     where the user has not chosen a count in the environment."""
     n = str(_count())
-    user = any(v in os.environ for v in _VARS)
     for v in _VARS:
         os.environ.setdefault(v, n)
-    if not user:
+    if _USER is None:
         from threadpoolctl import threadpool_limits
 
         threadpool_limits(limits=int(n), user_api="blas")

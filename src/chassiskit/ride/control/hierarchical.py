@@ -270,7 +270,9 @@ def _gains(car: FullCar, period_s: float, strat, options: dict) -> dict:
                 raise InputError(f"must be 'auto' or a number >= 0, got {g!r}", where=key)
             out[key] = g
             continue
-        qcs = [qc for qc, s in zip(vert + lat, strat) if s == "hinf" and qc.direction == direction]
+        # one quarter car per distinct design (robust: per axle when front and rear corners differ)
+        qcs = list({design_quarter_car(qc): qc for qc, s in zip(vert + lat, strat)
+                    if s == "hinf" and qc.direction == direction}.values())
         if (not qcs or _opt(options, "local_design") != "robust"
                 or _opt(options, "upper_level") not in ("body", "reference")):
             out[key] = ladder[0]
@@ -280,7 +282,8 @@ def _gains(car: FullCar, period_s: float, strat, options: dict) -> dict:
             err = None
             for g in ladder:
                 try:
-                    local_law(qcs[0], "hinf", period_s, dict(options, **{key: g}), car)
+                    for qc in qcs:
+                        local_law(qc, "hinf", period_s, dict(options, **{key: g}), car)
                     out[key] = g
                     break
                 except SynthesisError as e:
@@ -288,15 +291,15 @@ def _gains(car: FullCar, period_s: float, strat, options: dict) -> dict:
             else:
                 raise err
         if key == "yaw_gain":
-            out[key] = _quietest_yaw_gain(car, qcs[0], period_s, options, out[key])
+            out[key] = _quietest_yaw_gain(car, qcs, period_s, options, out[key])
     return out
 
 
-def _quietest_yaw_gain(car: FullCar, qc: QuarterCar, period_s: float, options: dict, first: float) -> float:
+def _quietest_yaw_gain(car: FullCar, qcs, period_s: float, options: dict, first: float) -> float:
     """The gain of :data:`YAW_GAINS` at or below ``first`` that minimises
     :func:`~chassiskit.ride.control.quarter_car_designs.quarter_car_h2` of the lateral local law (the
-    one with a design under ``first``) on the yaw modal mass; for a design for the period, one
-    checked under the chosen gain (else ``first``).
+    one with a design under ``first``) on the yaw modal mass, summed over the distinct lateral
+    designs ``qcs``; for a design for the period, one checked under the chosen gain (else ``first``).
 
     Measured on wu2014: the quarter-car ranking is the full car's. At 12 ms / 12 ms the 43 kg loop's
     norm is 59.0 at gain 1, 35.9 at gain 0 (the passive corner) and least, 28.2, at 0.15; simulated
@@ -304,18 +307,22 @@ def _quietest_yaw_gain(car: FullCar, qc: QuarterCar, period_s: float, options: d
     against 0.59-0.61 passive and 0.53-0.55 at 0.1. At 1 ms (continuous design) 7.64 at 1, least
     at 0.5 (6.79).
     """
-    lw, _ = local_law(qc, "hinf", period_s, dict(options, yaw_gain=first), car)
-    act = qc.corner - 1 + 4
     import control
 
-    K = control.ss(lw.Ac, lw.Bc, lw.Cc[act:act + 1], lw.Dc[act:act + 1], period_s)
     m_yaw = float(qcd.modal_corner_masses(car, "y")[0][0])
     latency = float(options.get("latency_s", 0.0))
-    norms = {g: qcd.quarter_car_h2(K, qc, m_yaw, g, latency) for g in YAW_GAINS if g <= first}
+    norms = dict.fromkeys((g for g in YAW_GAINS if g <= first), 0.0)
+    for qc in qcs:
+        lw, _ = local_law(qc, "hinf", period_s, dict(options, yaw_gain=first), car)
+        act = qc.corner - 1 + 4
+        K = control.ss(lw.Ac, lw.Bc, lw.Cc[act:act + 1], lw.Dc[act:act + 1], period_s)
+        for g in norms:
+            norms[g] += qcd.quarter_car_h2(K, qc, m_yaw, g, latency)
     best = min(norms, key=norms.get)
     if best != first and options.get("design") == "sampled":
         try:
-            local_law(qc, "hinf", period_s, dict(options, yaw_gain=best), car)
+            for qc in qcs:
+                local_law(qc, "hinf", period_s, dict(options, yaw_gain=best), car)
         except SynthesisError:
             return first
     return best
