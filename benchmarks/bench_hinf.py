@@ -2,7 +2,7 @@
 
 The tool a user would use instead is ``control.hinfsyn(P, 2, 1)`` (SLICOT SB10AD). Both run
 on the paper-A quarter car (:func:`quarter_car_generalized_plant`), best of ``--repeat``
-alternately in one process; the norms of both closed loops are measured with
+alternated round by round in one process; the norms of both closed loops are measured with
 :func:`hinf_norm` and printed beside each routine's own claim. The Hamiltonian/sweep norm
 itself is timed too. Then the same for the centralized full-car plant (wu2014, 28 states), and
 the whole centralized design as ``ride simulate --controller hinf`` makes it (bisection and model
@@ -35,6 +35,16 @@ def best_of(fn, repeat: int) -> tuple[float, object]:
     return best, out
 
 
+def alternated(fns: dict, repeat: int) -> dict:
+    """``{name: (best seconds, last result)}``, the contenders run in turn, round by round."""
+    out = {k: (float("inf"), None) for k in fns}
+    for _ in range(repeat):
+        for k, fn in fns.items():
+            t, r = best_of(fn, 1)
+            out[k] = (min(out[k][0], t), r)
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
@@ -44,11 +54,11 @@ def main() -> None:
     P = quarter_car_generalized_plant(730.0 / 4, 40.0, 19000.0, 1300.0, 175500.0)
     bound, w1 = wheel_hop_invariant_bound(730.0 / 4, 40.0, 175500.0, 0.6)
     control.hinfsyn(P, 2, 1)  # warm-up (imports, BLAS threads)
-    t_raw, (K, CL, gam, _) = best_of(lambda: control.hinfsyn(P, 2, 1), args.repeat)
-    t_ver, design = best_of(lambda: synthesize_hinf(P, 2, 1, name="quarter car",
-                                                    compare_hinfsyn=False), args.repeat)
-    t_quick, dq = best_of(lambda: synthesize_hinf(P, 2, 1, name="quarter car", compare_hinfsyn=False,
-                                                  quick_trials=True), args.repeat)
+    q = alternated({"raw": lambda: control.hinfsyn(P, 2, 1),
+                    "full": lambda: synthesize_hinf(P, 2, 1, name="quarter car", compare_hinfsyn=False),
+                    "quick": lambda: synthesize_hinf(P, 2, 1, name="quarter car", compare_hinfsyn=False,
+                                                     quick_trials=True)}, args.repeat)
+    (t_raw, (K, CL, gam, _)), (t_ver, design), (t_quick, dq) = q["raw"], q["full"], q["quick"]
     t_norm, (peak_raw, _) = best_of(lambda: hinf_norm(CL), args.repeat)
 
     print(f"invariant-point lower bound (closed form): {bound:.4f} at {w1:.2f} rad/s")
@@ -65,11 +75,11 @@ def main() -> None:
     car = preset("wu2014")
     G = centralized.centralized_plant(car)
     n_meas = len(centralized.measurements(centralized.DEFAULTS["measure_travel"])[0])
-    t_raw_c, (_, CLc, gam_c, _) = best_of(lambda: control.hinfsyn(G, n_meas, 8), 1)
-    t_ver_c, dc = best_of(lambda: synthesize_hinf(G, n_meas, 8, name="full car", gamma_tol=1e-2,
-                                                  stable_controller=True, compare_hinfsyn=False,
-                                                  quick_trials=True), args.repeat)
-    t_full, _ = best_of(lambda: centralized.design_timed.__wrapped__(car), args.repeat)
+    c = alternated({"raw": lambda: control.hinfsyn(G, n_meas, 8),
+                    "ours": lambda: synthesize_hinf(G, n_meas, 8, name="full car", gamma_tol=1e-2,
+                                                    stable_controller=True, compare_hinfsyn=False, quick_trials=True),
+                    "design": lambda: centralized.design_timed.__wrapped__(car)}, min(args.repeat, 2))
+    (t_raw_c, (_, CLc, gam_c, _)), (t_ver_c, dc), (t_full, _) = c["raw"], c["ours"], c["design"]
     print(f"centralized, control.hinfsyn : {t_raw_c:6.2f} s  claims gamma {gam_c:.4f}, closed loop measures "
           f"{hinf_norm(CLc)[0]:.4f}")
     print(f"centralized, synthesize_hinf : {t_ver_c:6.2f} s  verified gamma {dc.gamma_verified:.4f} "

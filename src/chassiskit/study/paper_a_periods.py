@@ -16,7 +16,7 @@ prints (tested).
 
 Row fields (``summary.json`` ``paper_a.period_study``): ``scheme``, ``control_period_s``,
 ``latency_s`` [s], ``upper_level_gains`` (hierarchical: the upper level's ``warp_gain`` and
-``yaw_gain``, which a design for a long period may need below their 1 ms values:
+``yaw_gain`` as ``"auto"`` chose them for that period and latency:
 :data:`chassiskit.ride.control.hierarchical.YAW_GAINS`), ``std`` (the six paper-A channels), ``seat_z_aw`` [m/s^2, ISO 2631-1 Wk],
 ``susp_travel_rms_m`` and ``tire_defl_rms_m`` (quadratic mean over the four corners of the
 vertical suspension travel and tyre deflection rms [m]), ``force_saturated_frac`` (share of
