@@ -9,8 +9,8 @@ one array (nx, R) and every loop of a step runs along the runs (contiguous, vect
   each in the same order (:func:`_madd`), so every run's state trajectory is the single run's,
   bit for bit;
 - at a control instant every run goes through the single kernel's control cycle
-  (:func:`chassiskit.ride.kernel._measure` and :func:`chassiskit.ride.kernel._law_cycle`: measurement, law, paper A's feedforward by the
-  same compiled :func:`chassiskit.ride.allocation.upper_level`, carried error, semi-active
+  (:func:`chassiskit.ride.kernel.measure` and :func:`chassiskit.ride.kernel.law_cycle`: measurement, law, paper A's
+  feedforward by the same :func:`chassiskit.ride.kernel.feedforward`, carried error, semi-active
   rule, limits) with every product summed term by term in its order, so the forces are the
   single run's bit for bit too. That matters: a semi-active actuator switches on the sign of a
   velocity that is zero to rounding at the equilibrium start, where a different order of sums
@@ -19,44 +19,34 @@ one array (nx, R) and every loop of a step runs along the runs (contiguous, vect
   (its rounding is BLAS's: the same as the single kernel's on this machine's OpenBLAS, to the
   last bit in the tests, but not promised), buffered per chunk of steps and written run-major.
 
-The discretisation and shifted state come from :mod:`chassiskit.ride.discretize`, the step
-coordinates from :func:`chassiskit.ride.simulate.step_coordinates`, the law's arrays from
-:func:`chassiskit.ride.simulate._law_arrays`; hold, latency and the divergence check follow the
-single kernel's rules, so a run that diverges fails at the same step with the same message
-while the others go on.
+The plant, law and limits come from :func:`chassiskit.ride.simulate.prepare`, as the single
+kernel's do; hold, latency and the divergence check follow the single kernel's rules, so a run
+that diverges fails at the same step with the same message while the others go on.
 
 As in :mod:`chassiskit.ride.kernel`, one source has two builds: :data:`BATCH_KERNELS`
-``"numba"`` compiles ``_run_batch``; ``"numpy"`` runs the same function object in the
-interpreter with the NumPy twins of its helpers (and of the upper level).
+``"numba"`` compiles :func:`run_batch`; ``"numpy"`` is the same function interpreted, whose
+helpers (each declared with :func:`chassiskit.ride.kernel.twin`) then run their NumPy bodies.
 """
 
 from __future__ import annotations
 
-import math
-import types
-from typing import Sequence
+from typing import NamedTuple, Sequence
 
-import numba
 import numpy as np
 from numba.typed import List
 
 from ..errors import InputError
 from ..vehicle import FullCar
 from . import fullcar
-from .discretize import discretize, shift_foh
-from .allocation import upper_level as _upper_level
-from .allocation import upper_level_py as _upper_level_py
-from .kernel import _clip, _dissipative, _shortfall
+from .kernel import Actuators, Law, Plant, cached, clip, dissipative, feedforward, shortfall, twin
 from .road import WheelInput
-from .simulate import (DEFAULT_FORCE_LIMIT_N, DiscreteLaw, SimulationResult, _law_arrays, diverged, equilibrium_state,
-                       step_coordinates)
+from .simulate import DEFAULT_FORCE_LIMIT_N, DiscreteLaw, SimulationResult, check_limits, diverged, prepare
 
 _COLUMNS = 2048  # steps x runs per chunk: its [x; u; w] and output buffers (~1 MB) stay in the L2 cache
-_FASTMATH = {"reassoc", "contract", "arcp"}  # kernel._gemv's flags, so every product rounds as it does
+_FASTMATH = {"reassoc", "contract", "arcp"}  # kernel.gemv's flags, so every product rounds as it does
 
 
-@numba.njit(fastmath=_FASTMATH, cache=True)
-def _gemm(out, AT, X):  # out += A @ X with AT = A.T (n_in, n_out), X (n_in, R): each entry summed as kernel._gemv sums it
+def _gemm_loops(out, AT, X):  # out += A @ X with AT = A.T (n_in, n_out), X (n_in, R): each entry summed as kernel.gemv sums it
     n_in, n_out = AT.shape
     runs = X.shape[1]
     for j in range(n_in):  # j ascending, one fused multiply-add per term: the single kernel's sequence, bit for bit
@@ -67,11 +57,13 @@ def _gemm(out, AT, X):  # out += A @ X with AT = A.T (n_in, n_out), X (n_in, R):
                     out[i, r] += a * X[j, r]
 
 
-@numba.njit(fastmath={"contract"}, cache=True)  # fused, not reordered: each term one FMA, j ascending
-def _madd(out, AT, X):
-    """``out += A @ X`` (``AT = A.T``, X (n_in, R)) summed as kernel._gemv sums it, term by term in j
-    order, one fused multiply-add each; four terms per pass over ``out`` (the loads and stores of
-    ``out`` are what a term-per-pass loop spends its time on)."""
+@twin(_gemm_loops, fastmath=_FASTMATH)
+def _gemm(out, AT, X):
+    for r in range(X.shape[1]):  # the single twin's vector-matrix product, run by run: the same rounding
+        out[:, r] += np.ascontiguousarray(X[:, r]) @ AT
+
+
+def _madd_loops(out, AT, X):
     n_in, n_out = AT.shape
     runs = X.shape[1]
     j = 0
@@ -96,8 +88,15 @@ def _madd(out, AT, X):
         j += 1
 
 
-@numba.njit(fastmath=_FASTMATH, cache=True)
-def _gemm_band(out, AT, X, lower, upper):  # out = A @ X for a banded A, as kernel._gemv_band sums it
+@twin(_madd_loops, fastmath={"contract"})  # fused, not reordered: each term one FMA, j ascending
+def _madd(out, AT, X):
+    """``out += A @ X`` (``AT = A.T``, X (n_in, R)) summed as kernel.gemv sums it, term by term in j
+    order, one fused multiply-add each; four terms per pass over ``out`` (the loads and stores of
+    ``out`` are what a term-per-pass loop spends its time on)."""
+    _gemm(out, AT, X)
+
+
+def _gemm_band_loops(out, AT, X, lower, upper):  # out = A @ X for a banded A, as kernel.gemv_band sums it
     n_in, n_out = AT.shape
     runs = X.shape[1]
     out[:, :] = 0.0
@@ -109,8 +108,13 @@ def _gemm_band(out, AT, X, lower, upper):  # out = A @ X for a banded A, as kern
                     out[i, r] += a * X[j, r]
 
 
-@numba.njit(cache=True)  # no fastmath: kernel._run's tridiagonal update (not contracted), bit for bit
-def _tridiag(Xn, X, dg, sp, sb):  # Xn = A @ X for a tridiagonal A (diagonal dg, super- sp, sub-diagonal sb)
+@twin(_gemm_band_loops, fastmath=_FASTMATH)
+def _gemm_band(out, AT, X, lower, upper):
+    out[...] = 0.0
+    _gemm(out, AT, X)
+
+
+def _tridiag_loops(Xn, X, dg, sp, sb):  # Xn = A @ X for a tridiagonal A (diagonal dg, super- sp, sub-diagonal sb)
     nx, runs = X.shape
     for r in range(runs):
         Xn[0, r] = dg[0] * X[0, r] + sp[0] * X[1, r]
@@ -121,9 +125,15 @@ def _tridiag(Xn, X, dg, sp, sb):  # Xn = A @ X for a tridiagonal A (diagonal dg,
         Xn[nx - 1, r] = sb[nx - 1] * X[nx - 2, r] + dg[nx - 1] * X[nx - 1, r]
 
 
-@numba.njit(cache=True)
-def _limit(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd, out_sat):
-    # the end of kernel._law_cycle, per run: carried error, semi-active rule, limit; returns nothing,
+@twin(_tridiag_loops)  # no fastmath: kernel.run's tridiagonal update (not contracted), bit for bit
+def _tridiag(Xn, X, dg, sp, sb):  # interpreted: elementwise, not contracted, the single twin's loop
+    Xn[0] = dg[0] * X[0] + sp[0] * X[1]
+    Xn[1:-1] = sb[1:-1, None] * X[:-2] + dg[1:-1, None] * X[1:-1] + sp[1:-1, None] * X[2:]
+    Xn[-1] = sb[-1] * X[-2] + dg[-1] * X[-1]
+
+
+def _limit_loops(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd, out_sat):
+    # the end of kernel.law_cycle, per run: carried error, semi-active rule, limit; returns nothing,
     # writes the applied commands ``out_cmd`` (nu, R) and saturation flags ``out_sat`` (R,)
     nu, runs = cmd.shape
     for r in range(runs):
@@ -131,30 +141,49 @@ def _limit(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd
         m_r = meas[:, r]
         for i in range(nu):
             c = cmd[i, r] + err[i, r] if carry_error else cmd[i, r]
-            c = _dissipative(c, passive_mask[i], m_r[vrel_index[i]] if passive_mask[i] else 0.0)
-            f = _clip(c, u_max[i])
+            c = dissipative(c, passive_mask[i], m_r[vrel_index[i]] if passive_mask[i] else 0.0)
+            f = clip(c, u_max[i])
             out_cmd[i, r] = f
             if f != c:
                 s = 1
             if carry_error:
-                err[i, r] = _shortfall(cmd[i, r], u_max[i])
+                err[i, r] = shortfall(cmd[i, r], u_max[i])
         out_sat[r] = s
 
 
-@numba.njit(cache=True)
-def _feedforward(cmd, w, wv, ffP, ff, failed_at):
+@twin(_limit_loops)
+def _limit(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd, out_sat):
+    c = cmd + err if carry_error else cmd.copy()
+    if passive_mask.any():
+        c[passive_mask[:, None] & (c * meas[vrel_index] > 0.0)] = 0.0
+    hi = c > u_max[:, None]
+    lo = c < -u_max[:, None]
+    c = np.where(hi, u_max[:, None], np.where(lo, -u_max[:, None], c))
+    out_cmd[...] = c
+    out_sat[...] = (hi | lo).any(axis=0)
+    if carry_error:  # kernel.shortfall, elementwise
+        err[...] = cmd - np.clip(cmd, -u_max[:, None], u_max[:, None])
+
+
+def _feedforward_loops(cmd, w, wv, ffP, ff, failed_at):
     # paper A's upper level on each live run's current road sample w[:, r], added to its command
     for r in range(cmd.shape[1]):
         if failed_at[r] < 0:
             for i in range(w.shape[0]):
                 wv[i] = w[i, r]
-            _upper_level(wv, ffP, ff)
+            feedforward(wv, ffP, ff)
             for i in range(cmd.shape[0]):
                 cmd[i, r] += ff[i]
 
 
-@numba.njit(cache=True)
-def _load_roads(Z, row, ZR, YR, a, b):
+@twin(_feedforward_loops)
+def _feedforward(cmd, w, wv, ffP, ff, failed_at):
+    for r in np.flatnonzero(failed_at < 0):
+        feedforward(np.ascontiguousarray(w[:, r]), ffP, ff)
+        cmd[:, r] += ff
+
+
+def _load_roads_loops(Z, row, ZR, YR, a, b):
     # Z[q, row + i, r] = [zr; yr] of run r at step a + q: the chunk's road samples of every run
     nz = ZR[0].shape[1]
     for r in range(len(ZR)):
@@ -167,29 +196,36 @@ def _load_roads(Z, row, ZR, YR, a, b):
                 Z[q, row + nz + i, r] = yr[a + q, i]
 
 
-@numba.njit(cache=True)
-def _copy_z(dst, Z, q, row):  # dst[i, r] = Z[q, row + i, r]
+@twin(_load_roads_loops)
+def _load_roads(Z, row, ZR, YR, a, b):
+    nz = ZR[0].shape[1]
+    Z[: b - a, row:row + nz] = np.stack([zr[a:b] for zr in ZR], axis=2)
+    Z[: b - a, row + nz:row + nz + YR[0].shape[1]] = np.stack([yr[a:b] for yr in YR], axis=2)
+
+
+def _copy_z_loops(dst, Z, q, row):  # dst[i, r] = Z[q, row + i, r]
     for i in range(dst.shape[0]):
         for r in range(dst.shape[1]):
             dst[i, r] = Z[q, row + i, r]
 
 
-@numba.njit(cache=True)
-def _copy_to_z(Z, q, row, src):  # Z[q, row + i, r] = src[i, r]
+@twin(_copy_z_loops)
+def _copy_z(dst, Z, q, row):
+    dst[...] = Z[q, row:row + dst.shape[0]]
+
+
+def _copy_to_z_loops(Z, q, row, src):  # Z[q, row + i, r] = src[i, r]
     for i in range(src.shape[0]):
         for r in range(src.shape[1]):
             Z[q, row + i, r] = src[i, r]
 
 
-@numba.njit(cache=True)
-def _check(Z, nx, m, a, X, failed_at):
-    """Mark each live run whose state went non-finite in this chunk with its first such step.
+@twin(_copy_to_z_loops)
+def _copy_to_z(Z, q, row, src):
+    Z[q, row:row + src.shape[0]] = src
 
-    ``Z[q, :nx]`` are the states x_(a+q), ``X`` the state after the chunk. A non-finite state stays
-    non-finite (``Ad`` is invertible, so every state feeds some next state), so only runs whose ``X``
-    is non-finite are searched; a run diverging at the chunk's last step is found in the next chunk.
-    Runs never mix (each is its own column), so a diverging run disturbs no other.
-    """
+
+def _check_loops(Z, nx, m, a, X, failed_at):
     for r in range(X.shape[1]):
         if failed_at[r] >= 0:
             continue
@@ -208,102 +244,70 @@ def _check(Z, nx, m, a, X, failed_at):
                 break
 
 
-@numba.njit(cache=True)
-def _flush(Yb, row, Y, cols, a, b):  # Y[r, a + q, cols[i]] = Yb[q, row + i, r]: chunk buffer -> run-major result
-    for r in range(Y.shape[0]):  # each run's rows written in order (Yb, read across, is L2-resident)
-        for q in range(b - a):
-            for i in range(cols.shape[0]):
-                Y[r, a + q, cols[i]] = Yb[q, row + i, r]
+@twin(_check_loops)
+def _check(Z, nx, m, a, X, failed_at):
+    """Mark each live run whose state went non-finite in this chunk with its first such step.
 
-
-def _gemm_numpy(out, AT, X):
-    for r in range(X.shape[1]):  # the single twin's vector-matrix product, run by run: the same rounding
-        out[:, r] += np.ascontiguousarray(X[:, r]) @ AT
-
-
-def _gemm_band_numpy(out, AT, X, lower, upper):
-    out[...] = 0.0
-    _gemm_numpy(out, AT, X)
-
-
-def _tridiag_numpy(Xn, X, dg, sp, sb):  # elementwise, not contracted: the single twin's loop, bit for bit
-    Xn[0] = dg[0] * X[0] + sp[0] * X[1]
-    Xn[1:-1] = sb[1:-1, None] * X[:-2] + dg[1:-1, None] * X[1:-1] + sp[1:-1, None] * X[2:]
-    Xn[-1] = sb[-1] * X[-2] + dg[-1] * X[-1]
-
-
-def _limit_numpy(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd, out_sat):
-    c = cmd + err if carry_error else cmd.copy()
-    if passive_mask.any():
-        c[passive_mask[:, None] & (c * meas[vrel_index] > 0.0)] = 0.0
-    hi = c > u_max[:, None]
-    lo = c < -u_max[:, None]
-    c = np.where(hi, u_max[:, None], np.where(lo, -u_max[:, None], c))
-    out_cmd[...] = c
-    out_sat[...] = (hi | lo).any(axis=0)
-    if carry_error:  # kernel._shortfall, elementwise
-        err[...] = cmd - np.clip(cmd, -u_max[:, None], u_max[:, None])
-
-
-def _feedforward_numpy(cmd, w, wv, ffP, ff, failed_at):
-    for r in np.flatnonzero(failed_at < 0):
-        _upper_level_py(np.ascontiguousarray(w[:, r]), ffP, ff)
-        cmd[:, r] += ff
-
-
-def _load_roads_numpy(Z, row, ZR, YR, a, b):
-    nz = ZR[0].shape[1]
-    Z[: b - a, row:row + nz] = np.stack([zr[a:b] for zr in ZR], axis=2)
-    Z[: b - a, row + nz:row + nz + YR[0].shape[1]] = np.stack([yr[a:b] for yr in YR], axis=2)
-
-
-def _copy_z_numpy(dst, Z, q, row):
-    dst[...] = Z[q, row:row + dst.shape[0]]
-
-
-def _copy_to_z_numpy(Z, q, row, src):
-    Z[q, row:row + src.shape[0]] = src
-
-
-def _check_numpy(Z, nx, m, a, X, failed_at):
+    ``Z[q, :nx]`` are the states x_(a+q), ``X`` the state after the chunk. A non-finite state stays
+    non-finite (``Ad`` is invertible, so every state feeds some next state), so only runs whose ``X``
+    is non-finite are searched; a run diverging at the chunk's last step is found in the next chunk.
+    Runs never mix (each is its own column), so a diverging run disturbs no other.
+    """
     for r in np.flatnonzero(~np.isfinite(X).all(axis=0) & (failed_at < 0)):
         bad = ~np.isfinite(Z[:m, :nx, r]).all(axis=1)
         if bad.any():
             failed_at[r] = a + int(np.argmax(bad))
 
 
-def _flush_numpy(Yb, row, Y, cols, a, b):
+def _flush_loops(Yb, row, Y, cols, a, b):  # Y[r, a + q, cols[i]] = Yb[q, row + i, r]: chunk buffer -> run-major result
+    for r in range(Y.shape[0]):  # each run's rows written in order (Yb, read across, is L2-resident)
+        for q in range(b - a):
+            for i in range(cols.shape[0]):
+                Y[r, a + q, cols[i]] = Yb[q, row + i, r]
+
+
+@twin(_flush_loops)
+def _flush(Yb, row, Y, cols, a, b):
     Y[:, a:b, cols] = Yb[: b - a, row:row + cols.size].transpose(2, 0, 1)
 
 
-def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT, DmuT, DmwT, LxT, LmT, TT,
-               ctrl_every, delay_steps, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error,
-               X0, Y, U, SAT, failed_at):
+class BatchOutputs(NamedTuple):
+    """The outputs the batched kernel forms: ``y[cols] = M [x; u; w]`` (``M`` without the rows that are identically 0)."""
+
+    M: np.ndarray
+    cols: np.ndarray
+
+
+def run_batch(plant: Plant, law: Law, act: Actuators, out: BatchOutputs, ZR, YR, X0, Y, U, SAT, failed_at):
     """Step every run ``r`` through all samples of its road, ``w = [ZR[r], YR[r]]`` (n, 4 + 4).
 
-    The plant and the law are the single kernel's (:func:`chassiskit.ride.kernel._run`), run by
-    run and bit for bit: ``AdT``, ``BuT``, ``BwT`` and the band as it takes them, ``X0`` (nx, R)
-    the initial shifted states in step coordinates, the law's arrays as
-    :func:`chassiskit.ride.simulate._law_arrays` gives them; ``nu_s`` is 0 without a law (``u``
-    stays 0). ``Z`` (m, rows, R) keeps ``[x; u; w]`` of every run for the ``m`` steps of a chunk;
-    the outputs of step ``q`` are ``Mo @ Z[q]``, with ``Mo`` the output rows ``y_cols`` that are
-    not identically zero (columns for ``x``, the ``nu_s`` forces, ``w``). ``Y[r, k]``, ``U[r, k]``,
-    ``SAT[r, k]`` receive the outputs, applied forces and saturation flags; ``failed_at[r]``
-    (initially -1) the step at which run ``r`` diverged (its later values are meaningless).
+    The plant and the law are the single kernel's (:func:`chassiskit.ride.kernel.run`), run by
+    run and bit for bit, from the same :func:`chassiskit.ride.simulate.prepare`; ``X0`` (nx, R)
+    the initial shifted states in step coordinates. The law acts when the single kernel's would
+    (``nu_s`` forces, else 0 and ``u`` stays 0). ``Z`` (m, rows, R) keeps ``[x; u; w]`` of every
+    run for the ``m`` steps of a chunk; the outputs of step ``q`` are ``out.M @ Z[q]`` (columns
+    for ``x``, the ``nu_s`` forces, ``w``). ``Y[r, k]``, ``U[r, k]``, ``SAT[r, k]`` receive the
+    outputs, applied forces and saturation flags; ``failed_at[r]`` (initially -1) the step at
+    which run ``r`` diverged (its later values are meaningless).
     """
+    AdT, ad_lower, ad_upper, BuT, BwT = plant
+    Mo, y_cols = out
+    CmT, DmuT, DmwT, LxT, LmT, TT = law.CmT, law.DmuT, law.DmwT, law.LxT, law.LmT, law.TT
+    ctrl_every, delay_steps, u_max = law.ctrl_every, act.delay_steps, act.u_max
     n_steps = ZR[0].shape[0]
     nx, runs = X0.shape
     nu = BuT.shape[0]
     nw = ZR[0].shape[1] + YR[0].shape[1]
     nm = CmT.shape[1]
     nc = LxT.shape[0]
-    has_ctrl = nu_s > 0
+    has_ctrl = nu > 0 and (nm > 0 or nc > 0)  # as kernel.run decides it
+    nu_s = nu if has_ctrl else 0
     n_ctrl = (n_steps + ctrl_every - 1) // ctrl_every if has_ctrl else 0
     cmd_hist = np.zeros((n_ctrl, nu, runs))
     sat_hist = np.zeros((n_ctrl, runs), dtype=np.uint8)
     XC = np.zeros((nc, runs))  # the controller states and carried errors (the cycle's persistent state)
     ERR = np.zeros((nu, runs))
-    o = np.zeros((nu + nc, runs))  # [c; xc+] = [[Cc, Dc], [Ac, Bc]] [xc; m], as kernel._law_cycle forms it
+    o = np.zeros((nu + nc, runs))  # [c; xc+] = [[Cc, Dc], [Ac, Bc]] [xc; m], as kernel.law_cycle forms it
     t8 = np.zeros((nu, runs))
     meas = np.zeros((nm, runs))
     cmd = np.zeros((nu, runs))
@@ -317,7 +321,7 @@ def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT,
     dg = np.zeros(nx)
     sp = np.zeros(nx)
     sb = np.zeros(nx)
-    for i in range(nx):  # A[i, i], A[i, i + 1], A[i, i - 1] from AdT = A.T, as kernel._run reads them
+    for i in range(nx):  # A[i, i], A[i, i + 1], A[i, i - 1] from AdT = A.T, as kernel.run reads them
         dg[i] = AdT[i, i]
         if i + 1 < nx:
             sp[i] = AdT[i + 1, i]
@@ -334,7 +338,7 @@ def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT,
             q = k - a
             _copy_to_z(Z, q, 0, X)
             _copy_z(w, Z, q, nx + nu_s)
-            if has_ctrl and k % ctrl_every == 0:  # kernel._measure and kernel._law_cycle, all runs at once
+            if has_ctrl and k % ctrl_every == 0:  # kernel.measure and kernel.law_cycle, all runs at once
                 j = k // ctrl_every
                 meas[:, :] = 0.0
                 _gemm(meas, CmT, X)
@@ -345,13 +349,13 @@ def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT,
                 _gemm(o, LmT, meas)
                 cmd[:, :] = o[:nu]
                 XC[:, :] = o[nu:]
-                if TT.shape[0] > 0:  # the law's allocation c <- T c, as kernel._law_cycle applies it
+                if TT.shape[0] > 0:  # the law's allocation c <- T c, as kernel.law_cycle applies it
                     t8[:, :] = 0.0
-                    _madd(t8, TT, cmd)  # ordered fused sums, as kernel._gemv_ordered
+                    _madd(t8, TT, cmd)  # ordered fused sums, as kernel.gemv_ordered
                     cmd[:, :] = t8
-                if ff_mode == 1:
-                    _feedforward(cmd, w, wv, ffP, ff, failed_at)
-                _limit(cmd, meas, ERR, passive_mask, vrel_index, u_max, carry_error, cmd_hist[j], sat_hist[j])
+                if law.ff_mode == 1:
+                    _feedforward(cmd, w, wv, law.ffP, ff, failed_at)
+                _limit(cmd, meas, ERR, law.passive_mask, law.vrel_index, u_max, law.carry_error, cmd_hist[j], sat_hist[j])
             if has_ctrl:
                 if k >= delay_steps:
                     j = (k - delay_steps) // ctrl_every
@@ -359,7 +363,7 @@ def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT,
                     SAT[:, k] = sat_hist[j]
                 _copy_to_z(Z, q, nx, u)
             np.dot(Mo, Z[q], Yb[q])  # y_k of every run: one small BLAS product (cache-resident, one thread)
-            if tridiag:  # x+ = Ad x + Bu u + Bw w, in kernel._run's order
+            if tridiag:  # x+ = Ad x + Bu u + Bw w, in kernel.run's order
                 _tridiag(Xn, X, dg, sp, sb)
             else:
                 _gemm_band(Xn, AdT, X, ad_lower, ad_upper)
@@ -373,16 +377,8 @@ def _run_batch(AdT, ad_lower, ad_upper, BuT, BwT, Mo, y_cols, ZR, YR, nu_s, CmT,
             _flush(Z, nx, U, u_cols, a, b)
 
 
-_HELPERS_NUMPY = {"_gemm": _gemm_numpy, "_madd": _gemm_numpy, "_gemm_band": _gemm_band_numpy,
-                  "_tridiag": _tridiag_numpy, "_check": _check_numpy, "_flush": _flush_numpy,
-                  "_limit": _limit_numpy, "_feedforward": _feedforward_numpy, "_load_roads": _load_roads_numpy,
-                  "_copy_z": _copy_z_numpy, "_copy_to_z": _copy_to_z_numpy}
-
-#: The batched kernel, compiled (first call compiles; cached on disk) and its interpreted twin.
-BATCH_KERNELS = {
-    "numba": numba.njit(cache=True)(_run_batch),
-    "numpy": types.FunctionType(_run_batch.__code__, {**_run_batch.__globals__, **_HELPERS_NUMPY}, "run_batch_numpy"),
-}
+#: The batched kernel, compiled (first call compiles; cached on disk) and its twin, the same function interpreted.
+BATCH_KERNELS = {"numba": cached(run_batch), "numpy": run_batch}
 
 
 def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[WheelInput], law: DiscreteLaw | None = None, *,
@@ -433,10 +429,7 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
         raise InputError(f"must be 'raise' or 'return', got {on_error!r}", where="on_error")
     if start not in ("equilibrium", "rest"):
         raise InputError(f"must be 'equilibrium' or 'rest', got {start!r}", where="start")
-    if math.isnan(force_limit) or force_limit < 0:
-        raise InputError(f"must be >= 0 [N], got {force_limit}", where="force limit")
-    if not (math.isfinite(latency_s) and latency_s >= 0):
-        raise InputError(f"must be >= 0 [s], got {latency_s}", where="--latency-s")
+    check_limits(force_limit, latency_s)
     roads = list(roads)
     if not roads:
         raise InputError("needs at least one road", where="roads")
@@ -449,23 +442,17 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     dt = roads[0].dt
     nu = model.n_actuators
     R, n = len(roads), t.size
-    Ad, Bu, Bw0, Bw1 = discretize(model.A, model.B[:, :nu], model.B[:, nu:], dt)
-    Bw, Dw = shift_foh(Ad, Bu, Bw0, Bw1, model.C, model.D[:, nu:])
-    la = _law_arrays(model, law, dt, Bw1)
-    T, _, Vinv, Bu, Bw, C_s, ad_lower, ad_upper = step_coordinates(Ad, Bu, Bw, model.C, la)  # as simulate steps it
+    prep = prepare(model, law, dt, force_limit, latency_s)  # as simulate steps it
     nx = model.A.shape[0]
-    nm, nc = la["CmT"].shape[1], la["LxT"].shape[0]
-    nu_s = nu if (law is not None and nu > 0 and (nm > 0 or nc > 0)) else 0  # the single kernel's has_ctrl
+    nu_s = nu if prep.has_ctrl else 0
     c = np.ascontiguousarray
     lst = List if kernel == "numba" else list  # the compiled kernel takes typed lists of the runs' arrays
     ZR = lst([c(w.zr, dtype=float) for w in roads])  # each run's road as it is (not copied)
     YR = lst([c(w.yr, dtype=float) for w in roads])
     X0 = np.zeros((nx, R))
-    for r in range(R):  # per run, as simulate starts it: the shifted state z = x - Bw1 w
-        w0 = np.concatenate((ZR[r][0], YR[r][0]))
-        x0 = equilibrium_state(model, w0) if start == "equilibrium" else np.zeros(nx)
-        X0[:, r] = Vinv @ (x0 - Bw1 @ w0)
-    Mo = np.hstack([C_s, model.D[:, :nu_s], Dw])  # outputs from [x; u; w]
+    for r in range(R):  # per run, as simulate starts it
+        X0[:, r] = prep.initial_state(model, np.concatenate((ZR[r][0], YR[r][0])), start)
+    Mo = np.hstack([prep.C, prep.Du[:, :nu_s], prep.Dw])  # outputs from [x; u; w]
     y_cols = np.flatnonzero(np.any(Mo != 0.0, axis=1))  # outputs that are identically 0 (forces of the passive
     Mo = Mo[y_cols]                                      # car) stay 0: no rows for them
     Y = np.zeros((R, n, model.C.shape[0]))  # one block (large enough for huge pages: 10x fewer page faults than
@@ -473,11 +460,8 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     SAT = np.zeros((R, n), dtype=np.uint8)
     failed_at = np.full(R, -1, dtype=np.int64)
     with np.errstate(over="ignore", invalid="ignore"):  # a diverging run overflows on its way to the check that reports it
-        BATCH_KERNELS[kernel](c(T.T), ad_lower, ad_upper, c(Bu.T), c(Bw.T), c(Mo), y_cols, ZR, YR, nu_s,
-                              la["CmT"], la["DmuT"], la["DmwT"], la["LxT"], la["LmT"], la["TT"],
-                              la["ctrl_every"], int(round(latency_s / dt)), np.full(nu, float(force_limit)),
-                              la["passive_mask"], la["vrel_index"], la["ff_mode"], la["ffP"], la["carry_error"],
-                              X0, Y, U, SAT, failed_at)
+        BATCH_KERNELS[kernel](prep.plant, prep.law, prep.actuators, BatchOutputs(c(Mo), y_cols), ZR, YR, X0, Y, U, SAT,
+                              failed_at)
     name = law.name if law is not None else "passive"
     out: list = []
     for r in range(R):
@@ -488,6 +472,6 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
             out.append(err)
             continue
         out.append(SimulationResult(roads[r].t, Y[r], U[r], SAT[r].astype(bool), model.outputs, name, float(force_limit),
-                                    info={"dt_s": dt, "ctrl_every": la["ctrl_every"], "latency_s": latency_s,
+                                    info={"dt_s": dt, "ctrl_every": prep.law.ctrl_every, "latency_s": latency_s,
                                           "kernel": f"batch-{kernel}", "batch_runs": R}))
     return out

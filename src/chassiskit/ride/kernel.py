@@ -1,20 +1,32 @@
 """The stepping kernel: a discrete plant, an optional discrete control law, saturation. Arrays only.
 
-One source, two builds: :func:`run_numba` is ``_run`` compiled by numba; :func:`run_numpy`
-is the same function object evaluated by the Python interpreter with NumPy's matrix-vector
-product in place of the compiled one (the pvlib pattern). Tests run both.
+One source, two builds (the pvlib pattern): every function here is plain Python. Called from the
+interpreter it is the NumPy twin (:data:`run_numpy` is :func:`run` itself); compiled by numba it
+is the fast kernel (:data:`run_numba`). A helper whose compiled form differs from its twin (the
+products: loops in the kernel, NumPy's product in the twin) is declared once with :func:`twin`,
+both bodies side by side; the others are :func:`numba.extending.register_jitable`. Tests run both.
+
+The kernel's arguments are grouped (:class:`Plant`, :class:`Law`, :class:`Actuators`,
+:class:`Outputs`: numba-compatible named tuples), built for both kernels by
+:func:`chassiskit.ride.simulate.prepare`.
+
+Numba's disk cache of a function is keyed by its own source file (and bytecode): code it calls
+from ANOTHER file is compiled into it and not re-checked. The kernels call paper A's upper level
+(:mod:`chassiskit.ride.allocation`), and the batched kernel this file's helpers, so the kernels
+are compiled by :func:`cached`, which finds those files by walking the calls and flushes the
+function's numba cache when they change (no list kept by hand).
 
 Per step ``k`` (time ``k dt``):
 
 1. at a control instant (``k % ctrl_every == 0``): measurement
-   ``m = Cm x + Dmw w_k + Dmu u_applied`` (:func:`_measure`); then the law (:func:`_law_cycle`):
-   command ``c = Cc xc + Dc m``; ``xc <- Ac xc + Bc m`` (dense blocks, :func:`_blocks_mv`), times
+   ``m = Cm x + Dmw w_k + Dmu u_applied`` (:func:`measure`); then the law (:func:`law_cycle`):
+   command ``c = Cc xc + Dc m``; ``xc <- Ac xc + Bc m`` (dense blocks, :func:`blocks_mv`), times
    the law's allocation when it has one; a semi-active actuator (``passive_mask``) keeps ``c``
    only if it dissipates (``c * m[vrel_index] <= 0``, with ``m[vrel_index]`` its extension
-   velocity), else 0 (:func:`_dissipative`); then ``|c| <= u_max`` (:func:`_clip`). Commands are stored with their instant. With ``ff_mode == 1`` the command
-   first gets paper A's upper-level feedforward (:func:`chassiskit.ride.allocation.upper_level`
+   velocity), else 0 (:func:`dissipative`); then ``|c| <= u_max`` (:func:`clip`). Commands are stored with their instant. With ``ff_mode == 1`` the command
+   first gets paper A's upper-level feedforward (:func:`feedforward`
    on the current road sample); with ``carry_error`` the part of the previous command the force
-   limit took off (:func:`_shortfall`) is added once to the next (paper A Sec. 3, step 6).
+   limit took off (:func:`shortfall`) is added once to the next (paper A Sec. 3, step 6).
 2. the command applied at ``k`` is the newest one whose instant ``j`` satisfies
    ``j + delay_steps <= k`` (zero before the first): hold and latency in one rule.
 3. ``x <- Ad x + Bu u_applied + Bw w_k``, with ``Ad`` banded (``ad_lower`` sub-, ``ad_upper``
@@ -33,45 +45,128 @@ Non-finite states stop the run; the wrapper raises :class:`~chassiskit.errors.Si
 from __future__ import annotations
 
 import hashlib
-import types
+import inspect
 from pathlib import Path
+from typing import NamedTuple
 
 import numba
 import numpy as np
+from numba.extending import overload, register_jitable
 
-
-def _drop_stale_cache() -> None:
-    """Numba's on-disk cache of a function is invalidated by edits to ITS file only, not to the
-    functions it calls. The kernels (here and in batch.py) call the upper level in allocation.py, so an
-    edit there would leave a stale compiled kernel; keep a digest of both sources beside the cache and drop the
-    kernel's cache files when it changes. (Only our own cache files; silently skipped when the
-    folder is read-only, as in an installed package, whose sources do not change.)"""
-    here = Path(__file__).parent
-    try:
-        digest = hashlib.sha256(b"".join((here / n).read_bytes() for n in ("kernel.py", "batch.py", "allocation.py"))).hexdigest()
-        cache = here / "__pycache__"
-        stamp = cache / "kernel-sources.sha256"
-        if stamp.is_file() and stamp.read_text() == digest:
-            return
-        for f in [*cache.glob("kernel.*.nb[ic]"), *cache.glob("batch.*.nb[ic]")]:  # batch.py calls the upper level too
-            f.unlink()
-        cache.mkdir(exist_ok=True)
-        stamp.write_text(digest)
-    except OSError:
-        pass
-
-
-_drop_stale_cache()
-
-from .allocation import upper_level as _upper_level
-from .allocation import upper_level_py as _upper_level_py
+from .allocation import upper_level, upper_level_py
 
 _CHUNK = 4096
 _FASTMATH = {"reassoc", "contract", "arcp"}  # no 'nnan'/'ninf': the divergence check must survive
 
 
-@numba.njit(fastmath=_FASTMATH, cache=True)
-def _gemv(out, AT, x):  # out += A @ x, with AT = A.T (column-by-column axpy: contiguous inner loop)
+class Plant(NamedTuple):
+    """The discrete plant in step coordinates: ``x+ = Ad x + Bu u + Bw w_k`` (matrices transposed)."""
+
+    AdT: np.ndarray  # Ad.T, banded: ad_lower sub-, ad_upper super-diagonals of Ad
+    ad_lower: int
+    ad_upper: int
+    BuT: np.ndarray
+    BwT: np.ndarray
+
+
+class Law(NamedTuple):
+    """A control law as the kernels run it (:func:`chassiskit.ride.simulate.law_arrays` describes each field)."""
+
+    CmT: np.ndarray
+    DmuT: np.ndarray
+    DmwT: np.ndarray
+    B: tuple
+    LxT: np.ndarray
+    LmT: np.ndarray
+    TT: np.ndarray
+    ctrl_every: int
+    passive_mask: np.ndarray
+    vrel_index: np.ndarray
+    ff_mode: int
+    ffP: np.ndarray
+    carry_error: bool
+
+
+class Actuators(NamedTuple):
+    """What the actuators do with a command: limit it to ``|u| <= u_max`` [N] and apply it ``delay_steps`` later."""
+
+    u_max: np.ndarray
+    delay_steps: int
+
+
+class Outputs(NamedTuple):
+    """The output rows the single kernel forms, ``Y[:, rows] = C x + Du u + Dw w`` (matrices transposed)."""
+
+    CT: np.ndarray
+    DuT: np.ndarray
+    DwT: np.ndarray
+    rows: np.ndarray
+
+
+_COMPILED_AS: dict = {}  # twin -> the function numba compiles in its place (read by _compiled_sources)
+
+
+def twin(compiled, **jit_options):
+    """Declare the decorated plain function the NumPy twin of ``compiled``: the interpreter runs the
+    decorated body, and wherever compiled code calls it numba compiles ``compiled`` (a plain Python
+    function, with ``jit_options`` such as ``fastmath``) in its place."""
+    def wrap(fn):
+        overload(fn, jit_options=jit_options, strict=False)(lambda *args: compiled)
+        _COMPILED_AS[fn] = compiled
+        return fn
+    return wrap
+
+
+def _compiled_sources(fn) -> list:
+    """The source files of every function of this package that compiled ``fn`` runs, ``fn``'s own first."""
+    seen, files, todo = set(), [], [fn]
+    while todo:
+        f = todo.pop()
+        f = getattr(f, "py_func", f)  # a numba dispatcher: its Python function
+        if f in seen or not inspect.isfunction(f) or not f.__module__.startswith("chassiskit."):
+            continue
+        seen.add(f)
+        path = inspect.getfile(f)
+        if path not in files:
+            files.append(path)
+        todo += [f.__globals__[n] for n in f.__code__.co_names if n in f.__globals__]
+        if f in _COMPILED_AS:
+            todo.append(_COMPILED_AS[f])
+    return files
+
+
+def sources_digest(fn) -> str:
+    """sha256 of the source files compiled ``fn`` runs (:func:`_compiled_sources`)."""
+    h = hashlib.sha256()
+    for path in _compiled_sources(fn):
+        h.update(Path(path).read_bytes())
+    return h.hexdigest()
+
+
+def cached(fn):
+    """``numba.njit(cache=True)`` of ``fn``, whose cache is flushed when a file it runs code from changes.
+
+    Numba checks only ``fn``'s own file; the digest of the others (:func:`sources_digest`) is kept
+    beside numba's cache of ``fn``, and a different one empties that cache (numba's own flush), so
+    the next call compiles. Skipped quietly where the cache folder is read-only (an installed
+    package, whose sources do not change).
+    """
+    dispatcher = numba.njit(cache=True)(fn)
+    cache = getattr(dispatcher, "_cache", None)
+    if cache is not None and len(_compiled_sources(fn)) > 1:
+        try:
+            stamp = Path(cache.cache_path) / f"{fn.__module__}.{fn.__qualname__}.sources.sha256"
+            digest = sources_digest(fn)
+            if not (stamp.is_file() and stamp.read_text() == digest):
+                stamp.parent.mkdir(parents=True, exist_ok=True)
+                cache.flush()
+                stamp.write_text(digest)
+        except OSError:
+            pass
+    return dispatcher
+
+
+def _gemv_loops(out, AT, x):  # out += A @ x, with AT = A.T (column-by-column axpy: contiguous inner loop)
     n_in, n_out = AT.shape
     for j in range(n_in):
         xj = x[j]
@@ -80,14 +175,47 @@ def _gemv(out, AT, x):  # out += A @ x, with AT = A.T (column-by-column axpy: co
                 out[i] += AT[j, i] * xj
 
 
-@numba.njit(fastmath=_FASTMATH, cache=True)
-def _outputs(Yt, CT, DuT, DwT, Xc, U, W, a, b):
-    """``Yt[:, :m] = C X + Du U' + Dw W'`` for a chunk of ``m = b - a`` steps (``Xc`` one row per state).
+@twin(_gemv_loops, fastmath=_FASTMATH)
+def gemv(out, AT, x):
+    """``out += A @ x`` with ``AT = A.T`` (compiled: column-by-column axpy, a contiguous inner loop)."""
+    out += x @ AT
 
-    One coefficient at a time along time: long contiguous inner loops, and the zero coefficients
-    (most of C: travel and tyre rows touch one or two states) skipped. No BLAS: its threads
-    thrash on a loaded 2-core machine.
-    """
+
+@twin(_gemv_loops, fastmath={"contract"})
+def gemv_ordered(out, AT, x):
+    """:func:`gemv` with each ``out[i]`` summed in ascending ``j``, one fused multiply-add per term (compiled)."""
+    out += x @ AT
+
+
+def _gemv_row_loops(out, AT, X, k):  # out += A @ X[k] without making the view X[k]
+    n_in, n_out = AT.shape
+    for j in range(n_in):
+        xj = X[k, j]
+        if xj != 0.0:
+            for i in range(n_out):
+                out[i] += AT[j, i] * xj
+
+
+@twin(_gemv_row_loops, fastmath=_FASTMATH)
+def gemv_row(out, AT, X, k):
+    """``out += A @ X[k]`` (compiled: without making the view ``X[k]``)."""
+    out += X[k] @ AT
+
+def _gemv_band_loops(out, AT, x, lower, upper):  # out += A @ x for a banded A: A[i, j] = 0 unless j - upper <= i <= j + lower
+    n_in, n_out = AT.shape
+    for j in range(n_in):
+        xj = x[j]
+        if xj != 0.0:
+            for i in range(max(0, j - upper), min(j + lower + 1, n_out)):
+                out[i] += AT[j, i] * xj
+
+
+@twin(_gemv_band_loops, fastmath=_FASTMATH)
+def gemv_band(out, AT, x, lower, upper):
+    """``out += A @ x`` for a banded ``A`` (compiled: the band only)."""
+    out += x @ AT
+
+def _outputs_loops(Yt, CT, DuT, DwT, Xc, U, W, a, b):
     m = b - a
     for i in range(Yt.shape[0]):
         yi = Yt[i]
@@ -111,55 +239,20 @@ def _outputs(Yt, CT, DuT, DwT, Xc, U, W, a, b):
                     yi[r] += c * W[a + r, j]
 
 
-def _outputs_numpy(Yt, CT, DuT, DwT, Xc, U, W, a, b):
+@twin(_outputs_loops, fastmath=_FASTMATH)
+def outputs(Yt, CT, DuT, DwT, Xc, U, W, a, b):
+    """``Yt[:, :m] = C X + Du U' + Dw W'`` for a chunk of ``m = b - a`` steps (``Xc`` one row per state).
+
+    One coefficient at a time along time: long contiguous inner loops, and the zero coefficients
+    (most of C: travel and tyre rows touch one or two states) skipped. No BLAS: its threads
+    thrash on a loaded 2-core machine.
+    """
     m = b - a
     Yt[:, :m] = CT.T @ Xc[:, :m] + DuT.T @ U[a:b].T + DwT.T @ W[a:b].T
 
 
-@numba.njit(fastmath={"contract"}, cache=True)
-def _gemv_ordered(out, AT, x):  # out += A @ x, each out[i] summed in ascending j, one fused multiply-add per term
-    n_in, n_out = AT.shape
-    for j in range(n_in):
-        xj = x[j]
-        if xj != 0.0:
-            for i in range(n_out):
-                out[i] += AT[j, i] * xj
-
-
-@numba.njit(fastmath=_FASTMATH, cache=True)
-def _gemv_row(out, AT, X, k):  # out += A @ X[k] without making the view X[k]
-    n_in, n_out = AT.shape
-    for j in range(n_in):
-        xj = X[k, j]
-        if xj != 0.0:
-            for i in range(n_out):
-                out[i] += AT[j, i] * xj
-
-
-def _gemv_row_numpy(out, AT, X, k):
-    out += X[k] @ AT
-
-
-def _gemv_numpy(out, AT, x):
-    out += x @ AT
-
-
-def _gemv_band_numpy(out, AT, x, lower, upper):
-    out += x @ AT
-
-
-@numba.njit(fastmath=_FASTMATH, cache=True)
-def _gemv_band(out, AT, x, lower, upper):  # out += A @ x for a banded A: A[i, j] = 0 unless j - upper <= i <= j + lower
-    n_in, n_out = AT.shape
-    for j in range(n_in):
-        xj = x[j]
-        if xj != 0.0:
-            for i in range(max(0, j - upper), min(j + lower + 1, n_out)):
-                out[i] += AT[j, i] * xj
-
-
-@numba.njit(cache=True)
-def _dissipative(c, semi_active, v):
+@register_jitable
+def dissipative(c, semi_active, v):
     """Command ``c``, or 0 for a semi-active actuator that could not make it (``c * v > 0``, ``v`` its
     extension velocity). Shared by this kernel's control cycle and the batched one (:mod:`chassiskit.ride.batch`)."""
     if semi_active and c * v > 0.0:
@@ -167,8 +260,8 @@ def _dissipative(c, semi_active, v):
     return c
 
 
-@numba.njit(cache=True)
-def _clip(c, u_max):
+@register_jitable
+def clip(c, u_max):
     """``c`` limited to ``|c| <= u_max``. (Scalar in, scalar out: a (force, flag) tuple return cost
     ~15 ns per actuator in numba, more than a local law's arithmetic.)"""
     if c > u_max:
@@ -178,8 +271,8 @@ def _clip(c, u_max):
     return c
 
 
-@numba.njit(cache=True)
-def _shortfall(c, u_max):
+@register_jitable
+def shortfall(c, u_max):
     """Paper A Sec. 3 step 6: the part of this cycle's own command ``c`` the force limit takes off, ``c - clip(c)``.
 
     It is carried into the next command once and never again: the carry is not fed back into
@@ -190,26 +283,9 @@ def _shortfall(c, u_max):
     control rate.) A semi-active actuator's zeroed command is not a shortfall: a damper cannot
     deliver it in the next cycle either.
     """
-    return c - _clip(c, u_max)
+    return c - clip(c, u_max)
 
-
-@numba.njit(fastmath={"contract"}, cache=True)  # fused, never reordered: each sum in ascending column order
-def _blocks_mv(o, B, xc, meas, t, w):
-    """``o = L [xc; meas]`` for ``L`` stored as dense blocks, blocks of one shape evaluated together.
-
-    ``B = (shape, rows, vals, zero_rows)`` (:func:`chassiskit.ride.simulate.law_blocks`, on a law
-    ordered by :func:`chassiskit.ride.simulate.grouped`). Group ``g``, ``shape[g] = (nb, nr, ncb,
-    nx, s0, m0, ro, vo)``, holds ``nb`` blocks of ``nr`` rows and ``ncb`` columns; column ``j`` of
-    block ``b`` is ``xc[s0 + j nb + b]`` for ``j < nx``, else ``meas[m0 + (j - nx) nb + b]``
-    (side by side, no gather); its rows ``rows[ro:]`` as (nr, nb), its values ``vals[vo:]`` as
-    (ncb, nr, nb). The four quarter cars of one direction thus step as four sums side by side.
-    Every row of ``o`` is in one block or in ``zero_rows``. Each ``o[i]`` gets its terms in
-    ascending column order, one fused multiply-add each, as :func:`_gemv` sums them; the zeros
-    outside the blocks add exactly nothing, so the result is the dense product's, bit for bit
-    (for finite inputs). ``t`` and ``w`` (the largest group's nr * nb and ncb * nb) are workspace. A dense law (one
-    block) runs column by column with unsigned indices (a signed index costs a wrap-around test
-    per element and stops the loop vectorising: 5x slower on the centralized law's 42 rows).
-    """
+def _blocks_mv_loops(o, B, xc, meas, t, w):
     shape, rows, vals, zero_rows = B
     for i in range(zero_rows.shape[0]):
         o[zero_rows[i]] = 0.0
@@ -271,7 +347,24 @@ def _blocks_mv(o, B, xc, meas, t, w):
             o[rows[ro + k]] = t[k]
 
 
-def _blocks_mv_numpy(o, B, xc, meas, t, w):  # the twin: NumPy's dense products, as the batch's twin forms them
+@twin(_blocks_mv_loops, fastmath={"contract"})  # fused, never reordered: each sum in ascending column order
+def blocks_mv(o, B, xc, meas, t, w):
+    """``o = L [xc; meas]`` for ``L`` stored as dense blocks, blocks of one shape evaluated together.
+
+    ``B = (shape, rows, vals, zero_rows)`` (:func:`chassiskit.ride.simulate.law_blocks`, on a law
+    ordered by :func:`chassiskit.ride.simulate.grouped`). Group ``g``, ``shape[g] = (nb, nr, ncb,
+    nx, s0, m0, ro, vo)``, holds ``nb`` blocks of ``nr`` rows and ``ncb`` columns; column ``j`` of
+    block ``b`` is ``xc[s0 + j nb + b]`` for ``j < nx``, else ``meas[m0 + (j - nx) nb + b]``
+    (side by side, no gather); its rows ``rows[ro:]`` as (nr, nb), its values ``vals[vo:]`` as
+    (ncb, nr, nb). The four quarter cars of one direction thus step as four sums side by side.
+    Every row of ``o`` is in one block or in ``zero_rows``. Each ``o[i]`` gets its terms in
+    ascending column order, one fused multiply-add each, as :func:`gemv` sums them; the zeros
+    outside the blocks add exactly nothing, so the result is the dense product's, bit for bit
+    (for finite inputs). ``t`` and ``w`` (the largest group's nr * nb and ncb * nb) are workspace. A dense law (one
+    block) runs column by column with unsigned indices (a signed index costs a wrap-around test
+    per element and stops the loop vectorising: 5x slower on the centralized law's 42 rows).
+    Interpreted: NumPy's dense products, as the batch's twin forms them.
+    """
     shape, rows, vals, zero_rows = B
     nc = xc.shape[0]
     LT = np.zeros((nc + meas.shape[0], o.shape[0]))
@@ -286,28 +379,39 @@ def _blocks_mv_numpy(o, B, xc, meas, t, w):  # the twin: NumPy's dense products,
     o += meas @ LT[nc:]
 
 
-@numba.njit(cache=True)
-def _measure(x, wk, u, meas, CmT, DmuT, DmwT):
+def _feedforward_compiled(r, P, ff):
+    upper_level(r, P, ff)
+
+
+@twin(_feedforward_compiled)
+def feedforward(r, P, ff):
+    """Paper A's upper level on the road sample ``r`` (8,): feedforward forces ``ff`` (8,) [N]
+    (:func:`chassiskit.ride.allocation.upper_level`; interpreted: its twin ``upper_level_py``)."""
+    upper_level_py(r, P, ff)
+
+
+@register_jitable
+def measure(x, wk, u, meas, CmT, DmuT, DmwT):
     """The law's measurements ``m = Cm x + Dmw w_k + Dmu u`` (the plant's bookkeeping, not the law)."""
     meas[:] = 0.0
-    _gemv(meas, CmT, x)
-    _gemv(meas, DmwT, wk)
-    _gemv(meas, DmuT, u)
+    gemv(meas, CmT, x)
+    gemv(meas, DmwT, wk)
+    gemv(meas, DmuT, u)
 
 
-@numba.njit(cache=True)
-def _law_cycle(wk, xc, meas, t, w, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index, ff_mode, ffP,
-               carry_error):
+@register_jitable
+def law_cycle(wk, xc, meas, t, w, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index, ff_mode, ffP,
+              carry_error):
     """The law itself, measurements in, applied commands out; returns 1 if the force limit clipped.
 
-    ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]`` in dense blocks (:func:`_blocks_mv`),
+    ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]`` in dense blocks (:func:`blocks_mv`),
     then the upper level's constant allocation ``c <- T c`` when the law has one (``TT = T.T``,
     empty otherwise), paper A's feedforward (``ff_mode == 1``), the carried error, the semi-active
     rule and the limit. ``t``, ``w``, ``o``, ``t8`` are workspace.
     """
     nu = out.shape[0]
     nc = xc.shape[0]
-    _blocks_mv(o, B, xc, meas, t, w)
+    blocks_mv(o, B, xc, meas, t, w)
     for i in range(nu):
         cmd[i] = o[i]
     for i in range(nc):
@@ -315,31 +419,36 @@ def _law_cycle(wk, xc, meas, t, w, o, t8, cmd, ff, err, out, B, TT, u_max, passi
     if TT.shape[0] > 0:
         for i in range(nu):
             t8[i] = 0.0
-        _gemv_ordered(t8, TT, cmd)  # not reassociated: the batch and the generated law (lawgen) sum it alike
+        gemv_ordered(t8, TT, cmd)  # not reassociated: the batch and the generated law (lawgen) sum it alike
         for i in range(nu):
             cmd[i] = t8[i]
     if ff_mode == 1:
-        _upper_level(wk, ffP, ff)
+        feedforward(wk, ffP, ff)
         for i in range(nu):
             cmd[i] += ff[i]
     s = 0
     for i in range(nu):
         c = cmd[i] + err[i] if carry_error else cmd[i]
-        c = _dissipative(c, passive_mask[i], meas[vrel_index[i]] if passive_mask[i] else 0.0)
-        f = _clip(c, u_max[i])
+        c = dissipative(c, passive_mask[i], meas[vrel_index[i]] if passive_mask[i] else 0.0)
+        f = clip(c, u_max[i])
         out[i] = f
         if f != c:
             s = 1
         if carry_error:
-            err[i] = _shortfall(cmd[i], u_max[i])
+            err[i] = shortfall(cmd[i], u_max[i])
     return s
 
 
-def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
-         CmT, DmuT, DmwT, B, TT,
-         ctrl_every, delay_steps, u_max, passive_mask, vrel_index,
-         ff_mode, ffP, carry_error,
-         x0, xc0, Y, out_idx, U, SAT):
+def run(plant: Plant, law: Law, act: Actuators, out: Outputs, W, x0, xc0, Y, U, SAT):
+    """Step ``plant`` under ``law`` through the road samples ``W`` (n, 8) from the states ``x0``, ``xc0``.
+
+    Writes the outputs ``Y[:, out.rows]``, the applied forces ``U`` (n, nu) and the saturation
+    flags ``SAT`` (n,); returns ``(0, n)``, or ``(1, k)`` when the state went non-finite at step ``k``.
+    """
+    AdT, ad_lower, ad_upper, BuT, BwT = plant
+    CT, DuT, DwT, out_idx = out
+    CmT, DmuT, DmwT, B, TT = law.CmT, law.DmuT, law.DmwT, law.B, law.TT
+    ctrl_every, delay_steps, u_max = law.ctrl_every, act.delay_steps, act.u_max
     n_steps = W.shape[0]
     nx = AdT.shape[0]
     nu = BuT.shape[0]
@@ -378,9 +487,9 @@ def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
         for k in range(a, b):
             if has_ctrl and k % ctrl_every == 0:
                 j = k // ctrl_every
-                _measure(x, W[k], u, meas, CmT, DmuT, DmwT)
-                sat_hist[j] = _law_cycle(W[k], xc, meas, t, w, o, t8, cmd, ff, err, cmd_hist[j], B, TT,
-                                         u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error)
+                measure(x, W[k], u, meas, CmT, DmuT, DmwT)
+                sat_hist[j] = law_cycle(W[k], xc, meas, t, w, o, t8, cmd, ff, err, cmd_hist[j], B, TT, u_max,
+                                        law.passive_mask, law.vrel_index, law.ff_mode, law.ffP, law.carry_error)
             if has_ctrl and k >= delay_steps:
                 j = (k - delay_steps) // ctrl_every
                 u[:] = cmd_hist[j]
@@ -395,12 +504,12 @@ def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
                     xn[i] = sb[i] * x[i - 1] + dg[i] * x[i] + sp[i] * x[i + 1]
                 xn[nx - 1] = sb[nx - 1] * x[nx - 2] + dg[nx - 1] * x[nx - 1]
             else:
-                _gemv_band(xn, AdT, x, ad_lower, ad_upper)
+                gemv_band(xn, AdT, x, ad_lower, ad_upper)
             if has_ctrl:  # without a law the forces stay zero (U, too)
                 for i in range(nu):
                     U[k, i] = u[i]
-                _gemv(xn, BuT, u)
-            _gemv_row(xn, BwT, W, k)
+                gemv(xn, BuT, u)
+            gemv_row(xn, BwT, W, k)
             for i in range(nx):
                 x[i] = xn[i]
         m = b - a
@@ -408,14 +517,20 @@ def _run(AdT, ad_lower, ad_upper, BuT, BwT, CT, DuT, DwT, W,
             for i in range(nx):
                 if not np.isfinite(Xc[r, i]):
                     return 1, a + r
-        _outputs(Yt, CT, DuT, DwT, np.ascontiguousarray(Xc[:m].T), U, W, a, b)
+        outputs(Yt, CT, DuT, DwT, np.ascontiguousarray(Xc[:m].T), U, W, a, b)
         for r in range(m):
             for i in range(Yt.shape[0]):
                 Y[a + r, out_idx[i]] = Yt[i, r]
     return 0, n_steps
 
 
-@numba.njit(cache=True)
+#: The compiled kernel (first call compiles; cached on disk) and its twin, the same function interpreted.
+run_numba = cached(run)
+run_numpy = run
+KERNELS = {"numba": run_numba, "numpy": run_numpy}
+
+
+@cached
 def law_cycles(n, wk, meas, nc, B, TT, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error):
     """Evaluate ``n`` cycles of the law alone back to back (measurements in, commands out), for timing."""
     nu = u_max.shape[0]
@@ -430,31 +545,26 @@ def law_cycles(n, wk, meas, nc, B, TT, u_max, passive_mask, vrel_index, ff_mode,
     out = np.zeros(nu)
     s = 0
     for _ in range(n):
-        s += _law_cycle(wk, xc, meas, t, w, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index,
-                        ff_mode, ffP, carry_error)
+        s += law_cycle(wk, xc, meas, t, w, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index,
+                       ff_mode, ffP, carry_error)
     return s
 
 
-@numba.njit(cache=True)
+@cached
 def measure_cycles(n, x, wk, u, nm, CmT, DmuT, DmwT):
     """Form the law's measurements from the plant state ``n`` times (the plant's share of a cycle), for timing."""
     meas = np.zeros(nm)
     acc = 0.0
     for _ in range(n):
-        _measure(x, wk, u, meas, CmT, DmuT, DmwT)
+        measure(x, wk, u, meas, CmT, DmuT, DmwT)
         acc += meas[0]
         x[0] += 1e-300
     return acc
 
 
-#: The compiled kernel (first call compiles; cached on disk).
-run_numba = numba.njit(cache=True)(_run)
-
-#: The same source, interpreted, with NumPy's product: the kernel's twin.
-_NUMPY_GLOBALS = {**_run.__globals__, "_dissipative": _dissipative.py_func, "_clip": _clip.py_func, "_shortfall": _shortfall.py_func, "_gemv": _gemv_numpy, "_gemv_ordered": _gemv_numpy, "_gemv_band": _gemv_band_numpy, "_outputs": _outputs_numpy, "_blocks_mv": _blocks_mv_numpy, "_gemv_row": _gemv_row_numpy, "_upper_level": _upper_level_py}
-_measure_numpy = types.FunctionType(_measure.py_func.__code__, _NUMPY_GLOBALS, "_measure_numpy")
-_law_cycle_numpy = types.FunctionType(_law_cycle.py_func.__code__, _NUMPY_GLOBALS, "_law_cycle_numpy")
-run_numpy = types.FunctionType(_run.__code__, {**_NUMPY_GLOBALS, "_measure": _measure_numpy, "_law_cycle": _law_cycle_numpy},
-                               "run_numpy")
-
-KERNELS = {"numba": run_numba, "numpy": run_numpy}
+# Compiled builds for callers from Python, under their former private names (tests/ride/test_lawgen.py,
+# tests/ride/test_carry.py import them): from the interpreter the plain functions above are the twin.
+_law_cycle = cached(law_cycle)
+_shortfall = cached(shortfall)
+_clip = cached(clip)
+_dissipative = cached(dissipative)

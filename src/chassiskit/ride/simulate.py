@@ -11,6 +11,7 @@ from scipy.linalg import schur
 from ..errors import InputError, SimulationError
 from ..vehicle import FullCar
 from . import fullcar
+from . import kernel as _kernel
 from .discretize import discretize, shift_foh
 from .kernel import KERNELS
 from .road import WheelInput
@@ -110,7 +111,24 @@ class SimulationResult:
         return plot_time_histories({self.controller: self}, channels=channels, ax=ax, path=path)
 
 
-def _law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: float, Bw1: np.ndarray):
+def law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: float, Bw1: np.ndarray) -> dict:
+    """The arrays the kernels run ``law`` with on ``model`` at step ``dt`` [s] (``None``: no law).
+
+    Keys (the fields of :class:`chassiskit.ride.kernel.Law`, plus ``macs``): ``CmT``, ``DmuT``,
+    ``DmwT`` the law's measurement rows ``m = Cm x + Dmu u + Dmw w`` transposed (``Dmw`` for the
+    shifted state of :func:`chassiskit.ride.discretize.shift_foh`, whose ``Bw1`` is given);
+    ``B`` the law in dense blocks (:func:`law_blocks`) and ``LxT``, ``LmT`` the same law as two
+    dense maps of ``xc`` and ``m`` (the batched kernel's); ``TT`` the allocation transposed (empty:
+    none); ``ctrl_every`` the period in steps; ``passive_mask`` the semi-active actuators and
+    ``vrel_index`` each one's extension velocity among the measurements; ``ff_mode`` (1: paper A's
+    upper level with parameters ``ffP``); ``carry_error``.
+
+    Raises
+    ------
+    InputError
+        The period is not a whole multiple of ``dt``, a matrix has the wrong shape, or a
+        semi-active actuator's velocity is not measured.
+    """
     nu = model.n_actuators
     if law is None:
         return dict(CmT=np.zeros((model.A.shape[0], 0)), DmuT=np.zeros((nu, 0)), DmwT=np.zeros((8, 0)),
@@ -149,6 +167,9 @@ def _law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: flo
                 ff_mode=0 if law.feedforward is None else 1,
                 ffP=np.zeros(1) if law.feedforward is None else np.ascontiguousarray(law.feedforward, dtype=float),
                 carry_error=bool(law.carry_error))
+
+
+_law_arrays = law_arrays  # the former private name (chassiskit.ride.control.laws, tests/ride/test_lawgen.py)
 
 
 def law_matrix(law: DiscreteLaw) -> np.ndarray:
@@ -208,7 +229,7 @@ def law_blocks(law: DiscreteLaw) -> dict:
     ``L = [[Cc, Dc], [Ac, Bc]]`` acting on ``[xc; m]`` splits into the connected components of
     its nonzero pattern: for paper A's eight local controllers one block each (two groups of four
     alike), for a centralized law one dense block. ``B = (shape, rows, vals, zero_rows)`` is
-    what the kernel evaluates each control cycle (:func:`chassiskit.ride.kernel._blocks_mv`,
+    what the kernel evaluates each control cycle (:func:`chassiskit.ride.kernel.blocks_mv`,
     which gives the layout). ``macs`` counts the multiply-adds of the law's nonzeros and of its
     allocation's.
     """
@@ -355,6 +376,59 @@ def equilibrium_state(model: fullcar.StateSpaceModel, r0: np.ndarray) -> np.ndar
     return np.linalg.solve(model.A, -model.B[:, nu:] @ r0)
 
 
+def check_limits(force_limit: float, latency_s: float) -> None:
+    """Refuse a negative or NaN force limit [N] and a negative or non-finite latency [s]."""
+    if math.isnan(force_limit) or force_limit < 0:
+        raise InputError(f"must be >= 0 [N], got {force_limit}", where="force limit")
+    if not (math.isfinite(latency_s) and latency_s >= 0):
+        raise InputError(f"must be >= 0 [s], got {latency_s}", where="--latency-s")
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """A model and control law made ready for the kernels at one time step (:func:`prepare`).
+
+    ``plant``, ``law`` and ``actuators`` are what both kernels take; the rest maps the model's
+    states and outputs to the step coordinates: ``s = Vinv (x - Bw1 w)`` (the shifted state of
+    :func:`chassiskit.ride.discretize.shift_foh` in the coordinates of :func:`step_coordinates`),
+    ``y = C s + Du u + Dw w``. ``has_ctrl``: the law acts (actuators, and measurements or states).
+    """
+
+    plant: _kernel.Plant
+    law: _kernel.Law
+    actuators: _kernel.Actuators
+    Vinv: np.ndarray
+    Bw1: np.ndarray
+    C: np.ndarray
+    Du: np.ndarray
+    Dw: np.ndarray
+    has_ctrl: bool
+
+    def initial_state(self, model: fullcar.StateSpaceModel, w0: np.ndarray, start: str) -> np.ndarray:
+        """Step coordinates of the static equilibrium on the road sample ``w0`` (8,), or of rest."""
+        x0 = equilibrium_state(model, w0) if start == "equilibrium" else np.zeros(model.A.shape[0])
+        return self.Vinv @ (x0 - self.Bw1 @ w0)
+
+
+def prepare(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: float, force_limit: float,
+            latency_s: float) -> Prepared:
+    """``model`` and ``law`` as the kernels run them at step ``dt`` [s]: exact discretisation
+    (:func:`chassiskit.ride.discretize.discretize`), shifted state, step coordinates
+    (:func:`step_coordinates`), the law's arrays (:func:`law_arrays`), the force limit [N] and the
+    latency [s] in steps. Used by :func:`simulate` and :func:`chassiskit.ride.batch.simulate_batch`."""
+    nu = model.n_actuators
+    Ad, Bu, Bw0, Bw1 = discretize(model.A, model.B[:, :nu], model.B[:, nu:], dt)
+    Bw, Dw = shift_foh(Ad, Bu, Bw0, Bw1, model.C, model.D[:, nu:])
+    la = law_arrays(model, law, dt, Bw1)
+    T, _, Vinv, Bu_s, Bw_s, C_s, ad_lower, ad_upper = step_coordinates(Ad, Bu, Bw, model.C, la)
+    c = np.ascontiguousarray
+    kernel_law = _kernel.Law(**{name: la[name] for name in _kernel.Law._fields})
+    has_ctrl = nu > 0 and (la["CmT"].shape[1] > 0 or la["LxT"].shape[0] > 0)
+    return Prepared(_kernel.Plant(c(T.T), ad_lower, ad_upper, c(Bu_s.T), c(Bw_s.T)), kernel_law,
+                    _kernel.Actuators(np.full(nu, float(force_limit)), int(round(latency_s / dt))),
+                    Vinv, Bw1, C_s, model.D[:, :nu], Dw, has_ctrl)
+
+
 def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: DiscreteLaw | None = None, *,
              force_limit: float = DEFAULT_FORCE_LIMIT_N, latency_s: float = 0.0, kernel: str = "numba",
              start: str = "equilibrium") -> SimulationResult:
@@ -385,10 +459,7 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
     model = car if isinstance(car, fullcar.StateSpaceModel) else fullcar.state_space(car)
     if kernel not in KERNELS:
         raise InputError(f"kernel must be one of {', '.join(KERNELS)}, got {kernel!r}", where="kernel")
-    if math.isnan(force_limit) or force_limit < 0:
-        raise InputError(f"must be >= 0 [N], got {force_limit}", where="force limit")
-    if not (math.isfinite(latency_s) and latency_s >= 0):
-        raise InputError(f"must be >= 0 [s], got {latency_s}", where="--latency-s")
+    check_limits(force_limit, latency_s)
     if start not in ("equilibrium", "rest"):
         raise InputError(f"start must be 'equilibrium' or 'rest', got {start!r}", where="start")
     t = road.t
@@ -397,34 +468,25 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
     dt = road.dt
     nu = model.n_actuators
     W = np.ascontiguousarray(road.r, dtype=float)
-    Ad, Bu, Bw0, Bw1 = discretize(model.A, model.B[:, :nu], model.B[:, nu:], dt)
-    Bw, Dw = shift_foh(Ad, Bu, Bw0, Bw1, model.C, model.D[:, nu:])
-    la = _law_arrays(model, law, dt, Bw1)
-    T, V, Vinv, Bu_s, Bw_s, C_s, ad_lower, ad_upper = step_coordinates(Ad, Bu, Bw, model.C, la)
+    prep = prepare(model, law, dt, force_limit, latency_s)
     n = t.size
-    nx = model.A.shape[0]
     # Outputs that depend on the state or the road are formed in the kernel; those that are the
     # applied forces only (zero C and Dw rows: force_z_i, force_y_i) are filled from U afterwards.
-    Du = model.D[:, :nu]
-    stepped = np.flatnonzero(np.any(C_s != 0, axis=1) | np.any(Dw != 0, axis=1))
+    Du, Dw = prep.Du, prep.Dw
+    stepped = np.flatnonzero(np.any(prep.C != 0, axis=1) | np.any(Dw != 0, axis=1))
     forces_only = np.setdiff1d(np.arange(model.C.shape[0]), stepped)
     Y = np.zeros((n, model.C.shape[0]))
     U = np.zeros((n, nu))
     SAT = np.zeros(n, dtype=np.uint8)
-    x0 = equilibrium_state(model, W[0]) if start == "equilibrium" else np.zeros(nx)
-    z0 = Vinv @ (x0 - Bw1 @ W[0])
-    nc = la["LxT"].shape[0]
+    z0 = prep.initial_state(model, W[0], start)
     c = np.ascontiguousarray
-    status, k = KERNELS[kernel](
-        c(T.T), ad_lower, ad_upper, c(Bu_s.T), c(Bw_s.T), c(C_s[stepped].T), c(Du[stepped].T), c(Dw[stepped].T), W,
-        la["CmT"], la["DmuT"], la["DmwT"], la["B"], la["TT"],
-        la["ctrl_every"], int(round(latency_s / dt)), np.full(nu, float(force_limit)), la["passive_mask"], la["vrel_index"],
-        la["ff_mode"], la["ffP"], la["carry_error"],
-        z0, np.zeros(nc), Y, stepped.astype(np.int64), U, SAT)
+    outputs = _kernel.Outputs(c(prep.C[stepped].T), c(Du[stepped].T), c(Dw[stepped].T), stepped.astype(np.int64))
+    status, k = KERNELS[kernel](prep.plant, prep.law, prep.actuators, outputs, W, z0, np.zeros(prep.law.LxT.shape[0]),
+                                Y, U, SAT)
     name = law.name if law is not None else "passive"
     if status != 0:
         raise diverged(name, t, k)
     if forces_only.size and nu and law is not None:
         Y[:, forces_only] = U @ Du[forces_only].T
     return SimulationResult(t, Y, U, SAT.astype(bool), model.outputs, name, float(force_limit),
-                            info={"dt_s": dt, "ctrl_every": la["ctrl_every"], "latency_s": latency_s, "kernel": kernel})
+                            info={"dt_s": dt, "ctrl_every": prep.law.ctrl_every, "latency_s": latency_s, "kernel": kernel})
