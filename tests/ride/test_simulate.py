@@ -130,8 +130,9 @@ def test_stationary_against_direct_integration():
 
 def test_schur_path_matches_lsim(car, short_road, monkeypatch):
     """With the modal basis refused (condition limit 1), the kernel steps in real Schur form: same result."""
-    from chassiskit.ride import simulate as sm
+    import importlib
 
+    sm = importlib.import_module("chassiskit.ride.simulate")  # the module (chassiskit.ride.simulate is the function)
     monkeypatch.setattr(sm, "MODAL_COND_MAX", 1.0)
     ss = fullcar.state_space(car)
     res = simulate(ss, short_road, start="rest")
@@ -163,12 +164,12 @@ def test_step_coordinates_keep_the_models_zeros(car):
     """Independent check of the block form: T tridiagonal, V^-1 Ad V = T, and the input and output
     matrices zero exactly where the physical ones couple nothing (vertical inputs to lateral states)."""
     from chassiskit.ride.discretize import discretize, shift_foh
-    from chassiskit.ride.simulate import _law_arrays, step_coordinates
+    from chassiskit.ride.simulate import law_arrays, step_coordinates
 
     ss = fullcar.state_space(car)
     Ad, Bu, Bw0, Bw1 = discretize(ss.A, ss.B[:, :8], ss.B[:, 8:], 0.001)
     Bw, _ = shift_foh(Ad, Bu, Bw0, Bw1, ss.C, ss.D[:, 8:])
-    la = _law_arrays(ss, None, 0.001, Bw1)
+    la = law_arrays(ss, None, 0.001, Bw1)
     T, V, Vinv, Bu_s, Bw_s, C_s, lower, upper = step_coordinates(Ad, Bu, Bw, ss.C, la)
     assert (lower, upper) == (1, 1)
     assert np.all(np.triu(T, 2) == 0.0) and np.all(np.tril(T, -2) == 0.0)
@@ -179,3 +180,26 @@ def test_step_coordinates_keep_the_models_zeros(car):
     assert np.count_nonzero(Bu_s) == 16 * 4 + 12 * 4
     yi = [ss.outputs.index(n) for n in ("body_y_acc", "body_yaw_acc")]
     assert np.count_nonzero(C_s[yi]) == 2 * 12
+
+
+def test_result_names_as_python_control_names_them(car, short_road):
+    """``time`` and ``output_labels`` as in python-control's TimeResponseData; ``outputs`` stays the names."""
+    res = simulate(car, short_road)
+    assert res.time is res.t
+    assert res.output_labels == list(res.outputs) == list(fullcar.state_space(car).outputs)
+    df = res.to_pandas()
+    assert list(df.columns) == res.output_labels and df.index.name == "t_s"
+    np.testing.assert_array_equal(df["seat_z_acc"].to_numpy(), res.channel("seat_z_acc"))
+
+
+def test_plot_goes_through_the_ride_plotting_module(car, short_road, tmp_path):
+    """result.plot() draws with chassiskit.ride.plot (physics imports nothing from report/); the
+    report's name for the same function stays importable."""
+    from chassiskit.report import figures
+    from chassiskit.ride import plot
+
+    assert figures.plot_time_histories is plot.plot_time_histories
+    res = simulate(car, short_road)
+    fig = res.plot(channels=["seat_z_acc", "body_y_acc"], path=tmp_path / "t.png")
+    assert len(fig.axes) == 2 and (tmp_path / "t.png").stat().st_size > 0
+    np.testing.assert_array_equal(fig.axes[0].lines[0].get_ydata(), res.channel("seat_z_acc"))

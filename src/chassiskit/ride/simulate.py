@@ -62,13 +62,28 @@ class SimulationResult:
     Attributes
     ----------
     t : ndarray, shape (n,)
-        Time [s].
+        Time [s] (also :attr:`time`).
     y : ndarray, shape (n, n_out)
-        Output channels (:data:`chassiskit.ride.fullcar.OUTPUTS`).
+        Output channels (:data:`chassiskit.ride.fullcar.OUTPUTS`), one column per name in ``outputs``.
     u : ndarray, shape (n, 8)
         Applied actuator forces [N].
     saturated : ndarray of bool, shape (n,)
         Whether the command applied at each step had been clipped at the force limit.
+    outputs : tuple of str
+        The NAMES of the columns of ``y`` (also :attr:`output_labels`). Unlike python-control's
+        ``TimeResponseData.outputs``, which holds the data; here the data is ``y`` (time along the
+        first axis, where python-control puts it along the last). Kept for existing scripts.
+    controller : str
+        Name of the control law (``"passive"`` without one).
+    force_limit : float
+        Actuator force limit of the run [N].
+    info : dict
+        Step, control period in steps, latency and kernel of the run.
+
+    Examples
+    --------
+    See ``docs/ride.md``: ``result.channel("seat_z_acc")``, ``result.metrics()``,
+    ``result.to_pandas()``, ``result.plot()``.
     """
 
     t: np.ndarray
@@ -81,7 +96,18 @@ class SimulationResult:
     info: dict = field(default_factory=dict)
 
     @property
+    def time(self) -> np.ndarray:
+        """Time [s] (python-control's name for :attr:`t`)."""
+        return self.t
+
+    @property
+    def output_labels(self) -> list[str]:
+        """Names of the output channels, the columns of ``y`` (python-control's name; the same as ``outputs`` here)."""
+        return list(self.outputs)
+
+    @property
     def dt(self) -> float:
+        """Time step [s]."""
         return float(self.t[1] - self.t[0])
 
     def channel(self, name: str) -> np.ndarray:
@@ -105,8 +131,9 @@ class SimulationResult:
         return ride_metrics(self, **kwargs)
 
     def plot(self, channels=None, ax=None, path=None):
-        """Plot channels against time; returns the Figure (saved to ``path`` if given)."""
-        from ..report.figures import plot_time_histories
+        """Plot channels against time (:func:`chassiskit.ride.plot.plot_time_histories`); returns the
+        Figure (saved to ``path`` if given). Channels default to paper A's Figs. 6-11."""
+        from .plot import plot_time_histories
 
         return plot_time_histories({self.controller: self}, channels=channels, ax=ax, path=path)
 
