@@ -1,0 +1,82 @@
+"""The ride side: the 14-DOF full car, ISO 8608 roads, control laws, simulation, ride metrics.
+
+What a script uses, loaded on first use (PEP 562), so ``import chassiskit.ride`` costs nothing:
+
+* the vehicle: :class:`FullCar` (:mod:`chassiskit.vehicle`), :func:`preset`, :func:`preset_names`,
+  :func:`load_toml`;
+* the model: :mod:`fullcar` (:func:`state_space` -> :class:`StateSpaceModel`, with
+  ``to_control()`` for a :class:`control.StateSpace`);
+* the road: :mod:`road` (:class:`RoadSpec`, ``road.generate(spec, wheelbase)`` -> :class:`WheelInput`);
+* control laws: :data:`CONTROLLERS` (name -> builder ``(model, car, dt, options) -> DiscreteLaw``,
+  ``None`` for the passive car), the law modules under :mod:`control`, :class:`DiscreteLaw`;
+* simulation: :func:`simulate` and :func:`simulate_batch` -> :class:`SimulationResult`
+  (``to_pandas()``, ``plot()``, ``metrics()``), :func:`plot_time_histories`;
+* metrics: :mod:`metrics` (:func:`ride_metrics`, :class:`Limits`), :func:`stationary_std`.
+
+``chassiskit.ride.simulate`` is the FUNCTION; the module of the same name is reached with
+``from chassiskit.ride.simulate import ...`` (or ``importlib.import_module``). A worked example is
+``docs/ride.md``, whose code runs as a test.
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+import types
+
+#: Public name -> (module, attribute; None for the module itself).
+_EXPORTS = {
+    "FullCar": ("chassiskit.vehicle", "FullCar"),
+    "preset": ("chassiskit.vehicle", "preset"),
+    "preset_names": ("chassiskit.vehicle", "preset_names"),
+    "load_toml": ("chassiskit.vehicle", "load_toml"),
+    "fullcar": ("chassiskit.ride.fullcar", None),
+    "state_space": ("chassiskit.ride.fullcar", "state_space"),
+    "StateSpaceModel": ("chassiskit.ride.fullcar", "StateSpaceModel"),
+    "road": ("chassiskit.ride.road", None),
+    "RoadSpec": ("chassiskit.ride.road", "RoadSpec"),
+    "WheelInput": ("chassiskit.ride.road", "WheelInput"),
+    "control": ("chassiskit.ride.control", None),
+    "CONTROLLERS": ("chassiskit.ride.control.registry", "BUILDERS"),
+    "DiscreteLaw": ("chassiskit.ride.simulate", "DiscreteLaw"),
+    "simulate": ("chassiskit.ride.simulate", "simulate"),
+    "SimulationResult": ("chassiskit.ride.simulate", "SimulationResult"),
+    "simulate_batch": ("chassiskit.ride.batch", "simulate_batch"),
+    "plot_time_histories": ("chassiskit.ride.plot", "plot_time_histories"),
+    "metrics": ("chassiskit.ride.metrics", None),
+    "ride_metrics": ("chassiskit.ride.metrics", "ride_metrics"),
+    "Limits": ("chassiskit.ride.metrics", "Limits"),
+    "stationary_std": ("chassiskit.ride.stationary", "stationary_std"),
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    try:
+        module, attr = _EXPORTS[name]
+    except KeyError:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+    value = importlib.import_module(module)
+    if attr is not None:
+        value = getattr(value, attr)
+    globals()[name] = value  # resolved once
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))
+
+
+class _RidePackage(types.ModuleType):
+    """Keeps an exported name that is also a submodule's (``simulate``) bound to the export: the
+    import system sets a package attribute to each submodule it loads, which would replace the
+    function by its module (the pattern of the Python docs, "Customizing module attribute access")."""
+
+    def __setattr__(self, name, value):
+        if isinstance(value, types.ModuleType) and _EXPORTS.get(name, ("", None))[1] is not None:
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _RidePackage
