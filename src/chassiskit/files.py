@@ -1,0 +1,136 @@
+"""Writing output files safely: one atomic-write helper, and JSON text of numpy data.
+
+Low level on purpose (it imports only :mod:`chassiskit.errors`): the CLI, the sweeps and the
+reproduction all write through it, so an output is never seen half-written, a killed
+command's temporaries are cleaned up by the next write, and every output gets the usual
+file permissions.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import re
+import tempfile
+from pathlib import Path
+from typing import Iterator
+
+import numpy as np
+
+from .errors import InputError
+
+__all__ = ["atomic_outputs", "atomic_path", "dumps", "remove_stale_temporaries", "usual_permissions", "write_json"]
+
+
+def usual_permissions(path: str | os.PathLike) -> None:
+    """Give ``path`` the permissions a plainly created file gets (``0o666`` less the umask):
+    ``mkstemp`` and ``mkdtemp`` make their files private (``0o600``)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, 0o666 & ~umask)
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike, *, durable: bool = False) -> Iterator[Path]:
+    """Yield a temporary path next to ``path``; rename it to ``path`` only on success.
+
+    Nothing is left at ``path`` (nor the temporary) when the body raises, so a failed
+    command never leaves a partial output that looks valid. The temporary is named
+    ``.NAME.PID.XXXXXXXX.SUFFIX`` (the output's own suffix, so writers that choose the format
+    by extension see the right one); those of processes that are gone are removed first.
+
+    Parameters
+    ----------
+    path : path-like
+        The output. Its folder is created if missing.
+    durable : bool
+        Flush the file to disk (``fsync``) before the rename, so that after a power loss the
+        output is either the old file or all of the new one (the sweep's result files).
+
+    Raises
+    ------
+    InputError
+        The temporary cannot be created (naming ``path``).
+    """
+    final = Path(path)
+    suffix = final.suffix or ".tmp"
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+        remove_stale_temporaries(final, suffix)
+        fd, tmp = tempfile.mkstemp(prefix=f".{final.name}.{os.getpid()}.", suffix=suffix, dir=final.parent)
+    except OSError as exc:
+        raise InputError(f"cannot write: {exc.strerror}", where=str(final)) from None
+    os.close(fd)
+    tmp_path = Path(tmp)
+    usual_permissions(tmp_path)
+    try:
+        yield tmp_path
+        if durable:
+            with open(tmp_path, "rb") as fh:
+                os.fsync(fh.fileno())
+        os.replace(tmp_path, final)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            tmp_path.unlink()
+        raise
+
+
+def remove_stale_temporaries(final: Path, suffix: str) -> None:
+    """Remove the temporaries of ``final`` left by a command that was killed (SIGKILL, power
+    loss): ``.NAME.PID.XXXXXXXX.SUFFIX`` whose process no longer runs (one was 3.8 GB)."""
+    pattern = re.compile(rf"\.{re.escape(final.name)}\.(\d+)\.[A-Za-z0-9_]{{8}}{re.escape(suffix)}")
+    with contextlib.suppress(OSError):
+        for entry in os.scandir(final.parent):
+            m = pattern.fullmatch(entry.name)
+            if m is None or not entry.is_file(follow_symlinks=False) or _alive(int(m.group(1))):
+                continue
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(entry.path)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return True
+    return True
+
+
+@contextlib.contextmanager
+def atomic_outputs(*paths) -> Iterator[list]:
+    """Like :func:`atomic_path` for several outputs at once: all are renamed into place only if the
+    body succeeds, none otherwise. ``None`` entries are passed through as ``None``."""
+    with contextlib.ExitStack() as stack:
+        yield [None if p is None else stack.enter_context(atomic_path(p)) for p in paths]
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist())
+    if isinstance(obj, (np.floating,)):
+        return float(obj) if np.isfinite(obj) else None
+    if isinstance(obj, (np.integer,)):
+        return int(obj)
+    if isinstance(obj, (np.bool_,)):
+        return bool(obj)
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj
+
+
+def dumps(obj) -> str:
+    """JSON text of ``obj`` (numpy arrays and scalars converted, non-finite as null)."""
+    return json.dumps(_jsonable(obj), indent=2, allow_nan=False)
+
+
+def write_json(obj, path: str | os.PathLike) -> None:
+    """Write ``obj`` as JSON atomically."""
+    with atomic_path(path) as tmp:
+        tmp.write_text(dumps(obj) + "\n")
