@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from chassiskit.cli import main
-from chassiskit.study.sweep_folder import MAX_CASES
+from chassiskit.study.sweep import MAX_CASES
 
 SPEC = textwrap.dedent("""
     duration_s = 1

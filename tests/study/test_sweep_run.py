@@ -10,10 +10,11 @@ import pandas as pd
 import pytest
 
 from chassiskit.errors import InputError
-from chassiskit.study import summarize as summ
 from chassiskit.study.case import controller_names, run_case
-from chassiskit.study.sweep import (PARTS_DIR, RESULTS_FILE, _metrics_row, consolidate, metric_columns, parse_spec,
-                                    plan_batches, read_results, run_cases, run_sweep)
+from chassiskit.study.sweep import (PARTS_DIR, RESULTS_FILE, consolidate, metric_columns, parse_spec, plan_batches,
+                                    read_results, run_cases, run_sweep)
+from chassiskit.study.sweep import summary as summ
+from chassiskit.study.sweep.execute import _metrics_row
 
 RTOL = 1e-12  # batched rows against run_case: only the order of sums inside the plant product differs
 TIMING = {"control_cycle_ns", "wall_s"}  # measured, not computed
@@ -227,9 +228,9 @@ def test_summaries(local_sweep, tmp_path):
 
 
 def test_long_sweeps_consolidate_along_the_way(tmp_path, monkeypatch):
-    from chassiskit.study import sweep
+    from chassiskit.study.sweep import run
 
-    monkeypatch.setattr(sweep, "CONSOLIDATE_EVERY", 2)
+    monkeypatch.setattr(run, "CONSOLIDATE_EVERY", 2)
     out = tmp_path / "out"
     seen = []
 

@@ -45,8 +45,7 @@ def run(
     json_: bool = typer.Option(False, "--json", help="Print the run's summary as JSON."),
 ) -> None:
     """Run every case of SPEC and write DIR/results.parquet (one row per case)."""
-    from ..study.sweep import load_spec, run_sweep
-    from ..study.sweep_folder import check_start, undo_failed_start
+    from ..study.sweep import check_start, load_spec, run_sweep, undo_failed_start
 
     if check_start(workers, dashboard):
         typer.echo(f"chassiskit: warning: the dashboard at {dashboard} is reachable from other machines, without a "
@@ -76,17 +75,17 @@ def summarize(
     json_: bool = typer.Option(False, "--json", help="Print the table as JSON records."),
 ) -> None:
     """Means and spreads (standard deviation over the group's cases) of the metrics, by group."""
-    from ..study import summarize as _s
-    from ..study.sweep import read_results
+    from ..study.sweep import plot_metric, read_results
+    from ..study.sweep import summarize as summary_table
 
     check_outputs({"--plot": plot}, {"FOLDER": folder / "results.parquet"})
     df = read_results(folder)
     by_list = None if by is None else [b for b in by.split(",") if b.strip()]
     metric_list = None if metrics is None else [m for m in metrics.split(",") if m.strip()]
-    table = _s.summarize(df, by=by_list, metrics=metric_list)
+    table = summary_table(df, by=by_list, metrics=metric_list)
     if plot is not None:
         with atomic_path(plot) as tmp:
-            _s.plot_metric(df, x=x, metric=metric, by=by_list, path=tmp)
+            plot_metric(df, x=x, metric=metric, by=by_list, path=tmp)
     if json_:
         print_json(table.to_dict(orient="records"))
         return

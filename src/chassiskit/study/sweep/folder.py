@@ -1,5 +1,6 @@
 """What a sweep may do in its results folder and how big it may be: the case limit, a foreign
-spec on ``--resume``, symbolic links planted in the folder, unreadable result files.
+spec on ``--resume``, symbolic links planted in the folder, one sweep at a time (the lock),
+the temporaries of a killed sweep, and undoing a start that failed.
 
 Every check raises :class:`~chassiskit.errors.InputError` before the folder is touched.
 """
@@ -8,12 +9,17 @@ from __future__ import annotations
 
 import contextlib
 import os
-import tempfile
-import tomllib
+import sys
 from pathlib import Path
 from typing import Any, Mapping
 
-from ..errors import InputError
+from ...errors import InputError
+from ...files import atomic_path
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
 
 #: Most cases one sweep spec may expand to; a larger grid is refused before it is expanded
 #: (the product of the list lengths is checked, not built). Split a larger study in several specs.
@@ -62,24 +68,37 @@ def open_lock(out: Path):
     return os.fdopen(fd, "w")
 
 
+@contextlib.contextmanager
+def folder_lock(out: Path):
+    """One sweep at a time per folder (released by the OS if the process dies)."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover (Windows: no lock)
+        yield
+        return
+    fh = open_lock(out)
+    try:
+        try:
+            fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            raise InputError("another sweep is writing to this folder", where=str(out)) from None
+        yield
+    finally:
+        fh.close()
+
+
 def stale_temporaries(out: Path) -> list[Path]:
     """Temporaries a killed sweep left (called under the folder's lock, so none is in use):
-    half-written parts, results and spec copies, never renamed into place."""
-    found = [*(out / "parts").glob(".part-*.tmp"), *out.glob(".results.parquet.*.tmp"), *out.glob(".spec.toml.*.tmp")]
+    half-written parts, results and spec copies, never renamed into place (named by
+    :func:`chassiskit.files.atomic_path`, or ``.NAME.XXXXXXXX.tmp`` by older versions)."""
+    found = [*(out / "parts").glob(".part-*"), *out.glob(".results.parquet.*"), *out.glob(".spec.toml.*")]
     return [p for p in found if p.is_file() and not p.is_symlink()]
 
 
 def write_spec_copy(out: Path, text: str) -> None:
     """Write ``spec.toml`` whole, by rename: a link planted at its name is replaced, never followed."""
-    fd, tmp = tempfile.mkstemp(prefix=".spec.toml.", suffix=".tmp", dir=out)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, out / "spec.toml")
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
+    with atomic_path(out / "spec.toml") as tmp:
+        tmp.write_text(text, encoding="utf-8")
 
 
 def _shape(doc: Mapping[str, Any]) -> tuple:
@@ -110,31 +129,6 @@ def check_same_study(out: Path, spec_text: str | None) -> None:
                          "choose another --out", where=f"--out {out}")
 
 
-def read_table(path: Path):
-    """A Parquet file of the folder, or an InputError naming it when it is corrupt."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
-    try:
-        return pq.read_table(path)
-    except (pa.ArrowException, OSError) as exc:
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(f"not a readable Parquet file ({first}); move it away to start over", where=str(path)) from None
-
-
-def check_start(workers: int | None, dashboard_address: str | None) -> bool:
-    """Options of the local cluster checked before the folder is touched; True when the dashboard
-    would listen beyond this machine (the caller says so: it is unauthenticated)."""
-    if workers is not None and workers < 1:
-        raise InputError(f"must be >= 1, got {workers}", where="--workers")
-    if dashboard_address is None:
-        return False
-    host, sep, port = dashboard_address.rpartition(":")
-    if not sep or not port.isdigit() or not 0 <= int(port) <= 65535:
-        raise InputError(f"expected HOST:PORT (e.g. 127.0.0.1:8787), got {dashboard_address!r}", where="--dashboard")
-    return host.strip("[]") not in ("127.0.0.1", "localhost", "::1") and not host.startswith("127.")
-
-
 @contextlib.contextmanager
 def undo_failed_start(out: Path):
     """Remove what a sweep that failed before writing any result created in ``out`` (the folder,
@@ -158,7 +152,7 @@ def undo_failed_start(out: Path):
                 if not existed[".lock"]:
                     (out / ".lock").unlink(missing_ok=True)
                 if not existed["parts"]:
-                    for tmp in parts.glob(".part-*.tmp"):
+                    for tmp in parts.glob(".part-*"):
                         tmp.unlink()
                     parts.rmdir()
                 if not existed["."]:

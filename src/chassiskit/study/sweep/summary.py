@@ -6,8 +6,10 @@ import os
 from pathlib import Path
 from typing import Sequence
 
-from ..errors import InputError
-from .sweep import INFO_COLUMNS, closest_hint, metric_columns, read_results
+from ...errors import InputError
+from .execute import INFO_COLUMNS, metric_columns
+from .spec import closest_hint
+from .storage import read_results
 
 #: Metrics summarised when none are named: comfort (ISO 2631 a_w) and the limit fractions.
 DEFAULT_METRICS = ("aw_seat_z", "aw_body_z", "aw_body_y", "susp_travel_exceed_frac", "tire_defl_exceed_frac",
@@ -17,7 +19,7 @@ _NOT_GROUPS = {"seed"}  # Monte Carlo axis: spread over it, never group by it
 
 def metric_unit(name: str) -> str:
     """The unit of a metric column (``"-"`` for fractions)."""
-    from ..ride.fullcar import OUTPUT_UNITS
+    from ...ride.fullcar import OUTPUT_UNITS
 
     if name.startswith("std_"):
         return OUTPUT_UNITS.get(name[4:], "?")

@@ -1,0 +1,52 @@
+"""The Dask side of a sweep: the optional dependencies, the local cluster's options checked before
+anything starts, and the client (a running scheduler, or a loopback ``LocalCluster``).
+"""
+
+from __future__ import annotations
+
+import os
+
+from ...errors import InputError
+
+
+def check_start(workers: int | None, dashboard_address: str | None) -> bool:
+    """Options of the local cluster checked before the folder is touched; True when the dashboard
+    would listen beyond this machine (the caller says so: it is unauthenticated)."""
+    if workers is not None and workers < 1:
+        raise InputError(f"must be >= 1, got {workers}", where="--workers")
+    if dashboard_address is None:
+        return False
+    host, sep, port = dashboard_address.rpartition(":")
+    if not sep or not port.isdigit() or not 0 <= int(port) <= 65535:
+        raise InputError(f"expected HOST:PORT (e.g. 127.0.0.1:8787), got {dashboard_address!r}", where="--dashboard")
+    return host.strip("[]") not in ("127.0.0.1", "localhost", "::1") and not host.startswith("127.")
+
+
+def require_study_extra() -> None:
+    """Dask and pyarrow are the optional ``study`` extra: say so instead of failing on an import."""
+    import importlib.util
+
+    missing = [m for m in ("distributed", "pyarrow") if importlib.util.find_spec(m) is None]
+    if missing:
+        raise InputError(f"sweeps need {' and '.join(missing)}: pip install 'chassiskit[study]'", where="chassiskit sweep")
+
+
+def connect(scheduler: str | None, workers: int | None, processes: bool, dashboard_address: str | None):
+    """(client, cluster or None): connect to ``scheduler``, or start a loopback LocalCluster."""
+    from distributed import Client, LocalCluster
+
+    if scheduler is not None:
+        try:
+            return Client(scheduler, timeout="20s"), None
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InputError(f"cannot reach the Dask scheduler: {exc}", where=f"--scheduler {scheduler}") from None
+    n = workers if workers is not None else (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
+    if n < 1:
+        raise InputError(f"must be >= 1, got {n}", where="--workers")
+    # Loopback only: the scheduler, the workers and their HTTP endpoints listen on 127.0.0.1. Without a dashboard
+    # the scheduler still serves /health and /metrics, by default on port 8787 of every interface (and the in-process
+    # transport would bind the workers' to the machine's address), hence tcp on 127.0.0.1 and a random loopback port.
+    kw = {} if dashboard_address else {"scheduler_kwargs": {"dashboard": False, "dashboard_address": "127.0.0.1:0"}}
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, host="127.0.0.1", protocol="tcp://",
+                           dashboard_address=dashboard_address, **kw)
+    return Client(cluster), cluster
