@@ -22,7 +22,7 @@ def reproduce(
     steering test): paper numbers beside ours, figures redrawn, a verdict per comparison."""
     from rich.console import Console
 
-    from ..study import reproduce as _r
+    from ..reproduce import run as _r
     from .common import print_json
 
     console = Console(stderr=True)

@@ -1,5 +1,5 @@
-"""Figures of paper A's period study and Pareto fronts (:mod:`chassiskit.study.paper_a_periods`,
-:mod:`chassiskit.study.paper_a_pareto`)."""
+"""Figures of paper A's period study and Pareto fronts (:mod:`chassiskit.reproduce.paper_a_periods`,
+:mod:`chassiskit.reproduce.paper_a_pareto`)."""
 
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ def period_study(rows: list, channels: list, metrics: dict, path, paper_periods_
     Parameters
     ----------
     rows : list of dict
-        :func:`chassiskit.study.paper_a_periods.run` rows (a row without a design is a gap).
+        :func:`chassiskit.reproduce.paper_a_periods.run` rows (a row without a design is a gap).
     channels : list of (str, str)
         ``(channel, label)`` of the std panels.
     metrics : dict of str -> str

@@ -76,7 +76,7 @@ def cases(dt_s: float, schemes=SCHEMES, latencies=LATENCIES, periods=None) -> li
 
 def run(car, wheel_input, schemes=SCHEMES, latencies=LATENCIES, periods=None) -> list[dict]:
     """The study's rows (see the module), on ``wheel_input`` (a generated road's wheel inputs)."""
-    from .case import Case, run_case
+    from ..study.case import Case, run_case
 
     rows = []
     for scheme in schemes:

@@ -48,7 +48,7 @@ def diagnosis(car, spec) -> dict:
     from ..ride import fullcar
     from ..ride.control import hierarchical
     from ..ride.control.laws import control_cycle_ns, spectral_radius
-    from .compare import compare
+    from ..study.compare import compare
 
     model = fullcar.state_space(car)
     dt = spec.dt_s

@@ -48,7 +48,7 @@ def cases(schemes=SCHEMES, scales=WEIGHT_SCALES) -> list[tuple[str, dict]]:
 
 def run(car, wheel_input, schemes=SCHEMES, scales=WEIGHT_SCALES) -> list[dict]:
     """The fronts' rows (see the module) on ``wheel_input``."""
-    from .case import Case, run_case
+    from ..study.case import Case, run_case
 
     from ..errors import SynthesisError
 

@@ -1,0 +1,102 @@
+"""Paper A's runs: the Table 1 car on a class D / A road at 60 km/h, every scheme on the same road,
+and the studies around them (:mod:`.paper_a_experiment`, :mod:`.paper_a_periods`,
+:mod:`.paper_a_pareto`, :mod:`.paper_a_hierarchical`, :mod:`.paper_a_signals`, :mod:`.paper_a_ccode`).
+
+Paper A: Wu Long, "Hierarchical modeling and control of four-wheel-independent-vibration-
+absorbing (4WIV) vehicle", J. Chongqing Univ. 37(4), 2014 (Table 1 vehicle, Table 2, Figs. 5-11).
+"""
+
+from __future__ import annotations
+
+import contextlib
+
+from . import paper_a_ccode, paper_a_experiment, paper_a_hierarchical, paper_a_pareto, paper_a_periods, paper_a_signals
+from .paper_a_signals import std_standard_error
+from .settings import Settings
+
+#: Our variant of the hierarchical scheme (not the paper's): H-infinity on the four vertical
+#: quarter cars, skyhook on the four lateral ones.
+VARIANT_STRATEGY = "hinf,hinf,hinf,hinf,skyhook,skyhook,skyhook,skyhook"
+
+#: Display names and order of the runs.
+RUN_LABELS = {"passive": "passive", "hinf": "centralized H-inf",
+              "hierarchical": "hierarchical 4WIV, ours (H-inf x8, robust designs, body-equation upper level)",
+              "hierarchical_variant": "hierarchical, ours with lateral skyhook"}
+
+
+def road_spec(s: Settings):
+    from ..ride import road
+
+    return road.RoadSpec(road_class="D", lateral_class="A", speed_kmh=60.0, duration_s=s.duration_s, dt_s=s.dt_s,
+                         seed=s.seed)
+
+
+def run_paper_a(s: Settings, step=lambda i: None, background=()) -> dict:
+    """Paper A's comparison on the Table 1 car (``wu2014``), class D / A road at 60 km/h.
+
+    Parameters
+    ----------
+    s : Settings
+    step : callable
+        Called with the index into :data:`STEPS` when a step starts.
+    background : sequence of Background
+        Workers making the studies' designs (:meth:`DesignCache.prefetch_laws`), waited for
+        before the period study.
+
+    Designs come from whatever :func:`chassiskit.study.design_cache.installed` put in place.
+
+    Returns
+    -------
+    dict
+        ``compare`` (the :func:`chassiskit.study.compare.compare` output for passive, hinf and
+        hierarchical), ``variant`` (body and result of our variant), ``diagnosis``, ``modes``,
+        ``frf``, ``road``, ``stationary`` (exact passive std), ``wheel_input``.
+    """
+    from ..ride import fullcar
+    from ..ride import road as _road
+    from ..ride.stationary import stationary_std
+    from ..vehicle import preset
+    from ..study.compare import compare
+
+    car = preset("wu2014")
+    spec = road_spec(s)
+    order = {"passive": 2, "hierarchical": 3, "hinf": 4}
+    # The centralized scheme last: its design may still be synthesizing in the background.
+    cmp = compare(car, spec, schemes=("passive", "hierarchical", "hinf"), progress=lambda name: step(order[name]))
+    step(5)
+    var = compare(car, spec, schemes=("hierarchical",), options={"hierarchical": {"strategy": VARIANT_STRATEGY}})
+    step(6)
+    diag = paper_a_hierarchical.diagnosis(car, spec)
+    step(7)
+    w = _road.generate(spec, car.wheelbase)
+    results = {"passive": cmp["results"]["passive"], "hinf": cmp["results"]["hinf"],
+               "hierarchical": cmp["results"]["hierarchical"], "hierarchical_variant": var["results"]["hierarchical"]}
+    step(8)
+    experiment = paper_a_experiment.run(car, spec, s.seeds)
+    step(9)
+    for job in background:
+        with contextlib.suppress(Exception):  # a design the worker did not make is made here
+            job.result()
+    periods = paper_a_periods.run(car, w)
+    pareto = paper_a_pareto.run(car, w)
+    model = fullcar.state_space(car)
+    channels = [r["channel"] for r in cmp["table2"]]
+    ccode = paper_a_ccode.c_cycle_times({k: cmp["results"][k].info["law"] for k in ("hinf", "hierarchical")},
+                                        cmp["results"]["hinf"].force_limit)
+    return {"car": car, "spec": spec, "compare": cmp, "experiment": experiment, "periods": periods, "pareto": pareto,
+            "ccode": ccode, "variant": {"body": var["schemes"]["hierarchical"]},
+            "results": results, "diagnosis": diag, "modes": fullcar.modes(car),
+            "frf": paper_a_signals.frequency_responses(car, spec, results, w), "road": paper_a_signals.road_psd(car, spec, w),
+            "stationary": stationary_std(model, spec, car.wheelbase, outputs=channels),
+            "passive_std_se": {ch: std_standard_error(results["passive"].channel(ch), w.dt, 4096) for ch in channels}}
+
+
+def add_variant(a: dict) -> None:
+    """Our variant's std per Table 2 channel and its reduction against centralized H-inf."""
+    vb = a["variant"]["body"]["std"]
+    a["variant_rows"] = []
+    for r in a["compare"]["table2"]:
+        v = vb[r["channel"]]
+        r["ours_hierarchical_variant"] = v
+        r["ours_variant_reduction_pct"] = 100.0 * (1.0 - v / r["ours_hinf"])
+        a["variant_rows"].append(v)

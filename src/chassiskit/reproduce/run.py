@@ -1,0 +1,142 @@
+"""``chassiskit reproduce``: both source papers' experiments redone, their numbers beside ours,
+their figures redrawn from our runs, and a verdict computed from the numbers for every comparison.
+
+Paper A: Wu Long, "Hierarchical modeling and control of four-wheel-independent-vibration-
+absorbing (4WIV) vehicle", J. Chongqing Univ. 37(4), 2014 (Table 1 vehicle, Table 2, Figs. 5-11).
+Paper B: Guo Konghui, Li Ning, Jing Lixin, "Calculation of vehicle kingpin positional parameters
+based on steering test", Trans. CSAM 42(10), 2011 (Tables 2-3, Figs. 4-7).
+
+:func:`reproduce` runs everything (:mod:`.paper_a`, :mod:`.paper_b`), decides the verdicts
+(:mod:`.verdicts`), draws the figures and the page (:mod:`chassiskit.report`) and writes
+``report.html``, ``figures/*.png`` and ``summary.json`` (:mod:`.summary`) into an output folder,
+all at once at the end (nothing partial on failure).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+from ..errors import InputError
+from ..files import dumps, usual_permissions
+from . import paper_a_experiment, paper_a_pareto, paper_a_periods
+from .paper_a import add_variant, run_paper_a
+from .paper_b import run_paper_b
+from .settings import STEPS, Settings
+from .summary import summary
+from .verdicts import paper_a_verdicts, paper_b_verdicts
+
+
+def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool = True, progress=None,
+              background: bool = True) -> dict:
+    """Redo both papers' experiments and write ``report.html``, ``figures/*.png`` and ``summary.json``.
+
+    Parameters
+    ----------
+    out_dir : path-like
+        Output folder (created). Files are written to a temporary folder beside it and moved in
+        only when everything succeeded.
+    quick : bool
+        The short run: a 6 s road and 100 bootstraps instead of 20 s and 400.
+    cache_dir : path-like, optional
+        Where verified H-infinity designs are cached (default
+        :func:`chassiskit.study.design_cache.default_dir`).
+    use_cache : bool
+        Use the design cache at all (without it every design is synthesized in this process).
+    progress : callable, optional
+        ``progress(index, total, label)`` at the start of each of :data:`STEPS`.
+    background : bool
+        Synthesize the centralized design in a worker process while the rest runs (needs the cache).
+
+    Returns
+    -------
+    dict
+        The summary (the content of ``summary.json``), plus ``"paths"``.
+    """
+    from ..report.html import render
+    from ..report.reproduce_figures import draw_figures
+    from ..report.reproduce_page import page
+    from ..study import design_cache as dc
+
+    out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise InputError("exists and is not a folder", where=f"--out {out_dir}")
+    s = Settings.for_mode(quick)
+    t_start = time.perf_counter()
+    timings: dict[str, float] = {}
+    last = {"i": None, "t": t_start}
+
+    def step(i: int) -> None:
+        now = time.perf_counter()
+        if last["i"] is not None:
+            timings[STEPS[last["i"]]] = timings.get(STEPS[last["i"]], 0.0) + now - last["t"]
+        last.update(i=i, t=now)
+        if progress is not None:
+            progress(i, len(STEPS), STEPS[i])
+
+    cache = dc.DesignCache(cache_dir) if use_cache else None
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.reproduce-", dir=out_dir.parent))
+    try:
+        with contextlib.ExitStack() as stack:
+            stack.enter_context(dc.installed(cache))
+            step(0)
+            if cache is not None and background:
+                from ..vehicle import preset
+
+                # The centralized design in a worker while this process runs paper B, compiles the
+                # kernel and makes the quarter-car designs; the worker is stopped if this run fails.
+                for job in cache.prefetch(preset("wu2014"), {}):
+                    stack.callback(job.cancel)
+                # the studies' centralized designs (the slow ones) in a second worker
+                # (less the ones this process makes first: the experiment's 40 ms and the default design)
+                Pc = paper_a_experiment.paper_periods(s.dt_s)["hinf"]
+                own = {(Pc, 0.0), (Pc, Pc), (s.dt_s, 0.0)}
+                studies = [c for c in paper_a_periods.cases(s.dt_s) + paper_a_pareto.cases() if c[0] == "hinf"
+                           and (c[1].get("control_period_s"), c[1].get("latency_s")) not in own
+                           and c[1] != paper_a_pareto.options("hinf", 1.0)[0]]
+                jobs = cache.prefetch_laws(preset("wu2014"), s.dt_s, studies)
+                for job in jobs:
+                    stack.callback(job.cancel)
+            step(1)
+            b = run_paper_b(s)
+            a = run_paper_a(s, step, jobs if cache is not None and background else ())
+        add_variant(a)
+        va = paper_a_verdicts(a)
+        vb, fixed = paper_b_verdicts(b)
+        verdicts = va + vb
+        step(10)
+        fig_dir = tmp / "figures"
+        figs = draw_figures(a, b, fig_dir)
+        step(11)
+        cache_stats = None if cache is None else {**cache.stats.to_dict(), "directory": str(cache.directory),
+                                                  "notes": list(cache.notes)}
+        now = time.perf_counter()
+        timings[STEPS[last["i"]]] = timings.get(STEPS[last["i"]], 0.0) + now - last["t"]
+        timings["total"] = now - t_start  # the page and summary are written within milliseconds after
+        summ = summary(a, b, verdicts, fixed, s, dict(timings), cache_stats)
+        html_text = render(*page(a, b, summ, figs))
+        (tmp / "summary.json").write_text(dumps(summ) + "\n")
+        (tmp / "report.html").write_text(html_text, encoding="utf-8")
+        _move_into(tmp, out_dir)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    summ["paths"] = {"report": str(out_dir / "report.html"), "summary": str(out_dir / "summary.json"),
+                     "figures": str(out_dir / "figures")}
+    return summ
+
+
+def _move_into(tmp: Path, out_dir: Path) -> None:
+    """Move the finished files from ``tmp`` into ``out_dir``: figures first, the page last."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "figures").mkdir(exist_ok=True)
+    for f in sorted((tmp / "figures").iterdir()):
+        usual_permissions(f)
+        os.replace(f, out_dir / "figures" / f.name)
+    for name in ("summary.json", "report.html"):
+        usual_permissions(tmp / name)
+        os.replace(tmp / name, out_dir / name)
