@@ -2,7 +2,7 @@
 
 Provenance: the hashes below were recorded on 2026-12-16 from commit 773d7c6 (before the kernel's
 interface was restructured, issue 12 item 5), on this project's 2-core x86-64 machine (numba 0.68.1, NumPy 2.4.6,
-OpenBLAS), with the script that wrote ``data/kernel_pin.npz``: the wu2014 car, a 0.5 s class D road
+OpenBLAS), with ``data/record_kernel_pin.py``, which wrote ``data/kernel_pin.npz``: the wu2014 car, a 0.5 s class D road
 (seeds 3 and 4, dt 1 ms), force limit 600 N (the limit clips), latency 2 ms, and four laws built by
 the registry then (skyhook; lqr at a 2 ms period; hierarchical, whose allocation and carried error
 are on; hierarchical with paper A's upper level, whose feedforward is on). The laws and roads are

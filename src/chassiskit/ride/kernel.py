@@ -38,7 +38,7 @@ which turns the first-order hold in the road (``Bw0 w_k + Bw1 w_{k+1}``) into a 
 input, so the kernel needs no look-ahead.
 
 Outputs ``y_k = C x_k + Du u_k + Dw w_k`` are formed per chunk, after its finiteness check, for
-the rows ``out_idx`` of ``Y`` (the caller fills rows that are the applied forces alone).
+the rows ``out.rows`` of ``Y`` (:class:`Outputs`; the caller fills rows that are the applied forces alone).
 Non-finite states stop the run; the wrapper raises :class:`~chassiskit.errors.SimulationError`.
 """
 
