@@ -26,13 +26,23 @@ def test_every_ride_export_resolves():
     from chassiskit.kingpin import solve  # noqa: F401 (the issue's acceptance line)
     from chassiskit.ride import FullCar, simulate
 
-    assert callable(simulate) and simulate.__module__ == "chassiskit.ride.simulate"
+    assert callable(simulate) and simulate is ride.simulate
     assert FullCar is chassiskit.vehicle.FullCar
     assert ride.CONTROLLERS["skyhook"] is chassiskit.ride.control.registry.skyhook
 
 
-def test_simulate_stays_the_function_after_its_module_is_imported():
-    """The submodule chassiskit.ride.simulate loading (here through batch) does not replace the export."""
-    code = "import chassiskit.ride.batch; from chassiskit.ride import simulate; print(type(simulate).__name__)"
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert r.stdout.split() == ["function"]
+def test_simulate_is_the_module_and_calls_as_the_function(car):
+    """``chassiskit.ride.simulate`` was the module before the package exported names; it still is (code
+    that imported it as one keeps working) and calling it runs simulate.simulate."""
+    import importlib
+    import inspect
+
+    import numpy as np
+
+    from chassiskit.ride import road, simulate
+
+    module = importlib.import_module("chassiskit.ride.simulate")
+    assert simulate is module and simulate.DiscreteLaw is module.DiscreteLaw
+    assert inspect.signature(simulate) == inspect.signature(module.simulate)
+    w = road.generate(road.RoadSpec(duration_s=0.2), car.wheelbase)
+    np.testing.assert_array_equal(simulate(car, w).y, module.simulate(car, w).y)

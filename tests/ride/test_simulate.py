@@ -130,9 +130,8 @@ def test_stationary_against_direct_integration():
 
 def test_schur_path_matches_lsim(car, short_road, monkeypatch):
     """With the modal basis refused (condition limit 1), the kernel steps in real Schur form: same result."""
-    import importlib
+    from chassiskit.ride import simulate as sm
 
-    sm = importlib.import_module("chassiskit.ride.simulate")  # the module (chassiskit.ride.simulate is the function)
     monkeypatch.setattr(sm, "MODAL_COND_MAX", 1.0)
     ss = fullcar.state_space(car)
     res = simulate(ss, short_road, start="rest")

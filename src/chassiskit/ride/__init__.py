@@ -13,16 +13,14 @@ What a script uses, loaded on first use (PEP 562), so ``import chassiskit.ride``
   (``to_pandas()``, ``plot()``, ``metrics()``), :func:`plot_time_histories`;
 * metrics: :mod:`metrics` (:func:`ride_metrics`, :class:`Limits`), :func:`stationary_std`.
 
-``chassiskit.ride.simulate`` is the FUNCTION; the module of the same name is reached with
-``from chassiskit.ride.simulate import ...`` (or ``importlib.import_module``). A worked example is
-``docs/ride.md``, whose code runs as a test.
+``simulate`` is the module :mod:`chassiskit.ride.simulate`, which calls as its function
+(``simulate(car, road, law)`` is ``simulate.simulate(car, road, law)``), so code that imported it
+as the module keeps working. A worked example is ``docs/ride.md``, whose code runs as a test.
 """
 
 from __future__ import annotations
 
 import importlib
-import sys
-import types
 
 #: Public name -> (module, attribute; None for the module itself).
 _EXPORTS = {
@@ -39,7 +37,7 @@ _EXPORTS = {
     "control": ("chassiskit.ride.control", None),
     "CONTROLLERS": ("chassiskit.ride.control.registry", "BUILDERS"),
     "DiscreteLaw": ("chassiskit.ride.simulate", "DiscreteLaw"),
-    "simulate": ("chassiskit.ride.simulate", "simulate"),
+    "simulate": ("chassiskit.ride.simulate", None),  # the module, which calls as simulate.simulate
     "SimulationResult": ("chassiskit.ride.simulate", "SimulationResult"),
     "simulate_batch": ("chassiskit.ride.batch", "simulate_batch"),
     "plot_time_histories": ("chassiskit.ride.plot", "plot_time_histories"),
@@ -66,17 +64,3 @@ def __getattr__(name: str):
 
 def __dir__():
     return sorted(set(globals()) | set(__all__))
-
-
-class _RidePackage(types.ModuleType):
-    """Keeps an exported name that is also a submodule's (``simulate``) bound to the export: the
-    import system sets a package attribute to each submodule it loads, which would replace the
-    function by its module (the pattern of the Python docs, "Customizing module attribute access")."""
-
-    def __setattr__(self, name, value):
-        if isinstance(value, types.ModuleType) and _EXPORTS.get(name, ("", None))[1] is not None:
-            return
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _RidePackage

@@ -1,8 +1,14 @@
-"""Closed-loop time simulation of the full car on wheel inputs -> a result object."""
+"""Closed-loop time simulation of the full car on wheel inputs -> a result object.
+
+The module is callable: ``chassiskit.ride.simulate(car, road, law)`` runs :func:`simulate`.
+"""
 
 from __future__ import annotations
 
+import inspect
 import math
+import sys
+import types
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -517,3 +523,16 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
         Y[:, forces_only] = U @ Du[forces_only].T
     return SimulationResult(t, Y, U, SAT.astype(bool), model.outputs, name, float(force_limit),
                             info={"dt_s": dt, "ctrl_every": prep.law.ctrl_every, "latency_s": latency_s, "kernel": kernel})
+
+
+class _CallableModule(types.ModuleType):
+    """This module, callable as :func:`simulate`: ``chassiskit.ride.simulate`` (exported by the ride
+    package) is one object that is both the function scripts call and the module that code written
+    before the export imported (``from chassiskit.ride import simulate as sm; sm.DiscreteLaw``)."""
+
+    def __call__(self, *args, **kwargs):
+        return simulate(*args, **kwargs)
+
+
+__signature__ = inspect.signature(simulate)  # what inspect and help() show for the call
+sys.modules[__name__].__class__ = _CallableModule
