@@ -35,7 +35,7 @@ def test_generated_law_equals_the_kernel(car, name, rng):
         wk = rng.normal(size=8) * 1e-2
         s1 = kernel._law_cycle(wk, k["xc"], meas, k["t"], k["w"], k["o"], k["t8"], k["cmd"], k["ff"], k["err"], k["out"],
                                la["B"], la["TT"], u_max, la["passive_mask"], la["vrel_index"], la["ff_mode"], la["ffP"],
-                               la["carry_error"])
+                               la["carry_error"], la["guard_index"], la["guard_par"])
         s2 = mod.cycle(wk, gsv["xc"], meas, gsv["o"], gsv["t"], gsv["t8"], gsv["cmd"], gsv["ff"], gsv["err"], gsv["out"],
                        u_max, la["passive_mask"], la["vrel_index"], la["ffP"], la["carry_error"], mod.DIMS)
         assert s1 == s2

@@ -100,6 +100,9 @@ def simulate(
                                               help="hierarchical: body (default) | reference | paper (Eq. 59-63 as printed) | off."),
     local_design: Optional[str] = typer.Option(None, "--local-design",
                                                help="hierarchical: robust (default) | paper (each corner on its mass share)."),
+    travel_guard: Optional[str] = typer.Option(None, "--travel-guard",
+                                               help="hierarchical: auto (default: an end-stop guard beyond 90 % of the travel "
+                                                    "limit on the robust H-infinity corners) | off."),
     out: Optional[Path] = typer.Option(None, "--out", help="Write t_s and every channel to this CSV."),
     json_: bool = typer.Option(False, "--json", help="Print the metrics as JSON."),
     json_out: Optional[Path] = typer.Option(None, "--json-out", help="Write the JSON metrics to this file."),
@@ -116,7 +119,7 @@ def simulate(
         raise InputError("give exactly one of --road FILE or --road-class A-H", where="--road")
     opts = {}
     for flag, key, value in (("--strategy", "strategy", strategy), ("--upper-level", "upper_level", upper_level),
-                             ("--local-design", "local_design", local_design)):
+                             ("--local-design", "local_design", local_design), ("--travel-guard", "travel_guard", travel_guard)):
         if value is not None:
             if controller != "hierarchical":
                 raise InputError(f"{flag} applies to --controller hierarchical only", where=flag)

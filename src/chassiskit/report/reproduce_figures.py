@@ -57,6 +57,8 @@ def draw_figures(a: dict, b: dict, fig_dir: Path) -> dict:
     pf.road_psd_classes({f"{k} road ({v['track']})": (v["n"], v["G"], v["fit_gd0"], v["fit_waviness"]) for k, v in rd.items()},
                         {f"{k} road ({v['track']})": (v["class"], v["class_gd0"]) for k, v in rd.items()}, p,
                         band=a["spec"].band)
+    figs["road"] = (p, "The road every run drove: Welch PSD of the left track over the driven stretch against ISO 8608 "
+                       "class D (vertical) and class A (lateral), with the class band and a least-squares fit.")
     from . import paper_a_study_figures as sf
 
     p = fig_dir / "a_period_study.png"
@@ -69,8 +71,6 @@ def draw_figures(a: dict, b: dict, fig_dir: Path) -> dict:
     sf.pareto(a["pareto"], p, paper_a_pareto.SATURATION_MAX)
     figs["pareto"] = (p, "Pareto fronts at 1 ms: seat a_w against suspension-travel and tyre-deflection rms, each "
                          "scheme's comfort weight swept (labels: scale on the default; open: saturated 1 % or more).")
-    figs["road"] = (p, "The road every run drove: Welch PSD of the left track over the driven stretch against ISO 8608 "
-                       "class D (vertical) and class A (lateral), with the class band and a least-squares fit.")
 
     r = b["repro"]
     data = r.data  # the synthesized steering tests behind each case

@@ -7,7 +7,9 @@
   (each corner on its static mass share, flat comfort weight);
 * both over the yaw inertia (400 to 2500 kg m^2): the paper-literal lateral loop is unstable below
   about ``m_c l_f l_r`` (2409 kg m^2 on wu2014);
-* an ablation on the same road, one change at a time from our default: the upper level off,
+* an ablation on the same road, one change at a time from our default: the upper level off, the
+  end-stop guard off (:mod:`chassiskit.ride.control.travel_guard`; on paper A's 60 km/h road it
+  acts on no or few cycles: its effect is at 100-120 km/h),
   the reference-body upper level, the paper's printed upper level (Eq. 59-63, 15-24, 39-50 as a
   feedforward), the paper-literal local designs, and the paper-literal scheme as a whole.
 
@@ -32,6 +34,7 @@ MIXES = {"hinf x8": "hinf",
 #: The ablation: label -> hierarchical options (each one change from the default, then the paper's scheme).
 ABLATION = {"ours (default: robust local H-inf, body-equation upper level)": {},
             "upper level off": {"upper_level": "off"},
+            "end-stop guard off (the linear law alone)": {"travel_guard": "off"},
             "upper level without its pitch gain (warp only)": {"pitch_gain": 1.0},
             "reference-body upper level": {"upper_level": "reference"},
             "paper's printed upper level (Eq. 59-63, 15-24, 39-50)": {"upper_level": "paper"},

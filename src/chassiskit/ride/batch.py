@@ -38,7 +38,9 @@ from numba.typed import List
 from ..errors import InputError
 from ..vehicle import FullCar
 from . import fullcar
-from .kernel import Actuators, Law, Plant, cached, clip, dissipative, feedforward, shortfall, twin
+from numba.extending import register_jitable
+
+from .kernel import Actuators, Law, Plant, cached, clip, dissipative, feedforward, shortfall, travel_guard, twin
 from .road import WheelInput
 from .simulate import DEFAULT_FORCE_LIMIT_N, DiscreteLaw, SimulationResult, check_limits, diverged, prepare
 
@@ -130,6 +132,13 @@ def _tridiag(Xn, X, dg, sp, sb):  # interpreted: elementwise, not contracted, th
     Xn[0] = dg[0] * X[0] + sp[0] * X[1]
     Xn[1:-1] = sb[1:-1, None] * X[:-2] + dg[1:-1, None] * X[1:-1] + sp[1:-1, None] * X[2:]
     Xn[-1] = sb[-1] * X[-2] + dg[-1] * X[-1]
+
+
+@register_jitable
+def _guard(cmd, meas, guard_index, guard_par):
+    # kernel.travel_guard on each run's commands cmd[:, r] from its measurements meas[:, r], in place
+    for r in range(cmd.shape[1]):
+        travel_guard(cmd[:, r], meas[:, r], guard_index, guard_par)
 
 
 def _limit_loops(cmd, meas, err, passive_mask, vrel_index, u_max, carry_error, out_cmd, out_sat):
@@ -301,6 +310,7 @@ def run_batch(plant: Plant, law: Law, act: Actuators, out: BatchOutputs, ZR, YR,
     nm = CmT.shape[1]
     nc = LxT.shape[0]
     has_ctrl = nu > 0 and (nm > 0 or nc > 0)  # as kernel.run decides it
+    has_guard = law.guard_par.shape[0] > 0 and law.guard_par[:, 1].max() > 0.0
     nu_s = nu if has_ctrl else 0
     n_ctrl = (n_steps + ctrl_every - 1) // ctrl_every if has_ctrl else 0
     cmd_hist = np.zeros((n_ctrl, nu, runs))
@@ -355,6 +365,8 @@ def run_batch(plant: Plant, law: Law, act: Actuators, out: BatchOutputs, ZR, YR,
                     cmd[:, :] = t8
                 if law.ff_mode == 1:
                     _feedforward(cmd, w, wv, law.ffP, ff, failed_at)
+                if has_guard:
+                    _guard(cmd, meas, law.guard_index, law.guard_par)
                 _limit(cmd, meas, ERR, law.passive_mask, law.vrel_index, u_max, law.carry_error, cmd_hist[j], sat_hist[j])
             if has_ctrl:
                 if k >= delay_steps:

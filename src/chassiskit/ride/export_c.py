@@ -12,7 +12,8 @@ or ``float``: ``<p>_init()``, ``<p>_reset()`` and ``<p>_step(const <p>_meas *, <
    block in float (the centralized law) a loop over a constant array, column by column
    (:data:`STRAIGHT_LINE_MAX`);
 2. the upper level's constant allocation ``c <- T c`` when the law has one (paper A's hierarchical
-   scheme: its body equations);
+   scheme: its body equations), then the end-stop guard when the law has one
+   (:mod:`chassiskit.ride.control.travel_guard`);
 3. per actuator: the carried shortfall of the previous cycle added (paper A step 6, when the law
    carries it), the semi-active rule (a damper's command kept only if ``c v <= 0``, ``v`` its
    extension velocity, one of the measurements), the force limit ``|c| <= u_max``; the new
@@ -214,6 +215,19 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
                 terms = [f"{lit(T[i, j])} * cmd[{j}]" for j in np.flatnonzero(T[i])]
                 body.append(f"    t8[{i}] = " + (" +\n        ".join(terms) if terms else lit(0.0)) + ";")
             body.append(f"    for (i = 0; i < {N_CMD}; ++i) cmd[i] = t8[i];")
+        if law.travel_guard is not None:  # the end-stop guard, as kernel.travel_guard evaluates it
+            from .control.travel_guard import arrays as guard_arrays
+
+            gi, gp = guard_arrays(law.travel_guard, meas, N_CMD)
+            body.append("    /* end-stop guard: beyond the threshold the projected travel p = x + lead v is pushed back */")
+            for i in np.flatnonzero(gp[:, 1] > 0):
+                thr, k, lead = (lit(v) for v in gp[i])
+                body += [f"    {{", f"        const {real} p = m[{gi[i, 0]}] + {lead} * m[{gi[i, 1]}];",
+                         f"        const {real} e = (p < {lit(0.0)} ? -p : p) - {thr};",
+                         f"        if (e > {lit(0.0)}) {{",
+                         f"            if (p > {lit(0.0)}) cmd[{i}] -= {k} * e; else cmd[{i}] += {k} * e;",
+                         f"        }}", f"    }}"]
+                macs += 3
         semi = [i for i in range(N_CMD) if law.semi_active[i]]
         vrel = {i: meas.index(law.vrel[i]) for i in semi}
     else:
@@ -322,11 +336,11 @@ void {p}_step(const {p}_meas *in, {p}_cmd *out)
 }}
 """
     readme = _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry,
-                     law is not None and law.allocation is not None)
+                     law is not None and law.allocation is not None, None if law is None else law.travel_guard)
     return CCode(p, precision, meas, period, float(force_limit), header, source, readme, macs)
 
 
-def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry, allocation) -> str:
+def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry, allocation, guard=None) -> str:
     from .fullcar import OUTPUT_UNITS
 
     lines = [f"chassiskit controller '{name}' as C99 ({precision})", "",
@@ -349,6 +363,10 @@ def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel,
     steps = ["[cmd; xc+] = [[Cc, Dc], [Ac, Bc]] [xc; m]"]
     if allocation:
         steps.append("upper level: cmd <- T cmd (the body equations' constant allocation of the eight local laws)")
+    if guard is not None:
+        steps.append(f"end-stop guard on force[{', '.join(str(c - 1) for c in guard.corners)}]: p = susp_travel + "
+                     f"{guard.lead_s:g} s * susp_vel of that corner; where |p| > {guard.threshold_m:g} m, "
+                     f"cmd -= sign(p) * {guard.stiffness_n_per_m:g} N/m * (|p| - {guard.threshold_m:g} m)")
     if carry:
         steps.append("c = cmd + err (the force limit's cut of the previous command, paper A step 6)")
     if semi:

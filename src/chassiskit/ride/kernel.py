@@ -85,6 +85,8 @@ class Law(NamedTuple):
     ff_mode: int
     ffP: np.ndarray
     carry_error: bool
+    guard_index: np.ndarray
+    guard_par: np.ndarray
 
 
 class Actuators(NamedTuple):
@@ -271,6 +273,28 @@ def clip(c, u_max):
     return c
 
 
+def travel_guard(cmd, meas, guard_index, guard_par):
+    """The end-stop guard (:mod:`chassiskit.ride.control.travel_guard`), in place on the commands
+    ``cmd``: for each actuator ``i`` with ``k = guard_par[i, 1] > 0``, ``p = m[guard_index[i, 0]] +
+    guard_par[i, 2] m[guard_index[i, 1]]`` (travel projected ``lead`` ahead) and, where
+    ``e = |p| - guard_par[i, 0] > 0``, ``cmd[i] -= sign(p) k e``. No other command changes."""
+    for i in range(guard_par.shape[0]):
+        k = guard_par[i, 1]
+        if k > 0.0:
+            p = meas[guard_index[i, 0]] + guard_par[i, 2] * meas[guard_index[i, 1]]
+            e = abs(p) - guard_par[i, 0]
+            if e > 0.0:
+                if p > 0.0:
+                    cmd[i] -= k * e
+                else:
+                    cmd[i] += k * e
+
+
+# compiled with its own flags, none, wherever it is called (a register_jitable function takes its caller's:
+# the generated laws' cycles contract a*b + c, and fused there the projection rounded differently)
+overload(travel_guard, jit_options={"fastmath": False}, strict=False)(lambda *args: travel_guard)
+
+
 @register_jitable
 def shortfall(c, u_max):
     """Paper A Sec. 3 step 6: the part of this cycle's own command ``c`` the force limit takes off, ``c - clip(c)``.
@@ -401,13 +425,14 @@ def measure(x, wk, u, meas, CmT, DmuT, DmwT):
 
 @register_jitable
 def law_cycle(wk, xc, meas, t, w, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index, ff_mode, ffP,
-              carry_error):
+              carry_error, guard_index, guard_par):
     """The law itself, measurements in, applied commands out; returns 1 if the force limit clipped.
 
     ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]`` in dense blocks (:func:`blocks_mv`),
     then the upper level's constant allocation ``c <- T c`` when the law has one (``TT = T.T``,
-    empty otherwise), paper A's feedforward (``ff_mode == 1``), the carried error, the semi-active
-    rule and the limit. ``t``, ``w``, ``o``, ``t8`` are workspace.
+    empty otherwise), paper A's feedforward (``ff_mode == 1``), the end-stop guard
+    (:func:`travel_guard`; ``guard_par`` all zero: none), the carried error, the semi-active rule
+    and the limit. ``t``, ``w``, ``o``, ``t8`` are workspace.
     """
     nu = out.shape[0]
     nc = xc.shape[0]
@@ -426,6 +451,7 @@ def law_cycle(wk, xc, meas, t, w, o, t8, cmd, ff, err, out, B, TT, u_max, passiv
         feedforward(wk, ffP, ff)
         for i in range(nu):
             cmd[i] += ff[i]
+    travel_guard(cmd, meas, guard_index, guard_par)
     s = 0
     for i in range(nu):
         c = cmd[i] + err[i] if carry_error else cmd[i]
@@ -489,7 +515,8 @@ def run(plant: Plant, law: Law, act: Actuators, out: Outputs, W, x0, xc0, Y, U, 
                 j = k // ctrl_every
                 measure(x, W[k], u, meas, CmT, DmuT, DmwT)
                 sat_hist[j] = law_cycle(W[k], xc, meas, t, w, o, t8, cmd, ff, err, cmd_hist[j], B, TT, u_max,
-                                        law.passive_mask, law.vrel_index, law.ff_mode, law.ffP, law.carry_error)
+                                        law.passive_mask, law.vrel_index, law.ff_mode, law.ffP, law.carry_error,
+                                        law.guard_index, law.guard_par)
             if has_ctrl and k >= delay_steps:
                 j = (k - delay_steps) // ctrl_every
                 u[:] = cmd_hist[j]
@@ -531,7 +558,8 @@ KERNELS = {"numba": run_numba, "numpy": run_numpy}
 
 
 @cached
-def law_cycles(n, wk, meas, nc, B, TT, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error):
+def law_cycles(n, wk, meas, nc, B, TT, u_max, passive_mask, vrel_index, ff_mode, ffP, carry_error, guard_index,
+               guard_par):
     """Evaluate ``n`` cycles of the law alone back to back (measurements in, commands out), for timing."""
     nu = u_max.shape[0]
     xc = np.zeros(nc)
@@ -546,7 +574,7 @@ def law_cycles(n, wk, meas, nc, B, TT, u_max, passive_mask, vrel_index, ff_mode,
     s = 0
     for _ in range(n):
         s += law_cycle(wk, xc, meas, t, w, o, t8, cmd, ff, err, out, B, TT, u_max, passive_mask, vrel_index,
-                       ff_mode, ffP, carry_error)
+                       ff_mode, ffP, carry_error, guard_index, guard_par)
     return s
 
 

@@ -89,10 +89,18 @@ def law_source(law) -> str:
             alloc.append(f"        t8[{i}] = a")
         alloc += [f"        cmd[{i}] = t8[{i}]" for i in range(nu)]
     ff = g.feedforward is not None
+    guarded = g.travel_guard is not None
+    if guarded:  # the end-stop guard: kernel.travel_guard (its own flags: not contracted) with this law's constants
+        from .control.travel_guard import arrays as guard_arrays
+
+        gi, gp = guard_arrays(g.travel_guard, g.measurements, nu)
+        consts.append(f"GI = np.array({gi.tolist()!r}, dtype=np.int64)")
+        consts.append(f"GP = np.array({gp.tolist()!r})")
     step = ["products(xc, meas, o, t, dims)", *[f"cmd[{i}] = o[{i}]" for i in range(nu)],
             f"for i in range({nc}):", f"    xc[i] = o[{nu} + i]",
             *(["if True:"] + [a[4:] for a in alloc] if alloc else []),
             *([f"upper_level(wk, ffP, ff)", f"for i in range({nu}):", "    cmd[i] += ff[i]"] if ff else []),
+            *(["travel_guard(cmd, meas, GI, GP)"] if guarded else []),
             f"for i in range({nu}):",
             "    c = cmd[i] + err[i] if carry_error else cmd[i]",
             "    c = dissipative(c, passive_mask[i], meas[vrel_index[i]] if passive_mask[i] else 0.0)",
@@ -106,6 +114,7 @@ def law_source(law) -> str:
         f"# compiled against the kernel sources {kernel_digest()}",
         "import numba", "import numpy as np",
         "from chassiskit.ride.kernel import clip, dissipative, shortfall",
+        *(["from chassiskit.ride.kernel import travel_guard"] if guarded else []),
         "from chassiskit.ride.allocation import upper_level", "", *consts, "",
         '@numba.njit(fastmath={"contract"}, cache=True)', "def products(xc, meas, o, t, dims):", *body, "", "",
         '@numba.njit(fastmath={"contract"}, cache=True)  # contracts the allocation only (the rest has no a*b + c)',

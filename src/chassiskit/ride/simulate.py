@@ -18,6 +18,7 @@ from ..errors import InputError, SimulationError
 from ..vehicle import FullCar
 from . import fullcar
 from . import kernel as _kernel
+from .control.travel_guard import TravelGuard, arrays as guard_arrays
 from .discretize import discretize, shift_foh
 from .kernel import KERNELS
 from .road import WheelInput
@@ -51,6 +52,7 @@ class DiscreteLaw:
     carry_error: bool = False
     info: dict = field(default_factory=dict)
     allocation: np.ndarray | None = None  # T (8 x 8): the commands are T (Cc xc + Dc m); None = identity
+    travel_guard: "TravelGuard | None" = None  # end-stop guard (chassiskit.ride.control.travel_guard), or None
 
     def composed(self) -> "DiscreteLaw":
         """The same law with its allocation folded into ``Cc`` and ``Dc`` (for analysis: one linear map)."""
@@ -154,7 +156,8 @@ def law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: floa
     dense maps of ``xc`` and ``m`` (the batched kernel's); ``TT`` the allocation transposed (empty:
     none); ``ctrl_every`` the period in steps; ``passive_mask`` the semi-active actuators and
     ``vrel_index`` each one's extension velocity among the measurements; ``ff_mode`` (1: paper A's
-    upper level with parameters ``ffP``); ``carry_error``.
+    upper level with parameters ``ffP``); ``carry_error``; ``guard_index``, ``guard_par`` the
+    end-stop guard (:func:`chassiskit.ride.control.travel_guard.arrays`).
 
     Raises
     ------
@@ -170,7 +173,8 @@ def law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: floa
                        np.arange(nu, dtype=np.int64)), macs=0,
                     TT=np.zeros((0, 0)),
                     ctrl_every=1, passive_mask=np.zeros(nu, dtype=np.bool_), vrel_index=np.zeros(nu, dtype=np.int64),
-                    ff_mode=0, ffP=np.zeros(1), carry_error=False)
+                    ff_mode=0, ffP=np.zeros(1), carry_error=False,
+                    guard_index=np.zeros((nu, 2), dtype=np.int64), guard_par=np.zeros((nu, 3)))
     ratio = law.period_s / dt
     ctrl_every = int(round(ratio))
     if ctrl_every < 1 or abs(ratio - ctrl_every) > 1e-6 * ratio:
@@ -199,7 +203,8 @@ def law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: floa
                 ctrl_every=ctrl_every, passive_mask=np.array(law.semi_active, dtype=np.bool_), vrel_index=vrel_index,
                 ff_mode=0 if law.feedforward is None else 1,
                 ffP=np.zeros(1) if law.feedforward is None else np.ascontiguousarray(law.feedforward, dtype=float),
-                carry_error=bool(law.carry_error))
+                carry_error=bool(law.carry_error),
+                **dict(zip(("guard_index", "guard_par"), guard_arrays(law.travel_guard, law.measurements, nu))))
 
 
 _law_arrays = law_arrays  # the former private name (chassiskit.ride.control.laws, tests/ride/test_lawgen.py)

@@ -25,6 +25,12 @@ Upper level (``upper_level``):
   measure it.
 * ``"off"``: the eight local controllers alone.
 
+End-stop guard (``travel_guard``, :mod:`.travel_guard`): ``"auto"`` (default) adds it to the
+vertical corners whose local law is a robust H-infinity design, unless the upper level is
+``"paper"`` (the paper-literal variant stays as printed); ``"off"``; or a
+:class:`~.travel_guard.TravelGuard` (or a dict of its fields). It acts only when a corner's
+projected travel is beyond 90 % of the limit, so the linear law and its margins are unchanged.
+
 Step 6 (the actuator error carried into the next cycle) is the kernel's ``carry_error``
 (:func:`chassiskit.ride.kernel._shortfall`), on in every variant.
 
@@ -58,6 +64,7 @@ from . import quarter_car_designs as qcd
 from .body_allocation import with_allocation
 from .hinf import HinfDesign, discretize_controller, synthesize_hinf
 from .laws import block_diagonal, lti_law, static_law
+from .travel_guard import TravelGuard
 from .lqr import quarter_car_gain, quarter_car_sampled, sampled_law
 from .reference import with_reference
 
@@ -66,7 +73,7 @@ UPPER_LEVELS = ("body", "reference", "paper", "off")
 DEFAULTS = dict(upper_level="body", warp_gain="auto", pitch_gain=0.5, warp_gain_y=1.0, yaw_gain="auto", local_design="robust",
                 reference_damping_ratio=0.7, reference_frequency_hz=None,
                 prediction_time_s=0.5, feedforward_gain=1.0, body_acc_weight=0.6, comfort_scale=1.0, c_sky=2500.0,
-                c_sky_y=400.0)
+                c_sky_y=400.0, travel_guard="auto")
 
 
 #: ``yaw_gain="auto"``: the first of these for which the lateral local design exists (a design for
@@ -354,6 +361,9 @@ def law(car: FullCar, period_s: float, strategy="hinf", **options):
                                   _opt(options, "pitch_gain"), options["yaw_gain"])
         if upper == "reference":
             out = with_reference(out, car, _opt(options, "reference_damping_ratio"), _opt(options, "reference_frequency_hz"))
+    guard = travel_guard(_opt(options, "travel_guard"), upper, _opt(options, "local_design"), strat)
+    if guard is not None:
+        out = replace(out, travel_guard=guard)
     # the quarter cars of one direction share one robust design: count its synthesis once
     secs = {}
     for lw, (qc, s, d) in zip(laws, designs):
@@ -362,9 +372,32 @@ def law(car: FullCar, period_s: float, strategy="hinf", **options):
     out.info.update(designs=[(f"{qc.direction}{qc.corner} ({s})", d) for qc, s, d in designs if d is not None],
                     strategies=strat, upper_level=upper, local_design=_opt(options, "local_design"),
                     warp_gain=options["warp_gain"], yaw_gain=options["yaw_gain"],
+                    travel_guard=None if guard is None else dict(threshold_m=guard.threshold_m,
+                                                                 stiffness_n_per_m=guard.stiffness_n_per_m,
+                                                                 lead_s=guard.lead_s, corners=list(guard.corners)),
                     design=options.get("design", "continuous"),
                     synthesis_s=float(sum(secs.values())), synthesis_parallel_s=float(max(secs.values(), default=0.0)))
     return out
+
+
+def travel_guard(value, upper_level: str, local_design: str, strat) -> TravelGuard | None:
+    """The end-stop guard of a hierarchical law (see the module): ``value`` ``"auto"``, ``"off"``, a
+    :class:`TravelGuard` or a dict of its fields; ``strat`` the eight local strategies."""
+    if isinstance(value, TravelGuard):
+        return value
+    if isinstance(value, dict):
+        try:
+            return TravelGuard(**{k: (tuple(v) if k == "corners" else v) for k, v in value.items()})
+        except TypeError as e:
+            raise InputError(f"unknown field in {sorted(value)}: {e}", where="travel_guard") from None
+    if value == "off":
+        return None
+    if value != "auto":
+        raise InputError(f"must be auto, off, a TravelGuard or a dict of its fields, got {value!r}", where="travel_guard")
+    corners = tuple(i + 1 for i in range(4) if strat[i] == "hinf")
+    if upper_level == "paper" or local_design != "robust" or not corners:
+        return None
+    return TravelGuard(corners=corners)
 
 
 def designs(car: FullCar, strategy="hinf", **options) -> list[tuple[QuarterCar, HinfDesign]]:

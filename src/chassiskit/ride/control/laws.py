@@ -122,7 +122,7 @@ def kernel_cycle_ns(law: DiscreteLaw, model, force_limit: float = 2000.0, n: int
     meas = np.resize(x, la["CmT"].shape[1])
     u_max = np.full(N_ACT, force_limit)
     args = (wk, meas, law.Ac.shape[0], la["B"], la["TT"], u_max, la["passive_mask"],
-            la["vrel_index"], la["ff_mode"], la["ffP"], la["carry_error"])
+            la["vrel_index"], la["ff_mode"], la["ffP"], la["carry_error"], la["guard_index"], la["guard_par"])
     return _median_ns(lambda k: law_cycles(k, *args), n, repeats)
 
 

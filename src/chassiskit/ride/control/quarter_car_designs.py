@@ -85,6 +85,9 @@ def low_pass(gain: float, f_hz: float):
 #: passive, 0.022 at 1.05, without the warp gain); the vertical travel weight is a 0.7 Hz low-pass
 #: with the travel measured: a flat travel weight, even 4x larger, and velocity measurements alone
 #: left the front travel beyond 0.1 m 0.07-0.15 % of the time at 100-120 km/h (centralized: 0).
+#: What this recipe leaves (beyond 0.1 m 0.017-0.043 % at 100 km/h on two seeds of five) the end-stop
+#: guard of the hierarchical law removes (:mod:`.travel_guard`): no linear weight tried removed it
+#: without raising body z at 40 km/h beyond 1.05 x passive or the tyre deflection.
 ROBUST = {
     "z": dict(sprung_mass=300.0, comfort=(band_pass, 4.0, 2.0, 12.0), travel=(low_pass, 200.0, 0.7),
               tyre=(band_pass, 360.0, 6.0, 20.0), force=1.0 / 100.0, road_scale=1.0, noise=1e-3,
