@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import math
 import sys
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, Mapping
 
-from .errors import InputError
+from .errors import InputError, closest_hint
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -130,8 +129,7 @@ def _canonical_keys(data: Mapping[str, Any], where: str) -> dict[str, Any]:
     for key, value in data.items():
         name = key if key in GLOSSARY else ALIASES.get(key)
         if name is None:
-            close = difflib.get_close_matches(key, names + list(ALIASES), n=1, cutoff=0.5)
-            hint = f"; did you mean '{ALIASES.get(close[0], close[0])}'?" if close else ""
+            hint = closest_hint(key, {**{n: n for n in names}, **ALIASES}, cutoff=0.5)
             raise InputError(f"unknown vehicle parameter '{key}'{hint}", where=where)
         if name in out:
             raise InputError(f"parameter '{name}' given twice (as '{key}')", where=where)
@@ -201,8 +199,7 @@ def preset(name: str) -> FullCar:
     """A bundled vehicle by name (``wu2014`` = paper A Table 1)."""
     names = preset_names()
     if name not in names:
-        close = difflib.get_close_matches(name, names, n=1)
-        hint = f"; did you mean '{close[0]}'?" if close else f"; available: {', '.join(names)}"
+        hint = closest_hint(name, names, otherwise=f"; available: {', '.join(names)}")
         raise InputError(f"unknown vehicle preset '{name}'{hint}", where="--vehicle")
     return load_toml(PRESETS_DIR / f"{name}.toml")
 

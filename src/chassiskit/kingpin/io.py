@@ -19,7 +19,6 @@ without one, the file must hold exactly the canonical columns.
 
 from __future__ import annotations
 
-import difflib
 import io as _io
 import os
 import tomllib
@@ -30,7 +29,7 @@ import numpy as np
 
 from ..csvread import read_text
 from ..csvread import records as csv_records
-from ..errors import InputError
+from ..errors import InputError, closest_hint
 from .data import CANONICAL_COLUMNS, SteerTest
 
 _UNITS = {"deg": ("angle", 1.0), "rad": ("angle", 180.0 / np.pi), "mm": ("length", 1.0), "m": ("length", 1000.0)}
@@ -103,8 +102,7 @@ class ColumnMap:
 
 
 def _suggest(name, choices):
-    close = difflib.get_close_matches(name, list(choices), n=1)
-    return f" (did you mean {close[0]!r}?)" if close else ""
+    return closest_hint(name, choices, form=" (did you mean {!r}?)")
 
 
 def load_column_map(path) -> ColumnMap:
