@@ -46,3 +46,31 @@ def test_vehicle_and_kingpin_messages_unchanged(tmp_path):
     m.write_text('delimeter = ";"\n')
     with pytest.raises(InputError, match=r"unknown key 'delimeter' \(did you mean 'delimiter'\?\)"):
         load_column_map(m)
+
+
+@pytest.mark.parametrize("data, message", [
+    (b"a = [1\n", "car.toml, line 2: not valid TOML: Unclosed array"),  # the end of the document
+    (b"a = 1\nb = \n", "car.toml, line 2: not valid TOML: Invalid value (column 5)"),
+    (b"a = 1\xe9\n", "car.toml, line 1: not UTF-8 text (byte 0xe9 at offset 5)"),
+    (b"a = " + b"1" * 5000, "4300 digits"),
+])
+def test_read_toml_errors_name_file_and_line(tmp_path, data, message):
+    from chassiskit.files import read_toml
+
+    p = tmp_path / "car.toml"
+    p.write_bytes(data)
+    with pytest.raises(InputError) as e:
+        read_toml(p)
+    assert message in str(e.value)
+    with pytest.raises(InputError, match="no such file"):
+        read_toml(tmp_path / "missing.toml")
+    with pytest.raises(InputError, match="not a file"):
+        read_toml(tmp_path)
+
+
+def test_read_toml_reads(tmp_path):
+    from chassiskit.files import read_toml
+
+    p = tmp_path / "a.toml"
+    p.write_text('x = 1.5\n[t]\ny = "z"\n', encoding="utf-8")
+    assert read_toml(p) == {"x": 1.5, "t": {"y": "z"}}

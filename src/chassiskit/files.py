@@ -1,9 +1,10 @@
-"""Writing output files safely: one atomic-write helper, and JSON text of numpy data.
+"""Files in and out: one atomic-write helper, JSON text of numpy data, and the one TOML reader.
 
 Low level on purpose (it imports only :mod:`chassiskit.errors`): the CLI, the sweeps and the
 reproduction all write through it, so an output is never seen half-written, a killed
 command's temporaries are cleaned up by the next write, and every output gets the usual
-file permissions.
+file permissions. Every TOML input (vehicles, column maps, sweep specs) is read by
+:func:`read_toml`, whose errors name the file and line.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ import contextlib
 import json
 import os
 import re
+import sys
 import tempfile
 from pathlib import Path
 from typing import Iterator
@@ -20,7 +22,13 @@ import numpy as np
 
 from .errors import InputError
 
-__all__ = ["atomic_outputs", "atomic_path", "dumps", "remove_stale_temporaries", "usual_permissions", "write_json"]
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10 (pyproject: tomli for python_version < "3.11")
+    import tomli as tomllib
+
+__all__ = ["atomic_outputs", "atomic_path", "dumps", "loads_toml", "read_toml", "remove_stale_temporaries",
+           "usual_permissions", "write_json"]
 
 
 def usual_permissions(path: str | os.PathLike) -> None:
@@ -134,3 +142,55 @@ def write_json(obj, path: str | os.PathLike) -> None:
     """Write ``obj`` as JSON atomically."""
     with atomic_path(path) as tmp:
         tmp.write_text(dumps(obj) + "\n")
+
+
+def loads_toml(text: str, where: str) -> dict:
+    """The table of the TOML document ``text``, read from ``where`` (a file name, for messages).
+
+    Raises
+    ------
+    InputError
+        Not valid TOML: the message gives the parser's reason and column, ``where`` the line
+        (the last line when the document ends early); an integer of over 4300 digits.
+    """
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        msg = str(exc)
+        m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
+        if m:
+            raise InputError(f"not valid TOML: {msg[: m.start()].strip()} (column {m.group(2)})",
+                             where=f"{where}, line {m.group(1)}") from None
+        if "end of document" in msg:
+            raise InputError(f"not valid TOML: {msg}", where=f"{where}, line {text.count(chr(10)) + 1}") from None
+        raise InputError(f"not valid TOML: {msg}", where=where) from None
+    except ValueError as exc:  # tomllib on an integer of over 4300 digits
+        raise InputError(f"not valid TOML: {exc}", where=where) from None
+
+
+def read_toml(path: str | os.PathLike) -> dict:
+    """The table of a UTF-8 TOML file.
+
+    Raises
+    ------
+    InputError
+        No such file, not a file, unreadable, not UTF-8, not valid TOML (:func:`loads_toml`);
+        the message names the file.
+    """
+    p = Path(path)
+    where = str(path)
+    if not p.exists():
+        raise InputError("no such file", where=where)
+    if not p.is_file():
+        raise InputError("not a file", where=where)
+    try:
+        raw = p.read_bytes()
+    except OSError as exc:
+        raise InputError(f"cannot read: {exc.strerror}", where=where) from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        raise InputError(f"not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset {exc.start})",
+                         where=f"{where}, line {line}") from None
+    return loads_toml(text, where)

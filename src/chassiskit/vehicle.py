@@ -4,17 +4,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import sys
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, Mapping
 
 from .errors import InputError, closest_hint
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+from .files import read_toml
 
 #: Glossary: field -> (paper symbol, unit, description). The one place these names are defined.
 GLOSSARY: dict[str, tuple[str, str, str]] = {
@@ -177,19 +172,11 @@ def load_toml(path: str | Path) -> FullCar:
     Raises
     ------
     InputError
-        Missing file, TOML syntax error, unknown/missing/invalid field; the message names the file.
+        Missing file, TOML syntax error (:func:`chassiskit.files.read_toml`), unknown/missing/invalid
+        field; the message names the file.
     """
     p = Path(path)
-    try:
-        text = p.read_bytes()
-    except FileNotFoundError:
-        raise InputError("no such file", where=str(p)) from None
-    except OSError as exc:
-        raise InputError(f"cannot read: {exc.strerror}", where=str(p)) from None
-    try:
-        data = tomllib.loads(text.decode("utf-8"))
-    except (ValueError, UnicodeDecodeError) as exc:  # ValueError: TOML errors, an integer over 4300 digits
-        raise InputError(f"not valid TOML: {exc}", where=str(p)) from None
+    data = read_toml(p)
     data.pop("description", None)
     data.pop("source", None)
     return from_mapping(data, where=str(p))

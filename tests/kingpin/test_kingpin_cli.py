@@ -101,7 +101,7 @@ def test_bad_options(argv, words, good_csv, capsys, tmp_path):
     ('[columns]\nsteer_deg = { name = "Steer", unit = "mm" }\n', ["[columns.steer_deg]", "unit 'mm'"]),
     ('[columns]\nwc_x_mm = { name = "X", sign = 2 }\n', ["[columns.wc_x_mm]", "sign"]),
     ('delimeter = ";"\n', ["unknown key", "delimiter"]),
-    ('[columns\n', ["not a valid TOML"]),
+    ('[columns\n', ["map.toml, line 1: not valid TOML"]),
     ('[columns]\nsteer_deg = { name = "No Such Channel" }\n', ["missing column 'No Such Channel'", "steer_deg"]),
 ])
 def test_bad_column_map(toml, words, tmp_path, good_csv, capsys):

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import io as _io
 import os
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -30,6 +29,7 @@ import numpy as np
 from ..csvread import read_text
 from ..csvread import records as csv_records
 from ..errors import InputError, closest_hint
+from ..files import read_toml
 from .data import CANONICAL_COLUMNS, SteerTest
 
 _UNITS = {"deg": ("angle", 1.0), "rad": ("angle", 180.0 / np.pi), "mm": ("length", 1.0), "m": ("length", 1000.0)}
@@ -123,14 +123,8 @@ def load_column_map(path) -> ColumnMap:
         Missing or unreadable file, bad TOML, an unknown key, a unit that does not fit
         the column, a sign other than +-1.
     """
-    p = Path(path)
     src = str(path)
-    if not p.is_file():
-        raise InputError("no such file" if not p.exists() else "not a file", where=src)
-    try:
-        doc = tomllib.loads(p.read_text(encoding="utf-8"))
-    except (ValueError, UnicodeDecodeError) as exc:  # ValueError: TOML errors, an integer over 4300 digits
-        raise InputError(f"not a valid TOML file: {exc}", where=src) from None
+    doc = read_toml(path)
     allowed = {"delimiter", "skip_rows", "comment", "columns"}
     for k in doc:
         if k not in allowed:
