@@ -1,4 +1,5 @@
-"""Physical conventions of chassiskit, written once. Every module refers here; tests check them.
+"""Physical conventions of chassiskit and the glossary of its names and units, written once.
+Every module refers here; tests check them.
 
 Units
 -----
@@ -28,11 +29,125 @@ tyre spring force on the wheel is ``-k_t * tire_defl``).
 
 Kingpin side (issue 3): ISO 8855 for a LEFT wheel, origin at the straight-ahead contact-patch
 centre; right-wheel files are mirrored before solving (see ``chassiskit.kingpin``).
+
+Glossary
+--------
+:data:`GLOSSARY` holds every public name of a quantity (vehicle parameters, the full car's
+degrees of freedom and output channels, the kingpin results) with its paper symbol, unit and
+meaning, each name exactly once. :data:`chassiskit.vehicle.GLOSSARY`,
+:data:`chassiskit.ride.fullcar.OUTPUT_UNITS`, :data:`chassiskit.ride.fullcar.DOF_UNITS`,
+:data:`chassiskit.kingpin.geometry.RESULT_UNITS` and ``RESULT_LABELS`` are drawn from it.
 """
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
+
+
+class Entry(NamedTuple):
+    """One glossary entry (a tuple ``(symbol, unit, description)``)."""
+
+    #: Symbol in the papers (``""`` where they have none); a vehicle parameter's symbol is
+    #: also accepted as its name in files and overrides.
+    symbol: str
+    #: SI unit on the ride side; ``mm`` or ``deg`` on the kingpin side; ``-`` for none.
+    unit: str
+    #: What it is, signs included.
+    description: str
+
+
+#: Vehicle parameters (:class:`chassiskit.vehicle.FullCar` fields), paper A Table 1 symbols.
+VEHICLE_PARAMETERS: dict[str, Entry] = {name: Entry(*e) for name, e in {
+    "sprung_mass": ("m_c", "kg", "sprung (body) mass"),
+    "roll_inertia": ("I_x", "kg m^2", "body roll moment of inertia about the CG"),
+    "pitch_inertia": ("I_y", "kg m^2", "body pitch moment of inertia about the CG"),
+    "yaw_inertia": ("I_z", "kg m^2", "body yaw moment of inertia about the CG"),
+    "unsprung_mass": ("m_u", "kg", "unsprung mass of one wheel"),
+    "susp_stiffness_z": ("k_z", "N/m", "vertical suspension stiffness, one corner"),
+    "susp_damping_z": ("c_z", "N s/m", "vertical suspension damping, one corner"),
+    "susp_stiffness_y": ("k_y", "N/m", "lateral suspension stiffness, one corner"),
+    "susp_damping_y": ("c_y", "N s/m", "lateral suspension damping, one corner"),
+    "tire_stiffness_z": ("k_t", "N/m", "vertical tyre stiffness, one wheel"),
+    "tire_stiffness_y": ("k_ty", "N/m", "lateral tyre stiffness, one wheel (paper A: equal to k_t)"),
+    "seat_mass": ("m_p", "kg", "driver + seat mass"),
+    "seat_stiffness": ("k_p", "N/m", "seat stiffness"),
+    "seat_damping": ("c_p", "N s/m", "seat damping"),
+    "cg_to_front_axle": ("l_f", "m", "CG to front axle, longitudinal"),
+    "cg_to_rear_axle": ("l_r", "m", "CG to rear axle, longitudinal"),
+    "cg_to_left_track": ("l_1", "m", "CG to left wheel line, lateral"),
+    "cg_to_right_track": ("l_2", "m", "CG to right wheel line, lateral"),
+    "seat_lateral_offset": ("l_3", "m", "seat point lateral offset to the RIGHT of the CG (seat at y = -l_3)"),
+    "seat_longitudinal_offset": ("l_4", "m", "seat point longitudinal offset ahead of the CG (seat at x = +l_4)"),
+    "lateral_attachment_height": ("h", "m", "height of the lateral suspension attachments above the CG (0 reproduces paper A Eq. 15-19)"),
+}.items()}
+
+_CORNER = range(1, 5)
+
+#: Degrees of freedom of the 14-DOF full car (:data:`chassiskit.ride.fullcar.DOF`), signs as above.
+RIDE_DOFS: dict[str, Entry] = {
+    "zc": Entry("z_c", "m", "body vertical displacement at the CG (positive up)"),
+    "yc": Entry("y_c", "m", "body lateral displacement at the CG (positive left)"),
+    "pitch": Entry("theta", "rad", "body pitch angle (positive nose-down)"),
+    "roll": Entry("phi", "rad", "body roll angle (positive left side up)"),
+    "yaw": Entry("psi", "rad", "body yaw angle (positive nose-left)"),
+    **{f"zu_{i}": Entry(f"z_u{i}", "m", f"wheel {i} vertical displacement (positive up)") for i in _CORNER},
+    **{f"yu_{i}": Entry(f"y_u{i}", "m", f"wheel {i} lateral displacement (positive left)") for i in _CORNER},
+    "zp": Entry("z_p", "m", "seat (driver + seat mass) vertical displacement (positive up)"),
+}
+
+#: Output channels of the full car (:data:`chassiskit.ride.fullcar.OUTPUTS`), signs as above.
+RIDE_OUTPUTS: dict[str, Entry] = {
+    "seat_z_acc": Entry("z_p''", "m/s^2", "seat vertical acceleration"),
+    "body_z_acc": Entry("z_c''", "m/s^2", "body vertical acceleration at the CG"),
+    "body_y_acc": Entry("y_c''", "m/s^2", "body lateral acceleration at the CG"),
+    "body_pitch_acc": Entry("theta''", "rad/s^2", "body pitch angular acceleration"),
+    "body_roll_acc": Entry("phi''", "rad/s^2", "body roll angular acceleration"),
+    "body_yaw_acc": Entry("psi''", "rad/s^2", "body yaw angular acceleration"),
+    **{f"susp_travel_{i}": Entry("", "m", f"suspension travel of corner {i}: body point minus wheel "
+                                 "(positive: extension)") for i in _CORNER},
+    **{f"tire_defl_{i}": Entry("", "m", f"tyre deflection of wheel {i}: wheel minus road "
+                               "(positive: tyre extended)") for i in _CORNER},
+    **{f"force_z_{i}": Entry(f"f_z{i}", "N", f"vertical actuator force of corner {i} (positive: body up, "
+                             "wheel down)") for i in _CORNER},
+    **{f"force_y_{i}": Entry(f"f_y{i}", "N", f"lateral actuator force of corner {i} (positive: body left, "
+                             "wheel right)") for i in _CORNER},
+}
+
+#: Results of every kingpin method (:data:`chassiskit.kingpin.geometry.RESULT_KEYS`), paper B symbols.
+KINGPIN_RESULTS: dict[str, Entry] = {
+    "caster_deg": Entry("tau", "deg", "caster"),
+    "kpi_deg": Entry("sigma", "deg", "kingpin inclination"),
+    "scrub_radius_mm": Entry("r_sigma", "mm", "scrub radius"),
+    "caster_trail_mm": Entry("r_tau", "mm", "caster trail"),
+    "normal_trail_mm": Entry("", "mm", "normal (mechanical) trail"),
+    "kingpin_offset_wc_mm": Entry("r_a", "mm", "kingpin offset at wheel centre"),
+    "kingpin_offset_wc_horizontal_mm": Entry("", "mm", "kingpin offset at wheel centre, horizontal"),
+    "caster_offset_wc_mm": Entry("n_tau", "mm", "caster offset at wheel centre"),
+}
+
+#: The sections of the glossary, by what they name.
+SECTIONS: dict[str, dict[str, Entry]] = {
+    "vehicle parameter": VEHICLE_PARAMETERS,
+    "full-car degree of freedom": RIDE_DOFS,
+    "full-car output": RIDE_OUTPUTS,
+    "kingpin result": KINGPIN_RESULTS,
+}
+
+#: Every name of the glossary: name -> :class:`Entry` (no name is in two sections; tested).
+GLOSSARY: dict[str, Entry] = {name: e for section in SECTIONS.values() for name, e in section.items()}
+
+
+def unit(name: str) -> str:
+    """The unit of the quantity called ``name`` (a key of :data:`GLOSSARY`)."""
+    return GLOSSARY[name].unit
+
+
+def label(name: str) -> str:
+    """A short human name of ``name``: its description, then its symbol if it has one."""
+    e = GLOSSARY[name]
+    return f"{e.description} {e.symbol}" if e.symbol else e.description
 
 #: Standard gravity [m/s^2] (ISO 80000-3).
 GRAVITY = 9.80665

@@ -8,33 +8,13 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, Mapping
 
+from .conventions import VEHICLE_PARAMETERS
 from .errors import InputError, closest_hint
 from .files import read_toml
 
-#: Glossary: field -> (paper symbol, unit, description). The one place these names are defined.
-GLOSSARY: dict[str, tuple[str, str, str]] = {
-    "sprung_mass": ("m_c", "kg", "sprung (body) mass"),
-    "roll_inertia": ("I_x", "kg m^2", "body roll moment of inertia about the CG"),
-    "pitch_inertia": ("I_y", "kg m^2", "body pitch moment of inertia about the CG"),
-    "yaw_inertia": ("I_z", "kg m^2", "body yaw moment of inertia about the CG"),
-    "unsprung_mass": ("m_u", "kg", "unsprung mass of one wheel"),
-    "susp_stiffness_z": ("k_z", "N/m", "vertical suspension stiffness, one corner"),
-    "susp_damping_z": ("c_z", "N s/m", "vertical suspension damping, one corner"),
-    "susp_stiffness_y": ("k_y", "N/m", "lateral suspension stiffness, one corner"),
-    "susp_damping_y": ("c_y", "N s/m", "lateral suspension damping, one corner"),
-    "tire_stiffness_z": ("k_t", "N/m", "vertical tyre stiffness, one wheel"),
-    "tire_stiffness_y": ("k_ty", "N/m", "lateral tyre stiffness, one wheel (paper A: equal to k_t)"),
-    "seat_mass": ("m_p", "kg", "driver + seat mass"),
-    "seat_stiffness": ("k_p", "N/m", "seat stiffness"),
-    "seat_damping": ("c_p", "N s/m", "seat damping"),
-    "cg_to_front_axle": ("l_f", "m", "CG to front axle, longitudinal"),
-    "cg_to_rear_axle": ("l_r", "m", "CG to rear axle, longitudinal"),
-    "cg_to_left_track": ("l_1", "m", "CG to left wheel line, lateral"),
-    "cg_to_right_track": ("l_2", "m", "CG to right wheel line, lateral"),
-    "seat_lateral_offset": ("l_3", "m", "seat point lateral offset to the RIGHT of the CG (seat at y = -l_3)"),
-    "seat_longitudinal_offset": ("l_4", "m", "seat point longitudinal offset ahead of the CG (seat at x = +l_4)"),
-    "lateral_attachment_height": ("h", "m", "height of the lateral suspension attachments above the CG (0 reproduces paper A Eq. 15-19)"),
-}
+#: Glossary of the vehicle parameters: field -> (paper symbol, unit, description); the entries
+#: of :data:`chassiskit.conventions.VEHICLE_PARAMETERS`, where they are defined.
+GLOSSARY: dict[str, tuple[str, str, str]] = VEHICLE_PARAMETERS
 
 #: Aliases accepted in files and overrides: paper symbols, with and without the underscore.
 ALIASES: dict[str, str] = {}

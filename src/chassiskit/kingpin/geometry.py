@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..conventions import GLOSSARY, label
+
 #: The results every method reports, in this order [deg or mm].
 RESULT_KEYS = (
     "caster_deg",
@@ -27,20 +29,11 @@ RESULT_KEYS = (
     "caster_offset_wc_mm",
 )
 
-#: Units of :data:`RESULT_KEYS`.
-RESULT_UNITS = {k: ("deg" if k.endswith("_deg") else "mm") for k in RESULT_KEYS}
+#: Units of :data:`RESULT_KEYS` (from :data:`chassiskit.conventions.GLOSSARY`, with their meaning).
+RESULT_UNITS = {k: GLOSSARY[k].unit for k in RESULT_KEYS}
 
 #: Short human names of :data:`RESULT_KEYS` (with the paper's symbol).
-RESULT_LABELS = {
-    "caster_deg": "caster tau",
-    "kpi_deg": "kingpin inclination sigma",
-    "scrub_radius_mm": "scrub radius r_sigma",
-    "caster_trail_mm": "caster trail r_tau",
-    "normal_trail_mm": "normal (mechanical) trail",
-    "kingpin_offset_wc_mm": "kingpin offset at wheel centre r_a",
-    "kingpin_offset_wc_horizontal_mm": "kingpin offset at wheel centre, horizontal",
-    "caster_offset_wc_mm": "caster offset at wheel centre n_tau",
-}
+RESULT_LABELS = {k: label(k) for k in RESULT_KEYS}
 
 
 def rotation_about(axis, angle_rad):

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..conventions import corner_positions
+from ..conventions import GLOSSARY, corner_positions
 from ..vehicle import FullCar
 
 DOF = (
@@ -25,8 +25,8 @@ DOF = (
     "yu_1", "yu_2", "yu_3", "yu_4",
     "zp",
 )
-#: Unit of each DOF.
-DOF_UNITS = ("m", "m", "rad", "rad", "rad") + ("m",) * 9
+#: Unit of each DOF (from :data:`chassiskit.conventions.GLOSSARY`).
+DOF_UNITS = tuple(GLOSSARY[d].unit for d in DOF)
 
 ACTUATORS = ("fz_1", "fz_2", "fz_3", "fz_4", "fy_1", "fy_2", "fy_3", "fy_4")
 ROAD_INPUTS = ("zr_1", "zr_2", "zr_3", "zr_4", "yr_1", "yr_2", "yr_3", "yr_4")
@@ -39,13 +39,8 @@ OUTPUTS = (
     "force_z_1", "force_z_2", "force_z_3", "force_z_4",
     "force_y_1", "force_y_2", "force_y_3", "force_y_4",
 )
-OUTPUT_UNITS = {
-    **{n: "m/s^2" for n in ("seat_z_acc", "body_z_acc", "body_y_acc")},
-    **{n: "rad/s^2" for n in ("body_pitch_acc", "body_roll_acc", "body_yaw_acc")},
-    **{f"susp_travel_{i}": "m" for i in range(1, 5)},
-    **{f"tire_defl_{i}": "m" for i in range(1, 5)},
-    **{f"force_{a}_{i}": "N" for a in "zy" for i in range(1, 5)},
-}
+#: Unit of each output channel (from :data:`chassiskit.conventions.GLOSSARY`, with its meaning).
+OUTPUT_UNITS = {n: GLOSSARY[n].unit for n in OUTPUTS}
 
 _I = {name: k for k, name in enumerate(DOF)}
 
