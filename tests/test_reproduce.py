@@ -108,7 +108,7 @@ def test_summary_paper_a_structure_and_values(quick_run):
     sweep = s["paper_a"]["yaw_inertia_sweep"]
     assert all(v["robust"] < 1.0 for v in sweep.values()) and sweep["615"]["paper"] > 1.0
     abl = s["paper_a"]["ablation"]
-    assert len(abl) == 7 and all(math.isfinite(v["closed_loop_spectral_radius"]) for v in abl.values())
+    assert len(abl) == 8 and "end-stop guard off (the linear law alone)" in abl and all(math.isfinite(v["closed_loop_spectral_radius"]) for v in abl.values())
     # the ablation's default row is the hierarchical run itself (same road, same law)
     assert next(iter(abl.values()))["std"]["seat_z_acc"] == pytest.approx(sch["hierarchical"]["std"]["seat_z_acc"], rel=1e-12)
     assert sch["hinf"]["closed_loop_spectral_radius"] < 1.0
