@@ -15,8 +15,6 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-import pytest
-
 import chassiskit
 
 ROOT = Path(chassiskit.__file__).parent
@@ -30,13 +28,11 @@ FORBIDDEN = {
     "reproduce": {"cli"},
     "report": {"cli"},
 }
-#: Known upward imports, each (importer, imported) exactly, with who removes it. (The ride-API
-#: change removed ride.simulate -> report.figures: plotting now goes through ride/plot.py.)
-ALLOWED = {
-    # compatibility module: chassiskit.kingpin/__init__.py (not part of the layout change) still
-    # re-exports reproduce_paper_b from kingpin/reproduce.py; remove both when that re-export goes
-    ("chassiskit.kingpin.reproduce", "chassiskit.reproduce.paper_b"),
-}
+#: Known upward imports, each (importer, imported) exactly, with who removes it. None is left:
+#: ride.simulate -> report.figures went with the ride-API change (plotting through ride/plot.py),
+#: kingpin.reproduce -> reproduce.paper_b with the compatibility module (paper B's reproduction
+#: is imported from chassiskit.reproduce.paper_b).
+ALLOWED: set[tuple[str, str]] = set()
 #: Layers in which no two modules may import each other, directly or through others.
 ACYCLIC = {"study", "reproduce", "report", "files"}
 
@@ -100,10 +96,14 @@ def test_imports_point_only_downward():
     assert not bad, "upward imports (importer -> imported):\n" + "\n".join(f"  {m} -> {t}" for m, t in bad)
 
 
-@pytest.mark.parametrize("pair", sorted(ALLOWED))
-def test_allowed_exceptions_are_exact(pair):
-    importer, imported = pair
-    assert importer in MODULES and imported in MODULES, pair  # a typo would whitelist nothing
+def test_allowed_exceptions_are_exact():
+    for importer, imported in ALLOWED:
+        assert importer in MODULES and imported in MODULES, (importer, imported)  # a typo would whitelist nothing
+    assert ALLOWED <= _upward(_graph())  # an exception that is no longer used goes
+
+
+def test_no_exceptions_left():
+    assert ALLOWED == set()
 
 
 def test_no_import_cycles_above_physics():

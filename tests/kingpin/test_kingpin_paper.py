@@ -1,16 +1,17 @@
 """Paper B's method with re-derived signs (references: forward model, closed forms, paper B Table 2)."""
 
-import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from chassiskit.errors import InputError
-from chassiskit.kingpin import AxisGeometry, RESULT_KEYS, reproduce_paper_b, solve, synthesize
+from chassiskit.files import read_toml
+from chassiskit.kingpin import AxisGeometry, RESULT_KEYS, solve, synthesize
 from chassiskit.kingpin.paper import aggregate_slopes, pair_differences, pair_rows, paper_method, parameters_from_slopes
+from chassiskit.reproduce.paper_b import reproduce_paper_b
 
-TABLES = tomllib.loads((Path(__file__).parent / "data" / "paper_b_tables.toml").read_text())
+TABLES = read_toml(Path(__file__).parent / "data" / "paper_b_tables.toml")
 TOL = {"deg": 0.002, "mm": 0.01}
 
 

@@ -54,7 +54,7 @@ def test_plots_take_a_figure_axes_or_path(method, noisy, tmp_path):
 
 
 def test_reproduction_plot(tmp_path):
-    from chassiskit.kingpin import reproduce_paper_b
+    from chassiskit.reproduce.paper_b import reproduce_paper_b
 
     r = reproduce_paper_b(n_boot=0 + 50)
     p = tmp_path / "moving.png"

@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from chassiskit.kingpin import RESULT_KEYS, AxisGeometry, fit_screw_axis, paper_b_geometry, solve, synthesize
+from chassiskit.kingpin import RESULT_KEYS, AxisGeometry, fit_screw_axis, solve, synthesize
 from chassiskit.kingpin.geometry import axis_parameters
+from chassiskit.reproduce.paper_b import paper_b_geometry
 
 RIGS = {
     "fixed-pad": dict(rig="fixed-pad"),

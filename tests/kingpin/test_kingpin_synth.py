@@ -1,16 +1,16 @@
 """The forward model (references: the issue's definitions, paper B Table 2, closed forms)."""
 
-import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from chassiskit.errors import InputError
+from chassiskit.files import read_toml
 from chassiskit.kingpin import AxisGeometry, MovingAxisGeometry, steer_sweep, synthesize
 from chassiskit.kingpin.geometry import pose_from_angles, up_in_wheel_plane
 
-TABLES = tomllib.loads((Path(__file__).parent / "data" / "paper_b_tables.toml").read_text())
+TABLES = read_toml(Path(__file__).parent / "data" / "paper_b_tables.toml")
 
 
 def test_from_offsets_holds_all_six_design_values():

@@ -153,7 +153,7 @@ def reproduce(
     plot: Optional[str] = typer.Option(None, "--plot", help="Write the moving-axis figure."),
 ):
     """Reproduce paper B: Table 2, a rig-like sweep for Table 3, and a moving axis."""
-    from ..kingpin import reproduce_paper_b
+    from ..reproduce.paper_b import reproduce_paper_b
 
     check_outputs({"--plot": plot})
     r = reproduce_paper_b(noise_seed=seed)

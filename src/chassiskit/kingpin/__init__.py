@@ -11,8 +11,8 @@ writes them: fixed pad, constant load, drifting pad), :mod:`.ground` (the straig
 ground plane), :mod:`.axis` (the exact fixed screw axis), :mod:`.paper` (paper B's
 symmetric differences, signs re-derived) and :mod:`.paper_intervals`, :mod:`.virtual`
 (the moving axis), :mod:`.uncertainty` (bootstrap intervals), :mod:`.pipeline` (choose
-the method, split up/down sweeps), :mod:`.results`, :mod:`.plot`, :mod:`.reproduce`
-(paper B's tables).
+the method, split up/down sweeps), :mod:`.results`, :mod:`.plot`. Paper B's tables are
+reproduced in :mod:`chassiskit.reproduce.paper_b` (orchestration, not physics).
 
 Examples
 --------
@@ -30,7 +30,6 @@ from .geometry import RESULT_KEYS, axis_parameters, pose_from_angles
 from .io import ColumnMap, load_column_map, parse_steer_test, read_steer_test, write_steer_test
 from .paper import paper_method
 from .plot import plot_parameters_vs_steer, plot_result, plot_sweep
-from .reproduce import PaperBReproduction, paper_b_geometry, reproduce_paper_b
 from .results import KingpinResult
 from .pipeline import METHODS, solve, split_sweeps
 from .rig import RIGS, steer_sweep, synthesize
@@ -44,7 +43,6 @@ __all__ = [
     "KingpinResult",
     "METHODS",
     "MovingAxisGeometry",
-    "PaperBReproduction",
     "RESULT_KEYS",
     "RIGS",
     "ScrewAxisFit",
@@ -53,7 +51,6 @@ __all__ = [
     "fit_screw_axis",
     "fit_steer_test",
     "load_column_map",
-    "paper_b_geometry",
     "paper_method",
     "parse_steer_test",
     "plot_parameters_vs_steer",
@@ -61,7 +58,6 @@ __all__ = [
     "plot_sweep",
     "pose_from_angles",
     "read_steer_test",
-    "reproduce_paper_b",
     "solve",
     "split_sweeps",
     "steer_sweep",

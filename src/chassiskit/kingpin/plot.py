@@ -11,7 +11,7 @@ import numpy as np
 from ..errors import InputError
 
 
-def _figure(target, n_axes: int, figsize=(11.0, 7.5)):
+def figure_axes(target, n_axes: int, figsize=(11.0, 7.5)):
     """(figure, axes list, path or None) for a target: None, Figure, Axes (list) or a path."""
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
@@ -42,7 +42,9 @@ def _grid(fig, n):
     return list(np.atleast_1d(fig.subplots(nr, nc)).ravel())
 
 
-def _save(fig, path):
+def save_figure(fig, path):
+    """Save ``fig`` as a PNG at ``path`` (the path :func:`figure_axes` returned) unless it is None;
+    returns ``fig``."""
     if path is not None:
         fig.savefig(path, dpi=120)
     return fig
@@ -62,7 +64,7 @@ def plot_sweep(test, target=None):
     -------
     matplotlib.figure.Figure
     """
-    fig, (a1, a2), path = _figure(target, 2, figsize=(11.0, 4.5))
+    fig, (a1, a2), path = figure_axes(target, 2, figsize=(11.0, 4.5))
     o = np.argsort(test.steer_deg, kind="stable")
     s = test.steer_deg[o]
     a1.plot(s, test.camber_deg[o], ".-", label="camber gamma")
@@ -77,7 +79,7 @@ def plot_sweep(test, target=None):
     a2.set(xlabel="steer delta [deg]", ylabel="displacement [mm]", title="wheel displacements (paper B Figs. 5, 7)")
     a2.legend(fontsize=8)
     a2.grid(alpha=0.3)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 _ANGLES = ("caster_deg", "kpi_deg")
@@ -104,7 +106,7 @@ def plot_parameters_vs_steer(result, target=None, data=None):
     -------
     matplotlib.figure.Figure
     """
-    fig, (a1, a2), path = _figure(target, 2, figsize=(11.0, 4.5))
+    fig, (a1, a2), path = figure_axes(target, 2, figsize=(11.0, 4.5))
     constants = False
     if result.vs_steer:
         rows = result.vs_steer
@@ -150,7 +152,7 @@ def plot_parameters_vs_steer(result, target=None, data=None):
     a2.set_title(f"offsets ({result.method})")
     a1.legend(fontsize=8)
     a2.legend(fontsize=8, loc="best")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def plot_result(result, data=None, target=None):
@@ -170,8 +172,8 @@ def plot_result(result, data=None, target=None):
     """
     if data is None:
         return plot_parameters_vs_steer(result, target)
-    fig, axes, path = _figure(target, 4)
+    fig, axes, path = figure_axes(target, 4)
     plot_sweep(data, axes[:2])
     plot_parameters_vs_steer(result, axes[2:], data=data)
     fig.suptitle(f"{result.source}: steering axis, method {result.method}, {result.side} wheel")
-    return _save(fig, path)
+    return save_figure(fig, path)

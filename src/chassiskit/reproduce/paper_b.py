@@ -7,10 +7,6 @@ parameters based on steering test", Trans. CSAM 42(10), 2011, Tables 2 and 3.
 :func:`reproduce_paper_b` is the reproduction ``chassiskit kingpin reproduce`` prints;
 :func:`run_paper_b` is what ``chassiskit reproduce`` runs (that, and the Table 2 sweep with rig
 noise).
-
-This module imports :mod:`chassiskit.kingpin` inside its functions, never when it loads:
-``chassiskit.kingpin`` still re-exports :func:`reproduce_paper_b` through its compatibility
-module ``kingpin/reproduce.py``, so a load-time import would be circular.
 """
 
 from __future__ import annotations
@@ -20,8 +16,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..kingpin.geometry import RESULT_KEYS
+from ..kingpin.pipeline import solve
+from ..kingpin.plot import figure_axes, save_figure
+from ..kingpin.rig import steer_sweep, synthesize
+from ..kingpin.synth import AxisGeometry, MovingAxisGeometry
+
 if TYPE_CHECKING:
-    from ..kingpin.synth import AxisGeometry
     from .settings import Settings
 
 #: Paper B Table 2 (Adams model): key -> (symbol, design value, value the paper solved).
@@ -70,8 +71,6 @@ def paper_b_geometry() -> AxisGeometry:
     :meth:`AxisGeometry.from_offsets` places W0 so that all six design values hold
     exactly: loaded radius 299.06 mm, static camber -0.017 deg.
     """
-    from ..kingpin.synth import AxisGeometry
-
     d = {k: v[1] for k, v in PAPER_B_TABLE2.items()}
     return AxisGeometry.from_offsets(d["caster_deg"], d["kpi_deg"], d["scrub_radius_mm"], d["caster_trail_mm"],
                                      d["kingpin_offset_wc_mm"], d["caster_offset_wc_mm"])
@@ -79,8 +78,6 @@ def paper_b_geometry() -> AxisGeometry:
 
 def table3_geometry() -> AxisGeometry:
     """A geometry with the parameters paper B's method reported for its rig (Table 3)."""
-    from ..kingpin.synth import AxisGeometry
-
     d = {k: v[2] for k, v in PAPER_B_TABLE3.items()}
     return AxisGeometry.from_offsets(d["caster_deg"], d["kpi_deg"], d["scrub_radius_mm"], d["caster_trail_mm"],
                                      d["kingpin_offset_wc_mm"], d["caster_offset_wc_mm"])
@@ -126,8 +123,6 @@ class PaperBReproduction:
 
     def table(self) -> str:
         """Plain-text Table 2 and the summaries of the other two cases."""
-        from ..kingpin.geometry import RESULT_KEYS
-
         out = ["Paper B (Guo, Li & Jing 2011) Table 2: design vs paper-reported vs ours "
                f"(synthesised, steer +-{self.table2_setup['steer_max_deg']:g} deg, {self.table2_setup['steps']} steps)"]
         head = f"{'parameter':<28} {'symbol':>6} {'design':>9} {'paper':>9} {'ours axis':>10} {'ours paper':>11}"
@@ -155,9 +150,7 @@ class PaperBReproduction:
 
     def plot(self, target=None):
         """The moving-axis case: virtual parameters vs steer against the truth."""
-        from ..kingpin.plot import _figure, _save
-
-        fig, (a1, a2), path = _figure(target, 2, figsize=(11.0, 4.5))
+        fig, (a1, a2), path = figure_axes(target, 2, figsize=(11.0, 4.5))
         mv = self.moving_axis
         x = np.array([r["steer_deg"] for r in mv["virtual"]["vs_steer"]])
         for ax, keys in ((a1, ("caster_deg", "kpi_deg")), (a2, ("scrub_radius_mm", "caster_trail_mm",
@@ -171,7 +164,7 @@ class PaperBReproduction:
             ax.legend(fontsize=7)
         a1.set(ylabel="[deg]", title="moving axis: instantaneous angles (dotted: one fixed axis)")
         a2.set(ylabel="[mm]", title="moving axis: instantaneous offsets")
-        return _save(fig, path)
+        return save_figure(fig, path)
 
 
 def reproduce_paper_b(noise_seed: int = 0, n_boot: int = 400) -> PaperBReproduction:
@@ -188,10 +181,6 @@ def reproduce_paper_b(noise_seed: int = 0, n_boot: int = 400) -> PaperBReproduct
     -------
     PaperBReproduction
     """
-    from ..kingpin.geometry import RESULT_KEYS
-    from ..kingpin.pipeline import solve
-    from ..kingpin.rig import steer_sweep, synthesize
-    from ..kingpin.synth import MovingAxisGeometry
 
     notes = []
     # Table 2: noise-free sweep of the design geometry, both methods.
@@ -266,9 +255,6 @@ def run_paper_b(s: Settings) -> dict:
         ``repro`` (the :class:`PaperBReproduction`), ``dict`` (its JSON form), ``noisy_table2``
         (truth, both methods' results as dicts, coverage), ``noisy_table2_test`` (the data).
     """
-    from ..kingpin.geometry import RESULT_KEYS
-    from ..kingpin.pipeline import solve
-    from ..kingpin.rig import steer_sweep, synthesize
 
     r = reproduce_paper_b(noise_seed=NOISE_SEED, n_boot=s.n_boot)
     g = paper_b_geometry()
