@@ -10,8 +10,8 @@ from pathlib import Path
 from ..errors import InputError
 from ..files import atomic_outputs, atomic_path, dumps, remove_stale_temporaries, write_json
 
-__all__ = ["PLOT_FORMATS", "atomic_outputs", "atomic_path", "check_outputs", "design_cached", "dumps", "print_json",
-           "remove_stale_temporaries", "write_json"]
+__all__ = ["FIELD_FLAGS", "PLOT_FORMATS", "atomic_outputs", "atomic_path", "check_outputs", "design_cached", "dumps",
+           "field_flags", "flag_of", "print_json", "remove_stale_temporaries", "write_json"]
 
 
 #: Figure formats ``--plot`` accepts, chosen by the file's extension (matplotlib's writers).
@@ -80,3 +80,49 @@ def design_cached(fn):
             return fn(*args, **kwargs)
 
     return wrapper
+
+
+#: The case model's fields (:class:`chassiskit.study.case.Case`, its road :class:`chassiskit.ride.road.RoadSpec`,
+#: the law's options) and the flag that sets each: errors name the field, the CLI shows the flag.
+FIELD_FLAGS = {
+    "controller": "--controller", "force_limit": "--force-limit-n", "latency_s": "--latency-s",
+    "control_period_s": "--control-period-s", "ecu_slowdown": "--ecu-slowdown",
+    "road_class": "--road-class", "lateral_class": "--lateral-class", "speed_kmh": "--speed-kmh",
+    "duration_s": "--duration-s", "dt_s": "--dt-s", "seed": "--seed", "sample_s": "--road-sample-s",
+    "gd0": "--gd0", "track_coherence": "--track-coherence",
+    "controller_options.design": "--design", "controller_options.strategy": "--strategy",
+    "controller_options.upper_level": "--upper-level", "controller_options.local_design": "--local-design",
+    "controller_options.travel_guard": "--travel-guard",
+}
+
+
+def flag_of(where: str | None, flags: dict | None = None) -> str | None:
+    """``where`` with field names as flags (:data:`FIELD_FLAGS`, ``flags`` overriding entries):
+    a whole field name, or ``A with B``; anything else (a file, a row) unchanged."""
+    if where is None:
+        return None
+    table = {**FIELD_FLAGS, **(flags or {})}
+    parts = where.split(" with ")
+    if all(p in table for p in parts):
+        return " with ".join(table[p] for p in parts)
+    return where
+
+
+def field_flags(fn=None, *, flags: dict | None = None):
+    """Decorate a command: an :class:`InputError` naming a field of the case model names its flag instead."""
+    import functools
+
+    def decorate(f):
+        @functools.wraps(f)
+        def wrapper(*args, **kwargs):
+            try:
+                return f(*args, **kwargs)
+            except InputError as exc:
+                where = flag_of(exc.where, flags)
+                if where == exc.where:
+                    raise
+                raise InputError(exc.detail, where=where) from None
+
+        return wrapper
+
+    return decorate(fn) if fn is not None else decorate

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Optional
 
@@ -9,7 +10,7 @@ import typer
 
 from ..errors import InputError
 from ..ride.control.registry import BUILDERS
-from .common import atomic_outputs, atomic_path, check_outputs, design_cached, dumps, print_json
+from .common import atomic_outputs, atomic_path, check_outputs, design_cached, dumps, field_flags, print_json
 from .common_options import resolve_vehicle
 
 NAME = "ride"
@@ -17,6 +18,14 @@ app = typer.Typer(help="Ride dynamics: the 14-DOF model, simulations, metrics.",
 
 _VEHICLE = typer.Option("wu2014", "--vehicle", help="Vehicle preset name.")
 _VEHICLE_FILE = typer.Option(None, "--vehicle-file", help="Vehicle TOML file (same fields as the dataclass).")
+#: The case flags hold no defaults: a flag not given leaves the case model's (chassiskit.study.case.Case,
+#: chassiskit.ride.road.RoadSpec), written there once.
+_MODEL = " (default: the case model's)."
+
+
+def given(**values) -> dict:
+    """The flags given (not ``None``), by the model's field names."""
+    return {k: v for k, v in values.items() if v is not None}
 
 
 def model_dict(car) -> dict:
@@ -74,19 +83,20 @@ def model(
 
 @app.command("simulate")
 @design_cached
+@field_flags
 def simulate(
     vehicle: Optional[str] = _VEHICLE,
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
     controller: str = typer.Option("passive", "--controller", help=f"Control law: {', '.join(BUILDERS)}."),
     road_file: Optional[Path] = typer.Option(None, "--road", help="Wheel-input CSV (t_s, zr_1..zr_4, yr_1..yr_4)."),
     road_class: Optional[str] = typer.Option(None, "--road-class", help="ISO 8608 class A-H of a generated road."),
-    lateral_class: str = typer.Option("A", "--lateral-class", help="ISO 8608 class of the lateral input."),
-    speed_kmh: float = typer.Option(60.0, "--speed-kmh", help="Speed [km/h]."),
-    duration_s: float = typer.Option(20.0, "--duration-s", help="Duration [s]."),
-    seed: int = typer.Option(1, "--seed", min=0, help="Road seed."),
-    dt_s: float = typer.Option(0.001, "--dt-s", help="Time step of a generated road [s]."),
-    force_limit: float = typer.Option(2000.0, "--force-limit-n", help="Actuator force limit [N]."),
-    latency_s: float = typer.Option(0.0, "--latency-s", help="Control latency [s]."),
+    lateral_class: Optional[str] = typer.Option(None, "--lateral-class", help="ISO 8608 class of the lateral input" + _MODEL),
+    speed_kmh: Optional[float] = typer.Option(None, "--speed-kmh", help="Speed [km/h]" + _MODEL),
+    duration_s: Optional[float] = typer.Option(None, "--duration-s", help="Duration [s]" + _MODEL),
+    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Road seed" + _MODEL),
+    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step of a generated road [s]" + _MODEL),
+    force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Actuator force limit [N]" + _MODEL),
+    latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency [s]" + _MODEL),
     control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period [s] (default: the time step)."),
     ecu_slowdown: Optional[float] = typer.Option(None, "--ecu-slowdown",
                                                  help="Set the control period from the law's measured cycle time times this factor."),
@@ -117,27 +127,17 @@ def simulate(
     car = resolve_vehicle(vehicle, vehicle_file)
     if (road_file is None) == (road_class is None):
         raise InputError("give exactly one of --road FILE or --road-class A-H", where="--road")
-    opts = {}
-    for flag, key, value in (("--strategy", "strategy", strategy), ("--upper-level", "upper_level", upper_level),
-                             ("--local-design", "local_design", local_design), ("--travel-guard", "travel_guard", travel_guard)):
-        if value is not None:
-            if controller != "hierarchical":
-                raise InputError(f"{flag} applies to --controller hierarchical only", where=flag)
-            opts[key] = value
-    if design is not None:
-        if controller not in ("hinf", "hierarchical", "lqr"):
-            raise InputError("--design applies to --controller hinf, lqr or hierarchical only", where="--design")
-        opts["design"] = design
     if road_sample_s is not None and road_file is not None:
         raise InputError("--road-sample-s applies to a generated road (--road-class)", where="--road-sample-s")
-    common = dict(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
-                  ecu_slowdown=ecu_slowdown, controller_options=opts)
+    options = {k: v for k, v in (("strategy", strategy), ("upper_level", upper_level), ("local_design", local_design),
+                                 ("travel_guard", travel_guard), ("design", design)) if v is not None}
+    road = None if road_file is not None else _road.RoadSpec(**given(
+        road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh, duration_s=duration_s, dt_s=dt_s,
+        seed=seed, sample_s=road_sample_s))
+    case = Case(car, controller, road=road, controller_options=options, **given(
+        force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s, ecu_slowdown=ecu_slowdown))
     if road_file is not None:
-        case = Case(car, controller, wheel_input=_road.read_wheel_input(road_file), **common)
-    else:
-        spec = _road.RoadSpec(road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh,
-                              duration_s=duration_s, dt_s=dt_s, seed=seed, sample_s=road_sample_s)
-        case = Case(car, controller, road=spec, **common)
+        case = replace(case, wheel_input=_road.read_wheel_input(road_file))
     res, body = run_case(case)
     with atomic_outputs(out, json_out, plot) as (tmp_csv, tmp_json, tmp_png):
         if tmp_csv is not None:
@@ -181,6 +181,7 @@ def _print_table(body: dict) -> None:
 
 @app.command("design")
 @design_cached
+@field_flags
 def design(
     vehicle: Optional[str] = _VEHICLE,
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
@@ -235,31 +236,31 @@ def design(
 
 @app.command("compare")
 @design_cached
+@field_flags
 def compare_cmd(
     vehicle: Optional[str] = _VEHICLE,
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
-    road_class: str = typer.Option("D", "--road-class", help="ISO 8608 class of the vertical road."),
-    lateral_class: str = typer.Option("A", "--lateral-class", help="ISO 8608 class of the lateral input."),
-    speed_kmh: float = typer.Option(60.0, "--speed-kmh", help="Speed [km/h]."),
-    duration_s: float = typer.Option(20.0, "--duration-s", help="Duration [s]."),
-    seed: int = typer.Option(1, "--seed", min=0, help="Road seed."),
-    dt_s: float = typer.Option(0.001, "--dt-s", help="Time step [s]."),
+    road_class: Optional[str] = typer.Option(None, "--road-class", help="ISO 8608 class of the vertical road" + _MODEL),
+    lateral_class: Optional[str] = typer.Option(None, "--lateral-class", help="ISO 8608 class of the lateral input" + _MODEL),
+    speed_kmh: Optional[float] = typer.Option(None, "--speed-kmh", help="Speed [km/h]" + _MODEL),
+    duration_s: Optional[float] = typer.Option(None, "--duration-s", help="Duration [s]" + _MODEL),
+    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Road seed" + _MODEL),
+    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step [s]" + _MODEL),
     control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period [s]."),
-    latency_s: float = typer.Option(0.0, "--latency-s", help="Control latency [s]."),
+    latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency [s]" + _MODEL),
     ecu_slowdown: Optional[float] = typer.Option(None, "--ecu-slowdown", help="Control period from measured cycle time x factor."),
     json_: bool = typer.Option(False, "--json", help="Print the comparison as JSON."),
 ) -> None:
     """Passive, centralized H-infinity and hierarchical 4WIV on the same road: paper A's Table 2."""
     from ..ride import road as _road
+    from ..study.case import Case
     from ..study.compare import compare
 
-    if control_period_s is not None and ecu_slowdown is not None:
-        raise InputError("give one of them: the slowdown sets the control period",
-                         where="--ecu-slowdown with --control-period-s")
     car = resolve_vehicle(vehicle, vehicle_file)
-    spec = _road.RoadSpec(road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh,
-                          duration_s=duration_s, dt_s=dt_s, seed=seed)
-    out = compare(car, spec, control_period_s=control_period_s, latency_s=latency_s, ecu_slowdown=ecu_slowdown)
+    spec = _road.RoadSpec(**given(road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh,
+                                  duration_s=duration_s, dt_s=dt_s, seed=seed))
+    out = compare(Case(car, road=spec, **given(control_period_s=control_period_s, latency_s=latency_s,
+                                               ecu_slowdown=ecu_slowdown)))
     body = {"road": out["road"], "table2": out["table2"], "paper_cycle_ms": out["paper_cycle_ms"],
             "schemes": {k: {kk: v[kk] for kk in ("iso2631", "limits", "control_cycle_ns", "control_period_s", "synthesis_s")}
                         for k, v in out["schemes"].items()}}
@@ -293,47 +294,36 @@ def compare_cmd(
 
 @app.command("export-c")
 @design_cached
+@field_flags
 def export_c_cmd(
     vehicle: Optional[str] = _VEHICLE,
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
     controller: str = typer.Option(..., "--controller", help=f"Control law: {', '.join(BUILDERS)}."),
     control_period_s: Optional[float] = typer.Option(None, "--control-period-s",
-                                                     help="Control period [s] (default: 0.001, ride simulate's time step)."),
-    latency_s: float = typer.Option(0.0, "--latency-s", help="Control latency the law is designed for [s]."),
+                                                     help="Control period [s] (default: ride simulate's default time step)."),
+    latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency the law is designed for [s]" + _MODEL),
     design: Optional[str] = typer.Option(None, "--design", help="hinf, lqr, hierarchical: auto (default) | sampled | continuous."),
-    force_limit: float = typer.Option(2000.0, "--force-limit-n", help="Actuator force limit built into the code [N]."),
+    force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Actuator force limit built into the code [N]" + _MODEL),
     precision: str = typer.Option("double", "--precision", help="float | double: the C type of the code."),
     out: Path = typer.Option(..., "--out", help="Folder for <prefix>.c, <prefix>.h and README (created)."),
 ) -> None:
     """A controller as C99 code for an ECU: source, header and a README with its I/O order, units and period."""
-    import math
-
     from ..ride import export_c
     from ..ride import fullcar
-    from ..study.case import build_law
+    from ..ride import road as _road
+    from ..study.case import Case
 
     if precision not in export_c.PRECISIONS:
         raise InputError(f"must be one of {', '.join(export_c.PRECISIONS)}, got {precision!r}", where="--precision")
     if out.exists() and not out.is_dir():
         raise InputError("exists and is not a folder", where=f"--out {out}")
-    if control_period_s is not None and not (math.isfinite(control_period_s) and control_period_s > 0):
-        raise InputError(f"must be > 0 [s], got {control_period_s}", where="--control-period-s")
-    if not (math.isfinite(latency_s) and latency_s >= 0):
-        raise InputError(f"must be >= 0 [s], got {latency_s}", where="--latency-s")
-    if not (math.isfinite(force_limit) and force_limit >= 0):
-        raise InputError(f"must be >= 0 [N], got {force_limit}", where="--force-limit-n")
-    opts = {"latency_s": latency_s}
-    if control_period_s is not None:
-        opts["control_period_s"] = control_period_s
-    if design is not None:
-        if controller not in ("hinf", "hierarchical", "lqr"):
-            raise InputError("--design applies to --controller hinf, lqr or hierarchical only", where="--design")
-        opts["design"] = design
     car = resolve_vehicle(vehicle, vehicle_file)
-    dt = 0.001  # ride simulate's default step: the same law as `ride simulate --control-period-s P`
-    law = build_law(controller, fullcar.state_space(car), car, dt, opts)
-    code = export_c.c_code(law, precision=precision, force_limit=force_limit,
-                           period_s=control_period_s if control_period_s is not None else dt)
+    case = Case(car, controller, controller_options=given(design=design), time_cycle=False,
+                **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s))
+    dt = _road.RoadSpec.dt_s  # ride simulate's default step: the same law as `ride simulate --control-period-s P`
+    law = case.law(fullcar.state_space(car), dt)[0]
+    code = export_c.c_code(law, precision=precision, force_limit=case.force_limit,
+                           period_s=case.control_period_s if case.control_period_s is not None else dt)
     files = code.files()
     with atomic_outputs(*(out / name for name in files)) as tmps:
         for tmp, text in zip(tmps, files.values()):

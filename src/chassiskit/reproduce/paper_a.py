@@ -56,15 +56,16 @@ def run_paper_a(s: Settings, step=lambda i: None, background=()) -> dict:
     from ..ride import road as _road
     from ..ride.stationary import stationary_std
     from ..vehicle import preset
+    from ..study.case import Case
     from ..study.compare import compare
 
     car = preset("wu2014")
     spec = road_spec(s)
     order = {"passive": 2, "hierarchical": 3, "hinf": 4}
     # The centralized scheme last: its design may still be synthesizing in the background.
-    cmp = compare(car, spec, schemes=("passive", "hierarchical", "hinf"), progress=lambda name: step(order[name]))
+    cmp = compare(Case(car, road=spec), schemes=("passive", "hierarchical", "hinf"), progress=lambda name: step(order[name]))
     step(5)
-    var = compare(car, spec, schemes=("hierarchical",), options={"hierarchical": {"strategy": VARIANT_STRATEGY}})
+    var = compare(Case(car, road=spec), schemes=("hierarchical",), options={"hierarchical": {"strategy": VARIANT_STRATEGY}})
     step(6)
     diag = paper_a_hierarchical.diagnosis(car, spec)
     step(7)

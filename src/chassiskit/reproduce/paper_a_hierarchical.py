@@ -51,6 +51,7 @@ def diagnosis(car, spec) -> dict:
     from ..ride import fullcar
     from ..ride.control import hierarchical
     from ..ride.control.laws import control_cycle_ns, spectral_radius
+    from ..study.case import Case
     from ..study.compare import compare
 
     model = fullcar.state_space(car)
@@ -65,7 +66,7 @@ def diagnosis(car, spec) -> dict:
                      for design in ("robust", "paper")}
     ablation = {}
     for label, opts in ABLATION.items():
-        body = compare(car, spec, schemes=("hierarchical",), options={"hierarchical": opts})["schemes"]["hierarchical"]
+        body = compare(Case(car, road=spec), schemes=("hierarchical",), options={"hierarchical": opts})["schemes"]["hierarchical"]
         ablation[label] = {k: body.get(k) for k in _KEEP}
     upper = hierarchical.law(car, dt, strategy="passive", upper_level="paper")
     return {"spectral_radius": radius, "strategies": dict(MIXES), "yaw_inertia_sweep": sweep,

@@ -112,6 +112,7 @@ class RoadSpec:
 
     ``track_coherence`` (0..1) correlates the right track with the left one at all
     wavelengths: right = rho * left + sqrt(1 - rho^2) * independent (same PSD; coherence rho^2).
+    Errors name the field (``where="dt_s"``); the CLI shows its flag.
     """
 
     road_class: str | None = "D"
@@ -134,28 +135,30 @@ class RoadSpec:
         for name in ("speed_kmh", "duration_s", "dt_s"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise InputError(f"must be a positive number, got {v!r}", where=name.replace("_", "-"))
+                raise InputError(f"must be a positive number, got {v!r}", where=name)
         if self.sample_s is not None and not (isinstance(self.sample_s, (int, float)) and math.isfinite(self.sample_s)
                                               and self.dt_s <= self.sample_s <= self.duration_s):
             raise InputError(f"must be between the time step {self.dt_s:g} s and the duration {self.duration_s:g} s, "
-                             f"got {self.sample_s!r}", where="road-sample-s")
+                             f"got {self.sample_s!r}", where="sample_s")
         if not 0.0 <= self.track_coherence <= 1.0:
             raise InputError(f"must be in [0, 1], got {self.track_coherence}", where="track_coherence")
         if self.dt_s > self.duration_s:
             raise InputError(f"the time step {self.dt_s:g} s is longer than the duration {self.duration_s:g} s",
-                             where="--dt-s")
+                             where="dt_s")
         if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or not 0 <= self.seed < 2**63:
-            raise InputError(f"must be an integer from 0 to 2^63 - 1, got {self.seed!r}", where="--seed")
+            raise InputError(f"must be an integer from 0 to 2^63 - 1, got {self.seed!r}", where="seed")
         if self.duration_s / self.dt_s > 5e7:
-            raise InputError("duration / dt exceeds 5e7 steps", where="duration-s")
+            raise InputError("duration / dt exceeds 5e7 steps", where="duration_s")
         for name in ("gd0", "lateral_gd0"):
             v = getattr(self, name)
             if v is not None and not (math.isfinite(v) and v > 0):
                 raise InputError(f"must be a positive number [m^3], got {v!r}", where=name)
-        if self.gd0 is None:
-            class_gd0(self.road_class)
-        if self.lateral and self.lateral_gd0 is None:
-            class_gd0(self.lateral_class)
+        for name, needed in (("road_class", self.gd0 is None), ("lateral_class", self.lateral and self.lateral_gd0 is None)):
+            if needed:
+                try:
+                    class_gd0(getattr(self, name))
+                except InputError as exc:
+                    raise InputError(exc.detail, where=name) from None
 
     @property
     def speed_ms(self) -> float:

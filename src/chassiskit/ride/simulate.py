@@ -179,7 +179,7 @@ def law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: floa
     ctrl_every = int(round(ratio))
     if ctrl_every < 1 or abs(ratio - ctrl_every) > 1e-6 * ratio:
         raise InputError(f"control period {law.period_s:g} s must be a whole multiple of the time step {dt:g} s",
-                         where="--control-period-s")
+                         where="control_period_s")
     nc = law.Ac.shape[0]
     nm = len(law.measurements)
     shapes = {"Ac": (nc, nc), "Bc": (nc, nm), "Cc": (nu, nc), "Dc": (nu, nm)}
@@ -419,7 +419,7 @@ def check_limits(force_limit: float, latency_s: float) -> None:
     if math.isnan(force_limit) or force_limit < 0:
         raise InputError(f"must be >= 0 [N], got {force_limit}", where="force limit")
     if not (math.isfinite(latency_s) and latency_s >= 0):
-        raise InputError(f"must be >= 0 [s], got {latency_s}", where="--latency-s")
+        raise InputError(f"must be >= 0 [s], got {latency_s}", where="latency_s")
 
 
 @dataclass(frozen=True)

@@ -1,15 +1,25 @@
-"""One ride case: vehicle + road + controller -> simulation result and metrics."""
+"""One ride case: the typed model of a run (vehicle, road, controller and its options, timing,
+limits) with its defaults and checks in one place, and the run itself -> result and metrics.
+
+Everything that runs a case builds a :class:`Case`: ``ride simulate`` and ``ride compare`` (the CLI
+only maps its flags to the fields), :func:`chassiskit.study.compare.compare`, the sweep's resolved
+cases (:meth:`chassiskit.study.sweep.CaseSpec.to_case`) and paper A's reproduction. The road part
+is a :class:`chassiskit.ride.road.RoadSpec` (class, speed, duration, time step ``dt_s``, seed), or
+the wheel inputs of a file. Errors name the fields (``where="control_period_s"``); the CLI shows
+its flags instead (:data:`chassiskit.cli.common.FIELD_FLAGS`).
+"""
 
 from __future__ import annotations
 
 import difflib
 import math
+import numbers
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 from ..errors import InputError
 from ..ride import road as _road
-from ..ride.control.registry import BUILDERS
+from ..ride.control.registry import BUILDERS, check_options
 from ..ride.simulate import DEFAULT_FORCE_LIMIT_N, SimulationResult, simulate
 from ..vehicle import FullCar
 
@@ -21,25 +31,64 @@ def controller_names() -> list[str]:
     return list(CONTROLLERS)
 
 
+def check_controller(name: str) -> None:
+    """Refuse an unknown controller name, with the closest one (``where="controller"``)."""
+    if name not in CONTROLLERS:
+        close = difflib.get_close_matches(str(name), CONTROLLERS, n=1)
+        hint = f"; did you mean '{close[0]}'?" if close else f"; available: {', '.join(CONTROLLERS)}"
+        raise InputError(f"unknown controller '{name}'{hint}", where="controller")
+
+
 def build_law(name: str, model, car: FullCar, dt: float, options: dict | None = None):
     """The control law called ``name`` for this car and step (``None`` for passive)."""
-    if name not in CONTROLLERS:
-        close = difflib.get_close_matches(name, CONTROLLERS, n=1)
-        hint = f"; did you mean '{close[0]}'?" if close else f"; available: {', '.join(CONTROLLERS)}"
-        raise InputError(f"unknown controller '{name}'{hint}", where="--controller")
+    check_controller(name)
     return CONTROLLERS[name](model, car, dt, dict(options or {}))
 
 
-@dataclass
-class Case:
-    """Everything that defines one ride simulation.
+def _number(value) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
-    ``control_period_s`` (default: the road's time step) is the law's update period [s];
-    ``ecu_slowdown`` instead sets it from the law's own measured cycle time times this factor
-    (a slower target processor), rounded up to whole steps: paper A's mechanism, where a
-    slower scheme acts on a coarser grid. ``time_cycle=False`` skips timing the law's cycle
-    (``control_cycle_ns`` and ``plant_step_ns`` are then ``None``; timing compiles the law as
-    code, 0.2-4 s per new law); ``ecu_slowdown`` times it regardless, as it needs the cycle time.
+
+@dataclass(frozen=True)
+class Case:
+    """Everything that defines one ride simulation; checked when made.
+
+    Parameters
+    ----------
+    car : FullCar
+        The vehicle.
+    controller : str
+        Control law by name (:func:`controller_names`).
+    road : RoadSpec, optional
+        The generated road: ISO 8608 classes, speed [km/h], duration [s], time step ``dt_s`` [s], seed.
+    wheel_input : WheelInput, optional
+        The wheel inputs to use instead of generating ``road`` (a road file, or ``road`` generated
+        once for several cases); ``road``, when given too, describes them (the step check's road band).
+    controller_options : dict
+        The law's own options (each module's ``DEFAULTS``; ``design``; ``strategy``, ...); their
+        names are checked against the controller.
+    force_limit : float
+        Actuator force limit [N], ``inf`` for none.
+    latency_s : float
+        Control latency [s]; a designed law (``design``) is made for it.
+    control_period_s : float, optional
+        The law's update period [s] (default: the time step), a whole multiple of the time step.
+    ecu_slowdown : float, optional
+        Instead of ``control_period_s``: the period from the law's own measured cycle time times
+        this factor (a slower target processor), rounded up to whole steps: paper A's mechanism,
+        where a slower scheme acts on a coarser grid.
+    kernel : {"numba", "numpy"}
+        The stepping kernel.
+    time_cycle : bool
+        ``False`` skips timing the law's cycle (``control_cycle_ns`` and ``plant_step_ns`` are then
+        ``None``; timing compiles the law as code, 0.2-4 s per new law); ``ecu_slowdown`` times it
+        regardless, as it needs the cycle time.
+
+    Raises
+    ------
+    InputError
+        A field out of range, an unknown controller or option; ``where`` names the field
+        (``"control_period_s"``, ``"controller_options.strategy"``).
     """
 
     car: FullCar
@@ -55,9 +104,31 @@ class Case:
     time_cycle: bool = True
 
     def __post_init__(self):
+        if not isinstance(self.car, FullCar):
+            raise InputError(f"must be a FullCar, got {type(self.car).__name__}", where="car")
+        check_controller(self.controller)
+        if self.road is not None and not isinstance(self.road, _road.RoadSpec):
+            raise InputError(f"must be a RoadSpec, got {type(self.road).__name__}", where="road")
+        object.__setattr__(self, "controller_options", dict(self.controller_options or {}))  # the case's own copy
+        check_options(self.controller, self.controller_options)
+        if not _number(self.force_limit) or math.isnan(self.force_limit) or self.force_limit < 0:
+            raise InputError(f"must be >= 0 [N], got {self.force_limit}", where="force_limit")
+        if not (_number(self.latency_s) and math.isfinite(self.latency_s) and self.latency_s >= 0):
+            raise InputError(f"must be >= 0 [s], got {self.latency_s}", where="latency_s")
         if self.control_period_s is not None and self.ecu_slowdown is not None:
             raise InputError("give one of them: the slowdown sets the control period",
-                             where="--ecu-slowdown with --control-period-s")
+                             where="ecu_slowdown with control_period_s")
+        if self.control_period_s is not None and not (_number(self.control_period_s) and math.isfinite(self.control_period_s)
+                                                      and self.control_period_s > 0):
+            raise InputError(f"must be > 0 [s], got {self.control_period_s}", where="control_period_s")
+        if self.ecu_slowdown is not None and not (_number(self.ecu_slowdown) and math.isfinite(self.ecu_slowdown)
+                                                  and self.ecu_slowdown > 0):
+            raise InputError(f"must be > 0, got {self.ecu_slowdown}", where="ecu_slowdown")
+
+    @classmethod
+    def defaults(cls) -> dict:
+        """Every field's default (``car`` aside): the one place they are written."""
+        return {f.name: f.default for f in fields(cls) if f.name not in ("car", "controller_options")}
 
     def wheel_inputs(self) -> _road.WheelInput:
         if self.wheel_input is not None:
@@ -66,30 +137,29 @@ class Case:
             raise InputError("give a road file or a road class", where="road")
         return _road.generate(self.road, self.car.wheelbase)
 
+    def law_options(self, control_period_s: float | None = None) -> dict:
+        """The options the law's builder takes: the controller's options and the case's timing."""
+        opts = dict(self.controller_options)
+        period = self.control_period_s if control_period_s is None else control_period_s
+        if period is not None:
+            opts["control_period_s"] = period
+        opts["latency_s"] = self.latency_s  # a law designed for its timing (registry.DESIGNS) uses it
+        return opts
 
-def _law_for(case: Case, model, dt: float):
-    """Build the case's law; returns (law, cycle_ns, build seconds)."""
-    from ..ride.control.laws import control_cycle_ns
+    def law(self, model, dt: float):
+        """The case's law at step ``dt`` [s]; returns (law, cycle_ns, build seconds)."""
+        from ..ride.control.laws import control_cycle_ns
 
-    opts = dict(case.controller_options)
-    if case.control_period_s is not None:
-        if not (math.isfinite(case.control_period_s) and case.control_period_s > 0):
-            raise InputError(f"must be > 0 [s], got {case.control_period_s}", where="--control-period-s")
-        opts["control_period_s"] = case.control_period_s
-    opts["latency_s"] = case.latency_s  # a law designed for its timing (registry.DESIGNS) uses it
-    t0 = time.perf_counter()
-    law = build_law(case.controller, model, case.car, dt, opts)
-    build_s = time.perf_counter() - t0
-    if law is None:
-        return None, None, build_s
-    cycle = control_cycle_ns(law, model, case.force_limit) if (case.time_cycle or case.ecu_slowdown is not None) else None
-    if case.ecu_slowdown is not None:
-        if not (math.isfinite(case.ecu_slowdown) and case.ecu_slowdown > 0):
-            raise InputError(f"must be > 0, got {case.ecu_slowdown}", where="--ecu-slowdown")
-        steps = max(1, math.ceil(cycle * 1e-9 * case.ecu_slowdown / dt - 1e-9))
-        opts["control_period_s"] = steps * dt
-        law = build_law(case.controller, model, case.car, dt, opts)
-    return law, cycle, build_s
+        t0 = time.perf_counter()
+        law = build_law(self.controller, model, self.car, dt, self.law_options())
+        build_s = time.perf_counter() - t0
+        if law is None:
+            return None, None, build_s
+        cycle = control_cycle_ns(law, model, self.force_limit) if (self.time_cycle or self.ecu_slowdown is not None) else None
+        if self.ecu_slowdown is not None:
+            steps = max(1, math.ceil(cycle * 1e-9 * self.ecu_slowdown / dt - 1e-9))
+            law = build_law(self.controller, model, self.car, dt, self.law_options(steps * dt))
+        return law, cycle, build_s
 
 
 def run_case(case: Case) -> tuple[SimulationResult, dict]:
@@ -111,7 +181,7 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
     model = fullcar.state_space(case.car)
     road_hz = case.road.speed_ms * case.road.band[1] if case.road is not None else None
     warnings = check_step(model.A, w.dt, road_hz)  # before any design: a step that cannot represent the car is refused
-    law, cycle, build_s = _law_for(case, model, w.dt)
+    law, cycle, build_s = case.law(model, w.dt)
     res = simulate(model, w, law, force_limit=case.force_limit, latency_s=case.latency_s, kernel=case.kernel)
     res.controller = case.controller
     m = res.metrics()

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from ..errors import InputError
 from ..ride import road as _road
-from ..vehicle import FullCar
 from .case import Case, run_case
 
 #: Paper A Table 2 (std of acceleration, units not printed): channel, label, full-car, hierarchical, reduction %.
@@ -24,25 +24,31 @@ PAPER_CYCLE_MS = {"hinf": 39.52, "hierarchical": 11.63}
 SCHEMES = ("passive", "hinf", "hierarchical")
 
 
-def compare(car: FullCar, spec: _road.RoadSpec, *, schemes=SCHEMES, options: dict | None = None,
-            control_period_s: float | None = None, latency_s: float = 0.0, ecu_slowdown: float | None = None,
-            force_limit: float = 2000.0, progress=None) -> dict:
-    """Run every scheme on the same road (same seed) and lay the results out as paper A's Table 2.
+def compare(case: Case, *, schemes=SCHEMES, options: dict | None = None, progress=None) -> dict:
+    """Run every scheme on ``case``'s road (same seed) and lay the results out as paper A's Table 2.
+
+    ``case`` (a :class:`~chassiskit.study.case.Case` with a generated ``road``) gives the car, the
+    road, the limits and the timing; its controller is replaced by each scheme in turn, with
+    ``options[scheme]`` as its options; the passive car runs without a control period or slowdown.
 
     Returns ``{"schemes": {name: ride-simulate body}, "table2": [rows], "results": {name: SimulationResult}}``;
     each row: ``channel, label, paper_full, paper_hier, paper_reduction_pct, ours_passive, ours_hinf,
     ours_hierarchical, ours_reduction_pct`` (hierarchical against hinf, as the paper's column).
     """
     options = options or {}
-    w = _road.generate(spec, car.wheelbase)
+    spec = case.road
+    if spec is None:
+        raise InputError("compare needs a generated road (a RoadSpec)", where="road")
+    w = _road.generate(spec, case.car.wheelbase)
     bodies, results = {}, {}
     for name in schemes:
         if progress is not None:
             progress(name)
-        case = Case(car, name, wheel_input=w, controller_options=dict(options.get(name, {})), force_limit=force_limit,
-                    latency_s=latency_s, control_period_s=control_period_s if name != "passive" else None,
-                    ecu_slowdown=ecu_slowdown if name != "passive" else None)
-        res, body = run_case(case)
+        active = name != "passive"
+        one = replace(case, controller=name, road=None, wheel_input=w, controller_options=dict(options.get(name, {})),
+                      control_period_s=case.control_period_s if active else None,
+                      ecu_slowdown=case.ecu_slowdown if active else None)
+        res, body = run_case(one)
         bodies[name], results[name] = body, res
     rows = []
     for ch, label, pf, ph, pr in PAPER_TABLE2:

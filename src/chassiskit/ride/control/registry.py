@@ -1,7 +1,9 @@
 """Control laws by name: each builder takes (model, car, dt, options) and returns a DiscreteLaw or None.
 
-Common options: ``control_period_s`` (default: the simulation step). Law-specific options are
-passed through (see each module's ``DEFAULTS``).
+Common options: ``control_period_s`` (default: the simulation step) and ``latency_s``, the timing a
+designed law is made for (:class:`chassiskit.study.case.Case` puts its own fields there). Law-specific
+options are passed through (see each module's ``DEFAULTS``); :func:`check_options` checks their
+names, before any work, against :func:`options_of`.
 """
 
 from __future__ import annotations
@@ -37,20 +39,58 @@ def _designed_timing(dt: float, options: dict) -> float:
     return p
 
 
-def _check(options: dict, allowed: set, name: str) -> None:
-    bad = set(options) - allowed
-    if bad:
-        import difflib
+#: Options every builder takes: the timing (:class:`chassiskit.study.case.Case` fills them in).
+TIMING = ("control_period_s", "latency_s")
 
-        k = sorted(bad)[0]
+
+def options_of(name: str) -> set:
+    """The law-specific option names controller ``name`` takes (timing options aside)."""
+    if name in ("passive",):
+        return set()
+    if name == "skyhook":
+        return {"c_sky", "c_sky_y"}
+    if name == "groundhook":
+        return {"c_ground", "c_ground_y"}
+    if name == "lqr":
+        from . import lqr as _lqr
+
+        return set(_lqr.DEFAULTS) | {"design"}
+    if name == "hinf":
+        from . import centralized
+
+        return set(centralized.DEFAULTS) | {"design"}
+    if name == "hierarchical":
+        from . import hierarchical as _h
+
+        return set(_h.DEFAULTS) | {"strategy", "design"}
+    raise InputError(f"unknown controller '{name}'", where="controller")
+
+
+def check_options(name: str, options) -> None:
+    """Refuse an option controller ``name`` does not take; the message names the option
+    (``where="controller_options.NAME"``), the controllers that take it, or the closest name. A law
+    registered elsewhere (not in :data:`BUILDERS`) checks its own options."""
+    if name not in BUILDERS:
+        return
+    allowed = options_of(name)
+    bad = sorted(set(options) - allowed - set(TIMING))
+    if not bad:
+        return
+    import difflib
+
+    k = bad[0]
+    others = [n for n in BUILDERS if n != name and k in options_of(n)]
+    if others:
+        hint = f"; it applies to controller {' or '.join(others)} only"
+    else:
         close = difflib.get_close_matches(k, sorted(allowed), n=1)
         hint = f"; did you mean '{close[0]}'?" if close else f"; allowed: {', '.join(sorted(allowed)) or 'none'}"
-        raise InputError(f"unknown option '{k}' for controller '{name}'{hint}", where="controller_options")
+    raise InputError(f"unknown option '{k}' for controller '{name}'{hint}", where=f"controller_options.{k}")
 
 
 def passive(model, car, dt, options):
     _period(dt, options)
-    _check(options, set(), "passive")
+    check_options("passive", options)
     return None
 
 
@@ -58,7 +98,7 @@ def skyhook(model, car, dt, options):
     from . import semiactive
 
     p = _period(dt, options)
-    _check(options, {"c_sky", "c_sky_y"}, "skyhook")
+    check_options("skyhook", options)
     return semiactive.skyhook(p, **options)
 
 
@@ -66,7 +106,7 @@ def groundhook(model, car, dt, options):
     from . import semiactive
 
     p = _period(dt, options)
-    _check(options, {"c_ground", "c_ground_y"}, "groundhook")
+    check_options("groundhook", options)
     return semiactive.groundhook(p, **options)
 
 
@@ -111,7 +151,7 @@ def lqr(model, car, dt, options):
 
     auto = options.get("design", "auto") == "auto"
     p = _designed_timing(dt, options)
-    _check(options, set(_lqr.DEFAULTS) | {"design", "latency_s"}, "lqr")
+    check_options("lqr", options)
     return _auto_checked(lambda o: _lqr.law(car, p, **o), model, options, auto)
 
 
@@ -120,7 +160,7 @@ def hinf(model, car, dt, options):
 
     auto = options.get("design", "auto") == "auto"
     p = _designed_timing(dt, options)
-    _check(options, set(centralized.DEFAULTS) | {"design", "latency_s"}, "hinf")
+    check_options("hinf", options)
     return _auto_checked(lambda o: centralized.law(car, p, **o), model, options, auto)
 
 
@@ -129,7 +169,7 @@ def hierarchical(model, car, dt, options):
 
     auto = options.get("design", "auto") == "auto"
     p = _designed_timing(dt, options)
-    _check(options, set(_h.DEFAULTS) | {"strategy", "design", "latency_s"}, "hierarchical")
+    check_options("hierarchical", options)
     return _auto_checked(lambda o: _h.law(car, p, **o), model, options, auto)
 
 
@@ -146,12 +186,12 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
     if name == "hinf":
         from . import centralized
 
-        _check(options, set(centralized.DEFAULTS), "hinf")
+        check_options("hinf", options)
         return [("full_car", centralized.centralized_plant(car, **options), centralized.design(car, **options))]
     if name == "hierarchical":
         from . import hierarchical as _h
 
-        _check(options, set(_h.DEFAULTS) | {"strategy"}, "hierarchical")
+        check_options("hierarchical", options)
         strategy = options.pop("strategy", "hinf")
         w = options.get("body_acc_weight", _h.DEFAULTS["body_acc_weight"])
         ld = options.get("local_design", _h.DEFAULTS["local_design"])
@@ -159,4 +199,4 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
         label = lambda qc: f"quarter_car_{'vertical' if qc.direction == 'z' else 'lateral'}" + (f"_{qc.corner}" if qc.corner else "")
         return [(label(qc), _h.quarter_car_plant(qc, w, ld, cs), d)
                 for qc, d in _h.designs(car, strategy, body_acc_weight=w, local_design=ld, comfort_scale=cs)]
-    raise InputError(f"controller '{name}' has no H-infinity design; choose hinf or hierarchical", where="--controller")
+    raise InputError(f"controller '{name}' has no H-infinity design; choose hinf or hierarchical", where="controller")

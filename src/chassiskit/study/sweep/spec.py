@@ -1,7 +1,10 @@
 """The sweep spec: the TOML file, its validation, and the resolved cases with their stable ids.
 
-The case-spec classes (:class:`BaseCase`, the scalar keys, and :class:`CaseSpec`, one
-resolved case) stay together here: one typed case model is to replace them.
+A resolved case (:class:`CaseSpec`) runs as the typed case model
+:class:`chassiskit.study.case.Case`: the spec's scalar keys (:class:`BaseCase`, the TOML file's
+types and ranges) take their defaults from that model and from its road
+(:class:`chassiskit.ride.road.RoadSpec`), and :data:`CASE_KEYS` maps each key to the model's field
+in one table, which :meth:`CaseSpec.to_case` and the case id (:func:`identity`) both read.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from ...errors import InputError
 from .folder import check_case_count, seed_range
 from ...ride import road as _road
 from ...vehicle import ALIASES, GLOSSARY
+from ..case import Case
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -32,6 +36,20 @@ else:  # pragma: no cover
 
 _ID_VERSION = "chassiskit-case-v1"  # part of every case id: bump when the meaning of a case changes
 _TABLES = ("controller_options", "vehicle_overrides")
+
+#: Spec key -> (field of :class:`~chassiskit.study.case.Case`, its form in the case id). A key added
+#: later must enter the id only when it is not its default, or every existing folder's ids change.
+CASE_KEYS = {
+    "controller": ("controller", lambda v: v),
+    "force_limit_n": ("force_limit", float),
+    "latency_s": ("latency_s", float),
+    "control_period_s": ("control_period_s", lambda v: v),
+    "ecu_slowdown": ("ecu_slowdown", lambda v: v),
+}
+#: Spec keys of the road: fields of :class:`~chassiskit.ride.road.RoadSpec`, same names.
+ROAD_KEYS = ("road_class", "lateral_class", "speed_kmh", "duration_s", "dt_s", "seed")
+_CASE = Case.defaults()
+_ROAD = _road.RoadSpec()
 
 # --------------------------------------------------------------------------- the spec
 
@@ -48,7 +66,7 @@ _RoadClass = Annotated[str, AfterValidator(_road_class)]
 
 
 class BaseCase(BaseModel):
-    """The scalar keys of a sweep spec: the ``ride simulate`` flags, same names, same units and defaults.
+    """The scalar keys of a sweep spec: the ``ride simulate`` flags, same names and units, the case model's defaults.
 
     ``vehicle`` (a preset name) or ``vehicle_file`` (a vehicle TOML path, relative to the spec
     file); with neither, ``wu2014``. ``force_limit_n`` may be ``inf`` (no limit).
@@ -58,17 +76,17 @@ class BaseCase(BaseModel):
 
     vehicle: Optional[str] = None
     vehicle_file: Optional[str] = None
-    controller: str = "passive"
-    road_class: _RoadClass = "D"
-    lateral_class: _RoadClass = "A"
-    speed_kmh: _Positive = 60.0  # [km/h]
-    duration_s: _Positive = 20.0  # [s]
-    dt_s: _Positive = 0.001  # [s]
-    seed: Annotated[int, Field(ge=0, lt=2**63)] = 1
-    force_limit_n: Annotated[float, Field(ge=0)] = 2000.0  # [N]
-    latency_s: _NonNegative = 0.0  # [s]
-    control_period_s: Optional[_Positive] = None  # [s]
-    ecu_slowdown: Optional[_Positive] = None  # [-]
+    controller: str = _CASE["controller"]
+    road_class: _RoadClass = _ROAD.road_class
+    lateral_class: _RoadClass = _ROAD.lateral_class
+    speed_kmh: _Positive = _ROAD.speed_kmh  # [km/h]
+    duration_s: _Positive = _ROAD.duration_s  # [s]
+    dt_s: _Positive = _ROAD.dt_s  # [s]
+    seed: Annotated[int, Field(ge=0, lt=2**63)] = _ROAD.seed
+    force_limit_n: Annotated[float, Field(ge=0)] = _CASE["force_limit"]  # [N]
+    latency_s: _NonNegative = _CASE["latency_s"]  # [s]
+    control_period_s: Optional[_Positive] = _CASE["control_period_s"]  # [s]
+    ecu_slowdown: Optional[_Positive] = _CASE["ecu_slowdown"]  # [-]
 
 
 SCALAR_KEYS = tuple(BaseCase.model_fields)
@@ -377,6 +395,14 @@ def _digest(obj: Any) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
+def identity(vehicle: Mapping[str, float], options: Mapping[str, Any], road: Mapping[str, Any],
+             params: Mapping[str, Any]) -> dict:
+    """What determines a case's result, as hashed into its id: the vehicle's resolved parameters,
+    the controller's options, the road (:data:`ROAD_KEYS`) and the case keys (:data:`CASE_KEYS`)."""
+    return {"v": _ID_VERSION, "vehicle": dict(vehicle), "controller_options": _normalise(dict(options)),
+            "road": _normalise(dict(road)), **{key: form(params[key]) for key, (_, form) in CASE_KEYS.items()}}
+
+
 @dataclass(frozen=True)
 class CaseSpec:
     """One resolved case of a sweep: its id, its parameters as the spec names them, and what it runs.
@@ -384,39 +410,34 @@ class CaseSpec:
     Attributes
     ----------
     case_id : str
-        16 hex digits of a SHA-256 over everything that determines the result: the vehicle's
-        resolved parameters (after overrides), controller and options, road, limits, timing.
-        The same case has the same id in any spec.
+        16 hex digits of a SHA-256 over everything that determines the result (:func:`identity`):
+        the vehicle's resolved parameters (after overrides), controller and options, road, limits,
+        timing. The same case has the same id in any spec.
     group : str
         The same hash without the road seed: cases of one group can share a batch.
     params : dict
         Spec name -> value, one entry per result column.
+    vehicle, controller_options, road : dict
+        The resolved vehicle parameters, the law's options, the road's keys (:data:`ROAD_KEYS`);
+        the vehicle is checked when the case runs (an invalid one is an error row).
     """
 
     case_id: str
     group: str
     params: dict
     vehicle: dict
-    controller: str
     controller_options: dict
     road: dict
-    force_limit: float
-    latency_s: float
-    control_period_s: Optional[float] = None
-    ecu_slowdown: Optional[float] = None
     kernel: str = "numba"
 
-    def to_case(self, wheel_input: _road.WheelInput | None = None):
+    def to_case(self, wheel_input: _road.WheelInput | None = None) -> Case:
         """The :class:`~chassiskit.study.case.Case` this runs (``InputError`` for an invalid vehicle)."""
         from ...vehicle import from_mapping
-        from ..case import Case
 
         car = from_mapping(self.vehicle, where="vehicle (with vehicle_overrides)")
         road = None if wheel_input is not None else _road.RoadSpec(**self.road)
-        return Case(car, self.controller, road=road, wheel_input=wheel_input,
-                    controller_options=dict(self.controller_options), force_limit=self.force_limit,
-                    latency_s=self.latency_s, control_period_s=self.control_period_s,
-                    ecu_slowdown=self.ecu_slowdown, kernel=self.kernel)
+        return Case(car, road=road, wheel_input=wheel_input, controller_options=dict(self.controller_options),
+                    kernel=self.kernel, **{fld: self.params[key] for key, (fld, _) in CASE_KEYS.items()})
 
 
 def resolve(params: Mapping[str, Any], root: str | os.PathLike = ".", where: str = "case") -> CaseSpec:
@@ -432,13 +453,10 @@ def resolve(params: Mapping[str, Any], root: str | os.PathLike = ".", where: str
             vehicle[_canonical_vehicle_key(tail, where)] = float(value)
         elif head == "controller_options":
             options[tail] = value
-    road = {k: p[k] for k in ("road_class", "lateral_class", "speed_kmh", "duration_s", "dt_s", "seed")}
-    identity = {"v": _ID_VERSION, "vehicle": vehicle, "controller": p["controller"], "controller_options": _normalise(options),
-                "road": _normalise(road), "force_limit_n": float(p["force_limit_n"]), "latency_s": float(p["latency_s"]),
-                "control_period_s": p["control_period_s"], "ecu_slowdown": p["ecu_slowdown"]}
-    group = {**identity, "road": {k: v for k, v in identity["road"].items() if k != "seed"}}
-    return CaseSpec(_digest(identity), _digest(group), p, vehicle, p["controller"], options, road,
-                    float(p["force_limit_n"]), float(p["latency_s"]), p["control_period_s"], p["ecu_slowdown"])
+    road = {k: p[k] for k in ROAD_KEYS}
+    ident = identity(vehicle, options, road, p)
+    group = {**ident, "road": {k: v for k, v in ident["road"].items() if k != "seed"}}
+    return CaseSpec(_digest(ident), _digest(group), p, vehicle, options, road)
 
 
 def expand(spec: SweepSpec) -> list[CaseSpec]:
