@@ -52,6 +52,7 @@ def test_vehicle_and_kingpin_messages_unchanged(tmp_path):
     (b"a = [1\n", "car.toml, line 2: not valid TOML: Unclosed array"),  # the end of the document
     (b"a = 1\nb = \n", "car.toml, line 2: not valid TOML: Invalid value (column 5)"),
     (b"a = 1\xe9\n", "car.toml, line 1: not UTF-8 text (byte 0xe9 at offset 5)"),
+    (b"a = 1\n\x00", "car.toml, line 2: a NUL byte"),
     (b"a = " + b"1" * 5000, "4300 digits"),
 ])
 def test_read_toml_errors_name_file_and_line(tmp_path, data, message):
@@ -74,3 +75,11 @@ def test_read_toml_reads(tmp_path):
     p = tmp_path / "a.toml"
     p.write_text('x = 1.5\n[t]\ny = "z"\n', encoding="utf-8")
     assert read_toml(p) == {"x": 1.5, "t": {"y": "z"}}
+
+
+def test_read_toml_drops_a_byte_order_mark(tmp_path):
+    from chassiskit.files import read_toml
+
+    p = tmp_path / "bom.toml"
+    p.write_bytes(b"\xef\xbb\xbfx = 2\n")
+    assert read_toml(p) == {"x": 2}

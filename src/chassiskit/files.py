@@ -1,6 +1,7 @@
 """Files in and out: one atomic-write helper, JSON text of numpy data, and the one TOML reader.
 
-Low level on purpose (it imports only :mod:`chassiskit.errors`): the CLI, the sweeps and the
+Low level on purpose (it imports only :mod:`chassiskit.errors` and, to read text,
+:mod:`chassiskit.csvread`): the CLI, the sweeps and the
 reproduction all write through it, so an output is never seen half-written, a killed
 command's temporaries are cleaned up by the next write, and every output gets the usual
 file permissions. Every TOML input (vehicles, column maps, sweep specs) is read by
@@ -20,6 +21,7 @@ from typing import Iterator
 
 import numpy as np
 
+from .csvread import read_text
 from .errors import InputError
 
 if sys.version_info >= (3, 11):
@@ -169,28 +171,13 @@ def loads_toml(text: str, where: str) -> dict:
 
 
 def read_toml(path: str | os.PathLike) -> dict:
-    """The table of a UTF-8 TOML file.
+    """The table of a UTF-8 TOML file (read by :func:`chassiskit.csvread.read_text`, the one
+    text-file reader: a byte-order mark is dropped).
 
     Raises
     ------
     InputError
-        No such file, not a file, unreadable, not UTF-8, not valid TOML (:func:`loads_toml`);
-        the message names the file.
+        No such file, not a file, unreadable, not UTF-8, a NUL byte, not valid TOML
+        (:func:`loads_toml`); the message names the file.
     """
-    p = Path(path)
-    where = str(path)
-    if not p.exists():
-        raise InputError("no such file", where=where)
-    if not p.is_file():
-        raise InputError("not a file", where=where)
-    try:
-        raw = p.read_bytes()
-    except OSError as exc:
-        raise InputError(f"cannot read: {exc.strerror}", where=where) from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        line = raw.count(b"\n", 0, exc.start) + 1
-        raise InputError(f"not UTF-8 text (byte 0x{raw[exc.start]:02x} at offset {exc.start})",
-                         where=f"{where}, line {line}") from None
-    return loads_toml(text, where)
+    return loads_toml(read_text(path), str(path))
