@@ -38,7 +38,7 @@ _ID_VERSION = "chassiskit-case-v1"  # part of every case id: bump when the meani
 _TABLES = ("controller_options", "vehicle_overrides")
 
 #: Spec key -> (field of :class:`~chassiskit.study.case.Case`, its form in the case id). A key added
-#: later must enter the id only when it is not its default, or every existing folder's ids change.
+#: later enters the id only when it is not its default (:func:`identity`): existing ids stay.
 CASE_KEYS = {
     "controller": ("controller", lambda v: v),
     "force_limit_n": ("force_limit", float),
@@ -48,6 +48,8 @@ CASE_KEYS = {
 }
 #: Spec keys of the road: fields of :class:`~chassiskit.ride.road.RoadSpec`, same names.
 ROAD_KEYS = ("road_class", "lateral_class", "speed_kmh", "duration_s", "dt_s", "seed")
+#: The case keys of the first ids: always hashed. A key added since enters an id only off its default.
+_ID_V1_KEYS = ("controller", "force_limit_n", "latency_s", "control_period_s", "ecu_slowdown")
 _CASE = Case.defaults()
 _ROAD = _road.RoadSpec()
 
@@ -400,7 +402,9 @@ def identity(vehicle: Mapping[str, float], options: Mapping[str, Any], road: Map
     """What determines a case's result, as hashed into its id: the vehicle's resolved parameters,
     the controller's options, the road (:data:`ROAD_KEYS`) and the case keys (:data:`CASE_KEYS`)."""
     return {"v": _ID_VERSION, "vehicle": dict(vehicle), "controller_options": _normalise(dict(options)),
-            "road": _normalise(dict(road)), **{key: form(params[key]) for key, (_, form) in CASE_KEYS.items()}}
+            "road": _normalise(dict(road)),
+            **{key: form(params[key]) for key, (fld, form) in CASE_KEYS.items()
+               if key in _ID_V1_KEYS or params[key] != _CASE[fld]}}  # a later key: only when not its default
 
 
 @dataclass(frozen=True)
