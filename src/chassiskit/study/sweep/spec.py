@@ -15,8 +15,6 @@ import itertools
 import json
 import math
 import os
-import re
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Annotated, Any, Iterable, Mapping, Optional
@@ -24,15 +22,11 @@ from typing import Annotated, Any, Iterable, Mapping, Optional
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
 
 from ...errors import InputError
+from ...files import loads_toml
 from .folder import check_case_count, seed_range
 from ...ride import road as _road
 from ...vehicle import ALIASES, GLOSSARY
 from ..case import Case
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
 
 _ID_VERSION = "chassiskit-case-v1"  # part of every case id: bump when the meaning of a case changes
 _TABLES = ("controller_options", "vehicle_overrides")
@@ -334,20 +328,9 @@ def load_spec(path: str | os.PathLike) -> SweepSpec:
         raise InputError(f"cannot read: {exc.strerror}", where=str(p)) from None
     try:
         text = raw.decode("utf-8")
-        data = tomllib.loads(text)
     except UnicodeDecodeError:
         raise InputError("not UTF-8 text", where=str(p)) from None
-    except tomllib.TOMLDecodeError as exc:
-        msg = str(exc)
-        m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
-        if m:
-            raise InputError(f"not valid TOML: {msg[: m.start()].strip()} (column {m.group(2)})",
-                             where=f"{p}, line {m.group(1)}") from None
-        if "end of document" in msg:
-            raise InputError(f"not valid TOML: {msg}", where=f"{p}, line {text.count(chr(10)) + 1}") from None
-        raise InputError(f"not valid TOML: {msg}", where=str(p)) from None
-    except ValueError as exc:  # tomllib on an integer of over 4300 digits
-        raise InputError(f"not valid TOML: {exc}", where=str(p)) from None
+    data = loads_toml(text, str(p))  # the one TOML parser: its errors name the file and line
     return parse_spec(data, source=str(p), root=p.parent, text=text)
 
 
