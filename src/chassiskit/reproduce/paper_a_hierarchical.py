@@ -104,7 +104,8 @@ def verdicts(a: dict, make, pct) -> list[dict]:
     for label, body in abl.items():
         rho = body["closed_loop_spectral_radius"]
         parts.append(f"{label}: spectral radius {rho:.4f}, worst acceleration std {worst(body):.2f} x passive, seat a_w "
-                     f"{body['iso2631']['seat_z_aw'] / passive['iso2631']['seat_z_aw']:.2f} x passive, tyre beyond "
+                     f"{body['iso2631']['seat_z_aw'] / passive['iso2631']['seat_z_aw']:.2f} x passive, travel beyond "
+                     f"±0.1 m {pct(body['limits']['susp_travel_exceed_frac'])}, tyre beyond "
                      f"±0.02 m {pct(body['limits']['tire_defl_exceed_frac'])}, force clipped "
                      f"{pct(body['limits']['force_saturated_frac'])}")
     off, ref = abl["upper level off"], abl["reference-body upper level"]
@@ -139,9 +140,11 @@ def tables(a: dict, Table, pct) -> list:
                f"H-inf x8 over the yaw inertia (wu2014: {a['car'].yaw_inertia:g}; m_c l_f l_r = "
                f"{d['critical_yaw_inertia']:.0f})", digits=6)
     ta = Table(["variant"] + [r["label"] + " std / passive" for r in rows]
-               + ["seat a_w / passive", "tyre beyond ±0.02 m", "force clipped", "spectral radius", "cycle [ns]"],
+               + ["seat a_w / passive", "travel beyond ±0.1 m", "tyre beyond ±0.02 m", "force clipped", "spectral radius",
+                  "cycle [ns]"],
                [[label] + [b["std"][r["channel"]] / passive["std"][r["channel"]] for r in rows]
-                + [b["iso2631"]["seat_z_aw"] / passive["iso2631"]["seat_z_aw"], pct(b["limits"]["tire_defl_exceed_frac"]),
+                + [b["iso2631"]["seat_z_aw"] / passive["iso2631"]["seat_z_aw"], pct(b["limits"]["susp_travel_exceed_frac"]),
+                   pct(b["limits"]["tire_defl_exceed_frac"]),
                    pct(b["limits"]["force_saturated_frac"]), b["closed_loop_spectral_radius"], b["control_cycle_ns"]]
                 for label, b in d["ablation"].items()],
                "Ablation on the same road: each row one change from our default, the last the paper's scheme as printed",
