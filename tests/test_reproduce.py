@@ -255,12 +255,10 @@ def test_sampled_design_cache_reverifies_in_discrete_time_and_rejects(tmp_path, 
     lat_qc = hierarchical.design_quarter_car(split(car)[1][0], "robust")
     args = (lat_qc, 0.012, 0.012, hierarchical.DEFAULTS["body_acc_weight"], "robust", qcd.sampled_mass_range(car, "y"))
     cache = dc.DesignCache(tmp_path)
-    with dc.installed(cache):
-        d1, s1 = hierarchical.quarter_car_sampled_design_timed(*args)
+    d1, s1 = cache.quarter_car_sampled(*args)
     assert cache.stats.misses == 1 and len(list(tmp_path.glob("*.npz"))) == 1
     fresh = dc.DesignCache(tmp_path)
-    with dc.installed(fresh):
-        d2, s2 = hierarchical.quarter_car_sampled_design_timed(*args)
+    d2, s2 = fresh.quarter_car_sampled(*args)
     assert fresh.stats.hits == 1 and fresh.stats.misses == 0 and s2 == pytest.approx(s1)
     np.testing.assert_array_equal(np.asarray(d2.controller.A), np.asarray(d1.controller.A))
     assert d2.controller.dt == pytest.approx(0.012)
@@ -282,20 +280,27 @@ def test_sampled_design_cache_reverifies_in_discrete_time_and_rejects(tmp_path, 
     assert fresh.load_sampled(key, plant, 2, 1, 0.012, 0.012, too_wide) is None and not p.exists()
 
 
-def test_installed_restores_the_design_functions(tmp_path):
+def test_design_cache_is_passed_not_installed(tmp_path, monkeypatch):
+    """The reproduction passes its cache as the laws' design provider: no control-module function is
+    replaced during the run (their ids are the same at every step) and the cache is the one asked."""
     from chassiskit.ride.control import centralized, hierarchical
 
-    names = ("design_timed", "sampled_design_timed")
-    before = [getattr(centralized, n) for n in names] + [hierarchical.quarter_car_design_timed,
-                                                         hierarchical.quarter_car_sampled_design_timed]
+    names = [(centralized, "design_timed"), (centralized, "sampled_design_timed"),
+             (hierarchical, "quarter_car_design_timed"), (hierarchical, "quarter_car_sampled_design_timed")]
+    before = [id(getattr(m, n)) for m, n in names]
+    seen = []
+
+    def boom(s, step, background, designs=None):
+        seen.append(designs)
+        assert [id(getattr(m, n)) for m, n in names] == before
+        raise RuntimeError("stop after the set-up")
+
+    monkeypatch.setattr(R, "run_paper_b", lambda s: None)
+    monkeypatch.setattr(R, "run_paper_a", boom)
     with pytest.raises(RuntimeError):
-        with dc.installed(dc.DesignCache(tmp_path)):
-            assert centralized.design_timed is not before[0]
-            assert hierarchical.quarter_car_sampled_design_timed is not before[3]
-            raise RuntimeError("boom")
-    after = [getattr(centralized, n) for n in names] + [hierarchical.quarter_car_design_timed,
-                                                        hierarchical.quarter_car_sampled_design_timed]
-    assert after == before
+        R.reproduce(tmp_path / "out", quick=True, cache_dir=tmp_path / "designs", background=False)
+    assert isinstance(seen[0], dc.DesignCache) and seen[0].directory == tmp_path / "designs"
+    assert [id(getattr(m, n)) for m, n in names] == before
 
 
 def test_failure_leaves_nothing(tmp_path, monkeypatch):

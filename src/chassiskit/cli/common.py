@@ -10,7 +10,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..files import atomic_outputs, atomic_path, dumps, remove_stale_temporaries, write_json
 
-__all__ = ["FIELD_FLAGS", "PLOT_FORMATS", "atomic_outputs", "atomic_path", "check_outputs", "design_cached", "dumps",
+__all__ = ["FIELD_FLAGS", "PLOT_FORMATS", "atomic_outputs", "atomic_path", "check_outputs", "design_cache", "dumps",
            "field_flags", "flag_of", "print_json", "remove_stale_temporaries", "write_json"]
 
 
@@ -64,22 +64,16 @@ def print_json(obj) -> None:
     sys.stdout.write(dumps(obj) + "\n")
 
 
-def design_cached(fn):
-    """Run a command with the on-disk cache of verified H-infinity designs in place
-    (:mod:`chassiskit.study.design_cache`: a design made once is loaded and re-verified, about
-    40 ms, instead of synthesized again, 0.1-6 s). ``CHASSISKIT_DESIGN_CACHE`` names another
-    folder, or ``off`` to synthesize every design in the command."""
-    import functools
+def design_cache():
+    """The design provider of a command: the on-disk cache of verified H-infinity designs
+    (:class:`chassiskit.study.design_cache.DesignCache`: a design made once is loaded and
+    re-verified, about 40 ms, instead of synthesized again, 0.1-6 s), or ``None`` (every design
+    synthesized in the command) when ``CHASSISKIT_DESIGN_CACHE`` is ``off``; another value names
+    the cache folder. Pass it on as ``designs=``."""
+    from ..study.design_cache import DesignCache
 
-    @functools.wraps(fn)
-    def wrapper(*args, **kwargs):
-        from ..study.design_cache import DesignCache, installed
-
-        where = os.environ.get("CHASSISKIT_DESIGN_CACHE", "")
-        with installed(None if where == "off" else DesignCache(where or None)):
-            return fn(*args, **kwargs)
-
-    return wrapper
+    where = os.environ.get("CHASSISKIT_DESIGN_CACHE", "")
+    return None if where == "off" else DesignCache(where or None)
 
 
 #: The case model's fields (:class:`chassiskit.study.case.Case`, its road :class:`chassiskit.ride.road.RoadSpec`,

@@ -10,7 +10,7 @@ import typer
 
 from ..errors import InputError
 from ..ride.control.registry import BUILDERS
-from .common import atomic_outputs, atomic_path, check_outputs, design_cached, dumps, field_flags, print_json
+from .common import atomic_outputs, atomic_path, check_outputs, design_cache, dumps, field_flags, print_json
 from .common_options import resolve_vehicle
 
 NAME = "ride"
@@ -82,7 +82,6 @@ def model(
 
 
 @app.command("simulate")
-@design_cached
 @field_flags
 def simulate(
     vehicle: Optional[str] = _VEHICLE,
@@ -134,7 +133,7 @@ def simulate(
     road = None if road_file is not None else _road.RoadSpec(**given(
         road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh, duration_s=duration_s, dt_s=dt_s,
         seed=seed, sample_s=road_sample_s))
-    case = Case(car, controller, road=road, controller_options=options, **given(
+    case = Case(car, controller, road=road, controller_options=options, designs=design_cache(), **given(
         force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s, ecu_slowdown=ecu_slowdown))
     if road_file is not None:
         case = replace(case, wheel_input=_road.read_wheel_input(road_file))
@@ -180,7 +179,6 @@ def _print_table(body: dict) -> None:
 
 
 @app.command("design")
-@design_cached
 @field_flags
 def design(
     vehicle: Optional[str] = _VEHICLE,
@@ -202,7 +200,7 @@ def design(
             raise InputError("--local-design applies to --controller hierarchical only", where="--local-design")
         opts["local_design"] = local_design
     entries = []
-    for name, P, d in hinf_designs(controller, car, opts):
+    for name, P, d in hinf_designs(controller, car, dict(opts, designs=design_cache())):
         n_u = d.controller.noutputs
         n_y = d.controller.ninputs
         entries.append({
@@ -235,7 +233,6 @@ def design(
 
 
 @app.command("compare")
-@design_cached
 @field_flags
 def compare_cmd(
     vehicle: Optional[str] = _VEHICLE,
@@ -259,8 +256,8 @@ def compare_cmd(
     car = resolve_vehicle(vehicle, vehicle_file)
     spec = _road.RoadSpec(**given(road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh,
                                   duration_s=duration_s, dt_s=dt_s, seed=seed))
-    out = compare(Case(car, road=spec, **given(control_period_s=control_period_s, latency_s=latency_s,
-                                               ecu_slowdown=ecu_slowdown)))
+    out = compare(Case(car, road=spec, designs=design_cache(), **given(control_period_s=control_period_s,
+                                                                       latency_s=latency_s, ecu_slowdown=ecu_slowdown)))
     body = {"road": out["road"], "table2": out["table2"], "paper_cycle_ms": out["paper_cycle_ms"],
             "schemes": {k: {kk: v[kk] for kk in ("iso2631", "limits", "control_cycle_ns", "control_period_s", "synthesis_s")}
                         for k, v in out["schemes"].items()}}
@@ -293,7 +290,6 @@ def compare_cmd(
 
 
 @app.command("export-c")
-@design_cached
 @field_flags
 def export_c_cmd(
     vehicle: Optional[str] = _VEHICLE,
@@ -318,7 +314,7 @@ def export_c_cmd(
     if out.exists() and not out.is_dir():
         raise InputError("exists and is not a folder", where=f"--out {out}")
     car = resolve_vehicle(vehicle, vehicle_file)
-    case = Case(car, controller, controller_options=given(design=design), time_cycle=False,
+    case = Case(car, controller, controller_options=given(design=design), time_cycle=False, designs=design_cache(),
                 **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s))
     dt = _road.RoadSpec.dt_s  # ride simulate's default step: the same law as `ride simulate --control-period-s P`
     law = case.law(fullcar.state_space(car), dt)[0]

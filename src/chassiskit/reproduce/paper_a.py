@@ -31,7 +31,7 @@ def road_spec(s: Settings):
                          seed=s.seed)
 
 
-def run_paper_a(s: Settings, step=lambda i: None, background=()) -> dict:
+def run_paper_a(s: Settings, step=lambda i: None, background=(), designs=None) -> dict:
     """Paper A's comparison on the Table 1 car (``wu2014``), class D / A road at 60 km/h.
 
     Parameters
@@ -42,8 +42,9 @@ def run_paper_a(s: Settings, step=lambda i: None, background=()) -> dict:
     background : sequence of Background
         Workers making the studies' designs (:meth:`DesignCache.prefetch_laws`), waited for
         before the period study.
-
-    Designs come from whatever :func:`chassiskit.study.design_cache.installed` put in place.
+    designs : object, optional
+        Where the H-infinity designs come from (:mod:`chassiskit.ride.control.design_source`;
+        a :class:`chassiskit.study.design_cache.DesignCache`, or None for the in-process designs).
 
     Returns
     -------
@@ -63,23 +64,23 @@ def run_paper_a(s: Settings, step=lambda i: None, background=()) -> dict:
     spec = road_spec(s)
     order = {"passive": 2, "hierarchical": 3, "hinf": 4}
     # The centralized scheme last: its design may still be synthesizing in the background.
-    cmp = compare(Case(car, road=spec), schemes=("passive", "hierarchical", "hinf"), progress=lambda name: step(order[name]))
+    cmp = compare(Case(car, road=spec, designs=designs), schemes=("passive", "hierarchical", "hinf"), progress=lambda name: step(order[name]))
     step(5)
-    var = compare(Case(car, road=spec), schemes=("hierarchical",), options={"hierarchical": {"strategy": VARIANT_STRATEGY}})
+    var = compare(Case(car, road=spec, designs=designs), schemes=("hierarchical",), options={"hierarchical": {"strategy": VARIANT_STRATEGY}})
     step(6)
-    diag = paper_a_hierarchical.diagnosis(car, spec)
+    diag = paper_a_hierarchical.diagnosis(car, spec, designs)
     step(7)
     w = _road.generate(spec, car.wheelbase)
     results = {"passive": cmp["results"]["passive"], "hinf": cmp["results"]["hinf"],
                "hierarchical": cmp["results"]["hierarchical"], "hierarchical_variant": var["results"]["hierarchical"]}
     step(8)
-    experiment = paper_a_experiment.run(car, spec, s.seeds)
+    experiment = paper_a_experiment.run(car, spec, s.seeds, designs=designs)
     step(9)
     for job in background:
         with contextlib.suppress(Exception):  # a design the worker did not make is made here
             job.result()
-    periods = paper_a_periods.run(car, w)
-    pareto = paper_a_pareto.run(car, w)
+    periods = paper_a_periods.run(car, w, designs=designs)
+    pareto = paper_a_pareto.run(car, w, designs=designs)
     model = fullcar.state_space(car)
     channels = [r["channel"] for r in cmp["table2"]]
     ccode = paper_a_ccode.c_cycle_times({k: cmp["results"][k].info["law"] for k in ("hinf", "hierarchical")},

@@ -49,8 +49,9 @@ def interval(x, level: float = 0.95) -> tuple[float, float, float]:
     return m, m - h, m + h
 
 
-def run(car, spec, seeds, latencies=("zero", "period")) -> dict:
-    """Passive, centralized at its paper period and hierarchical at its own, on the 0.02 s road, per seed.
+def run(car, spec, seeds, latencies=("zero", "period"), designs=None) -> dict:
+    """Passive, centralized at its paper period and hierarchical at its own, on the 0.02 s road, per seed;
+    ``designs`` provides the H-infinity designs (:mod:`chassiskit.ride.control.design_source`).
 
     Returns ``{"control_period_s", "road_sample_s", "seeds", "runs": {latency: {seed: {scheme: body}}}}``
     (bodies as ``ride simulate --json``).
@@ -69,7 +70,7 @@ def run(car, spec, seeds, latencies=("zero", "period")) -> dict:
             for name in ("hinf", "hierarchical"):
                 P = periods[name]
                 case = Case(car, name, wheel_input=w, control_period_s=P, latency_s=0.0 if lat == "zero" else P,
-                            controller_options={"design": "sampled"})
+                            controller_options={"design": "sampled"}, designs=designs)
                 bodies[name] = run_case(case)[1]
             runs[lat][int(seed)] = bodies
     return {"control_period_s": periods, "road_sample_s": ROAD_SAMPLE_S, "seeds": [int(s) for s in seeds], "runs": runs}

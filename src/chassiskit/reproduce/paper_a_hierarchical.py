@@ -46,8 +46,9 @@ YAW_INERTIAS = (400.0, 615.0, 1000.0, 1500.0, 2000.0, 2400.0, 2500.0)
 _KEEP = ("std", "limits", "iso2631", "closed_loop_spectral_radius", "control_cycle_ns", "multiply_adds")
 
 
-def diagnosis(car, spec) -> dict:
-    """Spectral radii per mix and over yaw inertia, the ablation runs, the paper-literal upper level's cycle."""
+def diagnosis(car, spec, designs=None) -> dict:
+    """Spectral radii per mix and over yaw inertia, the ablation runs, the paper-literal upper level's cycle;
+    ``designs`` provides the H-infinity designs (:mod:`chassiskit.ride.control.design_source`)."""
     from ..ride import fullcar
     from ..ride.control import hierarchical
     from ..ride.control.laws import control_cycle_ns, spectral_radius
@@ -56,19 +57,20 @@ def diagnosis(car, spec) -> dict:
 
     model = fullcar.state_space(car)
     dt = spec.dt_s
-    radius = {design: {k: spectral_radius(hierarchical.law(car, dt, strategy=v, local_design=design, upper_level="off"), model)
+    radius = {design: {k: spectral_radius(hierarchical.law(car, dt, strategy=v, designs=designs, local_design=design,
+                                                          upper_level="off"), model)
                        for k, v in MIXES.items()} for design in ("robust", "paper")}
     sweep = {}
     for iz in YAW_INERTIAS:
         c = replace(car, yaw_inertia=iz)
         m = fullcar.state_space(c)
-        sweep[iz] = {design: spectral_radius(hierarchical.law(c, dt, local_design=design, upper_level="off"), m)
+        sweep[iz] = {design: spectral_radius(hierarchical.law(c, dt, designs=designs, local_design=design, upper_level="off"), m)
                      for design in ("robust", "paper")}
     ablation = {}
     for label, opts in ABLATION.items():
-        body = compare(Case(car, road=spec), schemes=("hierarchical",), options={"hierarchical": opts})["schemes"]["hierarchical"]
+        body = compare(Case(car, road=spec, designs=designs), schemes=("hierarchical",), options={"hierarchical": opts})["schemes"]["hierarchical"]
         ablation[label] = {k: body.get(k) for k in _KEEP}
-    upper = hierarchical.law(car, dt, strategy="passive", upper_level="paper")
+    upper = hierarchical.law(car, dt, strategy="passive", designs=designs, upper_level="paper")
     return {"spectral_radius": radius, "strategies": dict(MIXES), "yaw_inertia_sweep": sweep,
             "critical_yaw_inertia": car.sprung_mass * car.cg_to_front_axle * car.cg_to_rear_axle,
             "ablation": ablation, "paper_upper_level_cycle_ns": control_cycle_ns(upper, model)}

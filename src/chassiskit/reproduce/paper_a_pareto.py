@@ -46,8 +46,9 @@ def cases(schemes=SCHEMES, scales=WEIGHT_SCALES) -> list[tuple[str, dict]]:
     return [(scheme, options(scheme, k)[0]) for scheme in schemes for k in scales]
 
 
-def run(car, wheel_input, schemes=SCHEMES, scales=WEIGHT_SCALES) -> list[dict]:
-    """The fronts' rows (see the module) on ``wheel_input``."""
+def run(car, wheel_input, schemes=SCHEMES, scales=WEIGHT_SCALES, designs=None) -> list[dict]:
+    """The fronts' rows (see the module) on ``wheel_input``; ``designs`` provides the H-infinity designs
+    (:mod:`chassiskit.ride.control.design_source`)."""
     from ..study.case import Case, run_case
 
     from ..errors import SynthesisError
@@ -57,7 +58,8 @@ def run(car, wheel_input, schemes=SCHEMES, scales=WEIGHT_SCALES) -> list[dict]:
         for k in scales:
             opts, value = options(scheme, k)
             try:
-                body = run_case(Case(car, scheme, wheel_input=wheel_input, controller_options=opts, time_cycle=False))[1]
+                body = run_case(Case(car, scheme, wheel_input=wheel_input, controller_options=opts, time_cycle=False,
+                                     designs=designs))[1]
             except SynthesisError as exc:  # no verified design at this weight: a gap in the front, reported
                 rows.append({"scheme": scheme, "weight": float(k), "weight_value": value, "design_error": str(exc),
                              "seat_z_aw": None, "susp_travel_rms_m": None, "tire_defl_rms_m": None,

@@ -74,8 +74,9 @@ def cases(dt_s: float, schemes=SCHEMES, latencies=LATENCIES, periods=None) -> li
             for scheme in schemes for P in (periods or periods_s(dt_s)) for lat in latencies]
 
 
-def run(car, wheel_input, schemes=SCHEMES, latencies=LATENCIES, periods=None) -> list[dict]:
-    """The study's rows (see the module), on ``wheel_input`` (a generated road's wheel inputs)."""
+def run(car, wheel_input, schemes=SCHEMES, latencies=LATENCIES, periods=None, designs=None) -> list[dict]:
+    """The study's rows (see the module), on ``wheel_input`` (a generated road's wheel inputs);
+    ``designs`` provides the H-infinity designs (:mod:`chassiskit.ride.control.design_source`)."""
     from ..study.case import Case, run_case
 
     rows = []
@@ -83,7 +84,8 @@ def run(car, wheel_input, schemes=SCHEMES, latencies=LATENCIES, periods=None) ->
         for P in periods or periods_s(wheel_input.dt):
             for lat in latencies:
                 L = 0.0 if lat == "zero" else P
-                case = Case(car, scheme, wheel_input=wheel_input, control_period_s=P, latency_s=L, time_cycle=False)
+                case = Case(car, scheme, wheel_input=wheel_input, control_period_s=P, latency_s=L, time_cycle=False,
+                            designs=designs)
                 try:
                     res, body = run_case(case)
                 except SynthesisError as exc:

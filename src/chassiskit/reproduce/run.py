@@ -83,7 +83,6 @@ def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool =
     tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.reproduce-", dir=out_dir.parent))
     try:
         with contextlib.ExitStack() as stack:
-            stack.enter_context(dc.installed(cache))
             step(0)
             if cache is not None and background:
                 from ..vehicle import preset
@@ -104,7 +103,7 @@ def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool =
                     stack.callback(job.cancel)
             step(1)
             b = run_paper_b(s)
-            a = run_paper_a(s, step, jobs if cache is not None and background else ())
+            a = run_paper_a(s, step, jobs if cache is not None and background else (), designs=cache)
         add_variant(a)
         va = paper_a_verdicts(a)
         vb, fixed = paper_b_verdicts(b)

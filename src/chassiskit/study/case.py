@@ -83,6 +83,10 @@ class Case:
         ``False`` skips timing the law's cycle (``control_cycle_ns`` and ``plant_step_ns`` are then
         ``None``; timing compiles the law as code, 0.2-4 s per new law); ``ecu_slowdown`` times it
         regardless, as it needs the cycle time.
+    designs : object, optional
+        Where the law's H-infinity designs come from (:mod:`chassiskit.ride.control.design_source`:
+        ``None``, the in-process designs, or a :class:`chassiskit.study.design_cache.DesignCache`);
+        not part of what the case is (it changes how fast a design is had, not the design).
 
     Raises
     ------
@@ -102,6 +106,7 @@ class Case:
     ecu_slowdown: float | None = None
     kernel: str = "numba"
     time_cycle: bool = True
+    designs: object = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         if not isinstance(self.car, FullCar):
@@ -128,7 +133,7 @@ class Case:
     @classmethod
     def defaults(cls) -> dict:
         """Every field's default (``car`` aside): the one place they are written."""
-        return {f.name: f.default for f in fields(cls) if f.name not in ("car", "controller_options")}
+        return {f.name: f.default for f in fields(cls) if f.name not in ("car", "controller_options", "designs")}
 
     def wheel_inputs(self) -> _road.WheelInput:
         if self.wheel_input is not None:
@@ -144,6 +149,8 @@ class Case:
         if period is not None:
             opts["control_period_s"] = period
         opts["latency_s"] = self.latency_s  # a law designed for its timing (registry.DESIGNS) uses it
+        if self.designs is not None:
+            opts["designs"] = self.designs
         return opts
 
     def law(self, model, dt: float):

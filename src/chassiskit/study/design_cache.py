@@ -16,13 +16,12 @@ The key hashes the kind of design, its arguments (vehicle parameters, options), 
 plant's matrices, the chassiskit version and the source text of the modules that define a
 design (so editing the synthesis code invalidates the cache).
 
-Why the designs are swapped in rather than passed in: the control modules look their designs up
-through :func:`chassiskit.ride.control.centralized.design_timed` and
-:func:`chassiskit.ride.control.hierarchical.quarter_car_design_timed` (in-process ``lru_cache``)
-and have no hook for another source, and this cache must not edit them. :func:`installed`
-replaces those two module attributes for the duration of a ``with`` block and restores them on
-exit; a ``design_provider`` argument in the control modules would be the cleaner long-term
-seam.
+A :class:`DesignCache` is a design provider (:mod:`chassiskit.ride.control.design_source`): pass
+it as ``designs=`` to :func:`chassiskit.ride.control.centralized.law`,
+:func:`chassiskit.ride.control.hierarchical.law`, a registry builder's options or a
+:class:`chassiskit.study.case.Case`. On a miss it synthesizes through the control modules' own
+in-process functions (:data:`~chassiskit.ride.control.design_source.IN_PROCESS`), which it never
+replaces.
 """
 
 from __future__ import annotations
@@ -141,6 +140,7 @@ class DesignCache:
         self._digest: str | None = None
         self.pending: dict = {}  # key -> Background job synthesizing that design into this directory
         self.notes: list[str] = []
+        self._providers: dict | None = None  # kind -> the cache-routed design function (see _provided)
 
     # -- keys ---------------------------------------------------------------------------------
     def key(self, kind: str, args: tuple, kwargs: dict, plant) -> str:
@@ -327,8 +327,32 @@ class DesignCache:
         cached.__doc__ = synthesize.__doc__
         return cached
 
+    # -- the provider methods (chassiskit.ride.control.design_source) -----------------------------
+    def _provided(self, kind: str):
+        if self._providers is None:
+            self._providers = _providers(self)
+        return self._providers[kind]
+
+    def centralized(self, car, **options):
+        """:func:`chassiskit.ride.control.centralized.design_timed` through this cache: ``(design, seconds)``."""
+        return self._provided("centralized")(car, **options)
+
+    def centralized_sampled(self, car, period_s, latency_s=0.0, **options):
+        """:func:`chassiskit.ride.control.centralized.sampled_design_timed` through this cache
+        (a loaded design re-verified in discrete time)."""
+        return self._provided("centralized_sampled")(car, period_s, latency_s, **options)
+
+    def quarter_car(self, qc, *args, **kwargs):
+        """:func:`chassiskit.ride.control.hierarchical.quarter_car_design_timed` through this cache."""
+        return self._provided("quarter_car")(qc, *args, **kwargs)
+
+    def quarter_car_sampled(self, qc, period_s, latency_s=0.0, *args, **kwargs):
+        """:func:`chassiskit.ride.control.hierarchical.quarter_car_sampled_design_timed` through this
+        cache (a loaded design re-verified in discrete time and on its body-mass range)."""
+        return self._provided("quarter_car_sampled")(qc, period_s, latency_s, *args, **kwargs)
+
     def centralized_key(self, car, **options) -> str:
-        """The key :func:`installed` uses for the centralized design of ``car`` with ``options``."""
+        """The key :meth:`centralized` uses for the centralized design of ``car`` with ``options``."""
         from ..ride.control import centralized
 
         return self.key("centralized", (car,), options, centralized.centralized_plant(car, **options))
@@ -437,47 +461,31 @@ def _sampled_wrappers(cache: DesignCache, centralized, hierarchical) -> tuple:
             cache.wrap("quarter_car_sampled", q_fn, q_plant, q_load, cache.store_sampled))
 
 
-@contextlib.contextmanager
-def installed(cache: DesignCache | None):
-    """Route the centralized and quarter-car H-infinity designs (continuous, and made for a
-    control period) through ``cache`` inside the block.
-
-    ``None`` does nothing (designs come from the control modules' own in-process caches).
-    """
-    if cache is None:
-        yield None
-        return
+def _providers(cache: DesignCache) -> dict:
+    """The four design functions of :class:`~chassiskit.ride.control.design_source.InProcess`
+    routed through ``cache``, by kind."""
     from ..ride.control import centralized, hierarchical
 
-    saved = (centralized.design_timed, hierarchical.quarter_car_design_timed,
-             centralized.sampled_design_timed, hierarchical.quarter_car_sampled_design_timed)
     c_s, q_s = _sampled_wrappers(cache, centralized, hierarchical)
-    centralized.design_timed = cache.wrap("centralized", saved[0], centralized.centralized_plant)
-    hierarchical.quarter_car_design_timed = cache.wrap("quarter_car", saved[1], hierarchical.quarter_car_plant)
-    centralized.sampled_design_timed, hierarchical.quarter_car_sampled_design_timed = c_s, q_s
-    try:
-        yield cache
-    finally:
-        (centralized.design_timed, hierarchical.quarter_car_design_timed,
-         centralized.sampled_design_timed, hierarchical.quarter_car_sampled_design_timed) = saved
+    return {"centralized": cache.wrap("centralized", centralized.design_timed, centralized.centralized_plant),
+            "quarter_car": cache.wrap("quarter_car", hierarchical.quarter_car_design_timed, hierarchical.quarter_car_plant),
+            "centralized_sampled": c_s, "quarter_car_sampled": q_s}
 
 
 def synthesize_centralized(car_dict: dict, options: dict, directory: str) -> dict:
     """Synthesize (or load) the centralized design of the vehicle ``car_dict`` (``FullCar.to_dict``)
     into the cache at ``directory``; a :class:`Background` worker. Returns the worker's
     :class:`CacheStats` as a dict."""
-    from ..ride.control import centralized
     from ..vehicle import from_mapping
 
     cache = DesignCache(directory)
-    with installed(cache):
-        centralized.design_timed(from_mapping(car_dict), **options)
+    cache.centralized(from_mapping(car_dict), **options)
     return cache.stats.to_dict()
 
 
 def synthesize_laws(car_dict: dict, dt_s: float, cases: list, directory: str) -> dict:
-    """Build each law of ``cases`` for the vehicle ``car_dict`` with the cache at ``directory``
-    installed (its designs are stored there); a :class:`Background` worker. A case whose design
+    """Build each law of ``cases`` for the vehicle ``car_dict`` with the cache at ``directory`` as
+    its design provider (its designs are stored there); a :class:`Background` worker. A case whose design
     fails is skipped (the main process meets the same error and reports it)."""
     from ..errors import SynthesisError
     from ..ride import fullcar
@@ -487,10 +495,9 @@ def synthesize_laws(car_dict: dict, dt_s: float, cases: list, directory: str) ->
     car = from_mapping(car_dict)
     model = fullcar.state_space(car)
     cache = DesignCache(directory)
-    with installed(cache):
-        for name, options in cases:
-            try:
-                build_law(name, model, car, dt_s, dict(options))
-            except SynthesisError:
-                pass
+    for name, options in cases:
+        try:
+            build_law(name, model, car, dt_s, dict(options, designs=cache))
+        except SynthesisError:
+            pass
     return cache.stats.to_dict()

@@ -45,6 +45,7 @@ import numpy as np
 
 from ...vehicle import FullCar
 from .design_models import fullcar_velocity_model
+from .design_source import provider
 from .hinf import HinfDesign, discretize_controller, generalized_plant, reduce_verified, synthesize_hinf
 from .laws import lti_law
 
@@ -109,9 +110,10 @@ def design_timed(car: FullCar, **options) -> tuple[HinfDesign, float]:
     return d, time.perf_counter() - t0
 
 
-def design(car: FullCar, **options) -> HinfDesign:
-    """The verified centralized design for ``car`` (cached per car and options)."""
-    return design_timed(car, **options)[0]
+def design(car: FullCar, designs=None, **options) -> HinfDesign:
+    """The verified centralized design for ``car`` (cached per car and options), from the provider
+    ``designs`` (:mod:`.design_source`; default: this process's cache)."""
+    return provider(designs).centralized(car, **options)[0]
 
 
 @functools.lru_cache(maxsize=32)
@@ -127,16 +129,18 @@ def sampled_design_timed(car: FullCar, period_s: float, latency_s: float = 0.0, 
     return d, time.perf_counter() - t0
 
 
-def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: float = 0.0, **options):
+def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: float = 0.0, designs=None, **options):
     """The centralized controller as a kernel law: designed in continuous time and
     Tustin-discretised at ``period_s`` (``design="continuous"``), or designed for the period and
-    ``latency_s`` (``"sampled"``, :mod:`.sampled`)."""
+    ``latency_s`` (``"sampled"``, :mod:`.sampled`). ``designs`` provides the design
+    (:mod:`.design_source`; default: this process's cache)."""
+    designs = provider(designs)
     if design == "sampled":
-        d, seconds = sampled_design_timed(car, float(period_s), float(latency_s), **options)
+        d, seconds = designs.centralized_sampled(car, float(period_s), float(latency_s), **options)
         K = d.controller
         Ad, Bd, Cd, Dd = (np.ascontiguousarray(np.asarray(M, float)) for M in (K.A, K.B, K.C, K.D))
     else:
-        d, seconds = design_timed(car, **options)
+        d, seconds = designs.centralized(car, **options)
         Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
     sim_names = measurements(options.get("measure_travel", DEFAULTS["measure_travel"]))[1]
     out = lti_law("hinf", sim_names, range(8), Ad, Bd, Cd, Dd, period_s)

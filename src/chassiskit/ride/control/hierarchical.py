@@ -62,6 +62,7 @@ from ..allocation import parameter_vector
 from ..quartercar import QuarterCar, split
 from . import quarter_car_designs as qcd
 from .body_allocation import with_allocation
+from .design_source import provider
 from .hinf import HinfDesign, discretize_controller, synthesize_hinf
 from .laws import block_diagonal, lti_law, static_law
 from .travel_guard import TravelGuard
@@ -155,9 +156,12 @@ def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s:
 
 
 def quarter_car_design(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_acc_weight"],
-                       local_design: str = "robust", comfort_scale: float = DEFAULTS["comfort_scale"]) -> HinfDesign:
-    """Verified H-infinity design of one quarter car (cached)."""
-    return quarter_car_design_timed(design_quarter_car(qc, local_design), body_acc_weight, local_design, comfort_scale)[0]
+                       local_design: str = "robust", comfort_scale: float = DEFAULTS["comfort_scale"],
+                       designs=None) -> HinfDesign:
+    """Verified H-infinity design of one quarter car (cached), from the provider ``designs``
+    (:mod:`.design_source`; default: this process's cache)."""
+    return provider(designs).quarter_car(design_quarter_car(qc, local_design), body_acc_weight, local_design,
+                                         comfort_scale)[0]
 
 
 _SIGNALS = {"z": dict(susp_travel="susp_travel_{i}", body_vel="body_z_vel_{i}", tire_defl="tire_defl_{i}",
@@ -187,28 +191,29 @@ def _upper_gains(car: FullCar, qc: QuarterCar, options: dict):
     return float(_opt(options, "warp_gain_y")), (1.0,), light
 
 
-def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict, car: FullCar | None = None):
+def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict, car: FullCar | None = None, designs=None):
     """The lower-level law of one quarter car, driving its own actuator only: ``(law, design or None)``.
 
     With ``options["design"] == "sampled"`` the H-infinity design is made for the period and
     ``options["latency_s"]``, robust over :func:`~chassiskit.ride.control.quarter_car_designs.sampled_mass_range`
-    of ``car`` (required then) under the upper level's gains on the body modes (:func:`_upper_gains`)."""
+    of ``car`` (required then) under the upper level's gains on the body modes (:func:`_upper_gains`).
+    ``designs`` provides the H-infinity designs (:mod:`.design_source`; default: this process's cache)."""
     act = qc.corner - 1 + (0 if qc.direction == "z" else 4)
     name = f"{strategy}_{qc.direction}{qc.corner}"
     if strategy == "hinf":
         local_design = _opt(options, "local_design")
         if options.get("design") == "sampled":
-            d, sec = quarter_car_sampled_design_timed(design_quarter_car(qc, local_design), float(period_s),
-                                                      float(options.get("latency_s", 0.0)),
-                                                      _opt(options, "body_acc_weight"), local_design,
-                                                      qcd.sampled_mass_range(car, qc.direction),
-                                                      float(_opt(options, "comfort_scale")),
-                                                      _upper_gains(car, qc, options))
+            d, sec = provider(designs).quarter_car_sampled(design_quarter_car(qc, local_design), float(period_s),
+                                                           float(options.get("latency_s", 0.0)),
+                                                           _opt(options, "body_acc_weight"), local_design,
+                                                           qcd.sampled_mass_range(car, qc.direction),
+                                                           float(_opt(options, "comfort_scale")),
+                                                           _upper_gains(car, qc, options))
             Ad, Bd, Cd, Dd = (np.ascontiguousarray(np.asarray(M, float)) for M in
                               (d.controller.A, d.controller.B, d.controller.C, d.controller.D))
         else:
-            d, sec = quarter_car_design_timed(design_quarter_car(qc, local_design), _opt(options, "body_acc_weight"),
-                                              local_design, float(_opt(options, "comfort_scale")))
+            d, sec = provider(designs).quarter_car(design_quarter_car(qc, local_design), _opt(options, "body_acc_weight"),
+                                                   local_design, float(_opt(options, "comfort_scale")))
             Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
         meas = tuple(signal(qc, k) for k in qcd.measurement_kinds(local_design, qc.direction))
         out = lti_law(name, meas, [act], Ad, Bd, Cd, Dd, period_s)
@@ -252,7 +257,7 @@ def strategies(spec) -> tuple[str, ...]:
     return tuple(items)
 
 
-def _gains(car: FullCar, period_s: float, strat, options: dict) -> dict:
+def _gains(car: FullCar, period_s: float, strat, options: dict, designs=None) -> dict:
     """The upper level's ``warp_gain`` and ``yaw_gain``: as given, or for ``"auto"``:
 
     * ``warp_gain``: the first of :data:`WARP_GAINS` for which the vertical local design for the
@@ -290,7 +295,7 @@ def _gains(car: FullCar, period_s: float, strat, options: dict) -> dict:
             for g in ladder:
                 try:
                     for qc in qcs:
-                        local_law(qc, "hinf", period_s, dict(options, **{key: g}), car)
+                        local_law(qc, "hinf", period_s, dict(options, **{key: g}), car, designs)
                     out[key] = g
                     break
                 except SynthesisError as e:
@@ -298,11 +303,11 @@ def _gains(car: FullCar, period_s: float, strat, options: dict) -> dict:
             else:
                 raise err
         if key == "yaw_gain":
-            out[key] = _quietest_yaw_gain(car, qcs, period_s, options, out[key])
+            out[key] = _quietest_yaw_gain(car, qcs, period_s, options, out[key], designs)
     return out
 
 
-def _quietest_yaw_gain(car: FullCar, qcs, period_s: float, options: dict, first: float) -> float:
+def _quietest_yaw_gain(car: FullCar, qcs, period_s: float, options: dict, first: float, designs=None) -> float:
     """The gain of :data:`YAW_GAINS` at or below ``first`` that minimises
     :func:`~chassiskit.ride.control.quarter_car_designs.quarter_car_h2` of the lateral local law (the
     one with a design under ``first``) on the yaw modal mass, summed over the distinct lateral
@@ -320,7 +325,7 @@ def _quietest_yaw_gain(car: FullCar, qcs, period_s: float, options: dict, first:
     latency = float(options.get("latency_s", 0.0))
     norms = dict.fromkeys((g for g in YAW_GAINS if g <= first), 0.0)
     for qc in qcs:
-        lw, _ = local_law(qc, "hinf", period_s, dict(options, yaw_gain=first), car)
+        lw, _ = local_law(qc, "hinf", period_s, dict(options, yaw_gain=first), car, designs)
         act = qc.corner - 1 + 4
         K = control.ss(lw.Ac, lw.Bc, lw.Cc[act:act + 1], lw.Dc[act:act + 1], period_s)
         for g in norms:
@@ -329,14 +334,15 @@ def _quietest_yaw_gain(car: FullCar, qcs, period_s: float, options: dict, first:
     if best != first and options.get("design") == "sampled":
         try:
             for qc in qcs:
-                local_law(qc, "hinf", period_s, dict(options, yaw_gain=best), car)
+                local_law(qc, "hinf", period_s, dict(options, yaw_gain=best), car, designs)
         except SynthesisError:
             return first
     return best
 
 
-def law(car: FullCar, period_s: float, strategy="hinf", **options):
-    """The whole hierarchical controller as one kernel law (upper level + 8 local laws)."""
+def law(car: FullCar, period_s: float, strategy="hinf", designs=None, **options):
+    """The whole hierarchical controller as one kernel law (upper level + 8 local laws); ``designs``
+    provides the local H-infinity designs (:mod:`.design_source`; default: this process's cache)."""
     strat = strategies(strategy)
     upper = _opt(options, "upper_level")
     if upper not in UPPER_LEVELS:
@@ -345,12 +351,12 @@ def law(car: FullCar, period_s: float, strategy="hinf", **options):
         raise InputError(f"must be one of {', '.join(qcd.LOCAL_DESIGNS)}, got {options['local_design']!r}",
                          where="local_design")
     vert, lat = split(car)
-    options = dict(options, **_gains(car, period_s, strat, options))
-    laws, designs = [], []
+    options = dict(options, **_gains(car, period_s, strat, options, designs))
+    laws, made = [], []
     for qc, s in zip(vert + lat, strat):
-        lw, d = local_law(qc, s, period_s, options, car)
+        lw, d = local_law(qc, s, period_s, options, car, designs)
         laws.append(lw)
-        designs.append((qc, s, d))
+        made.append((qc, s, d))
     if upper == "paper":
         P = parameter_vector(car, _opt(options, "prediction_time_s"), _opt(options, "feedforward_gain"))
         out = block_diagonal("hierarchical", laws, feedforward=P, carry_error=True)
@@ -366,10 +372,10 @@ def law(car: FullCar, period_s: float, strategy="hinf", **options):
         out = replace(out, travel_guard=guard)
     # the quarter cars of one direction share one robust design: count its synthesis once
     secs = {}
-    for lw, (qc, s, d) in zip(laws, designs):
+    for lw, (qc, s, d) in zip(laws, made):
         if d is not None:
             secs[id(d)] = lw.info.get("synthesis_s", 0.0)
-    out.info.update(designs=[(f"{qc.direction}{qc.corner} ({s})", d) for qc, s, d in designs if d is not None],
+    out.info.update(designs=[(f"{qc.direction}{qc.corner} ({s})", d) for qc, s, d in made if d is not None],
                     strategies=strat, upper_level=upper, local_design=_opt(options, "local_design"),
                     warp_gain=options["warp_gain"], yaw_gain=options["yaw_gain"],
                     travel_guard=None if guard is None else dict(threshold_m=guard.threshold_m,
@@ -400,8 +406,9 @@ def travel_guard(value, upper_level: str, local_design: str, strat) -> TravelGua
     return TravelGuard(corners=corners)
 
 
-def designs(car: FullCar, strategy="hinf", **options) -> list[tuple[QuarterCar, HinfDesign]]:
-    """The verified H-infinity designs of the local controllers that use ``hinf``: ``(design quarter car, design)``."""
+def designs(car: FullCar, strategy="hinf", designs=None, **options) -> list[tuple[QuarterCar, HinfDesign]]:
+    """The verified H-infinity designs of the local controllers that use ``hinf``: ``(design quarter car, design)``,
+    from the provider ``designs`` (:mod:`.design_source`; default: this process's cache)."""
     strat = strategies(strategy)
     vert, lat = split(car)
     ld = _opt(options, "local_design")
@@ -415,5 +422,5 @@ def designs(car: FullCar, strategy="hinf", **options) -> list[tuple[QuarterCar, 
         if dq in seen:
             continue
         seen.add(dq)
-        out.append((dq, quarter_car_design(qc, w, ld, cs)))
+        out.append((dq, quarter_car_design(qc, w, ld, cs, designs=designs)))
     return out

@@ -1,9 +1,11 @@
 """Control laws by name: each builder takes (model, car, dt, options) and returns a DiscreteLaw or None.
 
 Common options: ``control_period_s`` (default: the simulation step) and ``latency_s``, the timing a
-designed law is made for (:class:`chassiskit.study.case.Case` puts its own fields there). Law-specific
-options are passed through (see each module's ``DEFAULTS``); :func:`check_options` checks their
-names, before any work, against :func:`options_of`.
+designed law is made for (:class:`chassiskit.study.case.Case` puts its own fields there), and
+``designs``, where the H-infinity designs come from (:mod:`.design_source`; taken out of the options
+before they are checked, and ignored by the laws without such a design). Law-specific options are
+passed through (see each module's ``DEFAULTS``); :func:`check_options` checks their names, before
+any work, against :func:`options_of`.
 """
 
 from __future__ import annotations
@@ -11,7 +13,13 @@ from __future__ import annotations
 from ...errors import InputError
 
 
+def _designs(options: dict):
+    """Pop the ``designs`` provider (None: the in-process designs) from ``options``."""
+    return options.pop("designs", None)
+
+
 def _period(dt: float, options: dict) -> float:
+    _designs(options)
     p = options.pop("control_period_s", None)
     options.pop("latency_s", None)  # laws that are not designed do not depend on it
     return dt if p is None else float(p)
@@ -149,6 +157,7 @@ def _auto_checked(make, model, options: dict, auto: bool):
 def lqr(model, car, dt, options):
     from . import lqr as _lqr
 
+    _designs(options)
     auto = options.get("design", "auto") == "auto"
     p = _designed_timing(dt, options)
     check_options("lqr", options)
@@ -158,19 +167,21 @@ def lqr(model, car, dt, options):
 def hinf(model, car, dt, options):
     from . import centralized
 
+    designs = _designs(options)
     auto = options.get("design", "auto") == "auto"
     p = _designed_timing(dt, options)
     check_options("hinf", options)
-    return _auto_checked(lambda o: centralized.law(car, p, **o), model, options, auto)
+    return _auto_checked(lambda o: centralized.law(car, p, designs=designs, **o), model, options, auto)
 
 
 def hierarchical(model, car, dt, options):
     from . import hierarchical as _h
 
+    designs = _designs(options)
     auto = options.get("design", "auto") == "auto"
     p = _designed_timing(dt, options)
     check_options("hierarchical", options)
-    return _auto_checked(lambda o: _h.law(car, p, **o), model, options, auto)
+    return _auto_checked(lambda o: _h.law(car, p, designs=designs, **o), model, options, auto)
 
 
 BUILDERS = {"passive": passive, "skyhook": skyhook, "groundhook": groundhook, "lqr": lqr, "hinf": hinf,
@@ -178,8 +189,10 @@ BUILDERS = {"passive": passive, "skyhook": skyhook, "groundhook": groundhook, "l
 
 
 def hinf_designs(name: str, car, options: dict | None = None) -> list:
-    """The verified H-infinity designs behind controller ``name``: ``[(label, generalized plant, HinfDesign)]``."""
+    """The verified H-infinity designs behind controller ``name``: ``[(label, generalized plant, HinfDesign)]``
+    (``options["designs"]``: the provider, :mod:`.design_source`)."""
     options = dict(options or {})
+    designs = _designs(options)
     options.pop("control_period_s", None)
     options.pop("latency_s", None)
     options.pop("design", None)
@@ -187,7 +200,7 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
         from . import centralized
 
         check_options("hinf", options)
-        return [("full_car", centralized.centralized_plant(car, **options), centralized.design(car, **options))]
+        return [("full_car", centralized.centralized_plant(car, **options), centralized.design(car, designs=designs, **options))]
     if name == "hierarchical":
         from . import hierarchical as _h
 
@@ -198,5 +211,6 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
         cs = float(options.get("comfort_scale", _h.DEFAULTS["comfort_scale"]))
         label = lambda qc: f"quarter_car_{'vertical' if qc.direction == 'z' else 'lateral'}" + (f"_{qc.corner}" if qc.corner else "")
         return [(label(qc), _h.quarter_car_plant(qc, w, ld, cs), d)
-                for qc, d in _h.designs(car, strategy, body_acc_weight=w, local_design=ld, comfort_scale=cs)]
+                for qc, d in _h.designs(car, strategy, designs=designs, body_acc_weight=w, local_design=ld,
+                                        comfort_scale=cs)]
     raise InputError(f"controller '{name}' has no H-infinity design; choose hinf or hierarchical", where="controller")
