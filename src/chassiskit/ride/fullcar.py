@@ -205,11 +205,9 @@ class StateSpaceModel:
                 c, d = self.signals[name]
                 rows_c.append(c); rows_d.append(d)
             else:
-                import difflib
+                from ..errors import closest_hint
 
-                pool = list(self.outputs) + list(self.states) + list(self.signals)
-                close = difflib.get_close_matches(name, pool, n=1)
-                hint = f"; did you mean '{close[0]}'?" if close else ""
+                hint = closest_hint(name, list(self.outputs) + list(self.states) + list(self.signals))
                 raise InputError(f"unknown signal '{name}'{hint}", where="measurement")
         return np.array(rows_c).reshape(-1, nx), np.array(rows_d).reshape(-1, nin)
 

@@ -31,7 +31,6 @@ The functions here are pure: a weighting is named (``"Wk"``, ``"Wd"``, ...) and 
 
 from __future__ import annotations
 
-import difflib
 import math
 import numbers
 from dataclasses import dataclass
@@ -40,7 +39,7 @@ import numpy as np
 from scipy import fft as sp_fft
 from scipy import signal
 
-from ..errors import InputError
+from ..errors import InputError, closest_hint
 
 __all__ = [
     "WEIGHTINGS",
@@ -154,8 +153,7 @@ def weighting_parameters(name: str) -> WeightingParameters:
     key = name.strip().lower()
     if key in by_lower:
         return WEIGHTINGS[by_lower[key]]
-    close = difflib.get_close_matches(key, list(by_lower), n=1, cutoff=0.5)
-    hint = f"; did you mean '{by_lower[close[0]]}'?" if close else ""
+    hint = closest_hint(key, by_lower, cutoff=0.5)
     valid = ", ".join(WEIGHTINGS)
     raise InputError(f"unknown frequency weighting {name!r}{hint} (valid: {valid})", where="argument 'name'")
 

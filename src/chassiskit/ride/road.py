@@ -9,7 +9,6 @@ waviness ``w = 2``; class geometric means ``Gd(n0) = 16e-6 * 4^k m^3`` for class
 
 from __future__ import annotations
 
-import difflib
 import io
 import math
 from dataclasses import dataclass
@@ -20,7 +19,7 @@ from scipy import fft as _fft
 from ..conventions import CORNER_IS_REAR, CORNER_TRACK
 from ..csvread import read_text
 from ..csvread import records as csv_records
-from ..errors import InputError
+from ..errors import InputError, closest_hint
 
 N0 = 0.1  #: ISO 8608 reference spatial frequency [cycles/m]
 CLASSES = "ABCDEFGH"
@@ -312,8 +311,7 @@ def read_wheel_input(path) -> WheelInput:
         raise InputError("wrong delimiter: columns must be separated by commas", where=f"{where}, line 1")
     for h in header:
         if h not in WHEEL_INPUT_COLUMNS:
-            close = difflib.get_close_matches(h, WHEEL_INPUT_COLUMNS, n=1)
-            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            hint = closest_hint(h, WHEEL_INPUT_COLUMNS, form=" (did you mean '{}'?)")
             raise InputError(f"unknown column {h!r}{hint}; expected {', '.join(WHEEL_INPUT_COLUMNS)}",
                              where=f"{where}, line 1")
     if len(set(header)) != len(header):

@@ -11,13 +11,12 @@ its flags instead (:data:`chassiskit.cli.common.FIELD_FLAGS`).
 
 from __future__ import annotations
 
-import difflib
 import math
 import numbers
 import time
 from dataclasses import dataclass, field, fields
 
-from ..errors import InputError
+from ..errors import InputError, closest_hint
 from ..ride import road as _road
 from ..ride.control.registry import BUILDERS, check_options
 from ..ride.simulate import DEFAULT_FORCE_LIMIT_N, SimulationResult, simulate
@@ -34,8 +33,7 @@ def controller_names() -> list[str]:
 def check_controller(name: str) -> None:
     """Refuse an unknown controller name, with the closest one (``where="controller"``)."""
     if name not in CONTROLLERS:
-        close = difflib.get_close_matches(str(name), CONTROLLERS, n=1)
-        hint = f"; did you mean '{close[0]}'?" if close else f"; available: {', '.join(CONTROLLERS)}"
+        hint = closest_hint(str(name), list(CONTROLLERS), otherwise=f"; available: {', '.join(CONTROLLERS)}")
         raise InputError(f"unknown controller '{name}'{hint}", where="controller")
 
 

@@ -56,7 +56,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ...errors import InputError, SynthesisError
+from ...errors import InputError, SynthesisError, closest_hint
 from ...vehicle import FullCar
 from ..allocation import parameter_vector
 from ..quartercar import QuarterCar, split
@@ -249,10 +249,7 @@ def strategies(spec) -> tuple[str, ...]:
         raise InputError(f"give one strategy or eight (fz_1..fz_4, fy_1..fy_4), got {len(items)}", where="strategy")
     for s in items:
         if s not in STRATEGIES:
-            import difflib
-
-            close = difflib.get_close_matches(s, STRATEGIES, n=1)
-            hint = f"; did you mean '{close[0]}'?" if close else ""
+            hint = closest_hint(s, STRATEGIES)
             raise InputError(f"unknown strategy '{s}'{hint}; choose from {', '.join(STRATEGIES)}", where="strategy")
     return tuple(items)
 

@@ -10,7 +10,7 @@ any work, against :func:`options_of`.
 
 from __future__ import annotations
 
-from ...errors import InputError
+from ...errors import InputError, closest_hint
 
 
 def _designs(options: dict):
@@ -84,15 +84,12 @@ def check_options(name: str, options) -> None:
     bad = sorted(set(options) - allowed - set(TIMING))
     if not bad:
         return
-    import difflib
-
     k = bad[0]
     others = [n for n in BUILDERS if n != name and k in options_of(n)]
     if others:
         hint = f"; it applies to controller {' or '.join(others)} only"
     else:
-        close = difflib.get_close_matches(k, sorted(allowed), n=1)
-        hint = f"; did you mean '{close[0]}'?" if close else f"; allowed: {', '.join(sorted(allowed)) or 'none'}"
+        hint = closest_hint(k, sorted(allowed), otherwise=f"; allowed: {', '.join(sorted(allowed)) or 'none'}")
     raise InputError(f"unknown option '{k}' for controller '{name}'{hint}", where=f"controller_options.{k}")
 
 

@@ -9,7 +9,6 @@ in one table, which :meth:`CaseSpec.to_case` and the case id (:func:`identity`) 
 
 from __future__ import annotations
 
-import difflib
 import hashlib
 import itertools
 import json
@@ -21,6 +20,7 @@ from typing import Annotated, Any, Iterable, Mapping, Optional
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
 
+from ... import errors
 from ...errors import InputError
 from ...files import loads_toml
 from .folder import check_case_count, seed_range
@@ -92,9 +92,7 @@ MODES = ("product", "zip")
 
 def closest_hint(name: str, pool: Iterable[str]) -> str:
     """``"; did you mean 'X'?"`` for the closest name in ``pool`` (a name it starts first), or ``""``."""
-    pool = list(pool)
-    close = [p for p in pool if p.startswith(name)] or difflib.get_close_matches(name, pool, n=1, cutoff=0.5)
-    return f"; did you mean '{close[0]}'?" if close else ""
+    return errors.closest_hint(name, pool, cutoff=0.5, prefix=True)
 
 
 def _check_scalar(key: str, value: Any, where: str) -> Any:
