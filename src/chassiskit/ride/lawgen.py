@@ -29,6 +29,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..files import atomic_path
+
 #: Blocks with at most this many nonzeros are written out term by term; larger ones loop.
 STRAIGHT_LINE_MAX = 400
 
@@ -158,9 +160,10 @@ def law_module(law):
         folder = Path(tempfile.mkdtemp(prefix="chassiskit-laws-"))
     path = folder / f"law_{digest}.py"
     if not path.is_file():
-        tmp = path.with_name(f".{path.name}.{os.getpid()}")
-        tmp.write_text(text)
-        os.replace(tmp, path)
+        # each writer has its own temporary (atomic_path: PID and a random part) renamed over the
+        # same name, so two processes generating the same law at once both leave the whole text
+        with atomic_path(path) as tmp:
+            tmp.write_text(text)
     name = f"chassiskit_law_{digest}"
     spec = importlib.util.spec_from_file_location(name, path)
     mod = importlib.util.module_from_spec(spec)

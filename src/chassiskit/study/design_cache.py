@@ -31,7 +31,6 @@ import dataclasses
 import hashlib
 import json
 import os
-import tempfile
 import threading
 import time
 from pathlib import Path
@@ -213,17 +212,14 @@ class DesignCache:
                               D=np.asarray(K.D, float), meta=np.array(json.dumps(meta, allow_nan=True))))
 
     def _write(self, key: str, arrays: dict) -> None:
-        tmp = None
-        try:
-            self.directory.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(prefix=f".{key}.", suffix=".npz", dir=self.directory)
-            with os.fdopen(fd, "wb") as fh:
+        from ..errors import InputError
+        from ..files import atomic_path
+
+        # atomic_path refuses a folder it cannot write with an InputError; either way the design
+        # stays in memory and only the next run is slower
+        with contextlib.suppress(OSError, InputError):
+            with atomic_path(self.path(key)) as tmp, open(tmp, "wb") as fh:
                 np.savez(fh, **arrays)
-            os.replace(tmp, self.path(key))
-        except OSError:
-            if tmp is not None:
-                with contextlib.suppress(Exception):
-                    os.unlink(tmp)
 
     def load_sampled(self, key: str, plant, n_meas: int, n_con: int, period_s: float, latency_s: float, accept=None):
         """The sampled design under ``key``, re-verified in discrete time against ``plant`` (the
