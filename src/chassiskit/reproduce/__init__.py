@@ -8,7 +8,7 @@ runs, with its studies in the ``paper_a_*`` modules), :mod:`.paper_b` (paper B's
 :mod:`chassiskit.report`.
 
 ``from chassiskit.reproduce import reproduce`` loads :mod:`.run` on first use, so importing one
-paper's module (as ``chassiskit.kingpin`` does for paper B) does not import the other's.
+paper's module (``from chassiskit.reproduce import paper_b``) does not import the other's.
 """
 
 __all__ = ["STEPS", "Settings", "reproduce"]

@@ -9,17 +9,11 @@ from __future__ import annotations
 
 import contextlib
 import os
-import sys
 from pathlib import Path
 from typing import Any, Mapping
 
 from ...errors import InputError
-from ...files import atomic_path
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+from ...files import atomic_path, loads_toml
 
 #: Most cases one sweep spec may expand to; a larger grid is refused before it is expanded
 #: (the product of the list lengths is checked, not built). Split a larger study in several specs.
@@ -119,10 +113,10 @@ def check_same_study(out: Path, spec_text: str | None) -> None:
     if spec_text is None or not old.is_file():
         return
     try:
-        before = tomllib.loads(old.read_text(encoding="utf-8"))
+        before = loads_toml(old.read_text(encoding="utf-8"), str(old))
     except (OSError, ValueError):
         raise InputError("the folder's spec.toml is unreadable: not a sweep folder of this spec", where=f"--out {out}") from None
-    (b_base, b_names), (n_base, n_names) = _shape(before), _shape(tomllib.loads(spec_text))
+    (b_base, b_names), (n_base, n_names) = _shape(before), _shape(loads_toml(spec_text, "the spec"))
     if b_base != n_base or b_names != n_names:
         what = "swept parameters" if b_base == n_base else "base case"
         raise InputError(f"holds results of another spec (its {what} differ); --resume continues the same study, "
