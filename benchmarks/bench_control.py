@@ -17,7 +17,7 @@ import scipy.signal
 
 from chassiskit.ride import fullcar, road
 from chassiskit.ride.simulate import simulate
-from chassiskit.study.case import Case, _law_for
+from chassiskit.study.case import Case
 from chassiskit.vehicle import preset
 
 
@@ -48,7 +48,7 @@ def main() -> None:
         opts = {}  # the default hierarchical law (H-inf x8, robust designs) is stable without the force limit
         case = Case(car, name, wheel_input=w, force_limit=np.inf, controller_options=opts)
         t0 = time.perf_counter()
-        law, cycle, _ = _law_for(case, model, w.dt)
+        law, cycle, _ = case.law(model, w.dt)
         synth = law.info.get("synthesis_s", time.perf_counter() - t0)
         simulate(model, w, law, force_limit=np.inf, start="rest")  # compiled
         t0 = time.perf_counter()

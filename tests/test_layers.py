@@ -139,3 +139,31 @@ def test_no_import_cycles_above_physics():
         if module not in index:
             visit(module)
     assert not cycles, f"modules that import each other: {cycles}"
+
+
+def _private_imports() -> list[str]:
+    """``from <chassiskit module> import _name`` anywhere in the package (dunder names aside)."""
+    found = []
+    for module, path in MODULES.items():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), filename=str(path))):
+            if not isinstance(node, ast.ImportFrom) or node.module == "__future__":
+                continue
+            if not _targets(module, node, path.name == "__init__.py"):
+                continue  # not a chassiskit module
+            for a in node.names:
+                if a.name.startswith("_") and not (a.name.startswith("__") and a.name.endswith("__")):
+                    found.append(f"{module}:{node.lineno} imports {a.name}")
+    return found
+
+
+def test_private_imports_are_found():
+    tree = ast.parse("from .kernel import _shortfall, law_cycle\nfrom __future__ import annotations\n"
+                     "from numpy import _private\n")
+    nodes = [n for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)]
+    assert _targets("chassiskit.ride.simulate", nodes[0], False) == ["chassiskit.ride.kernel"] * 2
+    assert _targets("chassiskit.ride.simulate", nodes[2], False) == []  # another package: not ours to judge
+
+
+def test_no_private_name_imported_across_modules():
+    """A name two modules need is public in one of them (documented), not imported under its ``_`` name."""
+    assert not _private_imports(), "\n".join(_private_imports())

@@ -5,7 +5,7 @@ import pytest
 
 from chassiskit.ride import fullcar, kernel, lawgen
 from chassiskit.ride.control import centralized, hierarchical, semiactive
-from chassiskit.ride.simulate import _law_arrays
+from chassiskit.ride.simulate import law_arrays
 
 LAWS = {
     "hierarchical": lambda car: hierarchical.law(car, 0.001),
@@ -21,7 +21,7 @@ LAWS = {
 def test_generated_law_equals_the_kernel(car, name, rng):
     law = LAWS[name](car)
     model = fullcar.state_space(car)
-    la = _law_arrays(model, law, law.period_s, np.zeros((model.A.shape[0], 8)))
+    la = law_arrays(model, law, law.period_s, np.zeros((model.A.shape[0], 8)))
     mod, g = lawgen.law_module(law)
     nc, nm, nu = law.Ac.shape[0], la["CmT"].shape[1], 8
     u_max = np.full(nu, 300.0)  # low enough to clip: the carry and the limit are exercised
@@ -33,7 +33,7 @@ def test_generated_law_equals_the_kernel(car, name, rng):
     for _ in range(300):
         meas = rng.normal(size=nm) * rng.choice([1e-3, 1e-1])
         wk = rng.normal(size=8) * 1e-2
-        s1 = kernel._law_cycle(wk, k["xc"], meas, k["t"], k["w"], k["o"], k["t8"], k["cmd"], k["ff"], k["err"], k["out"],
+        s1 = kernel.law_cycle_compiled(wk, k["xc"], meas, k["t"], k["w"], k["o"], k["t8"], k["cmd"], k["ff"], k["err"], k["out"],
                                la["B"], la["TT"], u_max, la["passive_mask"], la["vrel_index"], la["ff_mode"], la["ffP"],
                                la["carry_error"], la["guard_index"], la["guard_par"])
         s2 = mod.cycle(wk, gsv["xc"], meas, gsv["o"], gsv["t"], gsv["t8"], gsv["cmd"], gsv["ff"], gsv["err"], gsv["out"],

@@ -7,6 +7,9 @@ from pathlib import Path
 from ..errors import InputError
 from ..vehicle import FullCar, load_toml, preset
 
+#: The end of a flag's help text whose default is the case model's (:class:`chassiskit.study.case.Case`).
+MODEL_DEFAULT = " (default: the case model's)."
+
 
 def resolve_vehicle(vehicle: str | None, vehicle_file: Path | None) -> FullCar:
     if vehicle_file is not None:

@@ -4,6 +4,7 @@ every number comes from the run and the summary."""
 
 from __future__ import annotations
 
+from ..ride.metrics import Limits
 from ..reproduce import paper_a_experiment, paper_a_hierarchical, paper_a_pareto, paper_a_periods
 from ..reproduce.paper_a import RUN_LABELS
 from ..reproduce.verdicts import MATCH_TOL_PCT, pct
@@ -38,8 +39,8 @@ def sections(a: dict, summ: dict, figs: dict) -> list:
         Para(f"Vehicle: paper A Table 1 (preset wu2014). Road: ISO 8608 class {road['road_class']} vertical, class "
              f"{road['lateral_class']} lateral, {road['speed_kmh']:g} km/h, {road['duration_s']:g} s, step "
              f"{road['dt_s']:g} s, seed {road['seed']}; wheels 1 and 3 share the left track, 2 and 4 the right, the "
-             f"rear delayed by the wheelbase. Limits: suspension travel ±0.1 m, tyre deflection ±0.02 m, actuator "
-             f"force 2000 N. Every scheme runs on the same road."),
+             f"rear delayed by the wheelbase. Limits: suspension travel ±{Limits().susp_travel_m:g} m, tyre deflection "
+             f"±{Limits().tire_defl_m:g} m, actuator force {Limits().force_n:g} N. Every scheme runs on the same road."),
         t1, *verdict_blocks(V, "a.passive.")], "a-setup"))
 
     t2 = Table(["channel", "full-car: paper", "full-car: ours (centralized H-inf)", "hierarchical: paper",

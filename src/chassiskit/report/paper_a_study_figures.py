@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .paper_figures import _pyplot, _save
+from .paper_figures import pyplot, save
 
 _COLOURS = {"hinf": "C0", "hierarchical": "C1"}
 _LABELS = {"hinf": "centralized", "hierarchical": "hierarchical"}
@@ -27,7 +27,7 @@ def period_study(rows: list, channels: list, metrics: dict, path, paper_periods_
     paper_periods_s : dict, optional
         Scheme -> paper A's period [s], marked by a vertical line.
     """
-    plt = _pyplot()
+    plt = pyplot()
     panels = [(ch, f"std {label}", lambda r, ch=ch: r["std"][ch]) for ch, label in channels]
     panels += [(k, label, lambda r, k=k: r[k]) for k, label in metrics.items()]
     ncol = 4
@@ -59,13 +59,13 @@ def period_study(rows: list, channels: list, metrics: dict, path, paper_periods_
         ax.set_xlabel("control period [ms]", fontsize=8)
     axes[0].legend(fontsize=6)
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)
 
 
 def pareto(rows: list, path, saturation_max: float) -> None:
     """Seat a_w against suspension-travel rms (left) and tyre-deflection rms (right), one front per
     scheme, points labelled with their weight scale; open markers: saturation at or over ``saturation_max``."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10.0, 3.8), sharey=True)
     for ax, (x, xlabel) in zip(axes, (("susp_travel_rms_m", "suspension travel rms [mm]"),
                                       ("tire_defl_rms_m", "tyre deflection rms [mm]"))):
@@ -87,4 +87,4 @@ def pareto(rows: list, path, saturation_max: float) -> None:
     axes[0].set_ylabel("seat a_w (ISO 2631-1 Wk) [m/s^2]", fontsize=8)
     axes[0].legend(fontsize=7)
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)

@@ -20,7 +20,8 @@ PAPER_A_FIGURES = {
 _DPI = 100
 
 
-def _pyplot():
+def pyplot():
+    """``matplotlib.pyplot`` on the non-interactive Agg backend (unless one is chosen already)."""
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -29,10 +30,11 @@ def _pyplot():
     return plt
 
 
-def _save(fig, path) -> None:
+def save(fig, path) -> None:
+    """Save ``fig`` as the report's PNG at ``path`` (folder made, 100 dpi, tight box) and close it."""
     from pathlib import Path
 
-    plt = _pyplot()
+    plt = pyplot()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=_DPI, bbox_inches="tight")
     plt.close(fig)
@@ -69,7 +71,7 @@ def paper_a_time_history(results: dict, channel: str, path, t_max: float | None 
                          label=f"{line.get_label()} (leaves the axis: max |a| = {np.nanmax(np.abs(y)):.3g})")
         ax.legend(fontsize=7, ncol=2, loc="upper right")
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)
 
 
 def control_cycle_times(ours_ns: dict, paper_ms: dict, path, c_ns: dict | None = None) -> None:
@@ -89,7 +91,7 @@ def control_cycle_times(ours_ns: dict, paper_ms: dict, path, c_ns: dict | None =
         The same laws exported to C99 and compiled (``ride export-c``) [ns], keys ``"hinf"`` and
         ``"hierarchical"``: drawn beside ours, with their ratio.
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(11.0, 3.4))
     names = list(ours_ns)
     a1.bar(names, [ours_ns[n] / 1e3 for n in names], color=[f"C{i + 1}" for i in range(len(names))],
@@ -119,7 +121,7 @@ def control_cycle_times(ours_ns: dict, paper_ms: dict, path, c_ns: dict | None =
     for i, v in enumerate(ratios.values()):
         a3.annotate(f"{v:.3g}", (i, v), ha="center", va="bottom", fontsize=8)
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)
 
 
 def reductions(rows: list, series: dict, path, clip_pct: float = 100.0) -> None:
@@ -136,7 +138,7 @@ def reductions(rows: list, series: dict, path, clip_pct: float = 100.0) -> None:
     clip_pct : float
         Bars are drawn clipped to ``+-clip_pct`` [%]; clipped bars are labelled with their value.
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, a = plt.subplots(figsize=(9.0, 3.6))
     labels = [r["label"] for r in rows]
     x = np.arange(len(labels))
@@ -158,7 +160,7 @@ def reductions(rows: list, series: dict, path, clip_pct: float = 100.0) -> None:
     a.legend(fontsize=8)
     a.set_title("paper A Table 2, 'reduction' column: hierarchical against full-car control", fontsize=9)
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)
 
 
 def road_psd_classes(profiles: dict, classes: dict, path, band=None) -> None:
@@ -177,7 +179,7 @@ def road_psd_classes(profiles: dict, classes: dict, path, band=None) -> None:
     """
     from ..ride.road import N0, psd
 
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(1, len(profiles), figsize=(5.2 * len(profiles), 3.8), squeeze=False)
     for a, (title, (n, G, gd0_fit, w_fit)) in zip(axes[0], profiles.items()):
         letter, gd0 = classes[title]
@@ -195,7 +197,7 @@ def road_psd_classes(profiles: dict, classes: dict, path, band=None) -> None:
         a.grid(alpha=0.3, which="both")
         a.legend(fontsize=7)
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)
 
 
 def road_to_seat(f_hz: np.ndarray, analytic: dict, estimated: tuple, path) -> None:
@@ -214,7 +216,7 @@ def road_to_seat(f_hz: np.ndarray, analytic: dict, estimated: tuple, path) -> No
     path : path-like
         PNG to write.
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11.0, 3.9))
     for i, (label, h) in enumerate(analytic.items()):
         a1.loglog(f_hz, h, lw=1, color=f"C{i}", label=label)
@@ -235,7 +237,7 @@ def road_to_seat(f_hz: np.ndarray, analytic: dict, estimated: tuple, path) -> No
         a.grid(alpha=0.3, which="both")
         a.legend(fontsize=7)
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)
 
 
 def kingpin_table2_errors(rows: list, path) -> None:
@@ -249,7 +251,7 @@ def kingpin_table2_errors(rows: list, path) -> None:
     path : path-like
         PNG to write.
     """
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(11.0, 3.6), gridspec_kw={"width_ratios": [2, 4]})
     groups = ([r for r in rows if r["parameter"].endswith("_deg")], [r for r in rows if r["parameter"].endswith("_mm")])
     for a, grp, unit in zip(axes, groups, ("deg", "mm")):
@@ -264,7 +266,7 @@ def kingpin_table2_errors(rows: list, path) -> None:
     axes[0].legend(fontsize=7)
     fig.suptitle("paper B Table 2: error of each solution against the Adams design values", fontsize=9)
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)
 
 
 def kingpin_intervals(truth: dict, estimates: dict, keys, path) -> None:
@@ -281,7 +283,7 @@ def kingpin_intervals(truth: dict, estimates: dict, keys, path) -> None:
     path : path-like
         PNG to write.
     """
-    plt = _pyplot()
+    plt = pyplot()
     keys = list(keys)
     fig, axes = plt.subplots(1, 2, figsize=(11.0, 3.6), gridspec_kw={"width_ratios": [2, 4]})
     groups = ([k for k in keys if k.endswith("_deg")], [k for k in keys if k.endswith("_mm")])
@@ -301,7 +303,7 @@ def kingpin_intervals(truth: dict, estimates: dict, keys, path) -> None:
     axes[0].legend(fontsize=7)
     fig.suptitle("rig-like sweep with noise: estimates and their 95 % intervals against the truth", fontsize=9)
     fig.tight_layout()
-    _save(fig, path)
+    save(fig, path)
 
 
 def kingpin_figure(draw, path, *args) -> None:

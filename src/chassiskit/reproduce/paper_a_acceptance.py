@@ -25,6 +25,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..ride.metrics import DEFAULT_FORCE_LIMIT_N
+
 #: Acceleration channels whose std must stay within MAX_STD_RATIO x passive.
 CHANNELS = ("seat_z_acc", "body_z_acc", "body_y_acc", "body_pitch_acc", "body_roll_acc", "body_yaw_acc")
 MAX_STD_RATIO = 1.05
@@ -69,7 +71,7 @@ def road_row(speed_kmh: float, seed: int, strategy: str, runs: dict, dt: float) 
 
 
 def grid(car=None, speeds=SPEEDS_KMH, seeds=SEEDS, strategies=STRATEGIES, duration_s: float = 60.0, dt: float = 0.001,
-         force_limit: float = 2000.0, hierarchical_options: dict | None = None, progress=None) -> list[dict]:
+         force_limit: float = DEFAULT_FORCE_LIMIT_N, hierarchical_options: dict | None = None, progress=None) -> list[dict]:
     """The acceptance rows (:func:`road_row`), one per speed, seed and strategy, on class D / A roads."""
     from ..ride import fullcar
     from ..ride import road as road_mod

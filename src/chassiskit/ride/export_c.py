@@ -4,7 +4,7 @@
 header with its coefficients in the code, static state, no allocation and no libm, in ``double``
 or ``float``: ``<p>_init()``, ``<p>_reset()`` and ``<p>_step(const <p>_meas *, <p>_cmd *)`` with
 ``<p>`` the law's prefix (``ck_hinf``, ...). One step is one cycle of the kernel's law
-(:func:`chassiskit.ride.kernel._law_cycle`) in the same order of operations:
+(:func:`chassiskit.ride.kernel.law_cycle`) in the same order of operations:
 
 1. ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]``, each row summed over its nonzeros in
    ascending column order of the law as :func:`chassiskit.ride.simulate.grouped` orders it (the
@@ -17,7 +17,7 @@ or ``float``: ``<p>_init()``, ``<p>_reset()`` and ``<p>_step(const <p>_meas *, <
 3. per actuator: the carried shortfall of the previous cycle added (paper A step 6, when the law
    carries it), the semi-active rule (a damper's command kept only if ``c v <= 0``, ``v`` its
    extension velocity, one of the measurements), the force limit ``|c| <= u_max``; the new
-   shortfall is ``cmd - clip(cmd)`` of this cycle's own command (:func:`chassiskit.ride.kernel._shortfall`).
+   shortfall is ``cmd - clip(cmd)`` of this cycle's own command (:func:`chassiskit.ride.kernel.shortfall`).
 
 Both precisions sum in the kernel's order (``cc -std=c99`` makes no fused multiply-adds, so the
 ``double`` code agrees with the Python law to rounding, not bit for bit). ``float`` rounds every
@@ -373,7 +373,7 @@ def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel,
         steps.append("semi-active actuators (" + ", ".join(f"force[{i}] on m[{vrel[i]}]" for i in semi)
                      + "): c = 0 when c * v > 0 (a damper cannot push along its extension velocity v)")
     steps.append(f"force = clip(c, +-{force_limit:g} N)" + ("; err = cmd - clip(cmd)" if carry else ""))
-    lines += ["", "Order of operations in one step (as chassiskit.ride.kernel._law_cycle):"]
+    lines += ["", "Order of operations in one step (as chassiskit.ride.kernel.law_cycle):"]
     lines += [f"  {i}. {s}" for i, s in enumerate(steps, 1)]
     return "\n".join(lines) + "\n"
 

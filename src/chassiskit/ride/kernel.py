@@ -590,9 +590,8 @@ def measure_cycles(n, x, wk, u, nm, CmT, DmuT, DmwT):
     return acc
 
 
-# Compiled builds for callers from Python, under their former private names (tests/ride/test_lawgen.py,
-# tests/ride/test_carry.py import them): from the interpreter the plain functions above are the twin.
-_law_cycle = cached(law_cycle)
-_shortfall = cached(shortfall)
-_clip = cached(clip)
-_dissipative = cached(dissipative)
+#: :func:`law_cycle` compiled, to call from Python (called from the interpreter, the plain function
+#: is the NumPy twin; inside the compiled kernel it is inlined as it is).
+law_cycle_compiled = cached(law_cycle)
+#: :func:`shortfall` compiled, to call from Python.
+shortfall_compiled = cached(shortfall)

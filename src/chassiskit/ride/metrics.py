@@ -9,13 +9,18 @@ import numpy as np
 from . import iso2631
 
 
+#: Paper A's actuator force limit [N]: the default of every simulation and case (written here only;
+#: :mod:`chassiskit.ride.simulate` imports it from this module, which imports nothing of the simulation).
+DEFAULT_FORCE_LIMIT_N = 2000.0
+
+
 @dataclass(frozen=True)
 class Limits:
     """Paper A's design limits [SI]: suspension travel, tyre deflection, actuator force."""
 
     susp_travel_m: float = 0.1
     tire_defl_m: float = 0.02
-    force_n: float = 2000.0
+    force_n: float = DEFAULT_FORCE_LIMIT_N
 
 
 def channel_stats(y: np.ndarray, names) -> dict[str, dict[str, float]]:

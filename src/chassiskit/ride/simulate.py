@@ -21,10 +21,8 @@ from . import kernel as _kernel
 from .control.travel_guard import TravelGuard, arrays as guard_arrays
 from .discretize import discretize, shift_foh
 from .kernel import KERNELS
+from .metrics import DEFAULT_FORCE_LIMIT_N  # the default force limit [N], kept importable from here
 from .road import WheelInput
-
-#: Paper A's limits: suspension travel +-0.1 m, tyre deflection +-0.02 m, actuator force 2000 N.
-DEFAULT_FORCE_LIMIT_N = 2000.0
 
 
 @dataclass(frozen=True)
@@ -207,7 +205,6 @@ def law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: floa
                 **dict(zip(("guard_index", "guard_par"), guard_arrays(law.travel_guard, law.measurements, nu))))
 
 
-_law_arrays = law_arrays  # the former private name (chassiskit.ride.control.laws, tests/ride/test_lawgen.py)
 
 
 def law_matrix(law: DiscreteLaw) -> np.ndarray:

@@ -32,7 +32,7 @@ vertical corners whose local law is a robust H-infinity design, unless the upper
 projected travel is beyond 90 % of the limit, so the linear law and its margins are unchanged.
 
 Step 6 (the actuator error carried into the next cycle) is the kernel's ``carry_error``
-(:func:`chassiskit.ride.kernel._shortfall`), on in every variant.
+(:func:`chassiskit.ride.kernel.shortfall`), on in every variant.
 
 Where paper A is ambiguous, and what is chosen here:
 

@@ -8,7 +8,7 @@ import time
 import numpy as np
 
 from ..fullcar import ACTUATORS
-from ..simulate import DiscreteLaw
+from ..simulate import DEFAULT_FORCE_LIMIT_N, DiscreteLaw
 
 N_ACT = len(ACTUATORS)
 
@@ -72,10 +72,10 @@ def block_diagonal(name: str, laws, **kw) -> DiscreteLaw:
 
 
 def _law_setup(law: DiscreteLaw, model):
-    from ..simulate import _law_arrays
+    from ..simulate import law_arrays
 
     nx = model.A.shape[0]
-    la = _law_arrays(model, law, law.period_s, np.zeros((nx, 8)))
+    la = law_arrays(model, law, law.period_s, np.zeros((nx, 8)))
     rng = np.random.default_rng(0)
     return la, rng.normal(size=nx) * 1e-3, rng.normal(size=8) * 1e-2
 
@@ -90,7 +90,7 @@ def _median_ns(fn, n: int, repeats: int) -> float:
     return float(np.median(times))
 
 
-def control_cycle_ns(law: DiscreteLaw, model, force_limit: float = 2000.0, n: int = 2000, repeats: int = 15) -> float:
+def control_cycle_ns(law: DiscreteLaw, model, force_limit: float = DEFAULT_FORCE_LIMIT_N, n: int = 2000, repeats: int = 15) -> float:
     """Median time of one cycle of ``law`` itself [ns]: measurements in, commands out, compiled on its own.
 
     The law is generated as code with its coefficients in it (:mod:`chassiskit.ride.lawgen`: small
@@ -113,7 +113,7 @@ def control_cycle_ns(law: DiscreteLaw, model, force_limit: float = 2000.0, n: in
     return _median_ns(lambda k: mod.cycles(k, *args), n, repeats)
 
 
-def kernel_cycle_ns(law: DiscreteLaw, model, force_limit: float = 2000.0, n: int = 2000, repeats: int = 15) -> float:
+def kernel_cycle_ns(law: DiscreteLaw, model, force_limit: float = DEFAULT_FORCE_LIMIT_N, n: int = 2000, repeats: int = 15) -> float:
     """Median time of one cycle of ``law`` as the simulation kernel runs it [ns] (its generic block
     product, :func:`chassiskit.ride.kernel.law_cycles`): what a simulation step spends on the law."""
     from ..kernel import law_cycles

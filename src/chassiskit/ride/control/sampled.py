@@ -44,7 +44,7 @@ from ...threads import single_blas_thread
 from ..discretize import hold_matrices
 
 
-def _delay_split(period_s: float, latency_s: float) -> tuple[int, float]:
+def delay_split(period_s: float, latency_s: float) -> tuple[int, float]:
     """``latency = d period + tau``, ``0 <= tau < period``; a ``tau`` below 1e-9 periods is 0."""
     if not (np.isfinite(period_s) and period_s > 0):
         raise InputError(f"must be > 0 [s], got {period_s!r}", where="control period")
@@ -60,7 +60,7 @@ def _delay_split(period_s: float, latency_s: float) -> tuple[int, float]:
 def held_input_matrices(A: np.ndarray, B: np.ndarray, period_s: float, latency_s: float):
     """``(Phi, G0, G1, d, tau)``: ``x+ = Phi x + G0 u[k-d] + G1 u[k-d-1]`` for an input ``B`` held
     over each period and delayed by ``latency_s`` (``G1 = 0`` when ``tau = 0``)."""
-    d, tau = _delay_split(period_s, latency_s)
+    d, tau = delay_split(period_s, latency_s)
     Phi, G_full, _ = hold_matrices(A, B, period_s)
     if tau == 0.0:
         return Phi, G_full, np.zeros_like(G_full), d, tau

@@ -27,7 +27,7 @@ import control
 import numpy as np
 from scipy.linalg import expm
 
-from .sampled import _delay_split
+from .sampled import delay_split
 
 
 def piece_cost(A: np.ndarray, B: np.ndarray, Qc: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
@@ -94,7 +94,7 @@ def sampled_cost(A, B, Q, R, N, period_s: float, latency_s: float = 0.0):
     """
     A, B, Q, R, N = (np.asarray(M, float) for M in (A, B, Q, R, N))
     n, m = B.shape
-    d, tau = _delay_split(period_s, latency_s)
+    d, tau = delay_split(period_s, latency_s)
     n_past = d + (1 if tau > 0 else 0)
     nxi = n + n_past * m
     nz = nxi + m  # [xi; u[k]]
