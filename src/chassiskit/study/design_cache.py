@@ -46,7 +46,8 @@ FORMAT = 1
 
 #: Modules whose source decides what a design is: their text is part of every key.
 _SOURCE_MODULES = ("chassiskit.vehicle", "chassiskit.ride.fullcar", "chassiskit.ride.quartercar",
-                   "chassiskit.ride.control.design_models", "chassiskit.ride.control.hinf",
+                   "chassiskit.ride.control.design_models", "chassiskit.ride.control.generalized_plants",
+                   "chassiskit.ride.control.hinf",
                    "chassiskit.ride.control.norms", "chassiskit.ride.control.centralized",
                    "chassiskit.ride.control.hierarchical", "chassiskit.ride.control.quarter_car_designs",
                    "chassiskit.ride.control.sampled", "chassiskit.ride.discretize")
