@@ -210,3 +210,36 @@ def test_help_loads_no_scipy_numba_or_dask():
             "if m in sys.modules))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert r.stdout.strip().splitlines()[-1] == "LOADED:"
+
+
+def test_help_shows_the_models_defaults_and_units():
+    """`ride simulate --help` shows each case default as the model holds it (chassiskit.defaults, read by
+    RoadSpec, Case and the force limit) and the units in brackets (rich markup would drop an unescaped
+    [km/h]); `ride simulate --help` itself loads no scipy or numba."""
+    import subprocess
+    import sys
+
+    from chassiskit import defaults
+    from chassiskit.ride.metrics import DEFAULT_FORCE_LIMIT_N
+    from chassiskit.ride.road import RoadSpec
+    from chassiskit.study.case import Case
+
+    spec = RoadSpec()
+    assert (spec.speed_kmh, spec.duration_s, spec.dt_s, spec.seed, spec.lateral_class) == (
+        defaults.SPEED_KMH, defaults.DURATION_S, defaults.DT_S, defaults.SEED, defaults.LATERAL_CLASS)
+    assert Case.defaults()["force_limit"] == DEFAULT_FORCE_LIMIT_N == defaults.FORCE_LIMIT_N == 2000.0
+    assert Case.defaults()["latency_s"] == defaults.LATENCY_S
+    code = ("import sys; from chassiskit.cli import main; main(['ride', 'simulate', '--help'])\n"
+            "print('LOADED:' + ' '.join(m for m in ('scipy', 'numba') if m in sys.modules))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env={**__import__("os").environ, "COLUMNS": "200"})
+    text = " ".join(r.stdout.split())
+    assert "Speed [km/h] (default: 60)." in text and "Actuator force limit [N] (default: 2000)." in text
+    assert "Time step of a generated road [s] (default: 0.001)." in text
+    assert r.stdout.strip().splitlines()[-1] == "LOADED:"
+
+
+@pytest.mark.parametrize("flag, value", [("--upper-level", "bogus"), ("--strategy", "hinf,foo"), ("--travel-guard", "bogus")])
+def test_a_bad_hierarchical_option_names_its_flag(capsys, flag, value):
+    code, _, err = run(capsys, "ride", "simulate", "--controller", "hierarchical", "--road-class", "D", "--duration-s", "0.1",
+                       flag, value)
+    assert code == 2 and err.strip().count("\n") == 0 and err.startswith(f"chassiskit: error: {flag}:")

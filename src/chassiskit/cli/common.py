@@ -87,6 +87,9 @@ FIELD_FLAGS = {
     "controller_options.design": "--design", "controller_options.strategy": "--strategy",
     "controller_options.upper_level": "--upper-level", "controller_options.local_design": "--local-design",
     "controller_options.travel_guard": "--travel-guard",
+    # the laws name their own options bare (ride.control.hierarchical: where="upper_level")
+    "design": "--design", "strategy": "--strategy", "upper_level": "--upper-level", "local_design": "--local-design",
+    "travel_guard": "--travel-guard",
 }
 
 

@@ -7,8 +7,13 @@ from pathlib import Path
 from ..errors import InputError
 from ..vehicle import FullCar, load_toml, preset
 
-#: The end of a flag's help text whose default is the case model's (:class:`chassiskit.study.case.Case`).
-MODEL_DEFAULT = " (default: the case model's)."
+def model_default(name: str) -> str:
+    """The end of the help text of the flag for case field ``name``: its default, read from
+    :mod:`chassiskit.defaults` (which imports nothing: ``--help`` loads no numerical library)."""
+    from .. import defaults
+
+    v = defaults.BY_FIELD[name]
+    return f" (default: {v:g})." if isinstance(v, float) else f" (default: {v})."
 
 
 def resolve_vehicle(vehicle: str | None, vehicle_file: Path | None) -> FullCar:

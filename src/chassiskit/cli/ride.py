@@ -11,7 +11,7 @@ import typer
 from ..errors import InputError
 from ..ride.control.registry import BUILDERS
 from .common import atomic_outputs, atomic_path, check_outputs, design_cache, dumps, field_flags, print_json
-from .common_options import MODEL_DEFAULT, resolve_vehicle
+from .common_options import model_default, resolve_vehicle
 
 NAME = "ride"
 app = typer.Typer(help="Ride dynamics: the 14-DOF model, simulations, metrics.", no_args_is_help=True)
@@ -88,14 +88,14 @@ def simulate(
     controller: str = typer.Option("passive", "--controller", help=f"Control law: {', '.join(BUILDERS)}."),
     road_file: Optional[Path] = typer.Option(None, "--road", help="Wheel-input CSV (t_s, zr_1..zr_4, yr_1..yr_4)."),
     road_class: Optional[str] = typer.Option(None, "--road-class", help="ISO 8608 class A-H of a generated road."),
-    lateral_class: Optional[str] = typer.Option(None, "--lateral-class", help="ISO 8608 class of the lateral input" + MODEL_DEFAULT),
-    speed_kmh: Optional[float] = typer.Option(None, "--speed-kmh", help="Speed [km/h]" + MODEL_DEFAULT),
-    duration_s: Optional[float] = typer.Option(None, "--duration-s", help="Duration [s]" + MODEL_DEFAULT),
-    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Road seed" + MODEL_DEFAULT),
-    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step of a generated road [s]" + MODEL_DEFAULT),
-    force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Actuator force limit [N]" + MODEL_DEFAULT),
-    latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency [s]" + MODEL_DEFAULT),
-    control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period [s] (default: the time step)."),
+    lateral_class: Optional[str] = typer.Option(None, "--lateral-class", help="ISO 8608 class of the lateral input" + model_default("lateral_class")),
+    speed_kmh: Optional[float] = typer.Option(None, "--speed-kmh", help="Speed \\[km/h]" + model_default("speed_kmh")),
+    duration_s: Optional[float] = typer.Option(None, "--duration-s", help="Duration \\[s]" + model_default("duration_s")),
+    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Road seed" + model_default("seed")),
+    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step of a generated road \\[s]" + model_default("dt_s")),
+    force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Actuator force limit \\[N]" + model_default("force_limit")),
+    latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency \\[s]" + model_default("latency_s")),
+    control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period \\[s] (default: the time step)."),
     ecu_slowdown: Optional[float] = typer.Option(None, "--ecu-slowdown",
                                                  help="Set the control period from the law's measured cycle time times this factor."),
     design: Optional[str] = typer.Option(None, "--design",
@@ -236,14 +236,14 @@ def design(
 def compare_cmd(
     vehicle: Optional[str] = _VEHICLE,
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
-    road_class: Optional[str] = typer.Option(None, "--road-class", help="ISO 8608 class of the vertical road" + MODEL_DEFAULT),
-    lateral_class: Optional[str] = typer.Option(None, "--lateral-class", help="ISO 8608 class of the lateral input" + MODEL_DEFAULT),
-    speed_kmh: Optional[float] = typer.Option(None, "--speed-kmh", help="Speed [km/h]" + MODEL_DEFAULT),
-    duration_s: Optional[float] = typer.Option(None, "--duration-s", help="Duration [s]" + MODEL_DEFAULT),
-    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Road seed" + MODEL_DEFAULT),
-    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step [s]" + MODEL_DEFAULT),
-    control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period [s]."),
-    latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency [s]" + MODEL_DEFAULT),
+    road_class: Optional[str] = typer.Option(None, "--road-class", help="ISO 8608 class of the vertical road" + model_default("road_class")),
+    lateral_class: Optional[str] = typer.Option(None, "--lateral-class", help="ISO 8608 class of the lateral input" + model_default("lateral_class")),
+    speed_kmh: Optional[float] = typer.Option(None, "--speed-kmh", help="Speed \\[km/h]" + model_default("speed_kmh")),
+    duration_s: Optional[float] = typer.Option(None, "--duration-s", help="Duration \\[s]" + model_default("duration_s")),
+    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Road seed" + model_default("seed")),
+    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step \\[s]" + model_default("dt_s")),
+    control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period \\[s]."),
+    latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency \\[s]" + model_default("latency_s")),
     ecu_slowdown: Optional[float] = typer.Option(None, "--ecu-slowdown", help="Control period from measured cycle time x factor."),
     json_: bool = typer.Option(False, "--json", help="Print the comparison as JSON."),
 ) -> None:
@@ -295,10 +295,10 @@ def export_c_cmd(
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
     controller: str = typer.Option(..., "--controller", help=f"Control law: {', '.join(BUILDERS)}."),
     control_period_s: Optional[float] = typer.Option(None, "--control-period-s",
-                                                     help="Control period [s] (default: ride simulate's default time step)."),
-    latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency the law is designed for [s]" + MODEL_DEFAULT),
+                                                     help="Control period \\[s] (default: ride simulate's default time step)."),
+    latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency the law is designed for \\[s]" + model_default("latency_s")),
     design: Optional[str] = typer.Option(None, "--design", help="hinf, lqr, hierarchical: auto (default) | sampled | continuous."),
-    force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Actuator force limit built into the code [N]" + MODEL_DEFAULT),
+    force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Actuator force limit built into the code \\[N]" + model_default("force_limit")),
     precision: str = typer.Option("double", "--precision", help="float | double: the C type of the code."),
     out: Path = typer.Option(..., "--out", help="Folder for <prefix>.c, <prefix>.h and README (created)."),
 ) -> None:

@@ -9,7 +9,7 @@ import typer
 
 from .common import atomic_path, check_outputs, field_flags
 from .common_options import resolve_vehicle
-from .common_options import MODEL_DEFAULT
+from .common_options import model_default
 from .ride import given
 
 NAME = "road"
@@ -22,14 +22,14 @@ def generate(
     out: Path = typer.Option(..., "--out", help="Wheel-input CSV to write (t_s, zr_1..zr_4, yr_1..yr_4) [s, m]."),
     vehicle: Optional[str] = typer.Option("wu2014", "--vehicle", help="Vehicle preset (sets the wheelbase delay)."),
     vehicle_file: Optional[Path] = typer.Option(None, "--vehicle-file", help="Vehicle TOML file instead of a preset."),
-    road_class: Optional[str] = typer.Option(None, "--class", help="ISO 8608 class A-H of the vertical profile" + MODEL_DEFAULT),
-    lateral_class: Optional[str] = typer.Option(None, "--lateral-class", help="ISO 8608 class A-H of the lateral input" + MODEL_DEFAULT),
-    gd0: Optional[float] = typer.Option(None, "--gd0", help="Explicit vertical Gd(n0) [m^3] instead of a class."),
-    speed_kmh: Optional[float] = typer.Option(None, "--speed-kmh", help="Vehicle speed [km/h]" + MODEL_DEFAULT),
-    duration_s: Optional[float] = typer.Option(None, "--duration-s", help="Duration [s]" + MODEL_DEFAULT),
-    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step [s]" + MODEL_DEFAULT),
-    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Random seed (same seed, same road, bit for bit)" + MODEL_DEFAULT),
-    coherence: Optional[float] = typer.Option(None, "--track-coherence", help="Left/right track coherence 0..1 (0: independent)" + MODEL_DEFAULT),
+    road_class: Optional[str] = typer.Option(None, "--class", help="ISO 8608 class A-H of the vertical profile" + model_default("road_class")),
+    lateral_class: Optional[str] = typer.Option(None, "--lateral-class", help="ISO 8608 class A-H of the lateral input" + model_default("lateral_class")),
+    gd0: Optional[float] = typer.Option(None, "--gd0", help="Explicit vertical Gd(n0) \\[m^3] instead of a class."),
+    speed_kmh: Optional[float] = typer.Option(None, "--speed-kmh", help="Vehicle speed \\[km/h]" + model_default("speed_kmh")),
+    duration_s: Optional[float] = typer.Option(None, "--duration-s", help="Duration \\[s]" + model_default("duration_s")),
+    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step \\[s]" + model_default("dt_s")),
+    seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Random seed (same seed, same road, bit for bit)" + model_default("seed")),
+    coherence: Optional[float] = typer.Option(None, "--track-coherence", help="Left/right track coherence 0..1 (0: independent)" + model_default("track_coherence")),
 ) -> None:
     """Generate wheel inputs on two ISO 8608 tracks, rear wheels delayed by the wheelbase."""
     from ..ride import road as _road

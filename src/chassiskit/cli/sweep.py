@@ -32,7 +32,7 @@ app = typer.Typer(cls=_RunByDefault, no_args_is_help=True,
 
 @app.command("run")
 def run(
-    spec: Path = typer.Argument(..., help="Sweep spec (TOML): base case keys as the ride simulate flags, plus [grid]."),
+    spec: Path = typer.Argument(..., help="Sweep spec (TOML): base case keys as the ride simulate flags, plus \\[grid]."),
     out: Path = typer.Option(..., "--out", help="Results folder (results.parquet, parts/ while running)."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Address of a running Dask scheduler, tcp://HOST:PORT "
                                                                       "(default: a local cluster on 127.0.0.1)."),

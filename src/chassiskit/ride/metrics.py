@@ -6,12 +6,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import defaults
 from . import iso2631
 
 
-#: Paper A's actuator force limit [N]: the default of every simulation and case (written here only;
+#: Paper A's actuator force limit [N]: the default of every simulation and case (:mod:`chassiskit.defaults`;
 #: :mod:`chassiskit.ride.simulate` imports it from this module, which imports nothing of the simulation).
-DEFAULT_FORCE_LIMIT_N = 2000.0
+DEFAULT_FORCE_LIMIT_N = defaults.FORCE_LIMIT_N
 
 
 @dataclass(frozen=True)

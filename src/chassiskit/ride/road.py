@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import fft as _fft
 
+from .. import defaults
 from ..conventions import CORNER_IS_REAR, CORNER_TRACK
 from ..csvread import read_text
 from ..csvread import records as csv_records
@@ -114,17 +115,17 @@ class RoadSpec:
     Errors name the field (``where="dt_s"``); the CLI shows its flag.
     """
 
-    road_class: str | None = "D"
-    lateral_class: str | None = "A"
-    speed_kmh: float = 60.0
-    duration_s: float = 20.0
-    dt_s: float = 0.001
-    seed: int = 1
+    road_class: str | None = defaults.ROAD_CLASS
+    lateral_class: str | None = defaults.LATERAL_CLASS
+    speed_kmh: float = defaults.SPEED_KMH
+    duration_s: float = defaults.DURATION_S
+    dt_s: float = defaults.DT_S
+    seed: int = defaults.SEED
     gd0: float | None = None
     lateral_gd0: float | None = None
     band: tuple[float, float] = DEFAULT_BAND
     waviness: float = WAVINESS
-    track_coherence: float = 0.0
+    track_coherence: float = defaults.TRACK_COHERENCE
     lateral: bool = True
     #: Road known every ``sample_s`` [s] only, linearly interpolated in between (paper A Sec. 4
     #: item 6: 0.02 s); ``None``: every time step. See :func:`sampled`.

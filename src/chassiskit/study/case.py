@@ -16,6 +16,7 @@ import numbers
 import time
 from dataclasses import dataclass, field, fields
 
+from .. import defaults
 from ..errors import InputError, closest_hint
 from ..ride import road as _road
 from ..ride.control.registry import BUILDERS, check_options
@@ -99,7 +100,7 @@ class Case:
     wheel_input: _road.WheelInput | None = None
     controller_options: dict = field(default_factory=dict)
     force_limit: float = DEFAULT_FORCE_LIMIT_N
-    latency_s: float = 0.0
+    latency_s: float = defaults.LATENCY_S
     control_period_s: float | None = None
     ecu_slowdown: float | None = None
     kernel: str = "numba"

@@ -18,6 +18,7 @@ from typing import Sequence
 import control
 import numpy as np
 
+from ... import defaults
 from ...errors import InputError
 
 # --------------------------------------------------------------------------------------------
@@ -278,7 +279,7 @@ def quarter_car_generalized_plant(sprung_mass: float, unsprung_mass: float,
                                   body_acc_weight=0.6,
                                   travel_limit: float = 0.1,
                                   tire_defl_limit: float = 0.02,
-                                  force_limit: float = 2000.0,
+                                  force_limit: float = defaults.FORCE_LIMIT_N,
                                   sensor_noise: tuple[float, float] = (1e-3, 1e-3)) -> control.StateSpace:
     """Weighted generalized plant of the vertical quarter car for H-infinity synthesis.
 
