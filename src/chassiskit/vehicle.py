@@ -26,6 +26,13 @@ for _name, (_sym, _u, _d) in GLOSSARY.items():
 _MAY_BE_ZERO = {"seat_lateral_offset", "seat_longitudinal_offset"}
 _MAY_BE_ANY_SIGN = {"lateral_attachment_height"}
 
+#: Largest magnitude of a parameter, by unit: beyond any road vehicle by a wide margin (a 450 t mining
+#: truck, a rail wagon's suspension, a 20 m articulated bus all stay far inside). A value past it is a
+#: unit or typing mistake: a 1e300 kg body simulated without complaint (issue 13), its slow modes no
+#: step check could catch. Small values are left to the step check of a simulation
+#: (:mod:`chassiskit.ride.step_check`), which names the fastest mode they make.
+PLAUSIBLE_MAX: dict[str, float] = {"kg": 1e6, "kg m^2": 1e8, "N/m": 1e10, "N s/m": 1e9, "m": 100.0}
+
 
 @dataclass(frozen=True)
 class FullCar:
@@ -71,6 +78,10 @@ class FullCar:
             object.__setattr__(self, f.name, v)
             if not math.isfinite(v):
                 raise InputError(f"must be finite, got {v}", where=f"field '{f.name}'")
+            unit = GLOSSARY[f.name][1]
+            if abs(v) > PLAUSIBLE_MAX[unit]:
+                raise InputError(f"{v:g} {unit} is beyond any physical range for a road vehicle (at most "
+                                 f"{PLAUSIBLE_MAX[unit]:g} {unit}); check the unit", where=f"field '{f.name}'")
             if f.name in _MAY_BE_ANY_SIGN:
                 continue
             if f.name in _MAY_BE_ZERO:

@@ -43,9 +43,9 @@ def _car(tmp_path, **fields):
 @pytest.mark.parametrize("fields", [
     {"seat_mass": 1e-6, "sprung_mass": 1e-6, "unsprung_mass": 1e-6, "pitch_inertia": 1e-6, "roll_inertia": 1e-6,
      "yaw_inertia": 1e-6},
-    {"tire_stiffness_z": 1e12, "tire_stiffness_y": 1e12},
+    {"tire_stiffness_z": 5e9, "tire_stiffness_y": 5e9},  # wheel hop at sqrt(5e9 / 40) / 2 pi = 1.8 kHz
     {"seat_mass": 1e-300, "sprung_mass": 1e-300, "unsprung_mass": 1e-300},
-], ids=["masses-1e-6", "stiffness-1e12", "masses-1e-300"])
+], ids=["masses-1e-6", "stiffness-5e9", "masses-1e-300"])
 def test_simulation_the_step_cannot_represent_is_refused(capsys, tmp_path, fields):
     car = _car(tmp_path, **fields)
     out = tmp_path / "m.json"
@@ -56,6 +56,18 @@ def test_simulation_the_step_cannot_represent_is_refused(capsys, tmp_path, field
     assert len(err.splitlines()) == 1 and err.startswith("chassiskit: failed:"), err
     assert "Nyquist" in err or "physical range" in err
     assert not out.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["car.toml"]
+
+
+@pytest.mark.parametrize("field, value, unit", [("sprung_mass", "1e300", "kg"), ("tire_stiffness_z", "1e12", "N/m"),
+                                               ("cg_to_front_axle", "1500", "m")])
+def test_parameter_beyond_any_vehicle_is_refused_at_load(capsys, tmp_path, field, value, unit):
+    """A value past chassiskit.vehicle.PLAUSIBLE_MAX (a unit or typing mistake) is an input error naming
+    the file and the field, before any work; a 1e300 kg body used to simulate with exit 0."""
+    car = _car(tmp_path, **{field: value})
+    code = main(["ride", "simulate", "--vehicle-file", str(car), "--road-class", "D", "--duration-s", "1", "--json"])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert f"car.toml: field '{field}'" in err and f"{unit} is beyond any physical range" in err
 
 
 def test_doubtful_step_is_warned_about_in_the_json(capsys):
