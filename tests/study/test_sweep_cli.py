@@ -92,3 +92,23 @@ def test_bad_input_exits_2_with_one_line(main, finished, spec_file, tmp_path, ca
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("chassiskit: error: ")
     assert message in err
+
+
+@pytest.mark.parametrize("body, names", [
+    ('controller = "lqr"\necu_slowdown = 2.0\ncontrol_period_s = 0.002\n[grid]\nseed = [1, 2]\n',
+     "ecu_slowdown with control_period_s"),
+    ('[vehicle_overrides]\nsprung_mass = 1e300\n[grid]\nspeed_kmh = [40, 60]\n', "sprung_mass"),
+], ids=["contradictory-timing", "implausible-override"])
+def test_a_case_the_model_refuses_fails_the_sweep_at_load(main, tmp_path, capsys, body, names):
+    """A spec none of whose cases the model accepts fails before any work (nothing written, no cluster
+    started): exit 2, one line naming the spec, the case and the field; before, every case became an
+    error row and the sweep exited 0 (a grid that only partly leaves the model's range still runs the
+    rest: test_sweep_run)."""
+    spec = tmp_path / "bad.toml"
+    spec.write_text("duration_s = 1\n" + body)
+    out = tmp_path / "out"
+    status = main(["sweep", str(spec), "--out", str(out), "--workers", "1", "--no-progress"])
+    err = capsys.readouterr().err
+    assert status == 2 and len(err.strip().splitlines()) == 1, err
+    assert "bad.toml: case " in err and names in err and "every case of the spec is refused" in err
+    assert not out.exists()

@@ -17,7 +17,7 @@ from ...errors import InputError
 from .cluster import connect, require_study_extra
 from .execute import error_text, plan_batches, result_row, run_task
 from .folder import check_no_links, check_same_study, folder_lock, stale_temporaries, write_spec_copy
-from .spec import SweepSpec, load_spec
+from .spec import SweepSpec, check_cases, load_spec
 from .storage import (PARTS_DIR, RESULTS_FILE, column_types, consolidate, merged_table, part_files, results_schema,
                       rows_table, write_table)
 
@@ -116,6 +116,7 @@ def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike, *, sc
     if not isinstance(spec, SweepSpec):
         spec = load_spec(spec)
     cases = spec.cases()
+    check_cases(cases, spec.source)
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise InputError("exists and is not a folder", where=f"--out {out}")

@@ -444,6 +444,35 @@ def resolve(params: Mapping[str, Any], root: str | os.PathLike = ".", where: str
     return CaseSpec(_digest(ident), _digest(group), p, vehicle, options, road)
 
 
+def check_cases(cases: Iterable[CaseSpec], source: str) -> None:
+    """Refuse a sweep none of whose cases the model accepts, before any work.
+
+    Each group's :class:`~chassiskit.study.case.Case` is made once (the cases of a group differ in the
+    seed only). When some are refused and others not, the refused ones become error rows as the run
+    reaches them (a grid may reach past the model's range on purpose); when every one is refused
+    (``ecu_slowdown`` with ``control_period_s`` in the base case, an implausible base override), the
+    spec itself is wrong, and this says so once instead of a results table of errors.
+
+    Raises
+    ------
+    InputError
+        Every group refused: ``where`` names the spec, the first case and its field.
+    """
+    seen, first = set(), None
+    for cs in cases:
+        if cs.group in seen:
+            continue
+        seen.add(cs.group)
+        try:
+            cs.to_case()
+            return
+        except InputError as exc:
+            first = first or (cs, exc)
+    if first is not None:
+        cs, exc = first
+        raise InputError(f"{exc.detail} (every case of the spec is refused)", where=f"{source}: case {cs.case_id} ({exc.where})")
+
+
 def expand(spec: SweepSpec) -> list[CaseSpec]:
     """Every case of ``spec`` in order (product: last grid axis fastest), duplicates by id dropped."""
     names = list(spec.grid)
