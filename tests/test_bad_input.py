@@ -7,6 +7,7 @@ the working folder exactly as it was (no output, no temporary file, nothing over
 
 from __future__ import annotations
 
+import json
 import os
 
 import numpy as np
@@ -191,7 +192,7 @@ def _outputs(tmp_path, road):
         ("out-folder", sim + ["--out", tmp_path / "folder"], ["--out"]),
         ("out-under-a-file", sim + ["--out", tmp_path / "plain.txt" / "ts.csv"], ["--out", "not a folder"]),
         ("dangling-link", sim + ["--json-out", tmp_path / "dangling.json"], ["--json-out", "symbolic link"]),
-        ("device", sim + ["--json-out", "/dev/null"], ["--json-out", "regular file"]),
+        ("plot-to-stream", sim + ["--plot", "/dev/stdout"], ["--plot", "stream"]),
         ("plot-no-extension", sim + ["--plot", tmp_path / "fig"], ["--plot", "none"]),
         ("plot-tmp", sim + ["--plot", tmp_path / "fig.tmp"], ["--plot", "'.tmp'"]),
         ("out-is-json-out", sim + ["--out", tmp_path / "a.csv", "--json-out", tmp_path / "a.csv"], ["--json-out", "--out"]),
@@ -209,7 +210,7 @@ def _outputs(tmp_path, road):
 
 
 OUTPUT_IDS = [  # the ids of _outputs (which needs the folder to build its paths)
-    "json-out-folder", "out-folder", "out-under-a-file", "dangling-link", "device", "plot-no-extension", "plot-tmp",
+    "json-out-folder", "out-folder", "out-under-a-file", "dangling-link", "plot-to-stream", "plot-no-extension", "plot-tmp",
     "out-is-json-out", "out-is-input", "json-out-is-input-via-dots", "road-out-is-vehicle", "road-out-folder",
     "model-mat-folder", "synth-out-folder", "solve-json-out-is-input", "solve-plot-unknown", "reproduce-plot-none"]
 
@@ -301,3 +302,33 @@ def test_error_line_of_a_multiline_library_message(capsys, monkeypatch):
     assert main(["ride", "model", "--json"]) == 1
     err = capsys.readouterr().err
     assert err == "chassiskit: failed: line one\\nline two\\nline three\n"
+
+
+def test_outputs_to_streams_and_through_links(tmp_path):
+    """A stream is written directly once the output is complete (/dev/stdout, /dev/null, a FIFO), and a
+    link to a file writes the file and keeps the link. Renaming onto /dev/stdout replaced the device
+    link itself with a regular file (as root), so these were refused or broke the machine's /dev."""
+    import subprocess
+    import sys
+    import threading
+
+    base = [sys.executable, "-m", "chassiskit", "ride", "simulate", "--road-class", "D", "--duration-s", "0.1"]
+    was_link = os.path.islink("/dev/stdout")
+    r = subprocess.run(base + ["--json-out", "/dev/stdout"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout[r.stdout.index("{"):r.stdout.rindex("}") + 1])["controller"] == "passive"
+    assert os.path.islink("/dev/stdout") == was_link
+    assert subprocess.run(base + ["--json-out", "/dev/null"], capture_output=True).returncode == 0
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_text()))
+    reader.start()
+    assert subprocess.run(base + ["--json-out", str(fifo)], capture_output=True).returncode == 0
+    reader.join(timeout=60)
+    assert json.loads(got[0])["duration_s"] == pytest.approx(0.1)
+    target = tmp_path / "target.json"
+    target.write_text("old")
+    (tmp_path / "link.json").symlink_to(target)
+    assert subprocess.run(base + ["--json-out", str(tmp_path / "link.json")], capture_output=True).returncode == 0
+    assert (tmp_path / "link.json").is_symlink() and json.loads(target.read_text())["controller"] == "passive"

@@ -14,6 +14,8 @@ import contextlib
 import json
 import os
 import re
+import shutil
+import stat
 import sys
 import tempfile
 from pathlib import Path
@@ -64,6 +66,11 @@ def atomic_path(path: str | os.PathLike, *, durable: bool = False) -> Iterator[P
         The temporary cannot be created (naming ``path``).
     """
     final = Path(path)
+    if is_stream(final):
+        yield from _via_stream(final)
+        return
+    if final.is_symlink():  # write the file it names and keep the link (renaming onto the link would replace it)
+        final = Path(os.path.realpath(final))
     suffix = final.suffix or ".tmp"
     try:
         final.parent.mkdir(parents=True, exist_ok=True)
@@ -84,6 +91,55 @@ def atomic_path(path: str | os.PathLike, *, durable: bool = False) -> Iterator[P
         with contextlib.suppress(FileNotFoundError):
             tmp_path.unlink()
         raise
+
+
+def is_stream(path: str | os.PathLike) -> bool:
+    """Whether ``path`` is a stream rather than a file to replace: a name under ``/dev/`` or ``/proc/``
+    (``/dev/stdout``, ``/dev/fd/3``, ``/proc/self/fd/1``), a FIFO or a character device."""
+    p = Path(path)
+    if str(p.absolute()).startswith(("/dev/", "/proc/")):
+        return True
+    try:
+        mode = os.stat(p).st_mode
+    except OSError:
+        return False
+    return stat.S_ISFIFO(mode) or stat.S_ISCHR(mode)
+
+
+def _own_stream(path: Path):
+    """``sys.stdout`` or ``sys.stderr`` when ``path`` is the file behind it, else ``None``."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return None
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            if os.path.samestat(st, os.fstat(stream.fileno())) and hasattr(stream, "buffer"):
+                return stream
+        except (OSError, ValueError, AttributeError):  # a replaced stream without a descriptor (pytest's capture)
+            continue
+    return None
+
+
+def _via_stream(final: Path) -> Iterator[Path]:
+    """:func:`atomic_path` for a stream: the output is made in a temporary file and copied to the stream
+    (appended: behind ``/dev/stdout`` may be a regular file holding earlier output) only on success.
+    Renaming onto ``/dev/stdout`` would replace the device link itself (as root it did)."""
+    with tempfile.TemporaryDirectory(prefix="chassiskit-") as d:
+        tmp_path = Path(d) / (final.name + (final.suffix or ".tmp"))
+        yield tmp_path
+        try:
+            own = _own_stream(final)
+            with open(tmp_path, "rb") as src:
+                if own is not None:  # this process's stdout / stderr: through it, in order with what it printed
+                    own.flush()
+                    shutil.copyfileobj(src, own.buffer)
+                    own.flush()
+                else:
+                    with open(final, "ab") as dst:
+                        shutil.copyfileobj(src, dst)
+        except OSError as exc:
+            raise InputError(f"cannot write: {exc.strerror}", where=str(final)) from None
 
 
 def remove_stale_temporaries(final: Path, suffix: str) -> None:

@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
-from ..files import atomic_outputs, atomic_path, dumps, remove_stale_temporaries, write_json
+from ..files import atomic_outputs, atomic_path, dumps, is_stream, remove_stale_temporaries, write_json
 
 __all__ = ["FIELD_FLAGS", "PLOT_FORMATS", "atomic_outputs", "atomic_path", "check_outputs", "design_cache", "dumps",
            "field_flags", "flag_of", "print_json", "remove_stale_temporaries", "write_json"]
@@ -32,6 +32,14 @@ def check_outputs(outputs: dict, inputs: dict | None = None, plots: tuple = ("--
             continue
         p = Path(path)
         where = f"{opt} {p}"
+        if is_stream(p):  # /dev/stdout, a FIFO: written directly once the output is complete (files.atomic_path)
+            if opt in plots:
+                raise InputError("a plot goes to a file whose extension sets the format, not to a stream", where=where)
+            key = os.path.realpath(p)
+            if key in seen:
+                raise InputError(f"the same stream as {seen[key]}", where=where)
+            seen[key] = opt
+            continue
         if p.is_symlink() and not p.exists():
             raise InputError("a symbolic link to nothing", where=where)
         if p.is_dir():
