@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -332,3 +333,19 @@ def test_outputs_to_streams_and_through_links(tmp_path):
     (tmp_path / "link.json").symlink_to(target)
     assert subprocess.run(base + ["--json-out", str(tmp_path / "link.json")], capture_output=True).returncode == 0
     assert (tmp_path / "link.json").is_symlink() and json.loads(target.read_text())["controller"] == "passive"
+
+
+def test_a_regular_file_under_dev_is_a_file_not_a_stream(tmp_path):
+    """/dev/shm holds regular files: a second write replaces the first (a stream would get both)."""
+    from chassiskit.files import is_stream, write_json
+
+    if not os.path.isdir("/dev/shm") or not os.access("/dev/shm", os.W_OK):
+        pytest.skip("no writable /dev/shm here")
+    p = f"/dev/shm/chassiskit-test-{os.getpid()}.json"
+    try:
+        write_json({"a": 1}, p)
+        write_json({"b": 2}, p)
+        assert not is_stream(p) and json.loads(Path(p).read_text()) == {"b": 2}
+    finally:
+        if os.path.exists(p):
+            os.remove(p)

@@ -94,16 +94,23 @@ def atomic_path(path: str | os.PathLike, *, durable: bool = False) -> Iterator[P
 
 
 def is_stream(path: str | os.PathLike) -> bool:
-    """Whether ``path`` is a stream rather than a file to replace: a name under ``/dev/`` or ``/proc/``
-    (``/dev/stdout``, ``/dev/fd/3``, ``/proc/self/fd/1``), a FIFO or a character device."""
+    """Whether ``path`` is a stream rather than a file to replace: this process's stdout or stderr
+    (``/dev/stdout``, even when a regular file is behind it), a FIFO, a character device or a
+    socket, or a link through ``/proc/*/fd`` or ``/dev/fd``. A regular file under ``/dev/shm`` is a file."""
     p = Path(path)
-    if str(p.absolute()).startswith(("/dev/", "/proc/")):
-        return True
     try:
         mode = os.stat(p).st_mode
     except OSError:
         return False
-    return stat.S_ISFIFO(mode) or stat.S_ISCHR(mode)
+    if stat.S_ISFIFO(mode) or stat.S_ISCHR(mode) or stat.S_ISSOCK(mode) or _own_stream(p) is not None:
+        return True
+    link, seen = p, 0
+    while link.is_symlink() and seen < 40:  # the link chain, not its end: /dev/stdout -> /proc/self/fd/1 -> a file
+        target = os.readlink(link)
+        if "/proc/" in target or target.startswith("/dev/fd/") or "/fd/" in target:
+            return True
+        link, seen = (link.parent / target), seen + 1
+    return False
 
 
 def _own_stream(path: Path):
