@@ -349,3 +349,13 @@ def test_a_regular_file_under_dev_is_a_file_not_a_stream(tmp_path):
     finally:
         if os.path.exists(p):
             os.remove(p)
+
+
+def test_a_link_into_a_folder_named_fd_is_a_file(tmp_path):
+    """Only a link through /proc/ or /dev/fd/ counts as a stream, not any path containing '/fd/'."""
+    from chassiskit.files import is_stream
+
+    (tmp_path / "fd").mkdir()
+    (tmp_path / "fd" / "t.json").write_text("x")
+    (tmp_path / "l.json").symlink_to(tmp_path / "fd" / "t.json")
+    assert not is_stream(tmp_path / "l.json")

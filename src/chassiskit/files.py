@@ -107,7 +107,7 @@ def is_stream(path: str | os.PathLike) -> bool:
     link, seen = p, 0
     while link.is_symlink() and seen < 40:  # the link chain, not its end: /dev/stdout -> /proc/self/fd/1 -> a file
         target = os.readlink(link)
-        if "/proc/" in target or target.startswith("/dev/fd/") or "/fd/" in target:
+        if target.startswith(("/proc/", "/dev/fd/")):
             return True
         link, seen = (link.parent / target), seen + 1
     return False
