@@ -355,3 +355,30 @@ def test_input_error_is_a_value_error():
     # callers that catch ValueError keep working
     with pytest.raises(ValueError):
         iso2631.weighting_parameters("Wz")
+
+
+def test_sampled_response_cache_follows_the_parameters(monkeypatch):
+    from dataclasses import replace
+
+    from chassiskit.ride import iso2631 as iso
+
+    fs, n = 1000.0, 4096
+    x = np.sin(2 * np.pi * 4.0 * np.arange(n) / fs)
+    first = iso.weight_signal(x, fs, "Wk")
+    assert np.array_equal(iso.weight_signal(x, fs, "Wk"), first)  # served from the cache: the same numbers
+    h = iso._sampled_response("Wk", 8192, fs)
+    f = np.fft.rfftfreq(8192, 1.0 / fs)
+    assert np.allclose(h, iso.weighting_response("Wk", f), rtol=1e-14, atol=0)
+    # a changed entry is not answered from the cache: twice the gain, twice the output
+    monkeypatch.setitem(iso.WEIGHTINGS, "Wk", replace(iso.WEIGHTINGS["Wk"], gain=2 * iso.WEIGHTINGS["Wk"].gain))
+    assert np.allclose(iso.weight_signal(x, fs, "Wk"), 2 * first, rtol=1e-12, atol=1e-15)
+
+
+def test_response_is_freqs_zpk_bit_for_bit():
+    from chassiskit.ride import iso2631 as iso
+
+    f = np.concatenate([np.linspace(0.0, 500.0, 20_001), np.logspace(-3, 4, 701)])
+    for name in iso.WEIGHTINGS:
+        z, p, k = iso.weighting_zpk(name)
+        _, h = signal.freqs_zpk(z, p, k, worN=2 * np.pi * f)
+        assert np.array_equal(iso.weighting_response(name, f), h), name

@@ -31,3 +31,38 @@ def test_ride_metrics_structure(car):
     assert m["std"]["force_z_1"] == 0.0
     # a_w of the seat is below the unweighted RMS here (Wk < 1 below 4 Hz, where the seat moves)
     assert 0 < m["iso2631"]["seat_z_aw"] < m["rms"]["seat_z_acc"]
+
+
+def test_channel_stats_are_numpys_bit_for_bit(rng):
+    # the compiled pass sums in NumPy's order for axis-0 reductions: the independent computation is NumPy's
+    y = rng.normal(size=(12_345, 22)) * np.logspace(-3, 3, 22) + rng.normal(size=22)
+    s = metrics.channel_stats(y, [str(i) for i in range(22)])
+    assert np.array_equal(list(s["std"].values()), y.std(axis=0))
+    assert np.array_equal(list(s["rms"].values()), np.sqrt(np.mean(y * y, axis=0)))
+    assert np.array_equal(list(s["max_abs"].values()), np.abs(y).max(axis=0))
+    # a strided view gives the same numbers as its copy
+    v = metrics.channel_stats(y[::3, ::2], [str(i) for i in range(11)])
+    assert np.array_equal(list(v["std"].values()), y[::3, ::2].std(axis=0))
+
+
+def test_channel_stats_nan_propagates():
+    y = np.array([[1.0, 2.0], [np.nan, 3.0], [0.5, -4.0]])
+    s = metrics.channel_stats(y, ["a", "b"])
+    assert np.isnan(s["std"]["a"]) and np.isnan(s["rms"]["a"]) and np.isnan(s["max_abs"]["a"])
+    assert s["max_abs"]["b"] == 4.0
+
+
+def test_ride_metrics_drop_s_is_the_slice(car):
+    w = road.generate(road.RoadSpec(duration_s=3.0, seed=2), car.wheelbase)
+    res = simulate(car, w)
+    m = res.metrics(drop_s=1.0)
+    keep = res.t >= res.t[0] + 1.0
+    y = res.y[keep]
+    i = list(res.outputs).index("seat_z_acc")
+    assert m["std"]["seat_z_acc"] == float(y.std(axis=0)[i])  # NumPy's axis-0 reduction (a column alone sums pairwise)
+    from chassiskit.ride import iso2631
+
+    assert m["iso2631"]["seat_z_vdv"] == float(iso2631.vdv(y[:, i], 1.0 / res.dt, "Wk"))
+    assert m["iso2631"]["seat_z_aw"] == float(iso2631.weighted_rms(y[:, i], 1.0 / res.dt, "Wk"))
+    travel = y[:, [list(res.outputs).index(f"susp_travel_{k}") for k in range(1, 5)]]
+    assert m["limits"]["susp_travel_exceed_frac"] == float(np.mean(np.any(np.abs(travel) > 0.1, axis=1)))

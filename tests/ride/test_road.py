@@ -154,3 +154,55 @@ def test_road_sampled_every_20_ms_is_the_linear_interpolation_of_its_samples():
     assert np.max(np.abs(s.zr - full.zr)) > 1e-5
     with pytest.raises(InputError, match="between the time step"):
         r.RoadSpec(road_class="D", dt_s=0.001, duration_s=1.0, sample_s=0.0005)
+
+
+def _numpy_at(z, dx, s):
+    """The NumPy expression Profile.at evaluated before it was compiled (the reference for its bits)."""
+    length = z.size * dx
+    u = np.mod(np.asarray(s, dtype=float), length) / dx
+    i = np.floor(u).astype(np.int64)
+    frac = u - i
+    i %= z.size
+    j = (i + 1) % z.size
+    return z[i] * (1.0 - frac) + z[j] * frac
+
+
+def test_profile_at_is_the_numpy_expression_bit_for_bit():
+    rng = np.random.default_rng(5)
+    prof = road.Profile(rng.normal(size=1000), 0.0110406)
+    L = prof.length
+    s = np.concatenate([rng.uniform(-3 * L, 5 * L, 20_000), [0.0, L, -L, 2 * L, L - 1e-12, -1e-300, prof.dx * 999.9999999],
+                        np.arange(50) * prof.dx])
+    assert np.array_equal(prof.at(s), _numpy_at(prof.z, prof.dx, s))
+    assert prof.at(np.array([[0.0, L / 2]])).shape == (1, 2)
+
+
+def test_phase_stream_skip_is_drawing():
+    from chassiskit.ride.road import _skip_doubles
+
+    for bitgen in (np.random.PCG64, np.random.MT19937):  # advance, and the drawing fallback
+        a, b = np.random.Generator(bitgen(11)), np.random.Generator(bitgen(11))
+        a.uniform(0, 1, 7)
+        _skip_doubles(a, 12_345)
+        b.uniform(0, 1, 7 + 12_345)
+        assert np.array_equal(a.uniform(0, 1, 100), b.uniform(0, 1, 100))
+
+
+def test_band_bins_are_the_mask():
+    from chassiskit.ride.road import _band_bins
+
+    rng = np.random.default_rng(3)
+    for _ in range(300):
+        n_bins = int(rng.integers(2, 5000))
+        dn = float(rng.uniform(1e-4, 0.1))
+        lo = float(rng.uniform(0, n_bins * dn))
+        hi = lo + float(rng.uniform(0, n_bins * dn))
+        if rng.random() < 0.2:  # on a bin exactly
+            lo = int(rng.integers(0, n_bins)) * dn
+        n = np.arange(n_bins) * dn
+        idx = np.flatnonzero((n >= lo) & (n <= hi))
+        k_lo, k_hi = _band_bins(lo, hi, dn, n_bins)
+        if idx.size:
+            assert (k_lo, k_hi) == (idx[0], idx[-1])
+        else:
+            assert k_lo > k_hi

@@ -459,7 +459,7 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     nu_s = nu if prep.has_ctrl else 0
     c = np.ascontiguousarray
     lst = List if kernel == "numba" else list  # the compiled kernel takes typed lists of the runs' arrays
-    ZR = lst([c(w.zr, dtype=float) for w in roads])  # each run's road as it is (not copied)
+    ZR = lst([c(w.zr, dtype=float) for w in roads])  # each run's road (copied only where it is a view: a generated road's zr, yr are halves of w.r)
     YR = lst([c(w.yr, dtype=float) for w in roads])
     X0 = np.zeros((nx, R))
     for r in range(R):  # per run, as simulate starts it

@@ -26,18 +26,20 @@ and ``W(p) = K H_h H_l H_t H_s``. A frequency given as infinite removes its fact
 ``f5 = f6 = inf``: no ``H_s``).
 
 The functions here are pure: a weighting is named (``"Wk"``, ``"Wd"``, ...) and looked up in
-:data:`WEIGHTINGS`; nothing is cached or configured.
+:data:`WEIGHTINGS`; nothing is configured. The one cache, of a weighting's response sampled on an
+FFT grid (:func:`_sampled_response`, a function of the name, the FFT length and the rate only),
+saves re-evaluating it for every record of the same length (a sweep's cases).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import fft as sp_fft
-from scipy import signal
 
 from ..errors import InputError, closest_hint
 
@@ -222,6 +224,8 @@ def weighting_tf(name: str) -> tuple[np.ndarray, np.ndarray]:
     >>> len(num) - 1, len(den) - 1
     (3, 6)
     """
+    from scipy import signal  # here only: scipy.signal costs ~0.5 s to import, and nothing else here needs it
+
     num, den = signal.zpk2tf(*weighting_zpk(name))
     return np.real(num).astype(float), np.real(den).astype(float)
 
@@ -239,9 +243,20 @@ def _as_frequencies(f_hz) -> np.ndarray:
     return f
 
 
+def _roots_product(s: np.ndarray, roots: np.ndarray) -> np.ndarray:
+    """``prod_i (s - roots[i])``, multiplied in the order of the roots."""
+    acc = np.ones_like(s) if roots.size == 0 else s - roots[0]
+    for r in roots[1:]:
+        acc *= s - r
+    return acc
+
+
 def _response(zpk: tuple[np.ndarray, np.ndarray, float], f_hz: np.ndarray) -> np.ndarray:
+    """``W(j 2 pi f)``: ``scipy.signal.freqs_zpk``'s arithmetic (``k * prod(s - z) / prod(s - p)``, each product
+    in root order), bit for bit (tested), without importing scipy.signal and without its (roots, n) temporaries."""
     z, p, k = zpk
-    _, h = signal.freqs_zpk(z, p, k, worN=_TWO_PI * f_hz.ravel())
+    s = 1j * (_TWO_PI * f_hz.ravel())
+    h = np.float64(k) * _roots_product(s, np.asarray(z)) / _roots_product(s, np.asarray(p))
     return h.reshape(f_hz.shape)
 
 
@@ -309,17 +324,34 @@ def _as_signal(x, axis: int) -> tuple[np.ndarray, int]:
     return a, axis
 
 
+def _sampled_response(name: str, n_fft: int, fs: float) -> np.ndarray:
+    """``W(j 2 pi f)`` on the bins of a real FFT of ``n_fft`` samples at ``fs`` [Hz] (read-only).
+
+    Cached by the weighting's parameters, not its name alone, so a changed :data:`WEIGHTINGS`
+    entry is never answered from the cache."""
+    return _sampled_response_of(name, weighting_parameters(name), n_fft, fs)
+
+
+@functools.lru_cache(maxsize=8)
+def _sampled_response_of(name: str, par: WeightingParameters, n_fft: int, fs: float) -> np.ndarray:
+    h = _response(weighting_zpk(name), sp_fft.rfftfreq(n_fft, d=1.0 / fs))
+    h.flags.writeable = False
+    return h
+
+
 def _weight(a: np.ndarray, fs: float, axis: int, name: str) -> np.ndarray:
     zpk = weighting_zpk(name)
     n = a.shape[axis]
     slowest = float(np.min(-zpk[1].real))  # decay rate of the slowest pole [1/s]
     n_pad = int(math.ceil(_PAD_DECAY_NEPERS / slowest * fs))
     n_fft = sp_fft.next_fast_len(n + n_pad, real=True)
-    h = _response(zpk, sp_fft.rfftfreq(n_fft, d=1.0 / fs))
+    h = _sampled_response(name, n_fft, fs)
     shape = [1] * a.ndim
     shape[axis] = h.size
-    spectrum = sp_fft.rfft(a, n=n_fft, axis=axis) * h.reshape(shape)
-    y = sp_fft.irfft(spectrum, n=n_fft, axis=axis)
+    spectrum = sp_fft.rfft(a, n=n_fft, axis=axis)
+    spectrum *= h.reshape(shape)
+    y = sp_fft.irfft(spectrum, n=n_fft, axis=axis, overwrite_x=True)
+    del spectrum
     return np.take(y, np.arange(n), axis=axis)
 
 

@@ -1,9 +1,18 @@
-"""Ride metrics of a simulation: per-channel statistics, ISO 2631-1 comfort values, limit checks."""
+"""Ride metrics of a simulation: per-channel statistics, ISO 2631-1 comfort values, limit checks.
+
+The per-channel statistics and the limit fractions come from one compiled pass over the outputs
+(two for the standard deviation, which subtracts the mean first, as NumPy does), without copies
+of the record; their sums run in NumPy's order for a reduction along the time axis, so the
+numbers are NumPy's bit for bit (tested). The ISO 2631 weightings are FFT filters whose sampled
+responses are cached per record length (:mod:`chassiskit.ride.iso2631`); the seat channel is
+weighted once for its a_w and its VDV.
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from .. import defaults
@@ -24,12 +33,63 @@ class Limits:
     force_n: float = DEFAULT_FORCE_LIMIT_N
 
 
+@numba.njit(cache=True)
+def _moments(y, cols_a, limit_a, cols_b, limit_b):  # pragma: no cover - compiled
+    """Per column of ``y`` (n, m): std (population), rms, max |.|; and the number of rows in which any
+    of ``cols_a`` is beyond ``+-limit_a`` (likewise ``cols_b``). Sums run row after row, as NumPy's
+    reduction along axis 0 of a C-ordered array does; NaN propagates to std, rms and max."""
+    n, m = y.shape
+    s = np.zeros(m)
+    ss = np.zeros(m)
+    mx = np.zeros(m)
+    nan = np.zeros(m, dtype=np.bool_)
+    count_a = 0
+    count_b = 0
+    for i in range(n):
+        for j in range(m):
+            v = y[i, j]
+            s[j] += v
+            ss[j] += v * v
+            a = abs(v)
+            if a > mx[j]:
+                mx[j] = a
+            elif a != a:
+                nan[j] = True
+        for j in cols_a:
+            if abs(y[i, j]) > limit_a:
+                count_a += 1
+                break
+        for j in cols_b:
+            if abs(y[i, j]) > limit_b:
+                count_b += 1
+                break
+    mean = s / n
+    d = np.zeros(m)
+    for i in range(n):
+        for j in range(m):
+            e = y[i, j] - mean[j]
+            d[j] += e * e
+    for j in range(m):
+        if nan[j]:
+            mx[j] = np.nan
+    return np.sqrt(d / n), np.sqrt(ss / n), mx, count_a, count_b
+
+
+_NO_COLUMNS = np.zeros(0, dtype=np.int64)
+
+
+def _as_columns(y) -> np.ndarray:
+    y = np.asarray(y, dtype=float)
+    return np.ascontiguousarray(y.reshape(-1, 1) if y.ndim == 1 else y)
+
+
 def channel_stats(y: np.ndarray, names) -> dict[str, dict[str, float]]:
     """``{"std": {...}, "rms": {...}, "max_abs": {...}}`` per channel (columns of ``y``)."""
-    y = np.asarray(y, dtype=float)
-    std = y.std(axis=0)
-    rms = np.sqrt(np.mean(y * y, axis=0))
-    mx = np.abs(y).max(axis=0)
+    std, rms, mx, _, _ = _moments(_as_columns(y), _NO_COLUMNS, 0.0, _NO_COLUMNS, 0.0)
+    return _named(names, std, rms, mx)
+
+
+def _named(names, std, rms, mx) -> dict[str, dict[str, float]]:
     return {
         "std": {n: float(v) for n, v in zip(names, std)},
         "rms": {n: float(v) for n, v in zip(names, rms)},
@@ -39,8 +99,9 @@ def channel_stats(y: np.ndarray, names) -> dict[str, dict[str, float]]:
 
 def exceed_fraction(y: np.ndarray, limit: float) -> float:
     """Fraction of time steps at which ANY column of ``y`` is beyond ``+-limit``."""
-    y = np.atleast_2d(np.asarray(y, dtype=float).T).T
-    return float(np.mean(np.any(np.abs(y) > limit, axis=1)))
+    y = _as_columns(y)
+    count = _moments(y, np.arange(y.shape[1], dtype=np.int64), float(limit), _NO_COLUMNS, 0.0)[3]
+    return count / y.shape[0]
 
 
 def ride_metrics(result, limits: Limits = Limits(), drop_s: float = 0.0) -> dict:
@@ -57,26 +118,26 @@ def ride_metrics(result, limits: Limits = Limits(), drop_s: float = 0.0) -> dict
     drop_s : float
         Initial time to leave out of every statistic [s] (start-up transient).
     """
-    keep = result.t >= result.t[0] + drop_s
-    y = result.y[keep]
+    t = np.asarray(result.t)
+    start = int(np.searchsorted(t, t[0] + drop_s, side="left"))  # the first sample at or after t0 + drop_s
+    y = _as_columns(result.y)[start:]
     names = list(result.outputs)
-    out = channel_stats(y, names)
+    col = names.index
+    travel = np.array([col(f"susp_travel_{i}") for i in range(1, 5)], dtype=np.int64)
+    tyre = np.array([col(f"tire_defl_{i}") for i in range(1, 5)], dtype=np.int64)
+    std, rms, mx, n_travel, n_tyre = _moments(y, travel, float(limits.susp_travel_m), tyre, float(limits.tire_defl_m))
+    out = _named(names, std, rms, mx)
     fs = 1.0 / result.dt
-
-    def ch(n):
-        return y[:, names.index(n)]
-
+    seat_w = iso2631.weight_signal(y[:, col("seat_z_acc")], fs, "Wk")
     out["iso2631"] = {
-        "seat_z_aw": float(iso2631.weighted_rms(ch("seat_z_acc"), fs, "Wk")),
-        "body_z_aw": float(iso2631.weighted_rms(ch("body_z_acc"), fs, "Wk")),
-        "body_y_aw": float(iso2631.weighted_rms(ch("body_y_acc"), fs, "Wd")),
-        "seat_z_vdv": float(iso2631.vdv(ch("seat_z_acc"), fs, "Wk")),
+        "seat_z_aw": float(iso2631.weighted_rms(seat_w, fs, None)),
+        "body_z_aw": float(iso2631.weighted_rms(y[:, col("body_z_acc")], fs, "Wk")),
+        "body_y_aw": float(iso2631.weighted_rms(y[:, col("body_y_acc")], fs, "Wd")),
+        "seat_z_vdv": float(iso2631.vdv(seat_w, fs, None)),
     }
-    travel = np.column_stack([ch(f"susp_travel_{i}") for i in range(1, 5)])
-    tyre = np.column_stack([ch(f"tire_defl_{i}") for i in range(1, 5)])
     out["limits"] = {
-        "susp_travel_exceed_frac": exceed_fraction(travel, limits.susp_travel_m),
-        "tire_defl_exceed_frac": exceed_fraction(tyre, limits.tire_defl_m),
-        "force_saturated_frac": float(np.mean(result.saturated[keep])),
+        "susp_travel_exceed_frac": n_travel / y.shape[0],
+        "tire_defl_exceed_frac": n_tyre / y.shape[0],
+        "force_saturated_frac": float(np.mean(result.saturated[start:])),
     }
     return out

@@ -9,6 +9,7 @@ waviness ``w = 2``; class geometric means ``Gd(n0) = 16e-6 * 4^k m^3`` for class
 
 from __future__ import annotations
 
+import functools
 import io
 import math
 from dataclasses import dataclass
@@ -61,12 +62,41 @@ class Profile:
 
     def at(self, s: np.ndarray) -> np.ndarray:
         """Heights at positions ``s`` [m] (linear interpolation on the periodic grid)."""
-        u = np.mod(np.asarray(s, dtype=float), self.length) / self.dx
-        i = np.floor(u).astype(np.int64)
+        s = np.asarray(s, dtype=float)
+        out = np.empty(s.size)
+        _periodic_interp_compiled()(np.ascontiguousarray(s.ravel()), self.z, self.dx, out)
+        return out.reshape(s.shape)
+
+
+def _periodic_interp(s, z, dx, out):  # pragma: no cover - compiled (numba; its bits tested against the NumPy expression)
+    """``out[:] = z`` (period ``L = z.size dx``) linearly interpolated at ``s`` [m], element by element as the
+    NumPy expression ``u = mod(s, L) / dx; i = floor(u); f = u - i; z[i % N] (1 - f) + z[(i + 1) % N] f``
+    computes it (the same operations in the same order: the same bits), in one pass without temporaries.
+    The common case takes shortcuts with equal results: ``mod(s, L)`` is ``s`` for ``0 <= s < L``, floor
+    of ``u >= 0`` is its truncation, and ``i % N`` of ``0 <= i < N`` is ``i``. ``out`` may be strided."""
+    n = z.size
+    length = n * dx
+    for k in range(s.size):
+        x = s[k]
+        if not (0.0 <= x < length):
+            x = x % length
+        u = x / dx
+        i = np.int64(u) if u >= 0.0 else np.int64(np.floor(u))
         frac = u - i
-        i %= self.z.size
-        j = (i + 1) % self.z.size
-        return self.z[i] * (1.0 - frac) + self.z[j] * frac
+        if i < 0 or i >= n:
+            i %= n
+        j = i + 1
+        if j >= n:
+            j -= n
+        out[k] = z[i] * (1.0 - frac) + z[j] * frac
+
+
+@functools.cache
+def _periodic_interp_compiled():
+    """:func:`_periodic_interp` compiled on first use (numba is imported then, not with this module)."""
+    import numba
+
+    return numba.njit(cache=True)(_periodic_interp)
 
 
 def synthesize_profile(length_m: float, gd0: float, rng: np.random.Generator, *, band=DEFAULT_BAND,
@@ -95,15 +125,45 @@ def synthesize_profile(length_m: float, gd0: float, rng: np.random.Generator, *,
     if N % 2:
         N += 1
     dn = 1.0 / (N * dx)
-    k = np.arange(N // 2 + 1)
-    n = k * dn
-    inband = (n >= n_lo) & (n <= n_hi)
-    amp = np.sqrt(2.0 * psd(n[inband], gd0, waviness) * dn)
-    phase = rng.uniform(0.0, 2.0 * np.pi, size=k.size)  # one phase per harmonic, in band or not: the seed's stream
-    spec = np.zeros(k.size, dtype=complex)  # only the harmonics in band (a few %) are nonzero: exp() for those only
-    spec[inband] = 0.5 * N * amp * np.exp(1j * phase[inband])
+    n_bins = N // 2 + 1
+    k_lo, k_hi = _band_bins(n_lo, n_hi, dn, n_bins)
+    # One phase per harmonic, in band or not, is the seed's stream: the phases beyond the band are skipped
+    # (PCG64 advanced past them: the same stream, not drawn), the ones below it drawn and unused.
+    phase = rng.uniform(0.0, 2.0 * np.pi, size=k_hi + 1)
+    _skip_doubles(rng, n_bins - (k_hi + 1))
+    spec = np.zeros(n_bins, dtype=complex)  # only the harmonics in band (a few %) are nonzero: exp() for those only
+    if k_lo <= k_hi:
+        amp = np.sqrt(2.0 * psd(np.arange(k_lo, k_hi + 1) * dn, gd0, waviness) * dn)
+        spec[k_lo:k_hi + 1] = 0.5 * N * amp * np.exp(1j * phase[k_lo:])
     z = _fft.irfft(spec, n=N)
     return Profile(z, dx)
+
+
+def _band_bins(n_lo: float, n_hi: float, dn: float, n_bins: int) -> tuple[int, int]:
+    """First and last bin ``k`` (of ``0 .. n_bins - 1``) with ``n_lo <= k dn <= n_hi``, by the very float
+    comparisons of the mask ``(k * dn >= n_lo) & (k * dn <= n_hi)`` (``k_lo > k_hi``: none)."""
+    k_lo = min(max(int(math.ceil(n_lo / dn)) - 2, 0), n_bins)
+    while k_lo < n_bins and k_lo * dn < n_lo:
+        k_lo += 1
+    while k_lo > 0 and (k_lo - 1) * dn >= n_lo:
+        k_lo -= 1
+    k_hi = min(max(int(n_hi / dn) + 2, -1), n_bins - 1)
+    while k_hi >= 0 and k_hi * dn > n_hi:
+        k_hi -= 1
+    while k_hi + 1 < n_bins and (k_hi + 1) * dn <= n_hi:
+        k_hi += 1
+    return k_lo, k_hi
+
+
+def _skip_doubles(rng: np.random.Generator, count: int) -> None:
+    """Move ``rng`` past ``count`` uniform doubles (one 64-bit output each): PCG64 (``default_rng``'s)
+    advances without drawing; any other bit generator draws them."""
+    if count <= 0:
+        return
+    if type(rng.bit_generator) is np.random.PCG64:
+        rng.bit_generator.advance(count)
+    else:
+        rng.random(count)
 
 
 @dataclass(frozen=True)
@@ -190,7 +250,15 @@ class WheelInput:
 
     @property
     def r(self) -> np.ndarray:
-        """The 8 road inputs side by side, shape (n, 8), in the order zr_1..4, yr_1..4."""
+        """The 8 road inputs side by side, shape (n, 8), in the order zr_1..4, yr_1..4.
+
+        A new array, except for a generated road, whose ``zr`` and ``yr`` are the two halves of one
+        (n, 8) array: that array itself (a long road's inputs are not held twice)."""
+        base = self.zr.base
+        if (isinstance(base, np.ndarray) and base is self.yr.base and base.shape == (self.t.size, 8)
+                and base.dtype == np.float64 and base.flags.c_contiguous
+                and _address(self.zr) == _address(base) and _address(self.yr) == _address(base) + 4 * base.itemsize):
+            return base
         return np.hstack([self.zr, self.yr])
 
     def to_csv(self, path) -> None:
@@ -198,6 +266,10 @@ class WheelInput:
         header = ",".join(WHEEL_INPUT_COLUMNS)
         data = np.column_stack([self.t, self.zr, self.yr])
         np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.10g")
+
+
+def _address(a: np.ndarray) -> int:
+    return a.__array_interface__["data"][0]
 
 
 #: Largest wheel input a road file may hold [m]: ISO 8608 class H over 10 km stays within a few metres.
@@ -244,15 +316,18 @@ def generate(spec: RoadSpec, wheelbase_m: float) -> WheelInput:
     s_front = wheelbase_m + v * t
     need = wheelbase_m + v * t[-1] + 1.0
     pr = tracks(spec, need)
-    zr = np.empty((n, 4))
-    yr = np.zeros((n, 4))
+    r = np.zeros((n, 8))  # zr_1..4, yr_1..4 as one array (WheelInput.r returns it, no copy)
+    zr, yr = r[:, :4], r[:, 4:]
     names = ("left", "right")
+    interp = _periodic_interp_compiled()
     for i in range(4):
         s = s_front - (wheelbase_m if CORNER_IS_REAR[i] else 0.0)
         side = names[CORNER_TRACK[i]]
-        zr[:, i] = pr[f"z_{side}"].at(s)
+        track = pr[f"z_{side}"]
+        interp(s, track.z, track.dx, zr[:, i])  # Profile.at, written into the column
         if spec.lateral:
-            yr[:, i] = pr[f"y_{side}"].at(s)
+            track = pr[f"y_{side}"]
+            interp(s, track.z, track.dx, yr[:, i])
     w = WheelInput(t, zr, yr)
     return w if spec.sample_s is None else sampled(w, spec.sample_s)
 

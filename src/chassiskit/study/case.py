@@ -190,8 +190,10 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
     law, cycle, build_s = case.law(model, w.dt)
     res = simulate(model, w, law, force_limit=case.force_limit, latency_s=case.latency_s, kernel=case.kernel)
     res.controller = case.controller
+    dt_s, duration_s = w.dt, float(w.t[-1] - w.t[0])
+    del w  # a generated road is not needed for the metrics: its memory is free for theirs (a lower peak)
     m = res.metrics()
-    body = {"controller": case.controller, "dt_s": w.dt, "duration_s": float(w.t[-1] - w.t[0]), **m,
+    body = {"controller": case.controller, "dt_s": dt_s, "duration_s": duration_s, **m,
             "control_cycle_ns": cycle,
             "control_period_s": None if law is None else law.period_s,
             "synthesis_s": None if law is None else law.info.get("synthesis_s", build_s)}
