@@ -33,7 +33,6 @@ from __future__ import annotations
 from typing import NamedTuple, Sequence
 
 import numpy as np
-from numba.typed import List
 
 from ..errors import InputError
 from ..vehicle import FullCar
@@ -458,9 +457,13 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     nx = model.A.shape[0]
     nu_s = nu if prep.has_ctrl else 0
     c = np.ascontiguousarray
-    lst = List if kernel == "numba" else list  # the compiled kernel takes typed lists of the runs' arrays
-    ZR = lst([c(w.zr, dtype=float) for w in roads])  # each run's road (copied only where it is a view: a generated road's zr, yr are halves of w.r)
-    YR = lst([c(w.yr, dtype=float) for w in roads])
+    # The runs' roads as two (R, n, 4) arrays (a copy; typed lists of the runs' arrays cost ~1 s of numba
+    # compilation in every new process, their helpers being uncached).
+    ZR = np.empty((R, n, roads[0].zr.shape[1]))
+    YR = np.empty((R, n, roads[0].yr.shape[1]))
+    for r, w in enumerate(roads):
+        ZR[r] = w.zr
+        YR[r] = w.yr
     X0 = np.zeros((nx, R))
     for r in range(R):  # per run, as simulate starts it
         X0[:, r] = prep.initial_state(model, np.concatenate((ZR[r][0], YR[r][0])), start)

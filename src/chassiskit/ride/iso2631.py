@@ -182,7 +182,12 @@ def weighting_zpk(name: str) -> tuple[np.ndarray, np.ndarray, float]:
     k : float
         Gain, so that ``W(s) = k prod(s - z) / prod(s - p)``.
     """
-    par = weighting_parameters(name)
+    z, p, k = _zpk_of(weighting_parameters(name))  # cached by the parameters; the caller gets its own arrays
+    return z.copy(), p.copy(), k
+
+
+@functools.lru_cache(maxsize=32)
+def _zpk_of(par: WeightingParameters) -> tuple[np.ndarray, np.ndarray, float]:
     w1, w2 = _TWO_PI * par.f1_hz, _TWO_PI * par.f2_hz
     zeros = [np.zeros(2)]  # H_h: s^2 / (s^2 + w1/Q1 s + w1^2)
     poles = [_pole_pair(w1, _Q_BAND), _pole_pair(w2, _Q_BAND)]
