@@ -40,9 +40,13 @@ def test_channel_stats_are_numpys_bit_for_bit(rng):
     assert np.array_equal(list(s["std"].values()), y.std(axis=0))
     assert np.array_equal(list(s["rms"].values()), np.sqrt(np.mean(y * y, axis=0)))
     assert np.array_equal(list(s["max_abs"].values()), np.abs(y).max(axis=0))
-    # a strided view gives the same numbers as its copy
-    v = metrics.channel_stats(y[::3, ::2], [str(i) for i in range(11)])
-    assert np.array_equal(list(v["std"].values()), y[::3, ::2].std(axis=0))
+    # a strided view, a column-major array (the kernel's outputs) and its row slice: the same numbers
+    for view in (y[::3, ::2], np.asfortranarray(y), np.asfortranarray(y)[100:], np.asfortranarray(y)[:, 3:5]):
+        v = metrics.channel_stats(view, [str(i) for i in range(view.shape[1])])
+        assert np.array_equal(list(v["std"].values()), np.ascontiguousarray(view).std(axis=0))
+        assert np.array_equal(list(v["max_abs"].values()), np.abs(view).max(axis=0))
+        lim = float(np.median(np.abs(view)))
+        assert metrics.exceed_fraction(view, lim) == float(np.mean(np.any(np.abs(view) > lim, axis=1)))
 
 
 def test_channel_stats_nan_propagates():

@@ -36,25 +36,55 @@ class Limits:
 @numba.njit(cache=True)
 def _moments(y, cols_a, limit_a, cols_b, limit_b):  # pragma: no cover - compiled
     """Per column of ``y`` (n, m): std (population), rms, max |.|; and the number of rows in which any
-    of ``cols_a`` is beyond ``+-limit_a`` (likewise ``cols_b``). Sums run row after row, as NumPy's
-    reduction along axis 0 of a C-ordered array does; NaN propagates to std, rms and max."""
+    of ``cols_a`` is beyond ``+-limit_a`` (likewise ``cols_b``). Each column's sums run row after row,
+    as NumPy's reduction along axis 0 does (the loops nest by the memory order of ``y``, which changes
+    no sum's order); NaN propagates to std, rms and max."""
     n, m = y.shape
     s = np.zeros(m)
     ss = np.zeros(m)
     mx = np.zeros(m)
     nan = np.zeros(m, dtype=np.bool_)
+    mean = np.zeros(m)
+    d = np.zeros(m)
+    if y.strides[0] <= y.strides[1] and m > 1:  # column-major: a column at a time
+        for j in range(m):
+            sj, ssj, mj = 0.0, 0.0, 0.0
+            for i in range(n):
+                v = y[i, j]
+                sj += v
+                ssj += v * v
+                a = abs(v)
+                if a > mj:
+                    mj = a
+                elif a != a:
+                    nan[j] = True
+            s[j], ss[j], mx[j] = sj, ssj, mj
+            mean[j] = sj / n
+            dj = 0.0
+            for i in range(n):
+                e = y[i, j] - mean[j]
+                dj += e * e
+            d[j] = dj
+    else:
+        for i in range(n):
+            for j in range(m):
+                v = y[i, j]
+                s[j] += v
+                ss[j] += v * v
+                a = abs(v)
+                if a > mx[j]:
+                    mx[j] = a
+                elif a != a:
+                    nan[j] = True
+        for j in range(m):
+            mean[j] = s[j] / n
+        for i in range(n):
+            for j in range(m):
+                e = y[i, j] - mean[j]
+                d[j] += e * e
     count_a = 0
     count_b = 0
     for i in range(n):
-        for j in range(m):
-            v = y[i, j]
-            s[j] += v
-            ss[j] += v * v
-            a = abs(v)
-            if a > mx[j]:
-                mx[j] = a
-            elif a != a:
-                nan[j] = True
         for j in cols_a:
             if abs(y[i, j]) > limit_a:
                 count_a += 1
@@ -63,12 +93,6 @@ def _moments(y, cols_a, limit_a, cols_b, limit_b):  # pragma: no cover - compile
             if abs(y[i, j]) > limit_b:
                 count_b += 1
                 break
-    mean = s / n
-    d = np.zeros(m)
-    for i in range(n):
-        for j in range(m):
-            e = y[i, j] - mean[j]
-            d[j] += e * e
     for j in range(m):
         if nan[j]:
             mx[j] = np.nan
@@ -79,8 +103,10 @@ _NO_COLUMNS = np.zeros(0, dtype=np.int64)
 
 
 def _as_columns(y) -> np.ndarray:
+    """``y`` as a 2-D float array, C- or F-ordered as it is (a copy only for another dtype or layout)."""
     y = np.asarray(y, dtype=float)
-    return np.ascontiguousarray(y.reshape(-1, 1) if y.ndim == 1 else y)
+    y = y.reshape(-1, 1) if y.ndim == 1 else y
+    return y if (y.flags.c_contiguous or y.flags.f_contiguous) else np.ascontiguousarray(y)
 
 
 def channel_stats(y: np.ndarray, names) -> dict[str, dict[str, float]]:

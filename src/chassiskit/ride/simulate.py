@@ -510,7 +510,9 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
     Du, Dw = prep.Du, prep.Dw
     stepped = np.flatnonzero(np.any(prep.C != 0, axis=1) | np.any(Dw != 0, axis=1))
     forces_only = np.setdiff1d(np.arange(model.C.shape[0]), stepped)
-    Y = np.zeros((n, model.C.shape[0]))
+    # Column-major outputs: each channel contiguous in time (as the kernel writes and the metrics read it), and the
+    # channels the kernel never writes (the passive car's forces) are zero pages never touched.
+    Y = np.zeros((n, model.C.shape[0]), order="F")
     U = np.zeros((n, nu))
     SAT = np.zeros(n, dtype=np.uint8)
     z0 = prep.initial_state(model, W[0], start)
