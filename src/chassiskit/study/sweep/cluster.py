@@ -33,6 +33,7 @@ def require_study_extra() -> None:
 
 def connect(scheduler: str | None, workers: int | None, processes: bool, dashboard_address: str | None):
     """(client, cluster or None): connect to ``scheduler``, or start a loopback LocalCluster."""
+    import dask
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
@@ -47,6 +48,27 @@ def connect(scheduler: str | None, workers: int | None, processes: bool, dashboa
     # the scheduler still serves /health and /metrics, by default on port 8787 of every interface (and the in-process
     # transport would bind the workers' to the machine's address), hence tcp on 127.0.0.1 and a random loopback port.
     kw = {} if dashboard_address else {"scheduler_kwargs": {"dashboard": False, "dashboard_address": "127.0.0.1:0"}}
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, host="127.0.0.1", protocol="tcp://",
-                           dashboard_address=dashboard_address, **kw)
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": worker_environ()}):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, host="127.0.0.1", protocol="tcp://",
+                               dashboard_address=dashboard_address, **kw)
     return Client(cluster), cluster
+
+
+#: Dask's own default of ``MALLOC_TRIM_THRESHOLD_`` for the worker processes it spawns [bytes].
+DASK_DEFAULT_TRIM = 65536
+
+
+def worker_environ() -> dict:
+    """The environment Dask's nannies give the local workers, without Dask's default ``MALLOC_TRIM_THRESHOLD_``.
+
+    Setting that variable (to any value) turns off glibc's dynamic mmap threshold, so every array above
+    128 KiB is a fresh mapping whose pages fault in anew: a sweep case of 10 s took 20-21 ms instead of
+    13-14 ms with it (one process, the same 96 cases, this 2-core VM; thresholds from 64 KiB to 128 MiB
+    alike). A value other than Dask's default (the user's own configuration) is kept.
+    """
+    import dask
+
+    environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", default={}) or {})
+    if str(environ.get("MALLOC_TRIM_THRESHOLD_")) == str(DASK_DEFAULT_TRIM):
+        del environ["MALLOC_TRIM_THRESHOLD_"]
+    return environ
