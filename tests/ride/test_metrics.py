@@ -70,3 +70,15 @@ def test_ride_metrics_drop_s_is_the_slice(car):
     assert m["iso2631"]["seat_z_aw"] == float(iso2631.weighted_rms(y[:, i], 1.0 / res.dt, "Wk"))
     travel = y[:, [list(res.outputs).index(f"susp_travel_{k}") for k in range(1, 5)]]
     assert m["limits"]["susp_travel_exceed_frac"] == float(np.mean(np.any(np.abs(travel) > 0.1, axis=1)))
+
+
+def test_empty_records_give_nan_and_drop_s_past_the_end_is_refused(car):
+    from chassiskit.errors import InputError
+
+    s = metrics.channel_stats(np.zeros((0, 2)), ["a", "b"])
+    assert np.isnan(s["std"]["a"]) and np.isnan(s["max_abs"]["b"])  # as NumPy's reductions of nothing
+    assert np.isnan(metrics.exceed_fraction(np.zeros((0, 3)), 0.1))
+    res = simulate(car, road.generate(road.RoadSpec(duration_s=1.0, seed=1), car.wheelbase))
+    with pytest.raises(InputError, match="drop_s"):
+        res.metrics(drop_s=2.0)
+    assert res.metrics(drop_s=0.999)["std"]["seat_z_acc"] >= 0.0  # one sample left

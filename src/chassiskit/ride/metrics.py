@@ -10,12 +10,14 @@ weighted once for its a_w and its VDV.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numba
 import numpy as np
 
 from .. import defaults
+from ..errors import InputError
 from . import iso2631
 
 
@@ -109,9 +111,18 @@ def _as_columns(y) -> np.ndarray:
     return y if (y.flags.c_contiguous or y.flags.f_contiguous) else np.ascontiguousarray(y)
 
 
+def _column_moments(y: np.ndarray, cols_a=_NO_COLUMNS, limit_a: float = 0.0, cols_b=_NO_COLUMNS, limit_b: float = 0.0):
+    """:func:`_moments`; a record without rows gives NaN (as NumPy's reductions do), not a division by zero."""
+    if y.shape[0] == 0:
+        nan = np.full(y.shape[1], np.nan)
+        return nan, nan.copy(), nan.copy(), math.nan, math.nan
+    std, rms, mx, count_a, count_b = _moments(y, cols_a, float(limit_a), cols_b, float(limit_b))
+    return std, rms, mx, count_a / y.shape[0], count_b / y.shape[0]
+
+
 def channel_stats(y: np.ndarray, names) -> dict[str, dict[str, float]]:
     """``{"std": {...}, "rms": {...}, "max_abs": {...}}`` per channel (columns of ``y``)."""
-    std, rms, mx, _, _ = _moments(_as_columns(y), _NO_COLUMNS, 0.0, _NO_COLUMNS, 0.0)
+    std, rms, mx, _, _ = _column_moments(_as_columns(y))
     return _named(names, std, rms, mx)
 
 
@@ -126,8 +137,7 @@ def _named(names, std, rms, mx) -> dict[str, dict[str, float]]:
 def exceed_fraction(y: np.ndarray, limit: float) -> float:
     """Fraction of time steps at which ANY column of ``y`` is beyond ``+-limit``."""
     y = _as_columns(y)
-    count = _moments(y, np.arange(y.shape[1], dtype=np.int64), float(limit), _NO_COLUMNS, 0.0)[3]
-    return count / y.shape[0]
+    return float(_column_moments(y, np.arange(y.shape[1], dtype=np.int64), limit)[3])
 
 
 def ride_metrics(result, limits: Limits = Limits(), drop_s: float = 0.0) -> dict:
@@ -146,12 +156,14 @@ def ride_metrics(result, limits: Limits = Limits(), drop_s: float = 0.0) -> dict
     """
     t = np.asarray(result.t)
     start = int(np.searchsorted(t, t[0] + drop_s, side="left"))  # the first sample at or after t0 + drop_s
+    if start >= t.size:
+        raise InputError(f"leaves no sample of the {float(t[-1] - t[0]):g} s record, got {drop_s!r} s", where="drop_s")
     y = _as_columns(result.y)[start:]
     names = list(result.outputs)
     col = names.index
     travel = np.array([col(f"susp_travel_{i}") for i in range(1, 5)], dtype=np.int64)
     tyre = np.array([col(f"tire_defl_{i}") for i in range(1, 5)], dtype=np.int64)
-    std, rms, mx, n_travel, n_tyre = _moments(y, travel, float(limits.susp_travel_m), tyre, float(limits.tire_defl_m))
+    std, rms, mx, f_travel, f_tyre = _column_moments(y, travel, limits.susp_travel_m, tyre, limits.tire_defl_m)
     out = _named(names, std, rms, mx)
     fs = 1.0 / result.dt
     seat_w = iso2631.weight_signal(y[:, col("seat_z_acc")], fs, "Wk")
@@ -162,8 +174,8 @@ def ride_metrics(result, limits: Limits = Limits(), drop_s: float = 0.0) -> dict
         "seat_z_vdv": float(iso2631.vdv(seat_w, fs, None)),
     }
     out["limits"] = {
-        "susp_travel_exceed_frac": n_travel / y.shape[0],
-        "tire_defl_exceed_frac": n_tyre / y.shape[0],
+        "susp_travel_exceed_frac": f_travel,
+        "tire_defl_exceed_frac": f_tyre,
         "force_saturated_frac": float(np.mean(result.saturated[start:])),
     }
     return out
