@@ -78,9 +78,12 @@ def main() -> None:
     scipy.signal.lsim(sys_sp, r[:1000], t[:1000])
     wall(cli(30))  # warm the disk caches (numba's, the interpreter's)
     best = {k: np.inf for k in ("cli30", "cli630", "lsim_warm", "lsim_cold", "help")}
+    rounds = []  # each round's own marginal (630 s run minus the 30 s run just before it)
     for _ in range(a.rounds):
-        best["cli30"] = min(best["cli30"], wall(cli(30)))
-        best["cli630"] = min(best["cli630"], wall(cli(630)))
+        t30, t630 = wall(cli(30)), wall(cli(630))
+        rounds.append(t630 - t30)
+        best["cli30"] = min(best["cli30"], t30)
+        best["cli630"] = min(best["cli630"], t630)
         t0 = time.perf_counter()
         scipy.signal.lsim(sys_sp, r, t)
         best["lsim_warm"] = min(best["lsim_warm"], time.perf_counter() - t0)
@@ -89,14 +92,17 @@ def main() -> None:
         for _ in range(3):
             best["help"] = min(best["help"], wall([str(BIN), "--help"]))
     marginal = best["cli630"] - best["cli30"]
+    med, lo, hi = float(np.median(rounds)), min(rounds), max(rounds)
     ns = lambda s: s / STEPS * 1e9
-    print(f"ride simulate through the CLI, passive, class D, 1 ms, best of {a.rounds} rounds (load {os.getloadavg()[0]:.1f})")
-    print(f"  30 s run {best['cli30']:.2f} s, 630 s run {best['cli630']:.2f} s: marginal {marginal:.2f} s, "
-          f"{ns(marginal):.0f} ns/step (peak memory {peak_rss_mb(cli(30)):.0f} / {peak_rss_mb(cli(630)):.0f} MB)")
+    print(f"ride simulate through the CLI, passive, class D, 1 ms, {a.rounds} rounds (load {os.getloadavg()[0]:.1f})")
+    print(f"  30 s run {best['cli30']:.2f} s, 630 s run {best['cli630']:.2f} s (best of each): marginal {marginal:.2f} s, "
+          f"{ns(marginal):.0f} ns/step; per round {ns(med):.0f} ns/step median ({ns(lo):.0f}-{ns(hi):.0f}) "
+          f"(peak memory {peak_rss_mb(cli(30)):.0f} / {peak_rss_mb(cli(630)):.0f} MB)")
     print(f"  scipy.signal.lsim, 600 s: warm {best['lsim_warm']:.2f} s ({ns(best['lsim_warm']):.0f} ns/step), "
           f"cold (first call, fresh process) {best['lsim_cold']:.2f} s ({ns(best['lsim_cold']):.0f} ns/step)")
-    print(f"RATIO lsim / CLI marginal: warm {best['lsim_warm'] / marginal:.2f}x, cold {best['lsim_cold'] / marginal:.2f}x "
-          "(issue 15 asks >= 5x)")
+    print(f"RATIO lsim / CLI marginal: best of each warm {best['lsim_warm'] / marginal:.2f}x, cold "
+          f"{best['lsim_cold'] / marginal:.2f}x; per-round median warm {best['lsim_warm'] / med:.2f}x, cold "
+          f"{best['lsim_cold'] / med:.2f}x (issue 15 asks >= 5x)")
     print(f"chassiskit --help: {best['help']:.3f} s (issue 15 asks < 0.3 s)")
     print(json.dumps({k: round(v, 4) for k, v in best.items()}))
 

@@ -11,8 +11,10 @@ Contenders, alternated round by round in one run (best round of each kept):
 * ``scipy.signal.lsim`` alone on each of the same N roads (pre-generated, not timed), one after
   another in this process: no road, no metrics, nothing written.
 
-Prints the times and the ratios (lsim / sweep). Issue 15 asks the sweep, start-up included, to be
-at least 5x faster than lsim alone.
+Prints the times and the ratios (lsim / sweep), per case also per worker (the sweep runs on
+``--workers`` cores, lsim on one). Issue 15 asks the sweep, start-up included, to be at least 5x
+faster than lsim alone. lsim's cost per 10 s case (~57 ms, ~5.7 us/step) is above its per-step
+cost on long records (bench_cli, ~3.8 us/step): its fixed cost per call.
 """
 
 from __future__ import annotations
@@ -89,7 +91,8 @@ def main() -> None:
           f"marginal {per_case * 1e3:.1f} ms per case")
     print(f"  scipy.signal.lsim one after another: {best['lsim']:.2f} s, {best['lsim'] / n * 1e3:.1f} ms per case")
     print(f"RATIO lsim / sweep: {best['lsim'] / best['sweep']:.2f}x with start-up (issue 15 asks >= 5x); "
-          f"per case, start-up excluded: {best['lsim'] / n / per_case:.2f}x")
+          f"per case, start-up excluded: {best['lsim'] / n / per_case:.2f}x on {a.workers} workers, "
+          f"{best['lsim'] / n / per_case / a.workers:.2f}x per worker (lsim runs on one core)")
 
 
 if __name__ == "__main__":

@@ -382,3 +382,15 @@ def test_response_is_freqs_zpk_bit_for_bit():
         z, p, k = iso.weighting_zpk(name)
         _, h = signal.freqs_zpk(z, p, k, worN=2 * np.pi * f)
         assert np.array_equal(iso.weighting_response(name, f), h), name
+
+
+def test_long_records_response_not_cached(monkeypatch):
+    from chassiskit.ride import iso2631 as iso
+
+    fs, x = 1000.0, np.sin(2 * np.pi * 3.0 * np.arange(3000) / 1000.0)
+    cached = iso.weight_signal(x, fs, "Wd")
+    before = iso._sampled_response_of.cache_info().currsize
+    monkeypatch.setattr(iso, "CACHED_FFT_MAX", 16)  # every FFT here is longer: evaluated afresh, not kept
+    iso._sampled_response_of.cache_clear()
+    assert np.array_equal(iso.weight_signal(x, fs, "Wd"), cached)
+    assert iso._sampled_response_of.cache_info().currsize == 0 and before >= 1

@@ -63,7 +63,7 @@ def test_ride_metrics_drop_s_is_the_slice(car):
     keep = res.t >= res.t[0] + 1.0
     y = res.y[keep]
     i = list(res.outputs).index("seat_z_acc")
-    assert m["std"]["seat_z_acc"] == float(y.std(axis=0)[i])  # NumPy's axis-0 reduction (a column alone sums pairwise)
+    assert m["std"]["seat_z_acc"] == float(np.ascontiguousarray(y).std(axis=0)[i])  # row-order sums (NumPy sums a contiguous column pairwise)
     from chassiskit.ride import iso2631
 
     assert m["iso2631"]["seat_z_vdv"] == float(iso2631.vdv(y[:, i], 1.0 / res.dt, "Wk"))
@@ -78,6 +78,8 @@ def test_empty_records_give_nan_and_drop_s_past_the_end_is_refused(car):
     s = metrics.channel_stats(np.zeros((0, 2)), ["a", "b"])
     assert np.isnan(s["std"]["a"]) and np.isnan(s["max_abs"]["b"])  # as NumPy's reductions of nothing
     assert np.isnan(metrics.exceed_fraction(np.zeros((0, 3)), 0.1))
+    y = np.array([[0.15, 0.0], [0.0, 0.15], [0.0, 0.25]])
+    assert metrics.exceed_fraction(y, np.array([0.1, 0.2])) == pytest.approx(2 / 3, abs=0)  # a limit per column
     res = simulate(car, road.generate(road.RoadSpec(duration_s=1.0, seed=1), car.wheelbase))
     with pytest.raises(InputError, match="drop_s"):
         res.metrics(drop_s=2.0)

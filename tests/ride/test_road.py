@@ -181,11 +181,21 @@ def test_phase_stream_skip_is_drawing():
     from chassiskit.ride.road import _skip_doubles
 
     for bitgen in (np.random.PCG64, np.random.MT19937):  # advance, and the drawing fallback
-        a, b = np.random.Generator(bitgen(11)), np.random.Generator(bitgen(11))
-        a.uniform(0, 1, 7)
-        _skip_doubles(a, 12_345)
-        b.uniform(0, 1, 7 + 12_345)
-        assert np.array_equal(a.uniform(0, 1, 100), b.uniform(0, 1, 100))
+        for half in (False, True):  # with a buffered 32-bit half (advance would drop it): drawn instead
+            a, b = np.random.Generator(bitgen(11)), np.random.Generator(bitgen(11))
+            if half:
+                a.integers(0, 10, dtype=np.int32), b.integers(0, 10, dtype=np.int32)
+            a.uniform(0, 1, 7)
+            _skip_doubles(a, 12_345)
+            b.uniform(0, 1, 7 + 12_345)
+            assert np.array_equal(a.integers(0, 2**31, 5, dtype=np.int32), b.integers(0, 2**31, 5, dtype=np.int32))
+            assert np.array_equal(a.uniform(0, 1, 100), b.uniform(0, 1, 100))
+    a, b = np.random.RandomState(3), np.random.RandomState(3)  # a legacy generator: drawn
+    _skip_doubles(a, 1000)
+    b.uniform(0, 1, 1000)
+    assert np.array_equal(a.uniform(0, 1, 10), b.uniform(0, 1, 10))
+    prof = road.synthesize_profile(50.0, 1e-5, np.random.RandomState(0))  # as it took one before
+    assert isinstance(prof.at(1.25), np.floating)
 
 
 def test_band_bins_are_the_mask():

@@ -26,9 +26,10 @@ and ``W(p) = K H_h H_l H_t H_s``. A frequency given as infinite removes its fact
 ``f5 = f6 = inf``: no ``H_s``).
 
 The functions here are pure: a weighting is named (``"Wk"``, ``"Wd"``, ...) and looked up in
-:data:`WEIGHTINGS`; nothing is configured. The one cache, of a weighting's response sampled on an
-FFT grid (:func:`_sampled_response`, a function of the name, the FFT length and the rate only),
-saves re-evaluating it for every record of the same length (a sweep's cases).
+:data:`WEIGHTINGS`; nothing is configured. Two caches, both keyed by the weighting's parameters,
+save recomputing: its zeros and poles (:func:`weighting_zpk` hands out copies), and its response
+sampled on the grid of an FFT of up to :data:`CACHED_FFT_MAX` points (:func:`_sampled_response`; a
+sweep's records share one length); a longer record's response is evaluated afresh, not kept.
 """
 
 from __future__ import annotations
@@ -329,11 +330,17 @@ def _as_signal(x, axis: int) -> tuple[np.ndarray, int]:
     return a, axis
 
 
+#: Longest FFT whose sampled response is cached [points]: 2^21 (a 34 min record at 1 ms; 16 MB an entry).
+CACHED_FFT_MAX = 1 << 21
+
+
 def _sampled_response(name: str, n_fft: int, fs: float) -> np.ndarray:
     """``W(j 2 pi f)`` on the bins of a real FFT of ``n_fft`` samples at ``fs`` [Hz] (read-only).
 
     Cached by the weighting's parameters, not its name alone, so a changed :data:`WEIGHTINGS`
-    entry is never answered from the cache."""
+    entry is never answered from the cache; above :data:`CACHED_FFT_MAX` points not cached."""
+    if n_fft > CACHED_FFT_MAX:
+        return _response(weighting_zpk(name), sp_fft.rfftfreq(n_fft, d=1.0 / fs))
     return _sampled_response_of(name, weighting_parameters(name), n_fft, fs)
 
 

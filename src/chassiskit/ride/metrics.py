@@ -2,8 +2,11 @@
 
 The per-channel statistics and the limit fractions come from one compiled pass over the outputs
 (two for the standard deviation, which subtracts the mean first, as NumPy does), without copies
-of the record; their sums run in NumPy's order for a reduction along the time axis, so the
-numbers are NumPy's bit for bit (tested). The ISO 2631 weightings are FFT filters whose sampled
+of the record; each column's sums run row after row, the order of NumPy's ``axis=0`` reductions
+of a C-ordered (n, m) array, so the numbers are those of ``np.ascontiguousarray(y).std(axis=0)``
+bit for bit (tested), whatever the memory order of ``y``. (NumPy itself sums a contiguous column
+pairwise, so ``y.std(axis=0)`` of the F-ordered outputs, or of one column, may differ in the last
+bits.) The ISO 2631 weightings are FFT filters whose sampled
 responses are cached per record length (:mod:`chassiskit.ride.iso2631`); the seat channel is
 weighted once for its a_w and its VDV.
 """
@@ -112,7 +115,7 @@ def _as_columns(y) -> np.ndarray:
 
 
 def _column_moments(y: np.ndarray, cols_a=_NO_COLUMNS, limit_a: float = 0.0, cols_b=_NO_COLUMNS, limit_b: float = 0.0):
-    """:func:`_moments`; a record without rows gives NaN (as NumPy's reductions do), not a division by zero."""
+    """:func:`_moments`; a record without rows gives NaN for every statistic (not a division by zero)."""
     if y.shape[0] == 0:
         nan = np.full(y.shape[1], np.nan)
         return nan, nan.copy(), nan.copy(), math.nan, math.nan
@@ -134,9 +137,11 @@ def _named(names, std, rms, mx) -> dict[str, dict[str, float]]:
     }
 
 
-def exceed_fraction(y: np.ndarray, limit: float) -> float:
-    """Fraction of time steps at which ANY column of ``y`` is beyond ``+-limit``."""
+def exceed_fraction(y: np.ndarray, limit) -> float:
+    """Fraction of time steps at which ANY column of ``y`` is beyond ``+-limit`` (a number, or one per column)."""
     y = _as_columns(y)
+    if np.ndim(limit) > 0:  # per-column limits: NumPy's broadcast
+        return float(np.mean(np.any(np.abs(y) > np.asarray(limit, dtype=float), axis=1))) if y.shape[0] else math.nan
     return float(_column_moments(y, np.arange(y.shape[1], dtype=np.int64), limit)[3])
 
 

@@ -64,8 +64,8 @@ class Profile:
         """Heights at positions ``s`` [m] (linear interpolation on the periodic grid)."""
         s = np.asarray(s, dtype=float)
         out = np.empty(s.size)
-        _periodic_interp_compiled()(np.ascontiguousarray(s.ravel()), self.z, self.dx, out)
-        return out.reshape(s.shape)
+        _periodic_interp_compiled()(np.ascontiguousarray(s.ravel()), np.asarray(self.z, dtype=float), float(self.dx), out)
+        return out.reshape(s.shape)[()]  # a scalar position gives a NumPy scalar, as the NumPy expression did
 
 
 def _periodic_interp(s, z, dx, out):  # pragma: no cover - compiled (numba; its bits tested against the NumPy expression)
@@ -155,15 +155,18 @@ def _band_bins(n_lo: float, n_hi: float, dn: float, n_bins: int) -> tuple[int, i
     return k_lo, k_hi
 
 
-def _skip_doubles(rng: np.random.Generator, count: int) -> None:
-    """Move ``rng`` past ``count`` uniform doubles (one 64-bit output each): PCG64 (``default_rng``'s)
-    advances without drawing; any other bit generator draws them."""
+def _skip_doubles(rng, count: int) -> None:
+    """Move ``rng`` past ``count`` uniform doubles (one 64-bit output each), leaving it as drawing them would.
+
+    A ``Generator`` on PCG64 (``default_rng``'s) advances without drawing, unless it holds a buffered
+    32-bit half (``advance`` would drop it); any other generator, or a ``RandomState``, draws them."""
     if count <= 0:
         return
-    if type(rng.bit_generator) is np.random.PCG64:
-        rng.bit_generator.advance(count)
+    bitgen = getattr(rng, "bit_generator", None)
+    if type(bitgen) is np.random.PCG64 and not bitgen.state.get("has_uint32", 0):
+        bitgen.advance(count)
     else:
-        rng.random(count)
+        rng.uniform(0.0, 1.0, size=count)
 
 
 @dataclass(frozen=True)
@@ -253,7 +256,8 @@ class WheelInput:
         """The 8 road inputs side by side, shape (n, 8), in the order zr_1..4, yr_1..4.
 
         A new array, except for a generated road, whose ``zr`` and ``yr`` are the two halves of one
-        (n, 8) array: that array itself (a long road's inputs are not held twice)."""
+        (n, 8) array: that array itself (a long road's inputs are not held twice), so writing into it
+        changes ``zr`` and ``yr``; take ``np.array(w.r)`` for a copy to modify."""
         base = self.zr.base
         if (isinstance(base, np.ndarray) and base is self.yr.base and base.shape == (self.t.size, 8)
                 and base.dtype == np.float64 and base.flags.c_contiguous

@@ -518,7 +518,8 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
     z0 = prep.initial_state(model, W[0], start)
     c = np.ascontiguousarray
     # Without a law the forces stay zero: their output terms are left out (adding 0.0 to a sum that started
-    # at +0.0 changes no bit), so the kernel never reads U, whose zero pages are then never touched.
+    # at +0.0 changes no bit), so the compiled kernel, which skips zero coefficients, never reads U, whose zero
+    # pages are then never touched (the NumPy twin still multiplies by it).
     DuT = c(Du[stepped].T) if prep.has_ctrl else np.zeros((nu, stepped.size))
     outputs = _kernel.Outputs(c(prep.C[stepped].T), DuT, c(Dw[stepped].T), stepped.astype(np.int64))
     status, k = KERNELS[kernel](prep.plant, prep.law, prep.actuators, outputs, W, z0, np.zeros(prep.law.LxT.shape[0]),

@@ -64,7 +64,9 @@ def worker_environ() -> dict:
     Setting that variable (to any value) turns off glibc's dynamic mmap threshold, so every array above
     128 KiB is a fresh mapping whose pages fault in anew: a sweep case of 10 s took 20-21 ms instead of
     13-14 ms with it (one process, the same 96 cases, this 2-core VM; thresholds from 64 KiB to 128 MiB
-    alike). A value other than Dask's default (the user's own configuration) is kept.
+    alike). The price: memory freed by a task stays with the worker's allocator for the next task
+    instead of going back to the system, so Dask may report it as unmanaged memory. A value other than
+    Dask's default (the user's own configuration) is kept.
     """
     import dask
 
