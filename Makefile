@@ -12,8 +12,9 @@ $(BIN)/python:
 $(STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --upgrade pip >/dev/null
 	$(BIN)/python -m pip install -e ".[test,study]"
-	@# compile the numba kernels once, at install (cached on disk), so no later run pays for it
+	@# compile the numba kernels once, at install (cached on disk), so no later run or sweep pays for it
 	$(BIN)/chassiskit ride simulate --road-class D --duration-s 0.1 --controller skyhook --json >/dev/null
+	$(BIN)/python -m chassiskit.ride.warmup
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -1,0 +1,20 @@
+"""chassiskit.ride.warmup (run by make's install step) compiles what a run and a sweep would compile."""
+
+from chassiskit.ride import batch, kernel, metrics, road, warmup
+from chassiskit.study.sweep import load_spec
+from chassiskit.study.sweep.execute import run_cases
+
+
+def _signatures():
+    dispatchers = [kernel.run_numba, batch.BATCH_KERNELS["numba"], metrics._moments, road._periodic_interp_compiled()]
+    return [sorted(map(str, d.signatures)) for d in dispatchers]
+
+
+def test_warmup_leaves_nothing_for_a_run_or_a_sweep_to_compile(tmp_path):
+    warmup.compile_kernels()
+    before = _signatures()
+    spec = tmp_path / "s.toml"
+    spec.write_text('controller = "skyhook"\nduration_s = 0.3\n[grid]\nseed = [1, 2, 3]\n')
+    rows = run_cases(load_spec(spec).cases())  # one batch of 3: the single-run path, then the batched kernel
+    assert [r["status"] for r in rows] == ["ok"] * 3 and sum(r["batched"] for r in rows) == 2
+    assert _signatures() == before
