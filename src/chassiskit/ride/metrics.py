@@ -42,51 +42,32 @@ class Limits:
 def _moments(y, cols_a, limit_a, cols_b, limit_b):  # pragma: no cover - compiled
     """Per column of ``y`` (n, m): std (population), rms, max |.|; and the number of rows in which any
     of ``cols_a`` is beyond ``+-limit_a`` (likewise ``cols_b``). Each column's sums run row after row,
-    as NumPy's reduction along axis 0 does (the loops nest by the memory order of ``y``, which changes
-    no sum's order); NaN propagates to std, rms and max."""
+    as NumPy's reduction along axis 0 of a C-ordered array does, whatever the memory order of ``y``
+    (a column at a time: contiguous for the simulation's column-major outputs); NaN propagates to std,
+    rms and max."""
     n, m = y.shape
-    s = np.zeros(m)
-    ss = np.zeros(m)
+    std = np.zeros(m)
+    rms = np.zeros(m)
     mx = np.zeros(m)
-    nan = np.zeros(m, dtype=np.bool_)
-    mean = np.zeros(m)
-    d = np.zeros(m)
-    if y.strides[0] <= y.strides[1] and m > 1:  # column-major: a column at a time
-        for j in range(m):
-            sj, ssj, mj = 0.0, 0.0, 0.0
-            for i in range(n):
-                v = y[i, j]
-                sj += v
-                ssj += v * v
-                a = abs(v)
-                if a > mj:
-                    mj = a
-                elif a != a:
-                    nan[j] = True
-            s[j], ss[j], mx[j] = sj, ssj, mj
-            mean[j] = sj / n
-            dj = 0.0
-            for i in range(n):
-                e = y[i, j] - mean[j]
-                dj += e * e
-            d[j] = dj
-    else:
+    for j in range(m):
+        s, ss, mj, nan = 0.0, 0.0, 0.0, False
         for i in range(n):
-            for j in range(m):
-                v = y[i, j]
-                s[j] += v
-                ss[j] += v * v
-                a = abs(v)
-                if a > mx[j]:
-                    mx[j] = a
-                elif a != a:
-                    nan[j] = True
-        for j in range(m):
-            mean[j] = s[j] / n
+            v = y[i, j]
+            s += v
+            ss += v * v
+            a = abs(v)
+            if a > mj:
+                mj = a
+            elif a != a:
+                nan = True
+        mean = s / n
+        d = 0.0
         for i in range(n):
-            for j in range(m):
-                e = y[i, j] - mean[j]
-                d[j] += e * e
+            e = y[i, j] - mean
+            d += e * e
+        std[j] = np.sqrt(d / n)
+        rms[j] = np.sqrt(ss / n)
+        mx[j] = np.nan if nan else mj
     count_a = 0
     count_b = 0
     for i in range(n):
@@ -98,10 +79,7 @@ def _moments(y, cols_a, limit_a, cols_b, limit_b):  # pragma: no cover - compile
             if abs(y[i, j]) > limit_b:
                 count_b += 1
                 break
-    for j in range(m):
-        if nan[j]:
-            mx[j] = np.nan
-    return np.sqrt(d / n), np.sqrt(ss / n), mx, count_a, count_b
+    return std, rms, mx, count_a, count_b
 
 
 _NO_COLUMNS = np.zeros(0, dtype=np.int64)

@@ -60,12 +60,13 @@ class Profile:
     def length(self) -> float:
         return self.z.size * self.dx
 
-    def at(self, s: np.ndarray) -> np.ndarray:
-        """Heights at positions ``s`` [m] (linear interpolation on the periodic grid)."""
+    def at(self, s: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+        """Heights at positions ``s`` [m] (linear interpolation on the periodic grid); written into ``out``
+        (a float array of ``s.size``, strided allowed) when given, and returned."""
         s = np.asarray(s, dtype=float)
-        out = np.empty(s.size)
-        _periodic_interp_compiled()(np.ascontiguousarray(s.ravel()), np.asarray(self.z, dtype=float), float(self.dx), out)
-        return out.reshape(s.shape)[()]  # a scalar position gives a NumPy scalar, as the NumPy expression did
+        dst = np.empty(s.size) if out is None else out
+        _periodic_interp_compiled()(np.ascontiguousarray(s.ravel()), np.asarray(self.z, dtype=float), float(self.dx), dst)
+        return dst if out is not None else dst.reshape(s.shape)[()]  # a scalar position: a NumPy scalar, as before
 
 
 def _periodic_interp(s, z, dx, out):  # pragma: no cover - compiled (numba; its bits tested against the NumPy expression)
@@ -323,15 +324,12 @@ def generate(spec: RoadSpec, wheelbase_m: float) -> WheelInput:
     r = np.zeros((n, 8))  # zr_1..4, yr_1..4 as one array (WheelInput.r returns it, no copy)
     zr, yr = r[:, :4], r[:, 4:]
     names = ("left", "right")
-    interp = _periodic_interp_compiled()
     for i in range(4):
         s = s_front - (wheelbase_m if CORNER_IS_REAR[i] else 0.0)
         side = names[CORNER_TRACK[i]]
-        track = pr[f"z_{side}"]
-        interp(s, track.z, track.dx, zr[:, i])  # Profile.at, written into the column
+        pr[f"z_{side}"].at(s, out=zr[:, i])
         if spec.lateral:
-            track = pr[f"y_{side}"]
-            interp(s, track.z, track.dx, yr[:, i])
+            pr[f"y_{side}"].at(s, out=yr[:, i])
     w = WheelInput(t, zr, yr)
     return w if spec.sample_s is None else sampled(w, spec.sample_s)
 
