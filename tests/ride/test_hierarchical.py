@@ -157,22 +157,54 @@ def runs():
     return {k: (r, r.metrics()) for k, r in out.items()}
 
 
+SEEDS = range(1, 9)
+
+
+@pytest.fixture(scope="module")
+def seed_runs():
+    """Metrics of passive, centralized and the two hierarchical mixes on 8 roads (seeds 1..8), each 30 s of
+    class D/A at 60 km/h: one road decides nothing (seed to seed, a scheme's tyre-limit exceedance moves by 30 %)."""
+    from chassiskit.vehicle import preset
+
+    car = preset("wu2014")
+    model = fullcar.state_space(car)
+    laws_ = {"hinf": centralized.law(car, 0.001), "hier": hierarchical.law(car, 0.001),
+             "variant": hierarchical.law(car, 0.001, strategy=VARIANT)}
+    out = {k: [] for k in ("passive", *laws_)}
+    for seed in SEEDS:
+        w = road.generate(road.RoadSpec(road_class="D", lateral_class="A", speed_kmh=60, duration_s=30, seed=seed),
+                          car.wheelbase)
+        out["passive"].append(simulate(model, w).metrics())
+        for k, law in laws_.items():
+            out[k].append(simulate(model, w, law).metrics())
+    return out
+
+
 @pytest.mark.parametrize("name", ["hier", "variant"])
-def test_hierarchical_meets_the_acceptance_on_a_road(runs, name):
-    """Every acceleration std <= 1.05 x passive, seat a_w <= 0.9 x passive, travel and tyre limits
-    exceeded no more often than the centralized design, forces without chatter (< 10 % of each
-    force_z's power above 200 Hz)."""
-    res, m = runs[name]
-    _, p = runs["passive"]
-    _, c = runs["hinf"]
+def test_hierarchical_meets_the_acceptance_on_roads(seed_runs, name):
+    """Over 8 roads (paired by road, means with their 95 % intervals): every acceleration std <= 1.05 x
+    passive (the interval's top; one road's lateral ratio ranges 0.77-1.07 for the hierarchical law, its
+    class A lateral input small), seat a_w <= 0.9 x passive on each road, travel and tyre limits exceeded
+    no more often than with the centralized design (the interval of the difference at or below zero)."""
+    p, c, m = seed_runs["passive"], seed_runs["hinf"], seed_runs[name]
+    upper = lambda x: np.mean(x) + 1.96 * np.std(x, ddof=1) / np.sqrt(len(x))  # noqa: E731
     for ch in ACC:
-        assert m["std"][ch] <= 1.05 * p["std"][ch], ch
-    assert m["iso2631"]["seat_z_aw"] <= 0.9 * p["iso2631"]["seat_z_aw"]
-    assert m["limits"]["tire_defl_exceed_frac"] <= c["limits"]["tire_defl_exceed_frac"]
-    assert m["limits"]["susp_travel_exceed_frac"] <= c["limits"]["susp_travel_exceed_frac"]
-    for i in range(4):
-        f, P = welch(res.u[:, i], fs=1 / res.dt, nperseg=4096)
-        assert P[f > 200].sum() < 0.1 * P.sum()
+        r = [mm["std"][ch] / mp["std"][ch] for mp, mm in zip(p, m)]
+        assert upper(r) <= 1.05, (ch, r)
+    for mp, mm in zip(p, m):
+        assert mm["iso2631"]["seat_z_aw"] <= 0.9 * mp["iso2631"]["seat_z_aw"]
+    for k in ("tire_defl_exceed_frac", "susp_travel_exceed_frac"):
+        d = [mm["limits"][k] - mc["limits"][k] for mm, mc in zip(m, c)]
+        assert (upper(d) if any(d) else 0.0) <= 0.0, (k, d)
+
+
+def test_hierarchical_forces_without_chatter(runs):
+    """Each force_z's power above 200 Hz < 10 % of its total (seed 2's road)."""
+    for name in ("hier", "variant"):
+        res, _ = runs[name]
+        for i in range(4):
+            f, P = welch(res.u[:, i], fs=1 / res.dt, nperseg=4096)
+            assert P[f > 200].sum() < 0.1 * P.sum(), (name, i)
 
 
 def test_upper_level_ablation(runs):

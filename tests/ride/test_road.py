@@ -30,6 +30,15 @@ def test_profile_variance_and_welch_psd():
     assert road.classify(level) == "D"
 
 
+def _long_grid(length_m, dx):
+    """The long-period grid size by its definition: the smallest even 5-smooth N with N dx >= max(length, 20 / n_lo)."""
+    from scipy.fft import next_fast_len
+
+    need = max(length_m, 20.0 / road.DEFAULT_BAND[0]) / dx
+    return next(n for n in range(int(np.ceil(need)), int(need) + 10_000)
+                if n % 2 == 0 and next_fast_len(n, real=True) == n)
+
+
 def test_profile_is_the_sum_of_its_harmonics():
     """Independent computation of the FFT synthesis: the profile at a few points as the explicit sum
     of cosines sum_k A_k cos(2 pi n_k x + phi_k) over the in-band harmonics, with the amplitudes
@@ -38,8 +47,9 @@ def test_profile_is_the_sum_of_its_harmonics():
     import math
 
     gd0 = road.class_gd0("C")
-    p = road.synthesize_profile(300.0, gd0, np.random.default_rng(11))
+    p = road.synthesize_profile(1000.0, gd0, np.random.default_rng(11))  # over half the 1818 m period: one band
     N = p.z.size
+    assert N == _long_grid(1000.0, p.dx)
     dn = 1.0 / (N * p.dx)
     k = np.arange(N // 2 + 1)
     n = k * dn
@@ -51,6 +61,78 @@ def test_profile_is_the_sum_of_its_harmonics():
         x = i * p.dx
         direct = float(np.sum(A * np.cos(2.0 * np.pi * n[inband] * x + phi[inband])))
         assert p.z[i] == pytest.approx(direct, rel=0, abs=1e-12 * math.sqrt(np.sum(A ** 2)))
+
+
+@pytest.mark.parametrize("length_m", [40.0, 335.0, 700.0])
+def test_short_profile_is_the_sum_of_its_two_bands(length_m):
+    """A profile shorter than half the long-wave period, as the explicit sum its docstring defines: the
+    long-period harmonics below 20 waves per short period with their own phases, the short period's
+    harmonics above with the phase of long harmonic ceil(j N / M); the long band linearly interpolated
+    from a grid of >= 64 points per its shortest wave, so the tolerance is the linear-interpolation
+    bound h^2 / 8 max|z''| with max|z''| <= sum A (2 pi n)^2. The generator ends one phase per long
+    harmonic further on, as the long-period synthesis leaves it."""
+    gd0 = road.class_gd0("C")
+    rng = np.random.default_rng(11)
+    p = road.synthesize_profile(length_m, gd0, rng)
+    lo, hi = road.DEFAULT_BAND
+    M, dx = p.z.size, p.dx
+    assert length_m <= M * dx < 1.1 * length_m + 1.0  # the short period: about the length
+    N = _long_grid(length_m, dx)
+    assert 2 * M <= N
+    dn, dm = 1.0 / (N * dx), 1.0 / (M * dx)
+    phi = np.random.default_rng(11).uniform(0.0, 2.0 * np.pi, size=N // 2 + 1)
+    j = np.arange(M // 2 + 1)
+    nj = j * dm
+    short = (nj >= max(lo, 20 * dm)) & (nj <= hi)
+    split = nj[short][0] if short.any() else np.inf
+    k = np.arange(N // 2 + 1)
+    nk = k * dn
+    long_ = (nk >= lo) & (nk <= hi) & (nk < split)
+    A_s, A_l = np.sqrt(2 * road.psd(nj[short], gd0) * dm), np.sqrt(2 * road.psd(nk[long_], gd0) * dn)
+    phi_s = phi[-((-j[short] * N) // M)]  # ceil(j N / M), exactly
+    h = 1.0 / (64 * nk[long_][-1])
+    tol = h * h / 8 * np.sum(A_l * (2 * np.pi * nk[long_]) ** 2) + 1e-12 * np.sqrt(np.sum(A_s ** 2) + np.sum(A_l ** 2))
+    i = np.unique(np.concatenate([[0, 1, M // 3, M - 1], np.linspace(0, M - 1, 400).astype(int)]))
+    x = i[:, None] * dx
+    direct = (np.sum(A_s * np.cos(2 * np.pi * nj[short] * x + phi_s), axis=1)
+              + np.sum(A_l * np.cos(2 * np.pi * nk[long_] * x + phi[long_]), axis=1))
+    err = p.z[i] - direct
+    assert np.abs(err).max() <= tol
+    # in practice: the interpolation error is below 0.05 % of the long band's std (the bound above is all harmonics in phase)
+    assert np.sqrt(np.mean(err ** 2)) < 5e-4 * np.sqrt(np.sum(A_l ** 2) / 2)
+    assert rng.uniform() == np.random.default_rng(11).uniform(size=N // 2 + 2)[-1]
+
+
+def test_short_roads_have_the_long_roads_spectrum():
+    """Old (one long period) and new (two bands) roads of 335 m (20 s at 60 km/h), 48 seeds each: the same
+    PSD within the tolerance of the single-profile test above (fitted level 5 %, slope 0.05), octave by
+    octave within 10 %, and the same mean variance within the seeds' 95 % interval (the long waves are
+    the same harmonics; the short ones differ)."""
+    from chassiskit.ride.road import Profile
+
+    gd0, L = road.class_gd0("D"), 335.0
+    new, old = [], []
+    for seed in range(48):
+        new.append(road.synthesize_profile(L, gd0, np.random.default_rng(seed)))
+        old.append(road.synthesize_profile(2000.0, gd0, np.random.default_rng(seed)))  # > 1818 m: one band
+    assert 2 * new[0].z.size <= old[0].z.size
+    dx = new[0].dx
+    x = np.arange(int(L / dx)) * dx
+    zn = np.array([p.at(x) for p in new])
+    zo = np.array([Profile(p.z, p.dx).at(x) for p in old])
+    nper = 2 ** 14
+    n, Gn = road.welch_psd(zn[0], dx, nper)
+    Gn = np.mean([road.welch_psd(z, dx, nper)[1] for z in zn], axis=0)
+    Go = np.mean([road.welch_psd(z, dx, nper)[1] for z in zo], axis=0)
+    for G in (Gn, Go):
+        level, w = road.fit_class(n, G, band=(0.05, 2.0))
+        assert level == pytest.approx(gd0, rel=0.05) and w == pytest.approx(2.0, abs=0.05)
+    for f in (0.0625, 0.125, 0.25, 0.5, 1.0, 2.0):
+        sel = (n >= f / np.sqrt(2)) & (n < f * np.sqrt(2))
+        assert Gn[sel].mean() == pytest.approx(Go[sel].mean(), rel=0.10), f
+    vn, vo = zn.var(axis=1), zo.var(axis=1)
+    half = 1.96 * np.hypot(vn.std(ddof=1), vo.std(ddof=1)) / np.sqrt(vn.size)
+    assert abs(vn.mean() - vo.mean()) < half
 
 
 def test_rear_is_front_delayed():

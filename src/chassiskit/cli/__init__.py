@@ -101,4 +101,11 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _script() -> None:  # pragma: no cover
-    sys.exit(main())
+    status = main()
+    # The process ends here: nothing needs collecting. Freezing the heap spares the interpreter's final
+    # collections a walk over every object the numerical stack made (0.27 s of 2.4 s after a small sweep,
+    # 0.05 s frozen: measured on the 2-core reference machine). Output is flushed as at any exit.
+    import gc
+
+    gc.freeze()
+    sys.exit(status)

@@ -100,9 +100,28 @@ def _periodic_interp_compiled():
     return numba.njit(cache=True)(_periodic_interp)
 
 
+#: Waves of the longest wavelength a synthesized period holds (its lowest harmonic is the 20th).
+WAVES_PER_PERIOD = 20
+
+
 def synthesize_profile(length_m: float, gd0: float, rng: np.random.Generator, *, band=DEFAULT_BAND,
                        waviness: float = WAVINESS, samples_per_wavelength: int = 32) -> Profile:
-    """A random ISO 8608 profile at least ``length_m`` long [m] (periodic; period >= 20 longest waves).
+    """A random ISO 8608 profile at least ``length_m`` long [m].
+
+    The harmonics of a period ``P_long >= 20 / n_lo`` (20 of the longest waves; ``length_m`` if longer)
+    with ``a_k = sqrt(2 Gd(n_k) dn)`` and one uniform phase each, drawn in order from ``rng``.
+    A profile at least half that period long is that sum itself, on the grid of ``P_long``.
+    A shorter one costs what its length costs, with the same spectrum: the waves with at least 20
+    periods in ``length_m`` (``n >= 20 / P``, ``P >= length_m`` the short period) are the harmonics of
+    ``P``, the longer ones those of ``P_long`` on a coarser grid, linearly interpolated onto the fine one.
+    Both take their phases from the same stream: the long band the very phases of the long-period
+    profile (so its long waves are that profile's), each short harmonic ``k`` the phase of the long
+    harmonic ``ceil(k P_long / P)`` (distinct, above the long band's). The generator ends where the
+    long-period synthesis leaves it. Rectangle rule in both bands, hence the same variance per band
+    within the accuracy of 20 waves per period.
+
+    The profile repeats with its array's period ``len(z) dx >= length_m``; a short (two-band) profile
+    is continuous only within that period (its long waves do not repeat there).
 
     Parameters
     ----------
@@ -115,29 +134,82 @@ def synthesize_profile(length_m: float, gd0: float, rng: np.random.Generator, *,
     band : (float, float)
         Spatial band [cycles/m]; harmonics outside it are zero.
     samples_per_wavelength : int
-        Grid points per shortest wavelength (linear interpolation between them).
+        Grid points per shortest wavelength (linear interpolation between them; twice as many for the
+        long band of a short profile, which is interpolated onto the fine grid first).
     """
     n_lo, n_hi = band
     if not (0 < n_lo < n_hi):
         raise InputError(f"spatial band must satisfy 0 < low < high, got {band}", where="band")
     dx = 1.0 / (samples_per_wavelength * n_hi)
-    period = max(length_m, 20.0 / n_lo)
-    N = _fft.next_fast_len(int(math.ceil(period / dx)), real=True)
-    if N % 2:
-        N += 1
+    N = _grid_size(max(length_m, WAVES_PER_PERIOD / n_lo) / dx)
     dn = 1.0 / (N * dx)
     n_bins = N // 2 + 1
     k_lo, k_hi = _band_bins(n_lo, n_hi, dn, n_bins)
-    # One phase per harmonic, in band or not, is the seed's stream: the phases beyond the band are skipped
-    # (PCG64 advanced past them: the same stream, not drawn), the ones below it drawn and unused.
-    phase = rng.uniform(0.0, 2.0 * np.pi, size=k_hi + 1)
-    _skip_doubles(rng, n_bins - (k_hi + 1))
-    spec = np.zeros(n_bins, dtype=complex)  # only the harmonics in band (a few %) are nonzero: exp() for those only
-    if k_lo <= k_hi:
-        amp = np.sqrt(2.0 * psd(np.arange(k_lo, k_hi + 1) * dn, gd0, waviness) * dn)
-        spec[k_lo:k_hi + 1] = 0.5 * N * amp * np.exp(1j * phase[k_lo:])
-    z = _fft.irfft(spec, n=N)
+    amp = lambda k, step: np.sqrt(2.0 * psd(k * step, gd0, waviness) * step)  # noqa: E731
+    short = _short_band(length_m, dx, N, n_lo, n_hi, k_hi)
+    if short is None:  # the long-period profile itself
+        # One phase per harmonic, in band or not, is the seed's stream: the phases beyond the band are skipped
+        # (PCG64 advanced past them: the same stream, not drawn), the ones below it drawn and unused.
+        phase = rng.uniform(0.0, 2.0 * np.pi, size=k_hi + 1)
+        _skip_doubles(rng, n_bins - (k_hi + 1))
+        return Profile(_irfft_band(N, k_lo, phase[k_lo:], amp(np.arange(k_lo, k_hi + 1), dn)), dx)
+    M, j, src, k_top = short
+    n_draw = max(k_hi + 1, int(src[-1]) + 1 if src.size else 0)
+    phase = rng.uniform(0.0, 2.0 * np.pi, size=n_draw)
+    _skip_doubles(rng, n_bins - n_draw)
+    dm = 1.0 / (M * dx)
+    z = _irfft_band(M, int(j[0]) if j.size else 0, phase[src], amp(j, dm))
+    if k_lo <= k_top:  # the long band, on a grid of 2 x samples_per_wavelength per its shortest wave (interpolated twice)
+        Nc = _grid_size(2 * samples_per_wavelength * k_top)
+        coarse = _irfft_band(Nc, k_lo, phase[k_lo:k_top + 1], amp(np.arange(k_lo, k_top + 1), dn))
+        z += Profile(coarse, N * dx / Nc).at(np.arange(M) * dx)
     return Profile(z, dx)
+
+
+def _short_band(length_m: float, dx: float, N: int, n_lo: float, n_hi: float, k_hi: int):
+    """The plan of a two-band profile (see :func:`synthesize_profile`), or None for the long-period one:
+    ``(M, j, src, k_top)``, the short period's grid size, its harmonics in band with at least 20 waves,
+    the long harmonic whose phase each takes, and the last long harmonic below them."""
+    M = _grid_size(length_m / dx)
+    if 2 * M > N:
+        return None
+    dm, dn, n_bins = 1.0 / (M * dx), 1.0 / (N * dx), N // 2 + 1
+    j_lo, j_hi = _band_bins(max(n_lo, WAVES_PER_PERIOD * dm), n_hi, dm, M // 2 + 1)
+    j = np.arange(j_lo, j_hi + 1)
+    k_top = min(k_hi, _last_bin_below(j_lo * dm if j.size else math.inf, dn, n_bins))
+    src = -((-j * N) // M)  # ceil(j N / M) in integers; N / M >= 2: strictly increasing, above the long band
+    if src.size and src[0] <= k_top:  # a rounding tie at the seam: keep the two bands' phases apart
+        src += k_top + 1 - src[0]
+    if src.size and src[-1] >= n_bins:  # a grid without room above the band (few samples per wave)
+        return None
+    return M, j, src, k_top
+
+
+def _last_bin_below(n: float, dn: float, n_bins: int) -> int:
+    """The last bin ``k`` (of ``0 .. n_bins - 1``) with ``k dn < n`` (-1: none)."""
+    if not math.isfinite(n):
+        return n_bins - 1
+    k = min(max(int(math.ceil(n / dn)) - 1, -1), n_bins - 1)
+    while k + 1 < n_bins and (k + 1) * dn < n:
+        k += 1
+    while k >= 0 and k * dn >= n:
+        k -= 1
+    return k
+
+
+def _grid_size(points: float) -> int:
+    """The smallest even 5-smooth size of at least ``points`` (an FFT-friendly one: ``next_fast_len`` may be
+    odd, and one plus it can be twice a large prime, 10x slower; the same size whenever it was even)."""
+    return 2 * _fft.next_fast_len(max(int(math.ceil(points / 2.0)), 1), real=True)
+
+
+def _irfft_band(n: int, k0: int, phase: np.ndarray, amp: np.ndarray) -> np.ndarray:
+    """``sum_k amp_k cos(2 pi k i / n + phase_k)`` for ``k = k0 .. k0 + len(amp) - 1`` at ``i = 0 .. n - 1``,
+    by an inverse real FFT of the nonzero bins only."""
+    spec = np.zeros(n // 2 + 1, dtype=complex)
+    if amp.size:
+        spec[k0:k0 + amp.size] = 0.5 * n * amp * np.exp(1j * phase[:amp.size])
+    return _fft.irfft(spec, n=n)
 
 
 def _band_bins(n_lo: float, n_hi: float, dn: float, n_bins: int) -> tuple[int, int]:

@@ -5,8 +5,11 @@ anything starts, and the client (a running scheduler, or a loopback ``LocalClust
 from __future__ import annotations
 
 import os
+from contextlib import contextmanager
 
 from ...errors import InputError
+from .. import forkserver
+from ..forkserver import DASK_DEFAULT_TRIM, worker_environ  # noqa: F401  (re-exported: the sweep's Dask side)
 
 
 def check_start(workers: int | None, dashboard_address: str | None) -> bool:
@@ -31,46 +34,42 @@ def require_study_extra() -> None:
         raise InputError(f"sweeps need {' and '.join(missing)}: pip install 'chassiskit[study]'", where="chassiskit sweep")
 
 
-def connect(scheduler: str | None, workers: int | None, processes: bool, dashboard_address: str | None):
-    """(client, cluster or None): connect to ``scheduler``, or start a loopback LocalCluster."""
+@contextmanager
+def connected(scheduler: str | None, workers: int | None, processes: bool, dashboard_address: str | None):
+    """The client of a running ``scheduler``, or of a loopback LocalCluster started here; both closed on exit.
+
+    A local cluster of processes forks its workers from :mod:`chassiskit.study.forkserver`'s server
+    (started now unless it runs already), for as long as it lives: a worker its nanny restarts is forked too.
+    """
     import dask
     from distributed import Client, LocalCluster
 
     if scheduler is not None:
         try:
-            return Client(scheduler, timeout="20s"), None
+            client = Client(scheduler, timeout="20s")
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(f"cannot reach the Dask scheduler: {exc}", where=f"--scheduler {scheduler}") from None
+        with client:
+            yield client
+        return
     n = workers if workers is not None else (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
     if n < 1:
         raise InputError(f"must be >= 1, got {n}", where="--workers")
+    config = {"distributed.nanny.pre-spawn-environ": worker_environ()}
+    if processes and forkserver.start():
+        config["distributed.worker.multiprocessing-method"] = forkserver.METHOD
     # Loopback only: the scheduler, the workers and their HTTP endpoints listen on 127.0.0.1. Without a dashboard
     # the scheduler still serves /health and /metrics, by default on port 8787 of every interface (and the in-process
     # transport would bind the workers' to the machine's address), hence tcp on 127.0.0.1 and a random loopback port.
     kw = {} if dashboard_address else {"scheduler_kwargs": {"dashboard": False, "dashboard_address": "127.0.0.1:0"}}
-    with dask.config.set({"distributed.nanny.pre-spawn-environ": worker_environ()}):
+    with dask.config.set(config):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, host="127.0.0.1", protocol="tcp://",
                                dashboard_address=dashboard_address, **kw)
-    return Client(cluster), cluster
-
-
-#: Dask's own default of ``MALLOC_TRIM_THRESHOLD_`` for the worker processes it spawns [bytes].
-DASK_DEFAULT_TRIM = 65536
-
-
-def worker_environ() -> dict:
-    """The environment Dask's nannies give the local workers, without Dask's default ``MALLOC_TRIM_THRESHOLD_``.
-
-    Setting that variable (to any value) turns off glibc's dynamic mmap threshold, so every array above
-    128 KiB is a fresh mapping whose pages fault in anew: a sweep case of 10 s took 20-21 ms instead of
-    13-14 ms with it (one process, the same 96 cases, this 2-core VM; thresholds from 64 KiB to 128 MiB
-    alike). The price: memory freed by a task stays with the worker's allocator for the next task
-    instead of going back to the system, so Dask may report it as unmanaged memory. A value other than
-    Dask's default (the user's own configuration) is kept.
-    """
-    import dask
-
-    environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", default={}) or {})
-    if str(environ.get("MALLOC_TRIM_THRESHOLD_")) == str(DASK_DEFAULT_TRIM):
-        del environ["MALLOC_TRIM_THRESHOLD_"]
-    return environ
+        try:
+            client = Client(cluster)
+            try:
+                yield client
+            finally:
+                client.close()
+        finally:
+            cluster.close()

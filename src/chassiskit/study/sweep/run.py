@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Callable, Optional, Sequence
 
 from ...errors import InputError
-from .cluster import connect, require_study_extra
+from .cluster import connected, require_study_extra
 from .execute import error_text, plan_batches, result_row, run_task
 from .folder import check_no_links, check_same_study, folder_lock, stale_temporaries, write_spec_copy
 from .spec import SweepSpec, check_cases, load_spec
@@ -147,14 +147,9 @@ def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike, *, sc
         schema = results_schema(plan)
         if todo:
             tasks = plan_batches(todo, batch_size)
-            client, cluster = connect(scheduler, workers, processes, dashboard_address)
-            report.scheduler = client.scheduler.address
-            try:
+            with connected(scheduler, workers, processes, dashboard_address) as client:
+                report.scheduler = client.scheduler.address
                 _execute(client, tasks, out, plan, schema, report, progress, on_progress, order)
-            finally:
-                client.close()
-                if cluster is not None:
-                    cluster.close()
         report.results = consolidate(out, order)
     report.wall_s = time.perf_counter() - t_start
     return report

@@ -1,0 +1,122 @@
+"""Where a local sweep's worker processes come from: a fork server with the case code already loaded.
+
+A spawned Dask worker starts a fresh interpreter and imports distributed, NumPy, SciPy, numba and the
+case code, then loads each compiled kernel from numba's cache before its first case: about 1.8 s per
+worker on a 2-core machine, on the critical path of every sweep (a sweep of 200 cases of 10 s computes
+in about a second). Python's ``forkserver`` start method does that work once, in a single-threaded
+server process started early (the CLI starts it before its own imports, so the two overlap); each
+worker is then a fork of it and starts in milliseconds, with the kernels in memory (copy-on-write).
+
+Not ``fork``: the client runs Dask's event loop in threads, and forking a threaded process can leave
+a lock held forever in the child. The server is spawned fresh, imports :mod:`.worker_preload` and
+forks nothing but workers. Dask supports the method (``distributed.worker.multiprocessing-method``);
+a worker that dies is forked again by its nanny, as a spawned one would be spawned again.
+
+The environment Dask sets before spawning a worker (``distributed.nanny.pre-spawn-environ``,
+:func:`worker_environ`) is given to the server when it starts (a forked worker inherits the server's,
+not the client's), so the workers see the same variables as spawned ones would.
+
+Linux and macOS have the method; elsewhere :func:`start` returns False and workers are spawned.
+"""
+
+from __future__ import annotations
+
+import os
+
+#: The module the fork server imports once (the case code, its kernels loaded).
+PRELOAD = "chassiskit.study.worker_preload"
+METHOD = "forkserver"
+#: Dask's own default of ``MALLOC_TRIM_THRESHOLD_`` for the worker processes it spawns [bytes].
+DASK_DEFAULT_TRIM = 65536
+
+
+KEY = "distributed.nanny.pre-spawn-environ"
+
+
+def worker_environ() -> dict:
+    """The environment Dask's nannies give the local workers, without Dask's default ``MALLOC_TRIM_THRESHOLD_``.
+
+    Setting that variable (to any value) turns off glibc's dynamic mmap threshold, so every array above
+    128 KiB is a fresh mapping whose pages fault in anew: a sweep case of 10 s took 20-21 ms instead of
+    13-14 ms with it (one process, the same 96 cases, this 2-core VM; thresholds from 64 KiB to 128 MiB
+    alike). The price: memory freed by a task stays with the worker's allocator for the next task
+    instead of going back to the system, so Dask may report it as unmanaged memory. A value other than
+    Dask's default (the user's own configuration) is kept.
+    """
+    environ = pre_spawn_environ()
+    if str(environ.get("MALLOC_TRIM_THRESHOLD_")) == str(DASK_DEFAULT_TRIM):
+        del environ["MALLOC_TRIM_THRESHOLD_"]
+    return environ
+
+
+def pre_spawn_environ() -> dict:
+    """Dask's ``distributed.nanny.pre-spawn-environ``: the user's configuration over distributed's defaults.
+
+    Read without importing distributed (which imports NumPy: 0.3 s the fork server would start later),
+    from the defaults file distributed itself loads at import (``distributed/distributed.yaml``), merged
+    under the user's configuration as Dask merges defaults; once distributed is imported, its own value.
+    """
+    import sys
+
+    import dask
+
+    if "distributed" not in sys.modules:
+        try:
+            defaults = _distributed_defaults()
+        except Exception:  # noqa: BLE001 - a layout this does not know: ask distributed itself
+            defaults = None
+        if defaults is not None:
+            return {**defaults, **(dask.config.get(KEY, default={}) or {})}
+        import distributed  # noqa: F401  (loads distributed's configuration defaults)
+    return dict(dask.config.get(KEY, default={}) or {})
+
+
+def _distributed_defaults() -> dict | None:
+    import importlib.util
+    from pathlib import Path
+
+    import yaml
+
+    spec = importlib.util.find_spec("distributed")
+    if spec is None or spec.origin is None:
+        return None
+    with open(Path(spec.origin).parent / "distributed.yaml", encoding="utf-8") as f:
+        node = yaml.safe_load(f)
+    for part in KEY.split("."):
+        node = node[part]
+    return dict(node)
+
+
+def available() -> bool:
+    """Whether this platform has the ``forkserver`` start method (and distributed is installed)."""
+    import importlib.util
+    import multiprocessing
+
+    return METHOD in multiprocessing.get_all_start_methods() and importlib.util.find_spec("distributed") is not None
+
+
+def start() -> bool:
+    """Start the fork server in the background, once per process (returns at once; a server already
+    running is kept). False where the method is missing. The first worker forked waits for the server
+    to finish importing :mod:`.worker_preload`.
+
+    The server's preload list is process-wide: a program of its own using ``forkserver`` gets it too.
+    """
+    if not available():
+        return False
+    import multiprocessing
+    from multiprocessing import forkserver
+
+    multiprocessing.get_context(METHOD).set_forkserver_preload([PRELOAD])
+    env = {k: str(v) for k, v in worker_environ().items()}
+    saved = {k: os.environ.get(k) for k in env}
+    os.environ.update(env)  # inherited by the server when it starts, then restored here
+    try:
+        forkserver.ensure_running()
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+    return True

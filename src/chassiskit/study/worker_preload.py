@@ -1,0 +1,30 @@
+"""Imported once by the fork server local sweep workers are forked from (see :mod:`.forkserver`).
+
+Importing it loads what a worker's first case needs: distributed's worker, the case code, and every
+compiled kernel a run or a batched sweep group calls, from numba's on-disk cache
+(:func:`chassiskit.ride.warmup.compile_kernels` on 0.2 s roads). Nothing here may stop the server:
+a failure only leaves the work to each worker, as with spawned ones.
+"""
+
+from __future__ import annotations
+
+
+def _load() -> None:
+    try:
+        import distributed.nanny  # noqa: F401  (the worker process's entry point)
+        import distributed.worker  # noqa: F401
+
+        from ..ride.warmup import compile_kernels
+        from .sweep import execute  # noqa: F401
+
+        compile_kernels()
+    except Exception:  # noqa: BLE001 - the server must start regardless; workers import what is missing
+        pass
+    # What is loaded now lives as long as each worker: out of the collector's reach, its pages stay shared
+    # with the server instead of being written by every full collection in every worker (gc.freeze's purpose).
+    import gc
+
+    gc.freeze()
+
+
+_load()
