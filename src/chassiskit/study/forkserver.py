@@ -95,20 +95,29 @@ def available() -> bool:
     return METHOD in multiprocessing.get_all_start_methods() and importlib.util.find_spec("distributed") is not None
 
 
+#: The environment the running server was started with (None: not started by this process).
+_server_env: dict | None = None
+
+
 def start() -> bool:
-    """Start the fork server in the background, once per process (returns at once; a server already
-    running is kept). False where the method is missing. The first worker forked waits for the server
-    to finish importing :mod:`.worker_preload`.
+    """Start the fork server in the background, once per process (returns at once), and say whether local
+    workers may be forked from it: True when it runs with today's :func:`worker_environ`. False where
+    the method is missing, or when the server already running got another environment (Dask's
+    configuration changed since: the workers are spawned then, so they see the new one). The first
+    worker forked waits for the server to finish importing :mod:`.worker_preload`.
 
     The server's preload list is process-wide: a program of its own using ``forkserver`` gets it too.
     """
+    global _server_env
     if not available():
         return False
     import multiprocessing
     from multiprocessing import forkserver
 
-    multiprocessing.get_context(METHOD).set_forkserver_preload([PRELOAD])
     env = {k: str(v) for k, v in worker_environ().items()}
+    if _server_env is not None and _server_alive():
+        return env == _server_env
+    multiprocessing.get_context(METHOD).set_forkserver_preload([PRELOAD])
     saved = {k: os.environ.get(k) for k in env}
     os.environ.update(env)  # inherited by the server when it starts, then restored here
     try:
@@ -119,4 +128,17 @@ def start() -> bool:
                 os.environ.pop(k, None)
             else:
                 os.environ[k] = v
+    _server_env = env
     return True
+
+
+def _server_alive() -> bool:
+    from multiprocessing import forkserver
+
+    pid = getattr(forkserver._forkserver, "_forkserver_pid", None)
+    if pid is None:
+        return False
+    try:
+        return os.waitpid(pid, os.WNOHANG) == (0, 0)
+    except ChildProcessError:
+        return False

@@ -2,21 +2,33 @@
 
 Importing it loads what a worker's first case needs: distributed's worker, the case code, and every
 compiled kernel a run or a batched sweep group calls, from numba's on-disk cache
-(:func:`chassiskit.ride.warmup.compile_kernels` on 0.2 s roads). Nothing here may stop the server:
-a failure only leaves the work to each worker, as with spawned ones.
+(:func:`chassiskit.ride.warmup.compile_kernels` on 0.2 s roads): 1.1 s on the 2-core reference
+machine, 0.7 of them imports. Nothing here may stop the server: a failure only leaves the work to
+each worker, as with spawned ones. When the command that started the server has ended in the
+meantime (it refused its input), the server stops between steps instead of loading on.
 """
 
 from __future__ import annotations
 
 
 def _load() -> None:
+    import os
+
+    parent = os.getppid()
+
+    def orphaned() -> None:  # the command ended meanwhile (a bad spec): stop, do not hold its output open
+        if os.getppid() != parent:
+            os._exit(0)
+
     try:
         import distributed.nanny  # noqa: F401  (the worker process's entry point)
         import distributed.worker  # noqa: F401
 
+        orphaned()
         from ..ride.warmup import compile_kernels
         from .sweep import execute  # noqa: F401
 
+        orphaned()
         compile_kernels()
     except Exception:  # noqa: BLE001 - the server must start regardless; workers import what is missing
         pass

@@ -39,7 +39,8 @@ def connected(scheduler: str | None, workers: int | None, processes: bool, dashb
     """The client of a running ``scheduler``, or of a loopback LocalCluster started here; both closed on exit.
 
     A local cluster of processes forks its workers from :mod:`chassiskit.study.forkserver`'s server
-    (started now unless it runs already), for as long as it lives: a worker its nanny restarts is forked too.
+    (started now unless it runs already), for as long as it lives: a worker its nanny restarts is forked
+    too. Where that method is missing, or the server runs with an outdated environment, they are spawned.
     """
     import dask
     from distributed import Client, LocalCluster

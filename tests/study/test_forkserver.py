@@ -1,0 +1,105 @@
+"""Local sweep workers forked from a preloaded fork server (chassiskit.study.forkserver).
+
+References: Dask's own configuration (the environment as distributed computes it once imported),
+the worker's parent process (the server's pid), what the worker has loaded before its first task.
+"""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+pytest.importorskip("distributed")
+
+from chassiskit.study import forkserver  # noqa: E402
+from chassiskit.study.sweep.cluster import connected  # noqa: E402
+
+pytestmark = pytest.mark.skipif(not forkserver.available(), reason="no forkserver start method here")
+
+_ENV_SCRIPT = """
+import json, sys
+from chassiskit.study import forkserver
+before = forkserver.pre_spawn_environ()
+loaded = sorted(m for m in ("distributed", "numpy") if m in sys.modules)
+import distributed
+print(json.dumps({"before": before, "after": forkserver.pre_spawn_environ(), "loaded": loaded}))
+"""
+
+
+@pytest.mark.parametrize("user", [False, True])
+def test_pre_spawn_environ_without_distributed_is_distributeds(tmp_path, user):
+    """Read before distributed is imported (NumPy neither), it equals what Dask gives once distributed is loaded,
+    with a user's configuration file overriding one variable too."""
+    env = dict(os.environ)
+    if user:
+        (tmp_path / "mine.yaml").write_text("distributed:\n  nanny:\n    pre-spawn-environ:\n      OMP_NUM_THREADS: 3\n")
+        env["DASK_CONFIG"] = str(tmp_path)
+    out = subprocess.run([sys.executable, "-c", _ENV_SCRIPT], env=env, capture_output=True, text=True, check=True,
+                         timeout=120).stdout
+    got = json.loads(out)
+    assert got["loaded"] == []
+    assert got["before"] == got["after"]
+    assert "MALLOC_TRIM_THRESHOLD_" in got["after"]  # Dask's default is there to be dropped by worker_environ
+    if user:
+        assert str(got["after"]["OMP_NUM_THREADS"]) == "3"
+
+
+def _worker_facts():
+    import gc
+    import os
+    import sys
+
+    return {"ppid": os.getppid(), "frozen": gc.get_freeze_count(),
+            "loaded": all(m in sys.modules for m in ("chassiskit.ride.batch", "chassiskit.study.sweep.execute")),
+            "trim": os.environ.get("MALLOC_TRIM_THRESHOLD_"), "omp": os.environ.get("OMP_NUM_THREADS")}
+
+
+def test_local_workers_are_forked_from_the_preloaded_server():
+    """Each worker's parent is the server; before any task it has the case code loaded (the preload ran,
+    gc frozen after it) and the environment Dask would have given a spawned worker, without Dask's
+    default MALLOC_TRIM_THRESHOLD_."""
+    from multiprocessing import forkserver as mp_forkserver
+
+    with connected(None, 2, True, None) as client:
+        facts = list(client.run(_worker_facts).values())
+    server = mp_forkserver._forkserver._forkserver_pid
+    assert len(facts) == 2
+    for f in facts:
+        assert f["ppid"] == server
+        assert f["loaded"] and f["frozen"] > 10_000
+        assert f["trim"] is None and f["omp"] == "1"
+
+
+def test_a_server_with_an_outdated_environment_is_not_used(monkeypatch):
+    """Dask's configuration changed after the server started: its workers would not see it, so they are spawned."""
+    assert forkserver.start()
+    changed = {**forkserver.worker_environ(), "OMP_NUM_THREADS": 2}
+    monkeypatch.setattr(forkserver, "worker_environ", lambda: changed)
+    assert forkserver.start() is False
+    from multiprocessing import forkserver as mp_forkserver
+
+    with connected(None, 1, True, None) as client:
+        (f,) = client.run(_worker_facts).values()
+    assert f["ppid"] != mp_forkserver._forkserver._forkserver_pid
+
+
+@pytest.mark.parametrize("argv,starts", [
+    (["sweep", "s.toml", "--out", "o"], True),
+    (["sweep", "run", "s.toml", "--out", "o"], True),
+    (["sweep", "s.toml", "--out", "o", "--scheduler", "tcp://127.0.0.1:1"], False),
+    (["sweep", "s.toml", "--scheduler=tcp://127.0.0.1:1"], False),
+    (["sweep", "summarize", "o"], False),
+    (["sweep", "--help"], False),
+    (["sweep", "s.toml", "--help"], False),
+    (["sweep"], False),
+    (["ride", "simulate"], False),
+])
+def test_the_command_line_starts_the_server_only_for_a_local_sweep(monkeypatch, argv, starts):
+    from chassiskit import cli
+
+    calls = []
+    monkeypatch.setattr(forkserver, "start", lambda: calls.append(1) or True)
+    cli._start_sweep_workers(argv)
+    assert bool(calls) is starts
