@@ -4,7 +4,11 @@ ISO 8608:2016 displacement PSD ``Gd(n) = Gd(n0) (n / n0)^-w`` with ``n0 = 0.1 cy
 waviness ``w = 2``; class geometric means ``Gd(n0) = 16e-6 * 4^k m^3`` for classes A..H
 (k = 0..7). Profiles are synthesized as a sum of harmonics with the exact PSD amplitude
 ``a_k = sqrt(2 Gd(n_k) dn)`` and uniform random phases (ISO 8608 Annex, the usual
-"harmonic superposition"), on a periodic spatial grid evaluated by an inverse FFT.
+"harmonic superposition"), on a periodic spatial grid evaluated by an inverse FFT. The harmonics
+are those of a period of at least 20 of the longest waves (1818 m for the default band); a road
+shorter than half of it takes its shorter waves from a period of its own length (same spectrum, a
+tenth of the work for 10 s at 60 km/h): see :func:`synthesize_profile`. Since 2026-12-16 (issue
+15) such short roads differ from the earlier ones bit for bit, not in their statistics.
 """
 
 from __future__ import annotations
