@@ -12,6 +12,9 @@ $(BIN)/python:
 $(STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --upgrade pip >/dev/null
 	$(BIN)/python -m pip install -e ".[test,study]"
+	@# the bytecode a wheel install would compile (an editable install does not, and PYTHONDONTWRITEBYTECODE=1
+	@# would keep every process compiling chassiskit's sources again: ~0.1 s per command and sweep worker)
+	$(BIN)/python -m compileall -q src/chassiskit
 	@# compile the numba kernels once, at install (cached on disk), so no later run or sweep pays for it
 	$(BIN)/chassiskit ride simulate --road-class D --duration-s 0.1 --controller skyhook --json >/dev/null
 	$(BIN)/python -m chassiskit.ride.warmup

@@ -202,3 +202,47 @@ def test_plot_goes_through_the_ride_plotting_module(car, short_road, tmp_path):
     fig = res.plot(channels=["seat_z_acc", "body_y_acc"], path=tmp_path / "t.png")
     assert len(fig.axes) == 2 and (tmp_path / "t.png").stat().st_size > 0
     np.testing.assert_array_equal(fig.axes[0].lines[0].get_ydata(), res.channel("seat_z_acc"))
+
+
+def test_blocks_are_scipys_weak_connected_components(car):
+    """The dense search labels blocks as scipy.sparse.csgraph.connected_components (weak) does: the same index
+    sets in the same order, on the model's discretised matrix and on random patterns (the reference)."""
+    from scipy.linalg import expm
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    from chassiskit.ride.simulate import _blocks
+
+    def reference(M):
+        k, label = connected_components(csr_matrix(M != 0), directed=True, connection="weak")
+        return [np.flatnonzero(label == c) for c in range(k)]
+
+    rng = np.random.default_rng(4)
+    mats = [expm(fullcar.state_space(car).A * 1e-3)]
+    for _ in range(200):
+        n = int(rng.integers(1, 40))
+        mats.append(rng.normal(size=(n, n)) * (rng.random((n, n)) < rng.uniform(0.0, 0.15)))
+    for M in mats:
+        got, want = _blocks(M), reference(M)
+        assert len(got) == len(want) and all(np.array_equal(a, b) for a, b in zip(got, want))
+    assert len(_blocks(mats[0])) >= 2  # vertical and lateral: at least two blocks
+
+
+def test_component_labels_are_scipys_on_law_graphs(car):
+    """The law's block grouping sees the components scipy's undirected search finds on the bipartite
+    row/column graph of L = [[Cc, Dc], [Ac, Bc]] (centralized, hierarchical and skyhook laws; same labels)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    from chassiskit.ride.control import centralized, hierarchical, semiactive
+    from chassiskit.ride.simulate import component_labels, law_matrix
+
+    for law in (centralized.law(car, 0.001), hierarchical.law(car, 0.001), semiactive.skyhook(0.001)):
+        M = law_matrix(law)
+        nr, nc = M.shape
+        r, c = np.nonzero(M)
+        g = coo_matrix((np.ones(r.size), (r, nr + c)), shape=(nr + nc, nr + nc))
+        _, want = connected_components(g, directed=False)
+        link = np.zeros((nr + nc, nr + nc), dtype=bool)
+        link[r, nr + c] = link[nr + c, r] = True
+        assert np.array_equal(component_labels(link), want)

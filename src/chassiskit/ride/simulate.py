@@ -216,16 +216,14 @@ def block_groups(law: DiscreteLaw) -> list:
     """The connected components of ``L = [[Cc, Dc], [Ac, Bc]]``'s nonzero pattern (rows and
     columns as nodes), grouped by shape: ``[[(rows, cols), ...], ...]``, each block's rows and
     columns ascending, the blocks of a group in the order of their first row."""
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
     M = law_matrix(law)
     nr, ncol = M.shape
     r, c = np.nonzero(M)
     if r.size == 0:
         return []
-    g = coo_matrix((np.ones(r.size), (r, nr + c)), shape=(nr + ncol, nr + ncol))
-    _, label = connected_components(g, directed=False)
+    link = np.zeros((nr + ncol, nr + ncol), dtype=bool)  # rows and columns as nodes, an entry as an edge
+    link[r, nr + c] = link[nr + c, r] = True
+    label = component_labels(link)
     nc = law.Ac.shape[0]
     groups: dict = {}
     for lab in np.unique(label[r]):
@@ -326,12 +324,33 @@ def step_coordinates(Ad, Bu, Bw, C, la: dict):
 
 
 def _blocks(M: np.ndarray) -> list:
-    """Index sets of the uncoupled blocks of ``M``: the connected components of its nonzero pattern."""
-    from scipy.sparse import csr_matrix
-    from scipy.sparse.csgraph import connected_components
+    """Index sets of the uncoupled blocks of ``M``: the connected components of its nonzero pattern
+    (``M`` or ``M.T`` nonzero links two states), each sorted, in the order of their lowest index: what
+    ``scipy.sparse.csgraph.connected_components(..., connection="weak")`` labels (tested equal)."""
+    label = component_labels((M != 0) | (M != 0).T)
+    return [np.flatnonzero(label == c) for c in range(int(label.max()) + 1)] if label.size else []
 
-    k, label = connected_components(csr_matrix(M != 0), directed=True, connection="weak")
-    return [np.flatnonzero(label == c) for c in range(k)]
+
+def component_labels(link: np.ndarray) -> np.ndarray:
+    """Labels of the connected components of a graph given by its symmetric boolean adjacency matrix,
+    numbered in the order of their lowest node (as ``scipy.sparse.csgraph.connected_components``
+    numbers them). A breadth-first search on the dense pattern: the graphs here have tens of nodes,
+    and scipy.sparse cost 0.1 s to import in every command and worker that simulates."""
+    n = link.shape[0]
+    label = np.full(n, -1, dtype=np.int64)
+    k = 0
+    for start in range(n):
+        if label[start] >= 0:
+            continue
+        members = np.zeros(n, dtype=bool)
+        members[start] = True
+        front = members.copy()
+        while front.any():
+            front = link[front].any(axis=0) & ~members
+            members |= front
+        label[members] = k
+        k += 1
+    return label
 
 
 def _modal_block(A: np.ndarray):
