@@ -51,7 +51,9 @@ def _worker_facts():
     import os
     import sys
 
-    return {"ppid": os.getppid(), "frozen": gc.get_freeze_count(),
+    from chassiskit.study import forkserver
+
+    return {"ppid": os.getppid(), "frozen": gc.get_freeze_count(), "server_env": forkserver.server_environ(),
             "loaded": all(m in sys.modules for m in ("chassiskit.ride.batch", "chassiskit.study.sweep.execute")),
             "trim": os.environ.get("MALLOC_TRIM_THRESHOLD_"), "omp": os.environ.get("OMP_NUM_THREADS")}
 
@@ -70,19 +72,25 @@ def test_local_workers_are_forked_from_the_preloaded_server():
         assert f["ppid"] == server
         assert f["loaded"] and f["frozen"] > 10_000
         assert f["trim"] is None and f["omp"] == "1"
+        assert f["server_env"] == forkserver.applied(forkserver.worker_environ())
 
 
-def test_a_server_with_an_outdated_environment_is_not_used(monkeypatch):
-    """Dask's configuration changed after the server started: its workers would not see it, so they are spawned."""
-    assert forkserver.start()
-    changed = {**forkserver.worker_environ(), "OMP_NUM_THREADS": 2}
-    monkeypatch.setattr(forkserver, "worker_environ", lambda: changed)
-    assert forkserver.start() is False
+@pytest.mark.parametrize("extra", [{"CHASSISKIT_TEST_WORKER_VAR": "x"}, {"MALLOC_TRIM_THRESHOLD_": 1 << 20}])
+def test_workers_are_spawned_when_the_server_cannot_give_the_environment(monkeypatch, extra):
+    """A configuration the server did not start with (changed since: asked of the workers), or a variable
+    read at process start (a user's trim threshold): the workers are spawned, and have it."""
     from multiprocessing import forkserver as mp_forkserver
 
+    from chassiskit.study.sweep import cluster
+
+    assert forkserver.start()
+    changed = {**forkserver.worker_environ(), **extra}
+    monkeypatch.setattr(cluster, "worker_environ", lambda: changed)
     with connected(None, 1, True, None) as client:
         (f,) = client.run(_worker_facts).values()
+        (env,) = client.run(lambda keys: {k: os.environ.get(k) for k in keys}, list(extra)).values()
     assert f["ppid"] != mp_forkserver._forkserver._forkserver_pid
+    assert env == {k: str(v) for k, v in extra.items()}
 
 
 @pytest.mark.parametrize("argv,starts", [
@@ -96,10 +104,19 @@ def test_a_server_with_an_outdated_environment_is_not_used(monkeypatch):
     (["sweep"], False),
     (["ride", "simulate"], False),
 ])
-def test_the_command_line_starts_the_server_only_for_a_local_sweep(monkeypatch, argv, starts):
-    from chassiskit import cli
+def test_the_command_starts_the_server_only_for_a_local_sweep(monkeypatch, argv, starts):
+    from chassiskit import _script
 
     calls = []
     monkeypatch.setattr(forkserver, "start", lambda: calls.append(1) or True)
-    cli._start_sweep_workers(argv)
-    assert bool(calls) is starts
+    _script.start_sweep_workers(argv)
+    assert _script.local_sweep(argv) is starts and bool(calls) is starts
+
+
+def test_the_installed_command_is_the_entry_point():
+    """The console script runs chassiskit._script.main (which starts the server first); it answers --help."""
+    out = subprocess.run([os.path.join(os.path.dirname(sys.executable), "chassiskit"), "--help"], capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0 and "sweep" in out.stdout
+    with open(os.path.join(os.path.dirname(sys.executable), "chassiskit"), encoding="utf-8") as f:
+        assert "chassiskit._script" in f.read()

@@ -18,6 +18,7 @@ except ImportError:  # pragma: no cover
     from click.exceptions import ClickException as _ClickException
     from click.exceptions import NoArgsIsHelpError as _NoArgsIsHelp
 
+from .._script import start_sweep_workers
 from ..errors import ChassiskitError, InputError
 
 app = typer.Typer(
@@ -67,7 +68,7 @@ def main(argv: list[str] | None = None) -> int:
     from ..threads import limit_blas_threads
 
     limit_blas_threads()  # one BLAS thread here and in the workers started: see chassiskit.threads
-    _start_sweep_workers(sys.argv[1:] if argv is None else argv)
+    start_sweep_workers(sys.argv[1:] if argv is None else argv)  # a local sweep's workers load meanwhile
     _register()
     debug = bool(os.environ.get("CHASSISKIT_DEBUG"))
     try:
@@ -99,19 +100,6 @@ def main(argv: list[str] | None = None) -> int:
         _say(f"chassiskit: internal error: {type(exc).__name__}: {exc} (set CHASSISKIT_DEBUG=1 for the traceback)")
         return 1
     return 0
-
-
-def _start_sweep_workers(args: list[str]) -> None:
-    """``chassiskit sweep SPEC ...`` on a local cluster: start its workers' fork server first thing, so that
-    its 1.1 s of loading overlaps the command line's own imports (:mod:`chassiskit.study.forkserver`).
-    ``sweep run`` starts it too (once); this only starts it 0.1 s sooner."""
-    if len(args) < 2 or args[0] != "sweep" or args[1] in ("summarize", "--help", "-h"):
-        return
-    if any(a == "--scheduler" or a.startswith("--scheduler=") or a in ("--help", "-h") for a in args):
-        return
-    from ..study import forkserver
-
-    forkserver.start()
 
 
 def _script() -> None:  # pragma: no cover

@@ -13,8 +13,12 @@ forks nothing but workers. Dask supports the method (``distributed.worker.multip
 a worker that dies is forked again by its nanny, as a spawned one would be spawned again.
 
 The environment Dask sets before spawning a worker (``distributed.nanny.pre-spawn-environ``,
-:func:`worker_environ`) is given to the server when it starts (a forked worker inherits the server's,
-not the client's), so the workers see the same variables as spawned ones would.
+:func:`worker_environ`) is set by the server itself, first thing, before it imports NumPy (a forked
+worker inherits the server's environment, not the client's). The client does not compute it before
+starting the server (that needs Dask: 0.1 s the server would start later); it asks the workers
+instead once they run (:func:`server_environ`), and spawns them when it differs (its own Dask
+configuration or environment changed meanwhile). Variables glibc reads at process start (``MALLOC_*``: a user's own
+trim threshold) cannot be set that late: with one of them the workers are spawned.
 
 Linux and macOS have the method; elsewhere :func:`start` returns False and workers are spawned.
 """
@@ -95,50 +99,38 @@ def available() -> bool:
     return METHOD in multiprocessing.get_all_start_methods() and importlib.util.find_spec("distributed") is not None
 
 
-#: The environment the running server was started with (None: not started by this process).
-_server_env: dict | None = None
-
-
 def start() -> bool:
-    """Start the fork server in the background, once per process (returns at once), and say whether local
-    workers may be forked from it: True when it runs with today's :func:`worker_environ`. False where
-    the method is missing, or when the server already running got another environment (Dask's
-    configuration changed since: the workers are spawned then, so they see the new one). The first
-    worker forked waits for the server to finish importing :mod:`.worker_preload`.
+    """Start the fork server in the background, once per process (returns at once; a server already
+    running is kept). False where the method is missing. The first worker forked waits for the server
+    to finish importing :mod:`.worker_preload`.
 
     The server's preload list is process-wide: a program of its own using ``forkserver`` gets it too.
     """
-    global _server_env
     if not available():
         return False
     import multiprocessing
     from multiprocessing import forkserver
 
-    env = {k: str(v) for k, v in worker_environ().items()}
-    if _server_env is not None and _server_alive():
-        return env == _server_env
     multiprocessing.get_context(METHOD).set_forkserver_preload([PRELOAD])
-    saved = {k: os.environ.get(k) for k in env}
-    os.environ.update(env)  # inherited by the server when it starts, then restored here
-    try:
-        forkserver.ensure_running()
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
-    _server_env = env
+    forkserver.ensure_running()
     return True
 
 
-def _server_alive() -> bool:
-    from multiprocessing import forkserver
+def usable(env: dict) -> bool:
+    """Whether workers forked from the server can have the environment ``env``: not when it holds a
+    variable read at process start (``MALLOC_*``), which the server sets too late."""
+    return not any(k.startswith("MALLOC_") for k in env)
 
-    pid = getattr(forkserver._forkserver, "_forkserver_pid", None)
-    if pid is None:
-        return False
-    try:
-        return os.waitpid(pid, os.WNOHANG) == (0, 0)
-    except ChildProcessError:
-        return False
+
+def applied(env: dict) -> dict:
+    """The variables of ``env`` a worker gets, as Dask's nanny gives them to a spawned one (a variable
+    already in this process's environment keeps its value there; strings), but for ``MALLOC_*``."""
+    return {k: os.environ.get(k, str(v)) for k, v in env.items() if v is not None and not k.startswith("MALLOC_")}
+
+
+def server_environ() -> dict | None:
+    """Run on a worker: the environment the fork server had when it imported NumPy (:func:`applied`
+    of its configuration), or None when this worker was not forked from a preloaded server."""
+    import sys
+
+    return getattr(sys.modules.get(PRELOAD), "START_ENV", None)

@@ -10,11 +10,22 @@ meantime (it refused its input), the server stops between steps instead of loadi
 
 from __future__ import annotations
 
+#: The environment Dask's configuration gives workers, as this server set it before importing NumPy.
+START_ENV: dict | None = None
+
 
 def _load() -> None:
     import os
 
+    global START_ENV
     parent = os.getppid()
+    try:  # first thing, before NumPy: the environment Dask gives its workers (the client checks it on them)
+        from .forkserver import applied, worker_environ
+
+        START_ENV = applied(worker_environ())
+        os.environ.update(START_ENV)
+    except Exception:  # noqa: BLE001 - no START_ENV: the client spawns the workers instead
+        pass
 
     def orphaned() -> None:  # the command ended meanwhile (a bad spec): stop, do not hold its output open
         if os.getppid() != parent:
@@ -32,6 +43,9 @@ def _load() -> None:
         compile_kernels()
     except Exception:  # noqa: BLE001 - the server must start regardless; workers import what is missing
         pass
+    import platform
+
+    platform.processor()  # cached for every worker forked (distributed asks at start; it runs `uname -p`)
     # What is loaded now lives as long as each worker: out of the collector's reach, its pages stay shared
     # with the server instead of being written by every full collection in every worker (gc.freeze's purpose).
     import gc

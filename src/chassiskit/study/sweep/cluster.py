@@ -40,10 +40,11 @@ def connected(scheduler: str | None, workers: int | None, processes: bool, dashb
 
     A local cluster of processes forks its workers from :mod:`chassiskit.study.forkserver`'s server
     (started now unless it runs already), for as long as it lives: a worker its nanny restarts is forked
-    too. Where that method is missing, or the server runs with an outdated environment, they are spawned.
+    too. They are spawned where that method is missing, when Dask's configuration holds a variable read
+    at process start (``MALLOC_*``), or when the forked workers turn out not to have this configuration's
+    environment (asked of each).
     """
-    import dask
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     if scheduler is not None:
         try:
@@ -56,21 +57,43 @@ def connected(scheduler: str | None, workers: int | None, processes: bool, dashb
     n = workers if workers is not None else (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
     if n < 1:
         raise InputError(f"must be >= 1, got {n}", where="--workers")
-    config = {"distributed.nanny.pre-spawn-environ": worker_environ()}
-    if processes and forkserver.start():
+    env = worker_environ()
+    fork = processes and forkserver.usable(env) and forkserver.start()
+    cluster = _local_cluster(n, processes, dashboard_address, env, fork)
+    try:
+        client = Client(cluster)
+        if fork and not _workers_have(client, env):  # the server's environment is not this configuration's: spawn
+            client.close()
+            cluster.close()
+            cluster = _local_cluster(n, processes, dashboard_address, env, False)
+            client = Client(cluster)
+        try:
+            yield client
+        finally:
+            client.close()
+    finally:
+        cluster.close()
+
+
+def _local_cluster(n: int, processes: bool, dashboard_address: str | None, env: dict, fork: bool):
+    import dask
+    from distributed import LocalCluster
+
+    config = {"distributed.nanny.pre-spawn-environ": env}
+    if fork:  # for the cluster's life: a worker its nanny restarts is forked too
         config["distributed.worker.multiprocessing-method"] = forkserver.METHOD
     # Loopback only: the scheduler, the workers and their HTTP endpoints listen on 127.0.0.1. Without a dashboard
     # the scheduler still serves /health and /metrics, by default on port 8787 of every interface (and the in-process
     # transport would bind the workers' to the machine's address), hence tcp on 127.0.0.1 and a random loopback port.
     kw = {} if dashboard_address else {"scheduler_kwargs": {"dashboard": False, "dashboard_address": "127.0.0.1:0"}}
     with dask.config.set(config):
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, host="127.0.0.1", protocol="tcp://",
-                               dashboard_address=dashboard_address, **kw)
-        try:
-            client = Client(cluster)
-            try:
-                yield client
-            finally:
-                client.close()
-        finally:
-            cluster.close()
+        return LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, host="127.0.0.1", protocol="tcp://",
+                            dashboard_address=dashboard_address, **kw)
+
+
+def _workers_have(client, env: dict) -> bool:
+    """Whether every worker of ``client``'s cluster comes from a server that set ``env`` as Dask's nanny
+    would now (:func:`~chassiskit.study.forkserver.applied`) before it imported NumPy."""
+    want = forkserver.applied(env)
+    seen = client.run(forkserver.server_environ)
+    return bool(seen) and all(got == want for got in seen.values())

@@ -1,0 +1,33 @@
+"""The ``chassiskit`` command (its console-script entry point): a local sweep's worker server started
+before anything else is imported, then the command line (:mod:`chassiskit.cli`).
+
+The server (:mod:`chassiskit.study.forkserver`) loads the case code for the workers in 1.1 s; started
+here, before the command line imports typer, it overlaps 0.05 s more of this process's own start.
+"""
+
+from __future__ import annotations
+
+import sys
+
+
+def local_sweep(args: list[str]) -> bool:
+    """Whether ``chassiskit ARGS`` runs a sweep on a local cluster: ``sweep [run] ...`` without
+    ``--scheduler`` and without ``--help`` (``sweep summarize`` runs none)."""
+    if len(args) < 2 or args[0] != "sweep" or args[1] in ("summarize", "--help", "-h"):
+        return False
+    return not any(a == "--scheduler" or a.startswith("--scheduler=") or a in ("--help", "-h") for a in args)
+
+
+def start_sweep_workers(args: list[str]) -> None:
+    """Start the fork server of a local sweep's workers when ``args`` run one (:func:`local_sweep`)."""
+    if local_sweep(args):
+        from .study import forkserver
+
+        forkserver.start()
+
+
+def main() -> None:  # pragma: no cover - the installed script
+    start_sweep_workers(sys.argv[1:])
+    from .cli import _script
+
+    _script()
