@@ -105,18 +105,18 @@ def test_workers_are_spawned_when_the_server_cannot_give_the_environment(monkeyp
     (["ride", "simulate"], False),
 ])
 def test_the_command_starts_the_server_only_for_a_local_sweep(monkeypatch, argv, starts):
-    from chassiskit import _script
+    from chassiskit import script
 
     calls = []
     monkeypatch.setattr(forkserver, "start", lambda: calls.append(1) or True)
-    _script.start_sweep_workers(argv)
-    assert _script.local_sweep(argv) is starts and bool(calls) is starts
+    script.start_sweep_workers(argv)
+    assert script.local_sweep(argv) is starts and bool(calls) is starts
 
 
 def test_the_installed_command_is_the_entry_point():
-    """The console script runs chassiskit._script.main (which starts the server first); it answers --help."""
+    """The console script runs chassiskit.script.main (which starts the server first); it answers --help."""
     out = subprocess.run([os.path.join(os.path.dirname(sys.executable), "chassiskit"), "--help"], capture_output=True,
                          text=True, timeout=120)
     assert out.returncode == 0 and "sweep" in out.stdout
     with open(os.path.join(os.path.dirname(sys.executable), "chassiskit"), encoding="utf-8") as f:
-        assert "chassiskit._script" in f.read()
+        assert "chassiskit.script" in f.read()

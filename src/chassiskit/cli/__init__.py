@@ -18,7 +18,7 @@ except ImportError:  # pragma: no cover
     from click.exceptions import ClickException as _ClickException
     from click.exceptions import NoArgsIsHelpError as _NoArgsIsHelp
 
-from .._script import start_sweep_workers
+from ..script import start_sweep_workers
 from ..errors import ChassiskitError, InputError
 
 app = typer.Typer(
@@ -100,14 +100,3 @@ def main(argv: list[str] | None = None) -> int:
         _say(f"chassiskit: internal error: {type(exc).__name__}: {exc} (set CHASSISKIT_DEBUG=1 for the traceback)")
         return 1
     return 0
-
-
-def _script() -> None:  # pragma: no cover
-    status = main()
-    # The process ends here: nothing needs collecting. Freezing the heap spares the interpreter's final
-    # collections a walk over every object the numerical stack made (0.27 s of 2.4 s after a small sweep,
-    # 0.05 s frozen: measured on the 2-core reference machine). Output is flushed as at any exit.
-    import gc
-
-    gc.freeze()
-    sys.exit(status)
