@@ -11,9 +11,9 @@ Contenders, alternated round by round in one run (best round of each kept):
 * ``scipy.signal.lsim`` alone on each of the same N roads (pre-generated, not timed), one after
   another in this process: no road, no metrics, nothing written.
 
-Prints the times and the ratios (lsim / sweep), per case also per worker (the sweep runs on
-``--workers`` cores, lsim on one). Issue 15 asks the sweep, start-up included, to be at least 5x
-faster than lsim alone. lsim's cost per 10 s case (~57 ms, ~5.7 us/step) is above its per-step
+Prints the times and the ratios (lsim / sweep) of the best rounds, the median and range of the
+rounds' own ratios, per case also per worker (the sweep runs on ``--workers`` cores, lsim on one).
+Issue 15 asks the sweep, start-up included, to be at least 5x faster than lsim alone. lsim's cost per 10 s case (~57 ms, ~5.7 us/step) is above its per-step
 cost on long records (bench_cli, ~3.8 us/step): its fixed cost per call.
 """
 
@@ -75,14 +75,15 @@ def main() -> None:
         big.write_text(spec_text(a.cases, a.duration_s))
         small.write_text(spec_text(2, a.duration_s))
         sweep(tmp / "warm", small, a.workers)  # disk caches (numba's, the interpreter's)
-        best = {"sweep": np.inf, "sweep2": np.inf, "lsim": np.inf}
+        rounds = {"sweep": [], "sweep2": [], "lsim": []}
         for _ in range(a.rounds):
-            best["sweep"] = min(best["sweep"], sweep(tmp / "out", big, a.workers))
-            best["sweep2"] = min(best["sweep2"], sweep(tmp / "out2", small, a.workers))
+            rounds["sweep"].append(sweep(tmp / "out", big, a.workers))
+            rounds["sweep2"].append(sweep(tmp / "out2", small, a.workers))
             t0 = time.perf_counter()
             for r, t in inputs:
                 scipy.signal.lsim(sys_sp, r, t)
-            best["lsim"] = min(best["lsim"], time.perf_counter() - t0)
+            rounds["lsim"].append(time.perf_counter() - t0)
+    best = {k: min(v) for k, v in rounds.items()}
     n = a.cases
     per_case = (best["sweep"] - best["sweep2"]) / (n - 2)
     print(f"{n} passive cases of {a.duration_s:g} s at 1 ms, {a.workers} local workers, best of {a.rounds} rounds "
@@ -90,7 +91,11 @@ def main() -> None:
     print(f"  chassiskit sweep: {best['sweep']:.2f} s wall (2 cases: {best['sweep2']:.2f} s, the fixed cost); "
           f"marginal {per_case * 1e3:.1f} ms per case")
     print(f"  scipy.signal.lsim one after another: {best['lsim']:.2f} s, {best['lsim'] / n * 1e3:.1f} ms per case")
-    print(f"RATIO lsim / sweep: {best['lsim'] / best['sweep']:.2f}x with start-up (issue 15 asks >= 5x); "
+    ratios = [lsim / sw for lsim, sw in zip(rounds["lsim"], rounds["sweep"])]
+    print(f"  rounds, sweep: {' '.join(f'{x:.2f}' for x in rounds['sweep'])} s; lsim: "
+          f"{' '.join(f'{x:.2f}' for x in rounds['lsim'])} s; per-round ratio median {np.median(ratios):.2f}x "
+          f"({min(ratios):.2f}-{max(ratios):.2f}x)")
+    print(f"RATIO lsim / sweep: {best['lsim'] / best['sweep']:.2f}x with start-up, best rounds (issue 15 asks >= 5x); "
           f"per case, start-up excluded: {best['lsim'] / n / per_case:.2f}x on {a.workers} workers, "
           f"{best['lsim'] / n / per_case / a.workers:.2f}x per worker (lsim runs on one core)")
 
