@@ -56,9 +56,10 @@ def worker_environ() -> dict:
 def pre_spawn_environ() -> dict:
     """Dask's ``distributed.nanny.pre-spawn-environ``: the user's configuration over distributed's defaults.
 
-    Read without importing distributed (which imports NumPy: 0.3 s the fork server would start later),
-    from the defaults file distributed itself loads at import (``distributed/distributed.yaml``), merged
-    under the user's configuration as Dask merges defaults; once distributed is imported, its own value.
+    Read without importing distributed, which imports NumPy: the fork server sets this environment
+    before NumPy loads its BLAS (which reads its thread count then). From the defaults file distributed
+    itself loads at import (``distributed/distributed.yaml``), merged under the user's configuration as
+    Dask merges defaults (tested equal to distributed's value); once distributed is imported, its own value.
     """
     import sys
 

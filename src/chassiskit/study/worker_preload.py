@@ -16,14 +16,17 @@ START_ENV: dict | None = None
 
 def _load() -> None:
     import os
+    import sys
 
     global START_ENV
     parent = os.getppid()
     try:  # first thing, before NumPy: the environment Dask gives its workers (the client checks it on them)
         from .forkserver import applied, worker_environ
 
-        START_ENV = applied(worker_environ())
-        os.environ.update(START_ENV)
+        env = applied(worker_environ())
+        if "numpy" not in sys.modules:  # else too late for the BLAS thread counts: no START_ENV, workers spawned
+            os.environ.update(env)
+            START_ENV = env
     except Exception:  # noqa: BLE001 - no START_ENV: the client spawns the workers instead
         pass
 
