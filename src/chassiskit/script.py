@@ -27,6 +27,9 @@ def start_sweep_workers(args: list[str]) -> None:
 
 
 def main() -> None:  # pragma: no cover - the installed script
+    from .threads import limit_blas_threads
+
+    limit_blas_threads()  # first, so the server's environment is the one the command line then has
     start_sweep_workers(sys.argv[1:])
     from .cli import main as command_line
 

@@ -64,8 +64,9 @@ def test_active_beats_passive_without_breaking_limits(seed_runs, name):
     """On each of 6 roads: seat a_w below 0.85 x passive and each of seat vertical, body lateral, roll and yaw
     acceleration std lower; on average over the roads, each of those at least 3 % lower, but LQR's roll at
     least 2 % (its mean ratio 0.959 on these roads, 0.971 on the roads before the short-road synthesis;
-    0.95-0.98 from road to road), and suspension travel and tyre limits exceeded no more often than passive (the
-    mean difference, paired by road; one road's tyre fraction moves by 0.1 % of time either way)."""
+    0.95-0.98 from road to road), the tyre limit exceeded no more often than passive (the mean difference,
+    paired by road; one road's fraction moves by 0.1 % of time either way), and the suspension travel limit
+    never reached."""
     ratios = {ch: [] for ch in ("seat_z_acc", "body_y_acc", "body_roll_acc", "body_yaw_acc")}
     for p, a in zip(seed_runs["passive"], seed_runs[name]):
         assert a["iso2631"]["seat_z_aw"] < 0.85 * p["iso2631"]["seat_z_aw"]
@@ -74,9 +75,10 @@ def test_active_beats_passive_without_breaking_limits(seed_runs, name):
             assert ratios[ch][-1] < 1.0, ch
     for ch, r in ratios.items():
         assert np.mean(r) < (0.98 if (name, ch) == ("lqr", "body_roll_acc") else 0.97), (ch, r)
-    for k in ("susp_travel_exceed_frac", "tire_defl_exceed_frac"):
-        d = [a["limits"][k] - p["limits"][k] for p, a in zip(seed_runs["passive"], seed_runs[name])]
-        assert np.mean(d) <= 0.0, (k, d)
+    d = [a["limits"]["tire_defl_exceed_frac"] - p["limits"]["tire_defl_exceed_frac"]
+         for p, a in zip(seed_runs["passive"], seed_runs[name])]
+    assert np.mean(d) <= 0.0, d
+    assert all(a["limits"]["susp_travel_exceed_frac"] == 0.0 for a in seed_runs[name])  # never reached here
 
 
 def test_heave_lqr_lowers_hinf_does_not(runs):

@@ -63,7 +63,7 @@ def test_profile_is_the_sum_of_its_harmonics():
         assert p.z[i] == pytest.approx(direct, rel=0, abs=1e-12 * math.sqrt(np.sum(A ** 2)))
 
 
-@pytest.mark.parametrize("length_m", [40.0, 335.0, 700.0])
+@pytest.mark.parametrize("length_m", [40.0, 50.8, 335.0, 404.0, 700.0])  # 50.8, 404: the seam on a long harmonic
 def test_short_profile_is_the_sum_of_its_two_bands(length_m):
     """A profile shorter than half the long-wave period, as the explicit sum its docstring defines: the
     long-period harmonics below 20 waves per short period with their own phases, the short period's
@@ -84,10 +84,10 @@ def test_short_profile_is_the_sum_of_its_two_bands(length_m):
     j = np.arange(M // 2 + 1)
     nj = j * dm
     short = (nj >= max(lo, 20 * dm)) & (nj <= hi)
-    split = nj[short][0] if short.any() else np.inf
     k = np.arange(N // 2 + 1)
     nk = k * dn
-    long_ = (nk >= lo) & (nk <= hi) & (nk < split)
+    below = k * M < j[short][0] * N if short.any() else True  # k dn < (lowest short harmonic), exactly
+    long_ = (nk >= lo) & (nk <= hi) & below
     A_s, A_l = np.sqrt(2 * road.psd(nj[short], gd0) * dm), np.sqrt(2 * road.psd(nk[long_], gd0) * dn)
     phi_s = phi[-((-j[short] * N) // M)]  # ceil(j N / M), exactly
     h = 1.0 / (64 * nk[long_][-1])
@@ -104,10 +104,10 @@ def test_short_profile_is_the_sum_of_its_two_bands(length_m):
 
 
 def test_short_roads_have_the_long_roads_spectrum():
-    """Old (one long period) and new (two bands) roads of 335 m (20 s at 60 km/h), 48 seeds each: the same
-    PSD within the tolerance of the single-profile test above (fitted level 5 %, slope 0.05), octave by
-    octave within 10 %, and the same mean variance within the seeds' 95 % interval (the long waves are
-    the same harmonics; the short ones differ)."""
+    """Roads of 335 m (20 s at 60 km/h), 48 seeds: two-band profiles against the first 335 m of one-band
+    profiles of 2000 m (another period, so other harmonics and phases: independent samples of the same
+    spectrum). The same PSD within the tolerance of the single-profile test above (fitted level 5 %,
+    slope 0.05), octave by octave within 10 %, and the same mean variance within the seeds' 95 % interval."""
     from chassiskit.ride.road import Profile
 
     gd0, L = road.class_gd0("D"), 335.0

@@ -86,11 +86,58 @@ def test_workers_are_spawned_when_the_server_cannot_give_the_environment(monkeyp
     assert forkserver.start()
     changed = {**forkserver.worker_environ(), **extra}
     monkeypatch.setattr(cluster, "worker_environ", lambda: changed)
-    with connected(None, 1, True, None) as client:
-        (f,) = client.run(_worker_facts).values()
-        (env,) = client.run(lambda keys: {k: os.environ.get(k) for k in keys}, list(extra)).values()
+    saved = dict(os.environ)  # the nanny writes the spawned workers' variables into this process's environment
+    try:
+        with connected(None, 1, True, None) as client:
+            (f,) = client.run(_worker_facts).values()
+            (env,) = client.run(lambda keys: {k: os.environ.get(k) for k in keys}, list(extra)).values()
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
     assert f["ppid"] != mp_forkserver._forkserver._forkserver_pid
     assert env == {k: str(v) for k, v in extra.items()}
+
+
+def test_a_server_that_cannot_start_leaves_the_workers_spawned(monkeypatch):
+    """No AF_UNIX socket, say (a TMPDIR too long for one): start() says False and the sweep's workers are spawned."""
+    from multiprocessing import forkserver as mp_forkserver
+
+    def refuse():
+        raise OSError("AF_UNIX path too long")
+
+    monkeypatch.setattr(mp_forkserver, "ensure_running", refuse)
+    assert forkserver.start() is False
+    with connected(None, 1, True, None) as client:
+        (f,) = client.run(_worker_facts).values()
+    assert f["server_env"] is None and not f["loaded"]
+
+
+def test_a_restarted_worker_is_forked_too():
+    """The start method holds for the cluster's life: the worker its nanny starts again after it died comes
+    from the server as well (its parent the server, its environment the server's)."""
+    import time
+
+    from multiprocessing import forkserver as mp_forkserver
+
+    with connected(None, 1, True, None) as client:
+        (before,) = client.run(os.getpid).values()
+        client.restart()
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and len(client.scheduler_info()["workers"]) < 1:
+            time.sleep(0.05)
+        (f,) = client.run(_worker_facts).values()
+        (after,) = client.run(os.getpid).values()
+    assert after != before
+    assert f["ppid"] == mp_forkserver._forkserver._forkserver_pid and f["server_env"] is not None
+
+
+def test_the_preload_does_nothing_outside_a_server():
+    """Imported in a process the server was not started for, the preload changes nothing (no environment, no
+    frozen heap, no exit): it acts only with the parent's pid the server alone is given."""
+    code = ("import gc, os; before = dict(os.environ); import chassiskit.study.worker_preload as w; "
+            "print(w.START_ENV is None and dict(os.environ) == before and gc.get_freeze_count() == 0)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
+    assert out.stdout.strip() == "True"
 
 
 @pytest.mark.parametrize("argv,starts", [

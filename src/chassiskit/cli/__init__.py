@@ -18,7 +18,6 @@ except ImportError:  # pragma: no cover
     from click.exceptions import ClickException as _ClickException
     from click.exceptions import NoArgsIsHelpError as _NoArgsIsHelp
 
-from ..script import start_sweep_workers
 from ..errors import ChassiskitError, InputError
 
 app = typer.Typer(
@@ -68,7 +67,6 @@ def main(argv: list[str] | None = None) -> int:
     from ..threads import limit_blas_threads
 
     limit_blas_threads()  # one BLAS thread here and in the workers started: see chassiskit.threads
-    start_sweep_workers(sys.argv[1:] if argv is None else argv)  # a local sweep's workers load meanwhile
     _register()
     debug = bool(os.environ.get("CHASSISKIT_DEBUG"))
     try:

@@ -8,7 +8,9 @@ waviness ``w = 2``; class geometric means ``Gd(n0) = 16e-6 * 4^k m^3`` for class
 are those of a period of at least 20 of the longest waves (1818 m for the default band); a road
 shorter than half of it takes its shorter waves from a period of its own length (same spectrum, a
 tenth of the work for 10 s at 60 km/h): see :func:`synthesize_profile`. Since 2026-12-16 (issue
-15) such short roads differ from the earlier ones bit for bit, not in their statistics.
+15) such short roads differ from the earlier ones bit for bit, not in their statistics; so do about
+5 % of the longer ones, whose grid size was an odd FFT-friendly size plus one (now the next even
+5-smooth size: e.g. 116 s at 60 km/h, 177148 -> 180000 points; the 1818 m grid is unchanged).
 """
 
 from __future__ import annotations
@@ -150,7 +152,7 @@ def synthesize_profile(length_m: float, gd0: float, rng: np.random.Generator, *,
     n_bins = N // 2 + 1
     k_lo, k_hi = _band_bins(n_lo, n_hi, dn, n_bins)
     amp = lambda k, step: np.sqrt(2.0 * psd(k * step, gd0, waviness) * step)  # noqa: E731
-    short = _short_band(length_m, dx, N, n_lo, n_hi, k_hi)
+    short = _short_band(length_m, dx, N, n_lo, n_hi, k_hi, samples_per_wavelength)
     if short is None:  # the long-period profile itself
         # One phase per harmonic, in band or not, is the seed's stream: the phases beyond the band are skipped
         # (PCG64 advanced past them: the same stream, not drawn), the ones below it drawn and unused.
@@ -170,35 +172,25 @@ def synthesize_profile(length_m: float, gd0: float, rng: np.random.Generator, *,
     return Profile(z, dx)
 
 
-def _short_band(length_m: float, dx: float, N: int, n_lo: float, n_hi: float, k_hi: int):
+def _short_band(length_m: float, dx: float, N: int, n_lo: float, n_hi: float, k_hi: int, samples_per_wavelength: int):
     """The plan of a two-band profile (see :func:`synthesize_profile`), or None for the long-period one:
     ``(M, j, src, k_top)``, the short period's grid size, its harmonics in band with at least 20 waves,
-    the long harmonic whose phase each takes, and the last long harmonic below them."""
+    the long harmonic whose phase each takes, and the last long harmonic below them. None too when the
+    long band's grid would be no smaller than the long period's own (a road of a few metres)."""
     M = _grid_size(length_m / dx)
     if 2 * M > N:
         return None
-    dm, dn, n_bins = 1.0 / (M * dx), 1.0 / (N * dx), N // 2 + 1
+    dm, n_bins = 1.0 / (M * dx), N // 2 + 1
     j_lo, j_hi = _band_bins(max(n_lo, WAVES_PER_PERIOD * dm), n_hi, dm, M // 2 + 1)
     j = np.arange(j_lo, j_hi + 1)
-    k_top = min(k_hi, _last_bin_below(j_lo * dm if j.size else math.inf, dn, n_bins))
-    src = -((-j * N) // M)  # ceil(j N / M) in integers; N / M >= 2: strictly increasing, above the long band
-    if src.size and src[0] <= k_top:  # a rounding tie at the seam: keep the two bands' phases apart
-        src += k_top + 1 - src[0]
+    # the last long harmonic below the short band's lowest, in integers: k dn < j_lo dm  <=>  k M < j_lo N
+    k_top = min(k_hi, (j_lo * N - 1) // M) if j.size else k_hi
+    src = -((-j * N) // M)  # ceil(j N / M) > k_top; N / M >= 2: strictly increasing
     if src.size and src[-1] >= n_bins:  # a grid without room above the band (few samples per wave)
         return None
+    if 2 * samples_per_wavelength * k_top >= N:
+        return None
     return M, j, src, k_top
-
-
-def _last_bin_below(n: float, dn: float, n_bins: int) -> int:
-    """The last bin ``k`` (of ``0 .. n_bins - 1``) with ``k dn < n`` (-1: none)."""
-    if not math.isfinite(n):
-        return n_bins - 1
-    k = min(max(int(math.ceil(n / dn)) - 1, -1), n_bins - 1)
-    while k + 1 < n_bins and (k + 1) * dn < n:
-        k += 1
-    while k >= 0 and k * dn >= n:
-        k -= 1
-    return k
 
 
 def _grid_size(points: float) -> int:

@@ -9,18 +9,22 @@ worker is then a fork of it and starts in milliseconds, with the kernels in memo
 
 Not ``fork``: the client runs Dask's event loop in threads, and forking a threaded process can leave
 a lock held forever in the child. The server is spawned fresh, imports :mod:`.worker_preload` and
-forks nothing but workers. Dask supports the method (``distributed.worker.multiprocessing-method``);
-a worker that dies is forked again by its nanny, as a spawned one would be spawned again.
+forks nothing but workers. Dask supports the method (``distributed.worker.multiprocessing-method``,
+set while the sweep's cluster lives): a worker that dies is forked again by its nanny.
 
 The environment Dask sets before spawning a worker (``distributed.nanny.pre-spawn-environ``,
 :func:`worker_environ`) is set by the server itself, first thing, before it imports NumPy (a forked
 worker inherits the server's environment, not the client's). The client does not compute it before
 starting the server (that needs Dask: 0.1 s the server would start later); it asks the workers
-instead once they run (:func:`server_environ`), and spawns them when it differs (its own Dask
-configuration or environment changed meanwhile). Variables glibc reads at process start (``MALLOC_*``: a user's own
+instead once they run (:func:`server_environ`), and spawns them when it differs (Dask's configuration
+of it, or those variables in this process, changed meanwhile). Variables glibc reads at process start (``MALLOC_*``: a user's own
 trim threshold) cannot be set that late: with one of them the workers are spawned.
 
-Linux and macOS have the method; elsewhere :func:`start` returns False and workers are spawned.
+What the workers get is a snapshot: the environment and chassiskit's code as they were when the server
+started (the first local sweep of the process). A program that changes other variables, or reloads
+chassiskit, between sweeps gets the old ones in the workers; ``CHASSISKIT_SWEEP_WORKERS=spawn`` turns
+the server off (workers spawned, as Dask does by default). Only on Linux; elsewhere, or where the
+server cannot start (no AF_UNIX socket), :func:`start` returns False and the workers are spawned.
 """
 
 from __future__ import annotations
@@ -92,18 +96,28 @@ def _distributed_defaults() -> dict | None:
     return dict(node)
 
 
+#: Set to ``spawn`` to have local workers spawned as Dask does by default (no fork server).
+OPT_OUT = "CHASSISKIT_SWEEP_WORKERS"
+#: The variable :func:`start` gives the server only: the client's pid (the preload acts only with it).
+PARENT = "CHASSISKIT_FORKSERVER_PARENT"
+
+
 def available() -> bool:
-    """Whether this platform has the ``forkserver`` start method (and distributed is installed)."""
+    """Whether local workers may come from the fork server: on Linux (forking after NumPy's BLAS has
+    run is not known to be safe with macOS's Accelerate, and is untested there), with distributed
+    installed, and unless ``CHASSISKIT_SWEEP_WORKERS=spawn``."""
     import importlib.util
     import multiprocessing
+    import sys
 
-    return METHOD in multiprocessing.get_all_start_methods() and importlib.util.find_spec("distributed") is not None
+    return (sys.platform.startswith("linux") and os.environ.get(OPT_OUT, "").strip().lower() != "spawn"
+            and METHOD in multiprocessing.get_all_start_methods() and importlib.util.find_spec("distributed") is not None)
 
 
 def start() -> bool:
     """Start the fork server in the background, once per process (returns at once; a server already
-    running is kept). False where the method is missing. The first worker forked waits for the server
-    to finish importing :mod:`.worker_preload`.
+    running is kept). False where it is not :func:`available` or cannot start. The first worker forked
+    waits for the server to finish importing :mod:`.worker_preload`.
 
     The server's preload list is process-wide: a program of its own using ``forkserver`` gets it too.
     """
@@ -113,8 +127,26 @@ def start() -> bool:
     from multiprocessing import forkserver
 
     multiprocessing.get_context(METHOD).set_forkserver_preload([PRELOAD])
-    forkserver.ensure_running()
+    saved = os.environ.get(PARENT)
+    os.environ[PARENT] = str(os.getpid())  # seen by a server started now (it removes it), then restored here
+    try:
+        forkserver.ensure_running()
+    except Exception:  # noqa: BLE001 - e.g. no AF_UNIX socket here (a too long TMPDIR): spawned workers, as before
+        return False
+    finally:
+        if saved is None:
+            os.environ.pop(PARENT, None)
+        else:
+            os.environ[PARENT] = saved
     return True
+
+
+def keep_preload() -> None:
+    """Name :mod:`.worker_preload` again as the server's preload: distributed's first use of the method
+    replaces the process-wide list by its own, which a server started again (after dying) would load."""
+    import multiprocessing
+
+    multiprocessing.get_context(METHOD).set_forkserver_preload([PRELOAD])
 
 
 def usable(env: dict) -> bool:

@@ -5,7 +5,9 @@ compiled kernel a run or a batched sweep group calls, from numba's on-disk cache
 (:func:`chassiskit.ride.warmup.compile_kernels` on 0.2 s roads): 1.1 s on the 2-core reference
 machine, 0.7 of them imports. Nothing here may stop the server: a failure only leaves the work to
 each worker, as with spawned ones. When the command that started the server has ended in the
-meantime (it refused its input), the server stops between steps instead of loading on.
+meantime (it refused its input), the server stops between steps instead of loading on. It acts only
+in a server :func:`chassiskit.study.forkserver.start` started (which names its pid in
+``CHASSISKIT_FORKSERVER_PARENT`` for the server alone): imported anywhere else it does nothing.
 """
 
 from __future__ import annotations
@@ -18,8 +20,12 @@ def _load() -> None:
     import os
     import sys
 
+    from .forkserver import PARENT
+
+    parent = os.environ.pop(PARENT, None)
+    if parent is None:  # imported elsewhere than in a server chassiskit.study.forkserver.start started: nothing
+        return
     global START_ENV
-    parent = os.getppid()
     try:  # first thing, before NumPy: the environment Dask gives its workers (the client checks it on them)
         from .forkserver import applied, worker_environ
 
@@ -31,10 +37,11 @@ def _load() -> None:
         pass
 
     def orphaned() -> None:  # the command ended meanwhile (a bad spec): stop, do not hold its output open
-        if os.getppid() != parent:
+        if str(os.getppid()) != parent:
             os._exit(0)
 
     try:
+        orphaned()
         import distributed.nanny  # noqa: F401  (the worker process's entry point)
         import distributed.worker  # noqa: F401
 
@@ -42,8 +49,7 @@ def _load() -> None:
         from ..ride.warmup import compile_kernels
         from .sweep import execute  # noqa: F401
 
-        orphaned()
-        compile_kernels()
+        compile_kernels(between=orphaned)
     except Exception:  # noqa: BLE001 - the server must start regardless; workers import what is missing
         pass
     import platform

@@ -44,6 +44,7 @@ def connected(scheduler: str | None, workers: int | None, processes: bool, dashb
     at process start (``MALLOC_*``), or when the forked workers turn out not to have this configuration's
     environment (asked of each).
     """
+    import dask
     from distributed import Client
 
     if scheduler is not None:
@@ -59,36 +60,63 @@ def connected(scheduler: str | None, workers: int | None, processes: bool, dashb
         raise InputError(f"must be >= 1, got {n}", where="--workers")
     env = worker_environ()
     fork = processes and forkserver.usable(env) and forkserver.start()
-    cluster = _local_cluster(n, processes, dashboard_address, env, fork)
-    try:
-        client = Client(cluster)
-        if fork and not _workers_have(client, env):  # the server's environment is not this configuration's: spawn
-            client.close()
-            cluster.close()
-            cluster = _local_cluster(n, processes, dashboard_address, env, False)
-            client = Client(cluster)
+    for forked in ((True, False) if fork else (False,)):
+        config = dask.config.set(_cluster_config(env, forked))  # for the cluster's life: nannies read it at restarts
+        config.__enter__()
+        client = cluster = None
         try:
-            yield client
-        finally:
-            client.close()
+            cluster = _local_cluster(n, processes, dashboard_address)
+            if forked:
+                forkserver.keep_preload()
+            client = Client(cluster)
+            if forked and not _workers_have(client, env):  # the server's environment is not this configuration's
+                raise RuntimeError("forked workers without the configured environment")
+            break
+        except Exception:
+            _close(client, cluster)
+            config.__exit__(None, None, None)
+            if not forked:
+                raise
+            # a server that died, a check that failed: the workers are spawned instead
+    try:
+        yield client
     finally:
-        cluster.close()
+        _close(client, cluster)
+        config.__exit__(None, None, None)
 
 
-def _local_cluster(n: int, processes: bool, dashboard_address: str | None, env: dict, fork: bool):
+def _cluster_config(env: dict, forked: bool) -> dict:
+    """Dask's configuration while a local cluster lives: the workers' environment, and their start method
+    (the fork server, or the user's own unless that is the fork server; spawn by default). Process-wide,
+    as Dask's configuration is."""
     import dask
+
+    method = dask.config.get("distributed.worker.multiprocessing-method", default="spawn")
+    if forked:
+        method = forkserver.METHOD
+    elif method == forkserver.METHOD:
+        method = "spawn"
+    return {"distributed.nanny.pre-spawn-environ": env, "distributed.worker.multiprocessing-method": method}
+
+
+def _close(client, cluster) -> None:
+    for thing in (client, cluster):
+        if thing is not None:
+            try:
+                thing.close()
+            except Exception:  # noqa: BLE001 - closing what failed to start: nothing more to do
+                pass
+
+
+def _local_cluster(n: int, processes: bool, dashboard_address: str | None):
     from distributed import LocalCluster
 
-    config = {"distributed.nanny.pre-spawn-environ": env}
-    if fork:  # for the cluster's life: a worker its nanny restarts is forked too
-        config["distributed.worker.multiprocessing-method"] = forkserver.METHOD
     # Loopback only: the scheduler, the workers and their HTTP endpoints listen on 127.0.0.1. Without a dashboard
     # the scheduler still serves /health and /metrics, by default on port 8787 of every interface (and the in-process
     # transport would bind the workers' to the machine's address), hence tcp on 127.0.0.1 and a random loopback port.
     kw = {} if dashboard_address else {"scheduler_kwargs": {"dashboard": False, "dashboard_address": "127.0.0.1:0"}}
-    with dask.config.set(config):
-        return LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, host="127.0.0.1", protocol="tcp://",
-                            dashboard_address=dashboard_address, **kw)
+    return LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, host="127.0.0.1", protocol="tcp://",
+                        dashboard_address=dashboard_address, **kw)
 
 
 def _workers_have(client, env: dict) -> bool:
