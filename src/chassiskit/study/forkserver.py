@@ -123,10 +123,9 @@ def start() -> bool:
     """
     if not available():
         return False
-    import multiprocessing
     from multiprocessing import forkserver
 
-    multiprocessing.get_context(METHOD).set_forkserver_preload([PRELOAD])
+    keep_preload()
     saved = os.environ.get(PARENT)
     os.environ[PARENT] = str(os.getpid())  # seen by a server started now (it removes it), then restored here
     try:
@@ -142,8 +141,8 @@ def start() -> bool:
 
 
 def keep_preload() -> None:
-    """Name :mod:`.worker_preload` again as the server's preload: distributed's first use of the method
-    replaces the process-wide list by its own, which a server started again (after dying) would load."""
+    """Name :mod:`.worker_preload` as the server's preload (again after distributed's first use of the
+    method, which replaces the process-wide list by its own, which a server started again would load)."""
     import multiprocessing
 
     multiprocessing.get_context(METHOD).set_forkserver_preload([PRELOAD])
