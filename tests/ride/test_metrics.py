@@ -49,6 +49,30 @@ def test_channel_stats_are_numpys_bit_for_bit(rng):
         assert metrics.exceed_fraction(view, lim) == float(np.mean(np.any(np.abs(view) > lim, axis=1)))
 
 
+def test_moments_every_width_and_order_match_numpy_row_order_sums():
+    """Both loop orders (rows contiguous; columns four side by side, then one by one) give NumPy's
+    axis-0 reductions of the C-ordered array bit for bit, for 1 to 9 columns, a NaN in any column,
+    and the limit counts of np.any over the chosen columns."""
+    rng = np.random.default_rng(11)
+    for m in range(1, 10):
+        y = rng.standard_normal((257, m)) * 10.0 ** rng.uniform(-3, 2, m)
+        if m > 2:
+            y[17, m - 2] = np.nan
+        c = np.ascontiguousarray(y)
+        cols = np.arange(0, m, 2, dtype=np.int64)
+        lim = float(np.nanmedian(np.abs(y)))
+        for view in (c, np.asfortranarray(y), np.asfortranarray(y)[5:], c[5:], c[::2]):
+            ref = np.ascontiguousarray(view)
+            # NumPy sums a lone contiguous column pairwise: a zero column beside it keeps its row order
+            wide = np.column_stack([ref, np.zeros(len(ref))])
+            std, rms, mx, fa, fb = metrics._column_moments(view, cols, lim, cols[:1], 2.0 * lim)
+            assert np.array_equal(std, wide.std(axis=0)[:m], equal_nan=True)
+            assert np.array_equal(rms, np.sqrt(np.mean(wide * wide, axis=0))[:m], equal_nan=True)
+            assert np.array_equal(mx, np.abs(ref).max(axis=0), equal_nan=True)
+            assert fa == float(np.mean(np.any(np.abs(ref[:, cols]) > lim, axis=1)))
+            assert fb == float(np.mean(np.abs(ref[:, cols[0]]) > 2.0 * lim))
+
+
 def test_channel_stats_nan_propagates():
     y = np.array([[1.0, 2.0], [np.nan, 3.0], [0.5, -4.0]])
     s = metrics.channel_stats(y, ["a", "b"])

@@ -13,7 +13,6 @@ With ``E = expm([[A dt, B dt, 0], [0, 0, I], [0, 0, 0]]) = [[Phi, Ga, Gb], [0, I
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import expm
 
 
 def hold_matrices(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -23,6 +22,8 @@ def hold_matrices(A: np.ndarray, B: np.ndarray, dt: float) -> tuple[np.ndarray, 
     M[:n, :n] = A * dt
     M[:n, n:n + m] = B * dt
     M[n:n + m, n + m:] = np.eye(m)
+    from scipy.linalg import expm  # on first use: importing this module loads no SciPy
+
     E = expm(M)
     return E[:n, :n], E[:n, n:n + m], E[:n, n + m:]
 

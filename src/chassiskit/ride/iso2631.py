@@ -40,9 +40,9 @@ import numbers
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import fft as sp_fft
 
 from ..errors import InputError, closest_hint
+from .fftlen import next_fast_len
 
 __all__ = [
     "WEIGHTINGS",
@@ -340,13 +340,13 @@ def _sampled_response(name: str, n_fft: int, fs: float) -> np.ndarray:
     Cached by the weighting's parameters, not its name alone, so a changed :data:`WEIGHTINGS`
     entry is never answered from the cache; above :data:`CACHED_FFT_MAX` points not cached."""
     if n_fft > CACHED_FFT_MAX:
-        return _response(weighting_zpk(name), sp_fft.rfftfreq(n_fft, d=1.0 / fs))
+        return _response(weighting_zpk(name), np.fft.rfftfreq(n_fft, d=1.0 / fs))
     return _sampled_response_of(name, weighting_parameters(name), n_fft, fs)
 
 
 @functools.lru_cache(maxsize=8)
 def _sampled_response_of(name: str, par: WeightingParameters, n_fft: int, fs: float) -> np.ndarray:
-    h = _response(weighting_zpk(name), sp_fft.rfftfreq(n_fft, d=1.0 / fs))
+    h = _response(weighting_zpk(name), np.fft.rfftfreq(n_fft, d=1.0 / fs))
     h.flags.writeable = False
     return h
 
@@ -356,13 +356,13 @@ def _weight(a: np.ndarray, fs: float, axis: int, name: str) -> np.ndarray:
     n = a.shape[axis]
     slowest = float(np.min(-zpk[1].real))  # decay rate of the slowest pole [1/s]
     n_pad = int(math.ceil(_PAD_DECAY_NEPERS / slowest * fs))
-    n_fft = sp_fft.next_fast_len(n + n_pad, real=True)
+    n_fft = next_fast_len(n + n_pad)
     h = _sampled_response(name, n_fft, fs)
     shape = [1] * a.ndim
     shape[axis] = h.size
-    spectrum = sp_fft.rfft(a, n=n_fft, axis=axis)
+    spectrum = np.fft.rfft(a, n=n_fft, axis=axis)  # NumPy's: scipy.fft's bits (chassiskit.ride.fftlen says why)
     spectrum *= h.reshape(shape)
-    y = sp_fft.irfft(spectrum, n=n_fft, axis=axis, overwrite_x=True)
+    y = np.fft.irfft(spectrum, n=n_fft, axis=axis)
     del spectrum
     return np.take(y, np.arange(n), axis=axis)
 

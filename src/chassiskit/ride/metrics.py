@@ -16,7 +16,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 
 from .. import defaults
@@ -38,50 +37,6 @@ class Limits:
     force_n: float = DEFAULT_FORCE_LIMIT_N
 
 
-@numba.njit(cache=True)
-def _moments(y, cols_a, limit_a, cols_b, limit_b):  # pragma: no cover - compiled
-    """Per column of ``y`` (n, m): std (population), rms, max |.|; and the number of rows in which any
-    of ``cols_a`` is beyond ``+-limit_a`` (likewise ``cols_b``). Each column's sums run row after row,
-    as NumPy's reduction along axis 0 of a C-ordered array does, whatever the memory order of ``y``
-    (a column at a time: contiguous for the simulation's column-major outputs); NaN propagates to std,
-    rms and max."""
-    n, m = y.shape
-    std = np.zeros(m)
-    rms = np.zeros(m)
-    mx = np.zeros(m)
-    for j in range(m):
-        s, ss, mj, nan = 0.0, 0.0, 0.0, False
-        for i in range(n):
-            v = y[i, j]
-            s += v
-            ss += v * v
-            a = abs(v)
-            if a > mj:
-                mj = a
-            elif a != a:
-                nan = True
-        mean = s / n
-        d = 0.0
-        for i in range(n):
-            e = y[i, j] - mean
-            d += e * e
-        std[j] = np.sqrt(d / n)
-        rms[j] = np.sqrt(ss / n)
-        mx[j] = np.nan if nan else mj
-    count_a = 0
-    count_b = 0
-    for i in range(n):
-        for j in cols_a:
-            if abs(y[i, j]) > limit_a:
-                count_a += 1
-                break
-        for j in cols_b:
-            if abs(y[i, j]) > limit_b:
-                count_b += 1
-                break
-    return std, rms, mx, count_a, count_b
-
-
 _NO_COLUMNS = np.zeros(0, dtype=np.int64)
 
 
@@ -93,11 +48,14 @@ def _as_columns(y) -> np.ndarray:
 
 
 def _column_moments(y: np.ndarray, cols_a=_NO_COLUMNS, limit_a: float = 0.0, cols_b=_NO_COLUMNS, limit_b: float = 0.0):
-    """:func:`_moments`; a record without rows gives NaN for every statistic (not a division by zero)."""
+    """:func:`chassiskit.ride.moments.moments`; a record without rows gives NaN for every statistic (not a division
+    by zero). The compiled pass is imported on first use: importing this module loads no numba."""
+    from .moments import moments
+
     if y.shape[0] == 0:
         nan = np.full(y.shape[1], np.nan)
         return nan, nan.copy(), nan.copy(), math.nan, math.nan
-    std, rms, mx, count_a, count_b = _moments(y, cols_a, float(limit_a), cols_b, float(limit_b))
+    std, rms, mx, count_a, count_b = moments(y, cols_a, float(limit_a), cols_b, float(limit_b))
     return std, rms, mx, count_a / y.shape[0], count_b / y.shape[0]
 
 

@@ -21,11 +21,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import fft as _fft
 
 from .. import defaults
 from ..conventions import CORNER_IS_REAR, CORNER_TRACK
 from ..csvread import read_text
+from .fftlen import next_fast_len
 from ..csvread import records as csv_records
 from ..errors import InputError, closest_hint
 
@@ -196,7 +196,7 @@ def _short_band(length_m: float, dx: float, N: int, n_lo: float, n_hi: float, k_
 def _grid_size(points: float) -> int:
     """The smallest even 5-smooth size of at least ``points`` (an FFT-friendly one: ``next_fast_len`` may be
     odd, and one plus it can be twice a large prime, 10x slower; the same size whenever it was even)."""
-    return 2 * _fft.next_fast_len(max(int(math.ceil(points / 2.0)), 1), real=True)
+    return 2 * next_fast_len(max(int(math.ceil(points / 2.0)), 1))
 
 
 def _irfft_band(n: int, k0: int, phase: np.ndarray, amp: np.ndarray) -> np.ndarray:
@@ -205,7 +205,7 @@ def _irfft_band(n: int, k0: int, phase: np.ndarray, amp: np.ndarray) -> np.ndarr
     spec = np.zeros(n // 2 + 1, dtype=complex)
     if amp.size:
         spec[k0:k0 + amp.size] = 0.5 * n * amp * np.exp(1j * phase[:amp.size])
-    return _fft.irfft(spec, n=n)
+    return np.fft.irfft(spec, n=n)  # NumPy's: scipy.fft's bits (chassiskit.ride.fftlen says why)
 
 
 def _band_bins(n_lo: float, n_hi: float, dn: float, n_bins: int) -> tuple[int, int]:

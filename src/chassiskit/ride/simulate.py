@@ -10,19 +10,25 @@ import math
 import sys
 import types
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.linalg import schur
 
 from ..errors import InputError, SimulationError
 from ..vehicle import FullCar
 from . import fullcar
-from . import kernel as _kernel
 from .control.travel_guard import TravelGuard, arrays as guard_arrays
 from .discretize import discretize, shift_foh
-from .kernel import KERNELS
 from .metrics import DEFAULT_FORCE_LIMIT_N  # the default force limit [N], kept importable from here
 from .road import WheelInput
+
+if TYPE_CHECKING:
+    from . import kernel as _kernel
+
+#: The kernels :func:`simulate` runs (:data:`chassiskit.ride.kernel.KERNELS`, tested equal), named here so that
+#: importing this module loads neither numba nor SciPy: the kernel module (numba) is imported by the first run.
+#: A sweep's own process builds and checks its cases with this module and runs none of them.
+KERNEL_NAMES = ("numba", "numpy")
 
 
 @dataclass(frozen=True)
@@ -316,6 +322,8 @@ def step_coordinates(Ad, Bu, Bw, C, la: dict):
         T, V, Vinv = modal
         lower, upper = 1, 1
     else:
+        from scipy.linalg import schur
+
         T, V = schur(Ad, output="real")
         lower, upper = 1, n
         Vinv = V.T
@@ -470,6 +478,8 @@ def prepare(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: float, 
     (:func:`chassiskit.ride.discretize.discretize`), shifted state, step coordinates
     (:func:`step_coordinates`), the law's arrays (:func:`law_arrays`), the force limit [N] and the
     latency [s] in steps. Used by :func:`simulate` and :func:`chassiskit.ride.batch.simulate_batch`."""
+    from . import kernel as _kernel
+
     nu = model.n_actuators
     Ad, Bu, Bw0, Bw1 = discretize(model.A, model.B[:, :nu], model.B[:, nu:], dt)
     Bw, Dw = shift_foh(Ad, Bu, Bw0, Bw1, model.C, model.D[:, nu:])
@@ -511,8 +521,10 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
         The state became non-finite.
     """
     model = car if isinstance(car, fullcar.StateSpaceModel) else fullcar.state_space(car)
-    if kernel not in KERNELS:
-        raise InputError(f"kernel must be one of {', '.join(KERNELS)}, got {kernel!r}", where="kernel")
+    if kernel not in KERNEL_NAMES:
+        raise InputError(f"kernel must be one of {', '.join(KERNEL_NAMES)}, got {kernel!r}", where="kernel")
+    from . import kernel as _kernel
+
     check_limits(force_limit, latency_s)
     if start not in ("equilibrium", "rest"):
         raise InputError(f"start must be 'equilibrium' or 'rest', got {start!r}", where="start")
@@ -541,7 +553,7 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
     # pages are then never touched (the NumPy twin still multiplies by it).
     DuT = c(Du[stepped].T) if prep.has_ctrl else np.zeros((nu, stepped.size))
     outputs = _kernel.Outputs(c(prep.C[stepped].T), DuT, c(Dw[stepped].T), stepped.astype(np.int64))
-    status, k = KERNELS[kernel](prep.plant, prep.law, prep.actuators, outputs, W, z0, np.zeros(prep.law.LxT.shape[0]),
+    status, k = _kernel.KERNELS[kernel](prep.plant, prep.law, prep.actuators, outputs, W, z0, np.zeros(prep.law.LxT.shape[0]),
                                 Y, U, SAT)
     name = law.name if law is not None else "passive"
     if status != 0:

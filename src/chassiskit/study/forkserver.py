@@ -90,7 +90,9 @@ def _distributed_defaults() -> dict | None:
     if spec is None or spec.origin is None:
         return None
     with open(Path(spec.origin).parent / "distributed.yaml", encoding="utf-8") as f:
-        node = yaml.safe_load(f)
+        # libyaml's safe loader where PyYAML has it (3 ms instead of 26 ms on the server's critical path;
+        # the same document: tested against distributed's own value)
+        node = yaml.load(f, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
     for part in KEY.split("."):
         node = node[part]
     return dict(node)
@@ -141,11 +143,24 @@ def start() -> bool:
 
 
 def keep_preload() -> None:
-    """Name :mod:`.worker_preload` as the server's preload (again after distributed's first use of the
-    method, which replaces the process-wide list by its own, which a server started again would load)."""
+    """Name :mod:`.worker_preload` as the server's preload, and keep distributed from replacing it.
+
+    distributed's first use of the method (``distributed.utils.get_mp_context``, when a nanny starts its
+    worker) imports every package it reports versions of, pandas among them, in this process (0.3 s of the
+    sweep's critical path on the 2-core reference machine, in the event loop that starts the workers), to
+    name them as the server's preload, replacing this list process-wide. The server our list started has
+    them loaded already (distributed's worker, NumPy); what this process would import is never used here.
+    So its private flag ``_forkserver_preload_set`` is set first: a workaround of a library detail, used
+    only where that module has the flag (else distributed does as it did, and the list is named again
+    after it, by :func:`chassiskit.study.sweep.cluster.connected`).
+    """
     import multiprocessing
+    import sys
 
     multiprocessing.get_context(METHOD).set_forkserver_preload([PRELOAD])
+    utils = sys.modules.get("distributed.utils")
+    if utils is not None and isinstance(getattr(utils, "_forkserver_preload_set", None), bool):
+        utils._forkserver_preload_set = True
 
 
 def usable(env: dict) -> bool:

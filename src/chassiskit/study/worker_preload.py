@@ -2,8 +2,9 @@
 
 Importing it loads what a worker's first case needs: distributed's worker, the case code, and every
 compiled kernel a run or a batched sweep group calls, from numba's on-disk cache
-(:func:`chassiskit.ride.warmup.compile_kernels` on 0.2 s roads): 1.1 s on the 2-core reference
-machine, 0.7 of them imports. Nothing here may stop the server: a failure only leaves the work to
+(:func:`chassiskit.ride.warmup.compile_kernels` on 0.2 s roads): 1.1 s on the 2-core machine of
+session 9; 1.25-1.45 s on this session's (AMD EPYC, 2026-12-22): Dask's configuration 0.2, distributed
+0.3, the kernels with the numba and SciPy they import 0.8 (numba's own start 0.25 of it). Nothing here may stop the server: a failure only leaves the work to
 each worker, as with spawned ones. When the command that started the server has ended in the
 meantime (it refused its input), the server stops between steps instead of loading on. It acts only
 in a server :func:`chassiskit.study.forkserver.start` started (which names its pid in

@@ -15,19 +15,52 @@ end, so a crash or kill loses nothing already written, and ``resume`` re-runs on
 cases without an ``ok`` row.
 
 One module each, in pipeline order: :mod:`.spec` (the spec and its resolved cases),
-:mod:`.execute` (cases to result rows, on a worker), :mod:`.cluster` (Dask),
-:mod:`.storage` (Parquet parts and results), :mod:`.folder` (what a sweep may do in its
-folder), :mod:`.run` (:func:`run_sweep`), :mod:`.summary` (means and spreads, a plot).
-The names below are the public ones, importable from ``chassiskit.study.sweep``.
+:mod:`.cases` (a resolved case: what a worker runs), :mod:`.execute` (cases to result rows,
+on a worker), :mod:`.cluster` (Dask), :mod:`.storage` (Parquet parts and results),
+:mod:`.folder` (what a sweep may do in its folder), :mod:`.run` (:func:`run_sweep`),
+:mod:`.summary` (means and spreads, a plot).
+The names below are the public ones, importable from ``chassiskit.study.sweep`` (each on first use).
 """
 
-from .cluster import check_start
-from .execute import INFO_COLUMNS, metric_columns, plan_batches, run_cases
-from .folder import FOLDER_ENTRIES, MAX_CASES, undo_failed_start
-from .run import SweepProgress, SweepReport, run_sweep
-from .spec import MODES, SCALAR_KEYS, SPEC_KEYS, BaseCase, CaseSpec, SweepSpec, closest_hint, expand, load_spec, parse_spec, resolve
-from .storage import PARTS_DIR, RESULTS_FILE, SPEC_COPY, consolidate, read_results
-from .summary import DEFAULT_METRICS, metric_unit, parameter_columns, plot_metric, summarize, swept_parameters
+import importlib
+
+#: Public name -> the submodule that defines it (imported on first use: a sweep's workers import
+#: :mod:`.execute` and :mod:`.cases` only, not the spec's parsing, Dask's side or the summaries).
+_EXPORTS = {
+    "check_start": "cluster",
+    "INFO_COLUMNS": "execute",
+    "metric_columns": "execute",
+    "plan_batches": "execute",
+    "run_cases": "execute",
+    "FOLDER_ENTRIES": "folder",
+    "MAX_CASES": "folder",
+    "undo_failed_start": "folder",
+    "SweepProgress": "run",
+    "SweepReport": "run",
+    "run_sweep": "run",
+    "MODES": "spec",
+    "SCALAR_KEYS": "spec",
+    "SPEC_KEYS": "spec",
+    "BaseCase": "spec",
+    "SweepSpec": "spec",
+    "closest_hint": "spec",
+    "expand": "spec",
+    "load_spec": "spec",
+    "parse_spec": "spec",
+    "resolve": "spec",
+    "CaseSpec": "cases",
+    "PARTS_DIR": "storage",
+    "RESULTS_FILE": "storage",
+    "SPEC_COPY": "storage",
+    "consolidate": "storage",
+    "read_results": "storage",
+    "DEFAULT_METRICS": "summary",
+    "metric_unit": "summary",
+    "parameter_columns": "summary",
+    "plot_metric": "summary",
+    "summarize": "summary",
+    "swept_parameters": "summary",
+}
 
 __all__ = [
     "BaseCase", "CaseSpec", "DEFAULT_METRICS", "FOLDER_ENTRIES", "INFO_COLUMNS", "MAX_CASES", "MODES",
@@ -36,3 +69,17 @@ __all__ = [
     "parameter_columns", "parse_spec", "plan_batches", "plot_metric", "read_results", "resolve", "run_cases",
     "run_sweep", "summarize", "swept_parameters", "undo_failed_start",
 ]
+
+
+def __getattr__(name: str):
+    try:
+        module = _EXPORTS[name]
+    except KeyError:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(f"{__name__}.{module}"), name)
+    globals()[name] = value  # resolved once
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

@@ -65,6 +65,8 @@ def connected(scheduler: str | None, workers: int | None, processes: bool, dashb
         config.__enter__()
         client = cluster = None
         try:
+            if forked:
+                forkserver.keep_preload()  # before the nannies' first use of the method (distributed is imported now)
             cluster = _local_cluster(n, processes, dashboard_address)
             if forked:
                 forkserver.keep_preload()

@@ -16,7 +16,7 @@ from typing import Any, Mapping, Sequence
 
 from ...errors import InputError
 from ...ride import road as _road
-from .spec import CaseSpec
+from .cases import CaseSpec
 
 def metric_columns() -> list[str]:
     """The metric columns of a results table, in order."""

@@ -27,21 +27,11 @@ from .folder import check_case_count, seed_range
 from ...ride import road as _road
 from ...vehicle import ALIASES, GLOSSARY
 from ..case import Case
+from .cases import CASE_KEYS, ROAD_KEYS, CaseSpec  # noqa: F401  (CaseSpec re-exported: the spec's resolved cases)
 
 _ID_VERSION = "chassiskit-case-v1"  # part of every case id: bump when the meaning of a case changes
 _TABLES = ("controller_options", "vehicle_overrides")
 
-#: Spec key -> (field of :class:`~chassiskit.study.case.Case`, its form in the case id). A key added
-#: later enters the id only when it is not its default (:func:`identity`): existing ids stay.
-CASE_KEYS = {
-    "controller": ("controller", lambda v: v),
-    "force_limit_n": ("force_limit", float),
-    "latency_s": ("latency_s", float),
-    "control_period_s": ("control_period_s", lambda v: v),
-    "ecu_slowdown": ("ecu_slowdown", lambda v: v),
-}
-#: Spec keys of the road: fields of :class:`~chassiskit.ride.road.RoadSpec`, same names.
-ROAD_KEYS = ("road_class", "lateral_class", "speed_kmh", "duration_s", "dt_s", "seed")
 #: The case keys of the first ids: always hashed. A key added since enters an id only off its default.
 _ID_V1_KEYS = ("controller", "force_limit_n", "latency_s", "control_period_s", "ecu_slowdown")
 _CASE = Case.defaults()
@@ -386,43 +376,6 @@ def identity(vehicle: Mapping[str, float], options: Mapping[str, Any], road: Map
             "road": _normalise(dict(road)),
             **{key: form(params[key]) for key, (fld, form) in CASE_KEYS.items()
                if key in _ID_V1_KEYS or params[key] != _CASE[fld]}}  # a later key: only when not its default
-
-
-@dataclass(frozen=True)
-class CaseSpec:
-    """One resolved case of a sweep: its id, its parameters as the spec names them, and what it runs.
-
-    Attributes
-    ----------
-    case_id : str
-        16 hex digits of a SHA-256 over everything that determines the result (:func:`identity`):
-        the vehicle's resolved parameters (after overrides), controller and options, road, limits,
-        timing. The same case has the same id in any spec.
-    group : str
-        The same hash without the road seed: cases of one group can share a batch.
-    params : dict
-        Spec name -> value, one entry per result column.
-    vehicle, controller_options, road : dict
-        The resolved vehicle parameters, the law's options, the road's keys (:data:`ROAD_KEYS`);
-        the vehicle is checked when the case runs (an invalid one is an error row).
-    """
-
-    case_id: str
-    group: str
-    params: dict
-    vehicle: dict
-    controller_options: dict
-    road: dict
-    kernel: str = "numba"
-
-    def to_case(self, wheel_input: _road.WheelInput | None = None) -> Case:
-        """The :class:`~chassiskit.study.case.Case` this runs (``InputError`` for an invalid vehicle)."""
-        from ...vehicle import from_mapping
-
-        car = from_mapping(self.vehicle, where="vehicle (with vehicle_overrides)")
-        road = None if wheel_input is not None else _road.RoadSpec(**self.road)
-        return Case(car, road=road, wheel_input=wheel_input, controller_options=dict(self.controller_options),
-                    kernel=self.kernel, **{fld: self.params[key] for key, (fld, _) in CASE_KEYS.items()})
 
 
 def resolve(params: Mapping[str, Any], root: str | os.PathLike = ".", where: str = "case") -> CaseSpec:

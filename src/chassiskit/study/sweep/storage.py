@@ -13,7 +13,7 @@ from typing import Mapping, Sequence
 from ...errors import InputError
 from ...files import atomic_path
 from .execute import metric_columns
-from .spec import CaseSpec
+from .cases import CaseSpec
 
 RESULTS_FILE = "results.parquet"
 PARTS_DIR = "parts"
@@ -60,21 +60,60 @@ def rows_table(rows: Sequence[Mapping], plan, schema):
     """Result rows (:func:`~chassiskit.study.sweep.execute.result_row`) as an Arrow table of ``schema``."""
     import pyarrow as pa
 
-    cols = {}
+    cols = []
     for f in schema:
         conv = plan[f.name][1] if f.name in plan else None
         vals = [r.get(f.name) for r in rows]
-        cols[f.name] = [None if v is None else (conv(v) if conv else v) for v in vals]
-    return pa.table(cols, schema=schema)
+        cols.append(arrow_array([None if v is None else (conv(v) if conv else v) for v in vals], f.type))
+    return pa.Table.from_arrays(cols, schema=schema)
+
+
+def arrow_array(values: Sequence, type):
+    """``values`` (None for a null) as an Arrow array of ``type`` (string, bool, int64 or float64).
+
+    Made from its buffers (``pa.Array.from_buffers``) rather than by ``pa.array``: pyarrow's first
+    ``pa.array`` (and ``pq.read_table``, ``Table.take`` of a list) in a process imports pandas when it is
+    installed, to check whether the values are pandas objects: 0.25 s of the sweep's own process, while
+    its workers compute, for a table of a few Python numbers (the 2-core reference machine). The arrays
+    are those ``pa.array(values, type=type)`` makes (tested), but for text that cannot be UTF-8 (a lone
+    surrogate in an error message), which is written with a backslash escape instead of failing.
+    """
+    import numpy as np
+    import pyarrow as pa
+
+    n = len(values)
+    valid = np.fromiter((v is not None for v in values), dtype=bool, count=n)
+    nulls = n - int(np.count_nonzero(valid))
+    mask = pa.py_buffer(np.packbits(valid, bitorder="little")) if nulls else None
+    if pa.types.is_string(type):
+        data = [b"" if v is None else str(v).encode("utf-8", "backslashreplace") for v in values]
+        offsets = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum([len(b) for b in data], out=offsets[1:])
+        if offsets[-1] > np.iinfo(np.int32).max:
+            raise ValueError(f"{offsets[-1]} bytes of text do not fit one Arrow string array")
+        buffers = [mask, pa.py_buffer(offsets.astype(np.int32)), pa.py_buffer(b"".join(data))]
+    elif pa.types.is_boolean(type):
+        bits = np.fromiter((v is not None and bool(v) for v in values), dtype=bool, count=n)
+        buffers = [mask, pa.py_buffer(np.packbits(bits, bitorder="little"))]
+    elif type in (pa.int64(), pa.float64()):
+        dtype = np.int64 if type == pa.int64() else np.float64
+        buffers = [mask, pa.py_buffer(np.array([0 if v is None else v for v in values], dtype=dtype))]
+    else:
+        raise TypeError(f"no Arrow array of {type} here")
+    return pa.Array.from_buffers(type, n, buffers, null_count=nulls)
 
 
 def read_table(path: Path):
-    """A Parquet file of the folder, or an InputError naming it when it is corrupt."""
+    """A Parquet file of the folder, or an InputError naming it when it is corrupt.
+
+    Read with ``ParquetFile`` (one file, as ``pq.read_table`` of it), which leaves pandas unimported
+    (:func:`arrow_array` says why that matters)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     try:
-        return pq.read_table(path)
+        with pq.ParquetFile(path) as f:
+            return f.read()
     except (pa.ArrowException, OSError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise InputError(f"not a readable Parquet file ({first}); move it away to start over", where=str(path)) from None
@@ -113,7 +152,7 @@ def merged_table(out: Path, order: Sequence[str] | None = None):
     rank = {cid: k for k, cid in enumerate(order or [])}
     first_seen = {cid: best[cid] for cid in best}
     keep = sorted(best.values(), key=lambda i: (rank.get(ids[i], len(rank)), first_seen[ids[i]]))
-    return merged.take(pa.array(keep, type=pa.int64())), sources
+    return merged.take(arrow_array(keep, pa.int64())), sources
 
 
 def consolidate(out: str | os.PathLike, order: Sequence[str] | None = None) -> Path | None:
