@@ -1,7 +1,7 @@
 """The ``chassiskit`` command (its console-script entry point): a local sweep's worker server started
 before anything else is imported, then the command line (:mod:`chassiskit.cli`).
 
-The server (:mod:`chassiskit.study.forkserver`) loads the case code for the workers in 1.1 s; started
+The server (:mod:`chassiskit.study.forkserver`) loads the case code for the workers in 1.1-1.45 s; started
 here, before the command line imports typer, it overlaps 0.05 s more of this process's own start.
 """
 
