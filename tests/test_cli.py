@@ -201,12 +201,13 @@ def test_simulate_lqr_at_a_long_period_uses_the_sampled_lqr(capsys):
 
 def test_help_loads_no_scipy_numba_or_dask():
     """`chassiskit --help` and `chassiskit ride --help` import only what the command line needs (the
-    science libraries load with the command that uses them): measured 0.20 s for --help, 0.6 s before."""
+    science libraries load with the command that uses them, NumPy too): measured 0.20 s for --help, 0.6 s
+    before; on the AMD EPYC VM of 2026-12-22 0.31-0.35 s with NumPy (over the 0.3 s asked), 0.21-0.23 s without."""
     import subprocess
     import sys
 
     code = ("import sys; from chassiskit.cli import main; main(['--help']); main(['ride', '--help']); "
-            "print('LOADED:' + ' '.join(m for m in ('scipy', 'scipy.signal', 'numba', 'dask', 'matplotlib', 'control') "
+            "print('LOADED:' + ' '.join(m for m in ('numpy', 'scipy', 'scipy.signal', 'numba', 'dask', 'matplotlib', 'control') "
             "if m in sys.modules))")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert r.stdout.strip().splitlines()[-1] == "LOADED:"

@@ -43,8 +43,6 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-import numpy as np
-
 
 class Entry(NamedTuple):
     """One glossary entry (a tuple ``(symbol, unit, description)``)."""
@@ -155,11 +153,12 @@ GRAVITY = 9.80665
 #: Corner names in order.
 CORNERS = ("front-left", "front-right", "rear-left", "rear-right")
 
-#: Which road track feeds each corner (0 left, 1 right).
-CORNER_TRACK = np.array([0, 1, 0, 1])
+#: Which road track feeds each corner (0 left, 1 right). Tuples (immutable; ``np.asarray`` for a mask): this
+#: module loads no NumPy, which ``chassiskit --help`` would pay 0.1 s for.
+CORNER_TRACK = (0, 1, 0, 1)
 
 #: Whether each corner is a rear corner (delayed by the wheelbase).
-CORNER_IS_REAR = np.array([False, False, True, True])
+CORNER_IS_REAR = (False, False, True, True)
 
 
 def corner_positions(l_f: float, l_r: float, l_1: float, l_2: float) -> tuple[np.ndarray, np.ndarray]:
@@ -177,6 +176,8 @@ def corner_positions(l_f: float, l_r: float, l_1: float, l_2: float) -> tuple[np
     x, y : ndarray, shape (4,)
         Corner coordinates [m], ISO 8855 (x forward, y left), corners 1..4.
     """
+    import numpy as np
+
     x = np.array([l_f, l_f, -l_r, -l_r], dtype=float)
     y = np.array([l_1, -l_2, l_1, -l_2], dtype=float)
     return x, y

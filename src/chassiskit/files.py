@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import math
 import os
 import re
 import shutil
@@ -20,8 +21,6 @@ import sys
 import tempfile
 from pathlib import Path
 from typing import Iterator
-
-import numpy as np
 
 from .csvread import read_text
 from .errors import InputError
@@ -185,15 +184,17 @@ def _jsonable(obj):
         return {str(k): _jsonable(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
         return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, (np.floating,)):
-        return float(obj) if np.isfinite(obj) else None
-    if isinstance(obj, (np.integer,)):
-        return int(obj)
-    if isinstance(obj, (np.bool_,)):
-        return bool(obj)
-    if isinstance(obj, float) and not np.isfinite(obj):
+    np = sys.modules.get("numpy")  # no NumPy object exists unless NumPy is loaded (this module does not load it:
+    if np is not None:             # 0.1 s of `chassiskit --help`)
+        if isinstance(obj, np.ndarray):
+            return _jsonable(obj.tolist())
+        if isinstance(obj, (np.floating,)):
+            return float(obj) if np.isfinite(obj) else None
+        if isinstance(obj, (np.integer,)):
+            return int(obj)
+        if isinstance(obj, (np.bool_,)):
+            return bool(obj)
+    if isinstance(obj, float) and not math.isfinite(obj):
         return None
     return obj
 

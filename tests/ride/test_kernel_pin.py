@@ -44,12 +44,15 @@ RTOL_PEAK = 1e-9  # of each channel's peak: rounding of another CPU or BLAS, not
 
 
 def machine() -> str:
-    """What the bits of a run depend on: the CPU numba compiles for, and the BLAS core the twin's products use."""
+    """What the bits of a run depend on: the CPU numba compiles for (``NUMBA_CPU_NAME`` if set, else the host's)
+    and the BLAS core NumPy's products use (NumPy's own library only: SciPy's loads later, with scipy.linalg)."""
     import llvmlite.binding as llvm
+    import numba
     from threadpoolctl import threadpool_info
 
-    blas = [i.get("architecture") or i.get("internal_api") for i in threadpool_info() if i.get("user_api") == "blas"]
-    return f"{llvm.get_host_cpu_name()}/{'+'.join(sorted(set(map(str, blas)))) or 'no-blas'}"
+    blas = sorted({str(i.get("architecture") or i.get("internal_api")) for i in threadpool_info()
+                   if i.get("user_api") == "blas" and "numpy" in str(i.get("filepath", ""))})
+    return f"{numba.config.CPU_NAME or llvm.get_host_cpu_name()}/{'+'.join(blas) or 'no-blas'}"
 
 
 def runs(model, roads, name, kernel):
@@ -94,7 +97,7 @@ CASES = [(name, kernel) for name in LAWS + ("passive",) for kernel in KERNELS]
 @pytest.mark.parametrize("name, kernel", CASES)
 def test_pinned_outputs_bit_for_bit(setup, name, kernel):
     here = machine()
-    if here not in MACHINES:
+    if here not in MACHINES:  # (the first set's key, "(not recorded)", names no machine: kept as a record)
         pytest.skip(f"no pins recorded for this machine ({here}): from a tree whose simulation path is known unchanged, "
                     "python tests/ride/data/record_kernel_pin_machine.py (then compare with the stored outputs)")
     pin = MACHINES[here]["pins"][f"{name}/{kernel}"]

@@ -61,7 +61,7 @@ def test_moments_every_width_and_order_match_numpy_row_order_sums():
         c = np.ascontiguousarray(y)
         cols = np.arange(0, m, 2, dtype=np.int64)
         lim = float(np.nanmedian(np.abs(y)))
-        for view in (c, np.asfortranarray(y), np.asfortranarray(y)[5:], c[5:], c[::2]):
+        for view in (c, np.asfortranarray(y), np.asfortranarray(y)[5:], c[5:], c[::2], c[::-1], np.asfortranarray(y)[::-1]):
             ref = np.ascontiguousarray(view)
             # NumPy sums a lone contiguous column pairwise: a zero column beside it keeps its row order
             wide = np.column_stack([ref, np.zeros(len(ref))])

@@ -45,8 +45,10 @@ def test_the_workers_case_code_loads_no_pydantic():
     got = _loaded("""
         import pickle
         import distributed.worker
+        from chassiskit.ride.warmup import compile_kernels  # what chassiskit.study.worker_preload runs
         from chassiskit.study.sweep import execute
         from chassiskit.study.sweep.cases import CaseSpec
+        compile_kernels()
         pickle.loads(pickle.dumps(CaseSpec("id", "g", {}, {}, {}, {})))
     """, names=("pydantic", "chassiskit.study.sweep.spec", "chassiskit.study.sweep.run"))
     assert got == []

@@ -51,6 +51,10 @@ def test_arrow_array_empty_and_all_null_and_unencodable_text():
     assert got.to_pylist() == ["bad \\udcff name", "ok"]
     with pytest.raises(TypeError):
         arrow_array([1], pa.int32())
+    for vals, type_ in (([3], pa.string()), ([b"x"], pa.string()), ([True], pa.int64()), ([2.5], pa.int64()),
+                        (["3"], pa.int64()), ([True], pa.float64()), ([1], pa.bool_()), (["x"], pa.float64())):
+        with pytest.raises(TypeError):  # a value of another kind: refused, not converted as pa.array may
+            arrow_array(vals, type_)
 
 
 def test_writing_and_consolidating_parts_leaves_pandas_unimported(tmp_path):

@@ -1,7 +1,8 @@
 """FFT lengths for the ride models' real transforms (roads, ISO 2631 weightings).
 
-The transforms themselves are ``numpy.fft``'s: NumPy and SciPy both build on pocketfft, and their
-``rfft``/``irfft`` agree bit for bit on every 5-smooth length up to 2^20 (tested), while importing
+The transforms themselves are ``numpy.fft``'s: NumPy (from 2.0, hence the requirement) and SciPy both
+build on the C++ pocketfft, and their ``rfft``/``irfft`` agree bit for bit on every 5-smooth length up to
+2^20 (tested, NumPy 2.4.6 and SciPy 1.17.1; NumPy 1.x used an older C pocketfft), while importing
 ``scipy.fft`` costs a sweep worker's start 0.1 s more (it parses 200 docstrings and imports
 ``scipy.special``; measured on the 2-core reference machine). NumPy's are ~10 % slower per call
 (27,000 points: 0.24 against 0.22 ms), about 0.2 ms of a 10 s case. What NumPy lacks is SciPy's

@@ -1,6 +1,6 @@
 """The compiled pass of the ride metrics (:mod:`chassiskit.ride.metrics`): per-column std, rms and
-max |.| of a record and the rows beyond a limit, in one read of the record (two for the std, which
-subtracts the mean first, as NumPy does). Each column's sums run row after row, the order of NumPy's
+max |.| of a record in one read of it (two for the std, which subtracts the mean first, as NumPy does),
+and the rows beyond a limit (a read of the limited columns). Each column's sums run row after row, the order of NumPy's
 ``axis=0`` reductions of a C-ordered array, so the numbers are NumPy's bit for bit, whatever the memory
 order of the record. Its own module so that importing the metrics loads no numba (a sweep's own
 process, which validates cases but computes none).

@@ -25,9 +25,9 @@ import numpy as np
 from .. import defaults
 from ..conventions import CORNER_IS_REAR, CORNER_TRACK
 from ..csvread import read_text
-from .fftlen import next_fast_len
 from ..csvread import records as csv_records
 from ..errors import InputError, closest_hint
+from .fftlen import next_fast_len
 
 N0 = 0.1  #: ISO 8608 reference spatial frequency [cycles/m]
 CLASSES = "ABCDEFGH"

@@ -573,5 +573,15 @@ class _CallableModule(types.ModuleType):
         return simulate(*args, **kwargs)
 
 
+def __getattr__(name: str):
+    """``KERNELS`` (the kernels by name, :data:`chassiskit.ride.kernel.KERNELS`), importable from here as before,
+    made on first use (it loads numba)."""
+    if name == "KERNELS":
+        from .kernel import KERNELS
+
+        return KERNELS
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 __signature__ = inspect.signature(simulate)  # what inspect and help() show for the call
 sys.modules[__name__].__class__ = _CallableModule

@@ -14,7 +14,7 @@ written whole, then renamed into place) and consolidated into ``results.parquet`
 end, so a crash or kill loses nothing already written, and ``resume`` re-runs only the
 cases without an ``ok`` row.
 
-One module each, in pipeline order: :mod:`.spec` (the spec and its resolved cases),
+One module each, in pipeline order: :mod:`.spec` (the spec and the cases it resolves to),
 :mod:`.cases` (a resolved case: what a worker runs), :mod:`.execute` (cases to result rows,
 on a worker), :mod:`.cluster` (Dask), :mod:`.storage` (Parquet parts and results),
 :mod:`.folder` (what a sweep may do in its folder), :mod:`.run` (:func:`run_sweep`),
@@ -71,7 +71,13 @@ __all__ = [
 ]
 
 
+#: The submodules, attributes of the package once imported (``chassiskit.study.sweep.spec`` after ``import chassiskit.study.sweep``).
+_SUBMODULES = ("cases", "cluster", "execute", "folder", "run", "spec", "storage", "summary")
+
+
 def __getattr__(name: str):
+    if name in _SUBMODULES:
+        return importlib.import_module(f"{__name__}.{name}")  # importing binds it here: asked once
     try:
         module = _EXPORTS[name]
     except KeyError:

@@ -4,6 +4,7 @@
 
 from __future__ import annotations
 
+import builtins
 import contextlib
 import json
 import os
@@ -74,19 +75,28 @@ def arrow_array(values: Sequence, type):
     Made from its buffers (``pa.Array.from_buffers``) rather than by ``pa.array``: pyarrow's first
     ``pa.array`` (and ``pq.read_table``, ``Table.take`` of a list) in a process imports pandas when it is
     installed, to check whether the values are pandas objects: 0.25 s of the sweep's own process, while
-    its workers compute, for a table of a few Python numbers (the 2-core reference machine). The arrays
-    are those ``pa.array(values, type=type)`` makes (tested), but for text that cannot be UTF-8 (a lone
-    surrogate in an error message), which is written with a backslash escape instead of failing.
+    its workers compute, for a table of a few Python numbers (the 2-core reference machine). For values of
+    the type's own kind (``str``; ``bool``; ``int``; ``int`` or ``float``; NumPy scalars of those kinds too)
+    the arrays are those ``pa.array(values, type=type)`` makes (tested), but for text that cannot be UTF-8
+    (a lone surrogate in an error message), which is written with a backslash escape instead of failing.
+    Any other value is a TypeError (``pa.array`` converts some: ``True`` to 1.0, 2.5 to the int 2).
     """
     import numpy as np
     import pyarrow as pa
 
+    kinds = {pa.string(): (str,), pa.bool_(): (bool, np.bool_), pa.int64(): (int, np.integer),
+             pa.float64(): (int, float, np.integer, np.floating)}
+    if type not in kinds:
+        raise TypeError(f"no Arrow array of {type} here")
+    for v in values:
+        if v is not None and (not isinstance(v, kinds[type]) or (type != pa.bool_() and isinstance(v, (bool, np.bool_)))):
+            raise TypeError(f"{v!r} ({builtins.type(v).__name__}) is not a value of an Arrow {type} column")
     n = len(values)
     valid = np.fromiter((v is not None for v in values), dtype=bool, count=n)
     nulls = n - int(np.count_nonzero(valid))
     mask = pa.py_buffer(np.packbits(valid, bitorder="little")) if nulls else None
     if pa.types.is_string(type):
-        data = [b"" if v is None else str(v).encode("utf-8", "backslashreplace") for v in values]
+        data = [b"" if v is None else v.encode("utf-8", "backslashreplace") for v in values]
         offsets = np.zeros(n + 1, dtype=np.int64)
         np.cumsum([len(b) for b in data], out=offsets[1:])
         if offsets[-1] > np.iinfo(np.int32).max:
@@ -95,11 +105,9 @@ def arrow_array(values: Sequence, type):
     elif pa.types.is_boolean(type):
         bits = np.fromiter((v is not None and bool(v) for v in values), dtype=bool, count=n)
         buffers = [mask, pa.py_buffer(np.packbits(bits, bitorder="little"))]
-    elif type in (pa.int64(), pa.float64()):
+    else:
         dtype = np.int64 if type == pa.int64() else np.float64
         buffers = [mask, pa.py_buffer(np.array([0 if v is None else v for v in values], dtype=dtype))]
-    else:
-        raise TypeError(f"no Arrow array of {type} here")
     return pa.Array.from_buffers(type, n, buffers, null_count=nulls)
 
 
