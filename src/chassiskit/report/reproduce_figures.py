@@ -30,13 +30,14 @@ def draw_figures(a: dict, b: dict, fig_dir: Path) -> dict:
         figs[f"fig{num}"] = (p, f"Paper A Fig. {num} redrawn: {title}, every scheme on the same road (hierarchical "
                                 f"std {hier_std[ch]:.3g}).")
     cmp = a["compare"]
-    ours = {"hinf": cmp["schemes"]["hinf"]["control_cycle_ns"], "hierarchical": cmp["schemes"]["hierarchical"]["control_cycle_ns"],
-            "hierarchical variant": a["variant"]["body"]["control_cycle_ns"],
+    cyc = a["cycles"]  # timed side by side once the designs are made (chassiskit.reproduce.paper_a_ccode)
+    ours = {"hinf": cyc["hinf"], "hierarchical": cyc["hierarchical"], "hierarchical variant": cyc["hierarchical_variant"],
             "paper's upper level only": a["diagnosis"]["paper_upper_level_cycle_ns"]}
     p = fig_dir / "a_fig05_cycle_time.png"
     pf.control_cycle_times(ours, cmp["paper_cycle_ms"], p, c_ns=a["ccode"]["ns"])
     figs["fig5"] = (p, "Paper A Fig. 5 beside ours: one control cycle per scheme (ours: compiled kernel, ns; paper: "
-                       "Matlab 6.5, 1 GHz, ms) and the ratio hierarchical / centralized.")
+                       "Matlab 6.5, 1 GHz, ms; ours the laws generated as code, compiled, best of alternated rounds) and the "
+                       "ratio hierarchical / centralized.")
     rows = cmp["table2"]
     p = fig_dir / "a_table2_reductions.png"
     pf.reductions(rows, {"paper": [r["paper_reduction_pct"] for r in rows],

@@ -85,8 +85,10 @@ def run_paper_a(s: Settings, step=lambda i: None, background=(), designs=None) -
     channels = [r["channel"] for r in cmp["table2"]]
     ccode = paper_a_ccode.c_cycle_times({k: cmp["results"][k].info["law"] for k in ("hinf", "hierarchical")},
                                         cmp["results"]["hinf"].force_limit)
+    cycles = paper_a_ccode.law_cycle_times({k: results[k].info["law"] for k in ("hinf", "hierarchical", "hierarchical_variant")},
+                                           model, cmp["results"]["hinf"].force_limit)
     return {"car": car, "spec": spec, "compare": cmp, "experiment": experiment, "periods": periods, "pareto": pareto,
-            "ccode": ccode, "variant": {"body": var["schemes"]["hierarchical"]},
+            "ccode": ccode, "cycles": cycles, "variant": {"body": var["schemes"]["hierarchical"]},
             "results": results, "diagnosis": diag, "modes": fullcar.modes(car),
             "frf": paper_a_signals.frequency_responses(car, spec, results, w), "road": paper_a_signals.road_psd(car, spec, w),
             "stationary": stationary_std(model, spec, car.wheelbase, outputs=channels),

@@ -6,6 +6,12 @@ once with ``cc -O2 -std=c99`` and times them alternately, round by round, keepin
 round (the least disturbed by the machine's other work): the hierarchical / centralized ratio of the
 C step is then a ratio measured side by side, as ``benchmarks/bench_c.py`` does for every controller.
 Without a C compiler the result is ``None`` with the reason, and the report says so.
+
+:func:`law_cycle_times` times the same laws generated as code and compiled by numba (what
+``control_cycle_ns`` reports per run) the same way, side by side, once the report's designs are made:
+each run's own figure is one measurement taken while the background designs still ran (on the AMD
+EPYC VM of 2026-12-22: 324 ns centralized, 339 ns hierarchical, a ratio of 1.05, where measured side by
+side the laws take 317 and 172 ns, 0.54).
 """
 
 from __future__ import annotations
@@ -37,3 +43,18 @@ def c_cycle_times(laws: dict, force_limit: float, precision: str = "double") -> 
             t.close()
     return {"ns": best, "ratio": best["hierarchical"] / best["hinf"], "compiler": cc,
             "flags": " ".join(export_c.CFLAGS), "precision": precision}
+
+
+def law_cycle_times(laws: dict, model, force_limit: float, rounds: int = ROUNDS) -> dict:
+    """``{label: ns}``: one cycle of each law (label -> DiscreteLaw) generated as code and compiled
+    (:func:`chassiskit.ride.control.laws.control_cycle_ns`, batches of 2000 cycles, the median of 5), timed
+    alternately round by round, each law's best round kept."""
+    from ..ride.control.laws import control_cycle_ns
+
+    for law in laws.values():  # compiled (or loaded from the disk cache) before any timing
+        control_cycle_ns(law, model, force_limit, n=1, repeats=1)
+    best = {k: float("inf") for k in laws}
+    for _ in range(rounds):
+        for k, law in laws.items():
+            best[k] = min(best[k], control_cycle_ns(law, model, force_limit, n=2000, repeats=5))
+    return best

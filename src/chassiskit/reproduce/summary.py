@@ -34,9 +34,7 @@ def summary(a: dict, b: dict, verdicts: list, fixed_axis: dict, s: Settings, tim
                       "synthesis_s": v.get("synthesis_s"),
                       "std": {ch: v["std"][ch] for ch in (r["channel"] for r in cmp["table2"])}}
     diag = a["diagnosis"]
-    cyc = {"hinf": bodies["hinf"]["control_cycle_ns"], "hierarchical": bodies["hierarchical"]["control_cycle_ns"],
-           "hierarchical_variant": bodies["hierarchical_variant"]["control_cycle_ns"],
-           "paper_upper_level_only": diag["paper_upper_level_cycle_ns"]}
+    cyc = {**a["cycles"], "paper_upper_level_only": diag["paper_upper_level_cycle_ns"]}  # side by side (paper_a_ccode)
     road = {k: {kk: vv for kk, vv in v.items() if kk not in ("n", "G")} for k, v in a["road"].items()}
     bd = b["dict"]
     return {

@@ -100,11 +100,12 @@ def paper_a_verdicts(a: dict) -> list[dict]:
     out.extend(paper_a_pareto.verdicts(a["pareto"], _verdict))
 
     # Fig. 5: the ratio hierarchical / centralized of one control cycle is the comparable quantity.
-    ns_h, ns_c = hier["control_cycle_ns"], bodies["hinf"]["control_cycle_ns"]
+    ns_h, ns_c = a["cycles"]["hierarchical"], a["cycles"]["hinf"]  # timed side by side (paper_a_ccode.law_cycle_times)
     ratio, pratio = ns_h / ns_c, cmp["paper_cycle_ms"]["hierarchical"] / cmp["paper_cycle_ms"]["hinf"]
     up = a["diagnosis"]["paper_upper_level_cycle_ns"]
     law_h, law_c = a["results"]["hierarchical"].info["law"], a["results"]["hinf"].info["law"]
-    reasons = [f"ours are cycles of each law generated as code and compiled, on this machine ({ns_c:.0f} ns centralized, {ns_h:.0f} ns hierarchical), "
+    reasons = [f"ours are cycles of each law generated as code and compiled, on this machine ({ns_c:.0f} ns centralized, {ns_h:.0f} ns hierarchical, "
+               f"best of alternated rounds), "
                f"the paper's Matlab 6.5 on a 1 GHz CPU (ms), and what its 'one round of solving the control quantities' "
                f"contained is not stated",
                f"the paper's printed upper level alone (Eq. 59-63, 15-24, 39-50; all local laws passive) measured "
