@@ -241,6 +241,45 @@ def test_reduced_design_stays_verified(car):
     assert red.gamma_verified == pytest.approx(r.peak, rel=1e-9)
 
 
+def test_reduction_by_the_quick_test_picks_what_full_measurements_pick(car, monkeypatch):
+    """reduce_verified decides each order of its bisection by one Hamiltonian test at the limit and
+    measures only the chosen one in full: the same design, bit for bit, as measuring every order in
+    full (below_level made to answer "unsure" forces that); and when the full measurement of the
+    chosen order refutes the quick test, the bisection runs again in full (a stubbed refutation)."""
+    import dataclasses
+
+    from chassiskit.ride.control import hinf
+    from chassiskit.ride.control.hinf import synthesize_hinf
+
+    qz = hierarchical.design_quarter_car(split(car)[0][0], "robust")
+    G = qcd.robust_plant(qz)
+    full = synthesize_hinf(G, 3, 1, gamma_tol=1e-3, stable_controller=True, compare_hinfsyn=False)
+    quick = qcd.reduced(full, G, qz)
+    calls = []
+    real_report = hinf.hinf_norm_report
+    monkeypatch.setattr(hinf, "below_level", lambda cl, level, **kw: ("unsure", float("nan")))
+    monkeypatch.setattr(hinf, "hinf_norm_report", lambda cl, **kw: calls.append(1) or real_report(cl, **kw))
+    slow = qcd.reduced(full, G, qz)
+    assert len(calls) >= 2  # every order of the bisection measured in full
+    for n in ("A", "B", "C", "D"):
+        assert np.array_equal(np.asarray(getattr(quick.controller, n)), np.asarray(getattr(slow.controller, n)))
+    assert quick.gamma_verified == slow.gamma_verified and quick.source == slow.source
+    monkeypatch.undo()
+    refuted = []
+
+    def first_refuted(cl, **kw):  # the first full measurement (of the chosen order) proves it above the limit
+        r = real_report(cl, **kw)
+        if not refuted:
+            refuted.append(1)
+            return dataclasses.replace(r, upper_bound=np.inf)
+        return r
+
+    monkeypatch.setattr(hinf, "hinf_norm_report", first_refuted)
+    again = qcd.reduced(full, G, qz)
+    assert refuted and again.gamma_verified <= full.gamma_verified * (1 + 1e-4)
+    assert again.controller.nstates <= full.controller.nstates
+
+
 def test_centralized_design_reduced_by_the_same_rule(car):
     """Fair cycle costs: the centralized design is cut by the same rule (lowest order whose measured
     closed-loop norm stays within 1e-4 of the full design's), checked here by measuring again."""

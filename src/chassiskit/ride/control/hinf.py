@@ -534,6 +534,14 @@ def reduce_verified(design: "HinfDesign", plant: control.StateSpace, n_meas: int
     1 and the full order (assuming that a higher order does not fail where a lower one passes; the
     returned design is verified whatever the assumption). The result carries the reduced
     controller, its closed loop and its measured norm; ``design`` itself when nothing lower passes.
+
+    During the bisection an order's norm is decided by one Hamiltonian test at the limit
+    (:func:`chassiskit.ride.control.norms.below_level`: proven below, or proven not); only the order
+    chosen is measured in full, and kept only if that measurement proves it within the limit too
+    (else the bisection runs again measuring every order in full). The same orders pass, unless a
+    norm lies within the full measurement's certified bracket (2e-6 relative) of the limit; the
+    centralized wu2014 design took 1.52 s, of which 1.04 s were five full measurements (the AMD
+    EPYC VM of 2026-12-22).
     A controller's cost per cycle grows with the square of its order, and H-infinity designs carry
     the weights' states, of which a few often matter: on wu2014 the robust vertical quarter-car
     design goes from 9 states to 5, the centralized full-car design from 34 to 28, each norm
@@ -544,28 +552,43 @@ def reduce_verified(design: "HinfDesign", plant: control.StateSpace, n_meas: int
     K = design.controller
     limit = design.gamma_verified * (1.0 + gamma_tol)
 
-    def attempt(order: int):
+    def measured(order: int, Kr, cl, r):
+        return replace(design, controller=Kr, closed_loop=cl, gamma_verified=float(r.peak),
+                       peak_frequency=float(r.frequency), norm=r,
+                       source=f"{design.source} + balanced truncation to {order} states")
+
+    def attempt(order: int, in_full: bool):
+        """None (fails), a measured design, or (order, Kr, cl) proven below the limit by the quick test."""
         Kr = control.balred(K, order, method="truncate")
         if np.max(np.linalg.eigvals(np.asarray(Kr.A, dtype=float)).real) >= 0:
             return None
         cl = closed_loop(plant, Kr, n_meas, n_con)
         if np.max(np.linalg.eigvals(np.asarray(cl.A, dtype=float)).real) >= 0:
             return None
-        r = hinf_norm_report(cl)
-        if r.upper_bound > limit or (accept is not None and not accept(Kr)):
+        verdict = "unsure" if in_full else below_level(cl, limit)[0]
+        if verdict == "above":
             return None
-        return replace(design, controller=Kr, closed_loop=cl, gamma_verified=float(r.peak),
-                       peak_frequency=float(r.frequency), norm=r,
-                       source=f"{design.source} + balanced truncation to {order} states")
+        r = hinf_norm_report(cl) if verdict == "unsure" else None
+        if (r is not None and r.upper_bound > limit) or (accept is not None and not accept(Kr)):
+            return None
+        return (order, Kr, cl) if r is None else measured(order, Kr, cl, r)
 
-    lo, hi, best = 0, K.nstates, design
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        got = attempt(mid)
-        if got is None:
-            lo = mid
-        else:
-            hi, best = mid, got
+    def bisect(in_full: bool):
+        lo, hi, best = 0, K.nstates, design
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            got = attempt(mid, in_full)
+            if got is None:
+                lo = mid
+            else:
+                hi, best = mid, got
+        return best
+
+    best = bisect(in_full=False)
+    if isinstance(best, tuple):  # proven below the limit by the quick test: measured in full now
+        order, Kr, cl = best
+        r = hinf_norm_report(cl)
+        best = measured(order, Kr, cl, r) if r.upper_bound <= limit else bisect(in_full=True)
     return best
 
 
