@@ -32,10 +32,7 @@ def c_cycle_times(laws: dict, force_limit: float, precision: str = "double") -> 
     try:
         for k, law in laws.items():
             timers[k] = export_c.CTimer(export_c.c_code(law, precision=precision, force_limit=force_limit))
-        best = {k: float("inf") for k in timers}
-        for _ in range(ROUNDS):
-            for k, t in timers.items():
-                best[k] = min(best[k], t.ns(N_STEPS, REPEATS))
+        best = best_alternated({k: (lambda t=t: t.ns(N_STEPS, REPEATS)) for k, t in timers.items()}, ROUNDS)
     except export_c.CompilerError as exc:  # a compiler that fails is a note in the report, not a failed run
         return {"ns": None, "reason": f"the C compiler failed: {' '.join(str(exc).split())[:300]}"}
     finally:
@@ -53,8 +50,14 @@ def law_cycle_times(laws: dict, model, force_limit: float, rounds: int = ROUNDS)
 
     for law in laws.values():  # compiled (or loaded from the disk cache) before any timing
         control_cycle_ns(law, model, force_limit, n=1, repeats=1)
-    best = {k: float("inf") for k in laws}
+    return best_alternated({k: (lambda law=law: control_cycle_ns(law, model, force_limit, n=2000, repeats=5))
+                            for k, law in laws.items()}, rounds)
+
+
+def best_alternated(timings: dict, rounds: int) -> dict:
+    """``{label: best}`` of ``timings`` (label -> a call returning a time), called in turn round by round."""
+    best = {k: float("inf") for k in timings}
     for _ in range(rounds):
-        for k, law in laws.items():
-            best[k] = min(best[k], control_cycle_ns(law, model, force_limit, n=2000, repeats=5))
+        for k, timing in timings.items():
+            best[k] = min(best[k], timing())
     return best

@@ -1,7 +1,7 @@
 """The compiled pass of the ride metrics (:mod:`chassiskit.ride.metrics`): per-column std, rms and
 max |.| of a record in one read of it (two for the std, which subtracts the mean first, as NumPy does),
-and the rows beyond a limit (a read of the limited columns). Each column's sums run row after row, the order of NumPy's
-``axis=0`` reductions of a C-ordered array, so the numbers are NumPy's bit for bit, whatever the memory
+and the rows beyond a limit (a read of the limited columns). Each column's sums run row after row,
+the order of NumPy's ``axis=0`` reductions of a C-ordered array, so the numbers are NumPy's bit for bit, whatever the memory
 order of the record. Its own module so that importing the metrics loads no numba (a sweep's own
 process, which validates cases but computes none).
 """
@@ -155,7 +155,7 @@ def moments(y, cols_a, limit_a, cols_b, limit_b):  # pragma: no cover - compiled
     run's column-major outputs) four columns are summed side by side. Either way no sum waits on the
     one before it, as a column at a time did (each addition waited for the last). 22 outputs of a
     10 s run at 1 ms: 0.9 -> 0.37 ms row-major, 0.7 -> 0.35 ms column-major (the limit counts included;
-    the 2-core reference machine)."""
+    the AMD EPYC VM of 2026-12-22)."""
     if y.strides[0] >= y.strides[1]:  # rows contiguous (or one column)
         s, ss, mx, nan, d = _row_major_sums(y)
     else:

@@ -62,17 +62,11 @@ _EXPORTS = {
     "swept_parameters": "summary",
 }
 
-__all__ = [
-    "BaseCase", "CaseSpec", "DEFAULT_METRICS", "FOLDER_ENTRIES", "INFO_COLUMNS", "MAX_CASES", "MODES",
-    "PARTS_DIR", "RESULTS_FILE", "SCALAR_KEYS", "SPEC_COPY", "SPEC_KEYS", "SweepProgress", "SweepReport", "SweepSpec",
-    "check_start", "closest_hint", "consolidate", "expand", "load_spec", "metric_columns", "metric_unit",
-    "parameter_columns", "parse_spec", "plan_batches", "plot_metric", "read_results", "resolve", "run_cases",
-    "run_sweep", "summarize", "swept_parameters", "undo_failed_start",
-]
+__all__ = sorted(_EXPORTS)
 
 
 #: The submodules, attributes of the package once imported (``chassiskit.study.sweep.spec`` after ``import chassiskit.study.sweep``).
-_SUBMODULES = ("cases", "cluster", "execute", "folder", "run", "spec", "storage", "summary")
+_SUBMODULES = frozenset(_EXPORTS.values())
 
 
 def __getattr__(name: str):
