@@ -103,7 +103,7 @@ def test_divergence_exit_1_nothing_written(capsys, tmp_path, monkeypatch):
     """An unstable closed loop: a clear error, exit 1, no output files."""
     import numpy as np
 
-    from chassiskit.ride.simulate import DiscreteLaw
+    from chassiskit.ride.law import DiscreteLaw
     from chassiskit.study import case
 
     def unstable(model, car, dt, options):

@@ -167,3 +167,143 @@ def test_private_imports_are_found():
 def test_no_private_name_imported_across_modules():
     """A name two modules need is public in one of them (documented), not imported under its ``_`` name."""
     assert not _private_imports(), "\n".join(_private_imports())
+
+
+# --- inside ride/: the pipeline's parts and which part each may import ---------------------------
+
+#: ride's parts, by module (longest prefix wins); every module of chassiskit.ride is in one.
+RIDE_PARTS = {
+    "chassiskit.ride.fullcar": "model", "chassiskit.ride.quartercar": "model", "chassiskit.ride.road": "model",
+    "chassiskit.ride.discretize": "model", "chassiskit.ride.stationary": "model", "chassiskit.ride.step_check": "model",
+    "chassiskit.ride.metrics": "metrics", "chassiskit.ride.moments": "metrics", "chassiskit.ride.iso2631": "metrics",
+    "chassiskit.ride.fftlen": "model",
+    "chassiskit.ride.law": "law",
+    "chassiskit.ride.engine": "engine",
+    "chassiskit.ride.simulate": "simulate", "chassiskit.ride.batch": "simulate", "chassiskit.ride.plot": "simulate",
+    "chassiskit.ride.control": "control",
+    "chassiskit.ride.codegen": "codegen",
+    "chassiskit.ride.timing": "timing",
+    "chassiskit.ride.warmup": "tools", "chassiskit.ride": "tools",  # the package's lazy exports; the install's warm-up
+}
+#: What each part may import inside ride/ (the model < law < engine < simulate order; control builds laws from the
+#: law type and never runs the simulator; the engine runs any law, designs none and times nothing; code
+#: generation reads laws; timing, on request only, times generated code and the engine's cycle).
+RIDE_MAY_IMPORT = {
+    "model": {"model"},
+    "metrics": {"model", "metrics"},
+    "law": {"law"},
+    "engine": {"model", "law", "engine"},
+    "simulate": {"model", "metrics", "law", "engine", "simulate"},
+    "control": {"model", "metrics", "law", "control"},
+    "codegen": {"model", "metrics", "law", "engine", "codegen"},
+    "timing": {"model", "metrics", "law", "engine", "codegen", "timing"},
+    "tools": set(RIDE_PARTS.values()),
+}
+
+
+def _ride_part(module: str) -> str | None:
+    best = None
+    for prefix, part in RIDE_PARTS.items():
+        if (module == prefix or module.startswith(prefix + ".")) and (best is None or len(prefix) > len(best[0])):
+            best = (prefix, part)
+    return None if best is None else best[1]
+
+
+def _ride_violations(edges) -> list[str]:
+    bad = []
+    for m, targets in edges.items():
+        pm = _ride_part(m)
+        if pm is None:
+            continue
+        for t in targets:
+            pt = _ride_part(t)
+            if pt is not None and pt not in RIDE_MAY_IMPORT[pm]:
+                bad.append(f"{m} ({pm}) -> {t} ({pt})")
+    return sorted(bad)
+
+
+def test_every_ride_module_is_in_a_part():
+    assert [m for m in MODULES if m.startswith("chassiskit.ride") and _ride_part(m) is None] == []
+
+
+def test_ride_parts_import_in_pipeline_order():
+    bad = _ride_violations(_graph())
+    assert not bad, "imports against ride's order:\n" + "\n".join(f"  {b}" for b in bad)
+
+
+def test_ride_order_is_enforced():
+    """The rules catch each arrow they exist for."""
+    fake = {"chassiskit.ride.engine.kernels": {"chassiskit.ride.control.printed_upper_level", "chassiskit.ride.timing"},
+            "chassiskit.ride.control.lqr": {"chassiskit.ride.simulate", "chassiskit.ride.codegen.lawgen", "chassiskit.ride.law"},
+            "chassiskit.ride.simulate": {"chassiskit.ride.control.travel_guard", "chassiskit.ride.engine.prepare"},
+            "chassiskit.ride.fullcar": {"chassiskit.ride.engine.prepare"}}
+    assert _ride_violations(fake) == sorted([
+        "chassiskit.ride.engine.kernels (engine) -> chassiskit.ride.control.printed_upper_level (control)",
+        "chassiskit.ride.engine.kernels (engine) -> chassiskit.ride.timing (timing)",
+        "chassiskit.ride.control.lqr (control) -> chassiskit.ride.simulate (simulate)",
+        "chassiskit.ride.control.lqr (control) -> chassiskit.ride.codegen.lawgen (codegen)",
+        "chassiskit.ride.simulate (simulate) -> chassiskit.ride.control.travel_guard (control)",
+        "chassiskit.ride.fullcar (model) -> chassiskit.ride.engine.prepare (engine)"])
+
+
+# --- no private parts of other packages -----------------------------------------------------------
+
+#: Names that start with an underscore yet are documented public API: namedtuple's methods and fields
+#: (to avoid clashing with field names) and ``os._exit``.
+PUBLIC_UNDERSCORE = {"_fields", "_asdict", "_replace", "_make", "_field_defaults", "_exit"}
+
+
+def _private(name: str) -> bool:
+    return name.startswith("_") and not (name.startswith("__") and name.endswith("__")) and name not in PUBLIC_UNDERSCORE
+
+
+def _own_names() -> set[str]:
+    """Every private name chassiskit defines itself (functions, classes, assigned names and attributes)."""
+    own = set()
+    for path in MODULES.values():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), filename=str(path))):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                own.add(node.name)
+            elif isinstance(node, ast.Name) and isinstance(node.ctx, ast.Store):
+                own.add(node.id)
+            elif isinstance(node, ast.Attribute) and isinstance(node.ctx, ast.Store):
+                own.add(node.attr)
+            elif isinstance(node, ast.arg):
+                own.add(node.arg)
+            elif isinstance(node, ast.alias):
+                own.add(node.asname or node.name.split(".")[0])
+    return {n for n in own if _private(n)}
+
+
+def _third_party_private(source: str, own: set[str], filename: str = "<src>") -> list[str]:
+    """Private modules, names or attributes of other packages used in ``source``: ``import x._y``,
+    ``from x._y import z``, ``from x import _y`` (x not chassiskit), and ``obj._name`` where
+    ``_name`` is no name chassiskit defines (so it belongs to another package's object)."""
+    found = []
+    for node in ast.walk(ast.parse(source, filename=filename)):
+        if isinstance(node, ast.Import):
+            found += [f"{filename}:{node.lineno} import {a.name}" for a in node.names
+                      if not a.name.startswith("chassiskit") and any(_private(p) for p in a.name.split("."))]
+        elif isinstance(node, ast.ImportFrom) and not node.level and node.module and not node.module.startswith("chassiskit"):
+            if any(_private(p) for p in node.module.split(".")) or any(_private(a.name) for a in node.names):
+                found.append(f"{filename}:{node.lineno} from {node.module} import {', '.join(a.name for a in node.names)}")
+        elif isinstance(node, ast.Attribute) and _private(node.attr) and node.attr not in own:
+            found.append(f"{filename}:{node.lineno} .{node.attr}")
+    return found
+
+
+def test_third_party_private_names_are_found():
+    src = ("import typer._click\nfrom numba.core import _caching\nfrom distributed.utils import _forkserver_preload_set\n"
+           "import numpy as np\nx = dispatcher._cache\ny = self._mine\nz = np.linalg.norm\n")
+    got = [g.split(":", 1)[1] for g in _third_party_private(src, {"_mine"})]
+    assert got == ["1 import typer._click", "2 from numba.core import _caching",
+                   "3 from distributed.utils import _forkserver_preload_set", "5 ._cache"]
+
+
+def test_no_private_part_of_another_package_in_src():
+    """No private module, name or attribute of numpy, scipy, numba, typer, click, dask, distributed, pyarrow, ...:
+    an upgrade of the dependency can change or remove it without notice."""
+    own = _own_names()
+    found = [f for module, path in MODULES.items()
+             for f in _third_party_private(path.read_text(encoding="utf-8"), own, str(path.relative_to(ROOT.parent)))]
+    assert not found, "private parts of other packages:\n" + "\n".join(f"  {f}" for f in found)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from chassiskit.ride import allocation as al
+from chassiskit.ride.control import printed_upper_level as al
 
 
 @pytest.fixture

@@ -7,18 +7,20 @@ import pytest
 
 from chassiskit.ride import fullcar
 from chassiskit.ride.control.laws import static_law
-from chassiskit.ride.kernel import shortfall_compiled
+import numba
+
+from chassiskit.ride.engine.kernels import shortfall
 from chassiskit.ride.road import WheelInput
 from chassiskit.ride.simulate import simulate
 
 
 def test_shortfall_is_the_limits_cut_of_this_command():
     # c - clip(c, -u, u), by hand
-    assert shortfall_compiled(1500.0, 2000.0) == 0.0
-    assert shortfall_compiled(-2000.0, 2000.0) == 0.0
-    assert shortfall_compiled(2500.0, 2000.0) == 500.0
-    assert shortfall_compiled(-2600.0, 2000.0) == -600.0
-    assert shortfall_compiled.py_func(2500.0, 2000.0) == 500.0
+    assert numba.njit(shortfall)(1500.0, 2000.0) == 0.0
+    assert numba.njit(shortfall)(-2000.0, 2000.0) == 0.0
+    assert numba.njit(shortfall)(2500.0, 2000.0) == 500.0
+    assert numba.njit(shortfall)(-2600.0, 2000.0) == -600.0
+    assert shortfall(2500.0, 2000.0) == 500.0
 
 
 def _bump_road(n=3000, dt=1e-3, height=0.05):

@@ -3,9 +3,13 @@
 import numpy as np
 import pytest
 
-from chassiskit.ride import fullcar, kernel, lawgen
+import numba
+
+from chassiskit.ride import fullcar
+from chassiskit.ride.codegen import lawgen
+from chassiskit.ride.engine import kernels
 from chassiskit.ride.control import centralized, hierarchical, semiactive
-from chassiskit.ride.simulate import law_arrays
+from chassiskit.ride.engine.prepare import law_arrays
 
 LAWS = {
     "hierarchical": lambda car: hierarchical.law(car, 0.001),
@@ -15,6 +19,10 @@ LAWS = {
     "centralized": lambda car: centralized.law(car, 0.001),
     "skyhook": lambda car: semiactive.skyhook(0.001),
 }
+
+
+#: The engine's law cycle compiled on its own (inside the kernels it is inlined).
+law_cycle_compiled = numba.njit(kernels.law_cycle)
 
 
 @pytest.mark.parametrize("name", list(LAWS))
@@ -29,15 +37,17 @@ def test_generated_law_equals_the_kernel(car, name, rng):
     k = dict(xc=ws(nc), o=ws(nu + nc), t=ws(la["B"][1].size + 1), w=ws(la["B"][1].size + nc + nm), t8=ws(nu),
              cmd=ws(nu), ff=ws(nu), err=ws(nu), out=ws(nu))
     gsv = dict(xc=ws(nc), o=ws(nu + nc), t=ws(nu + nc), t8=ws(nu), cmd=ws(nu), ff=ws(nu), err=ws(nu), out=ws(nu))
+    ffP = np.zeros(1) if law.feedforward is None else law.feedforward.params
     clipped = 0
     for _ in range(300):
         meas = rng.normal(size=nm) * rng.choice([1e-3, 1e-1])
         wk = rng.normal(size=8) * 1e-2
-        s1 = kernel.law_cycle_compiled(wk, k["xc"], meas, k["t"], k["w"], k["o"], k["t8"], k["cmd"], k["ff"], k["err"], k["out"],
-                               la["B"], la["TT"], u_max, la["passive_mask"], la["vrel_index"], la["ff_mode"], la["ffP"],
-                               la["carry_error"], la["guard_index"], la["guard_par"])
+        FF = np.zeros((0, nu)) if law.feedforward is None else law.feedforward.forces(wk[None])
+        s1 = law_cycle_compiled(k["xc"], meas, k["t"], k["w"], k["o"], k["t8"], k["cmd"], FF, 0, k["err"], k["out"],
+                                la["B"], la["TT"], u_max, la["passive_mask"], la["vrel_index"],
+                                la["carry_error"], la["guard_index"], la["guard_par"])
         s2 = mod.cycle(wk, gsv["xc"], meas, gsv["o"], gsv["t"], gsv["t8"], gsv["cmd"], gsv["ff"], gsv["err"], gsv["out"],
-                       u_max, la["passive_mask"], la["vrel_index"], la["ffP"], la["carry_error"], mod.DIMS)
+                       u_max, la["passive_mask"], la["vrel_index"], ffP, la["carry_error"], mod.DIMS)
         assert s1 == s2
         np.testing.assert_array_equal(gsv["out"], k["out"])
         np.testing.assert_array_equal(gsv["xc"], k["xc"])

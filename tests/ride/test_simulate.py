@@ -6,7 +6,9 @@ import scipy.signal
 
 from chassiskit.errors import InputError, SimulationError
 from chassiskit.ride import fullcar, road, stationary
-from chassiskit.ride.simulate import DiscreteLaw, simulate
+from chassiskit.ride.control import semiactive
+from chassiskit.ride.law import DiscreteLaw
+from chassiskit.ride.simulate import simulate
 
 KERNELS = ["numba", "numpy"]
 
@@ -130,9 +132,9 @@ def test_stationary_against_direct_integration():
 
 def test_schur_path_matches_lsim(car, short_road, monkeypatch):
     """With the modal basis refused (condition limit 1), the kernel steps in real Schur form: same result."""
-    from chassiskit.ride import simulate as sm
+    from chassiskit.ride.engine import coordinates
 
-    monkeypatch.setattr(sm, "MODAL_COND_MAX", 1.0)
+    monkeypatch.setattr(coordinates, "MODAL_COND_MAX", 1.0)
     ss = fullcar.state_space(car)
     res = simulate(ss, short_road, start="rest")
     sys = scipy.signal.StateSpace(ss.A, ss.B[:, 8:], ss.C, ss.D[:, 8:])
@@ -163,7 +165,8 @@ def test_step_coordinates_keep_the_models_zeros(car):
     """Independent check of the block form: T tridiagonal, V^-1 Ad V = T, and the input and output
     matrices zero exactly where the physical ones couple nothing (vertical inputs to lateral states)."""
     from chassiskit.ride.discretize import discretize, shift_foh
-    from chassiskit.ride.simulate import law_arrays, step_coordinates
+    from chassiskit.ride.engine.coordinates import step_coordinates
+    from chassiskit.ride.engine.prepare import law_arrays
 
     ss = fullcar.state_space(car)
     Ad, Bu, Bw0, Bw1 = discretize(ss.A, ss.B[:, :8], ss.B[:, 8:], 0.001)
@@ -181,13 +184,26 @@ def test_step_coordinates_keep_the_models_zeros(car):
     assert np.count_nonzero(C_s[yi]) == 2 * 12
 
 
-def test_result_names_as_python_control_names_them(car, short_road):
-    """``time`` and ``output_labels`` as in python-control's TimeResponseData; ``outputs`` stays the names."""
-    res = simulate(car, short_road)
-    assert res.time is res.t
-    assert res.output_labels == list(res.outputs) == list(fullcar.state_space(car).outputs)
+def test_result_is_shaped_as_python_control_shapes_it(car, short_road):
+    """As python-control's TimeResponseData: ``time`` (n,), ``outputs`` (n_out, n) with
+    ``output_labels``, ``inputs`` (n_act, n) with ``input_labels``; ``y``, ``u`` the same data time-major."""
+    import control
+
+    res = simulate(car, short_road, semiactive.skyhook(short_road.dt))
+    ss = fullcar.state_space(car)
+    n = short_road.t.size
+    assert res.time is res.t and res.time.shape == (n,)
+    assert res.outputs.shape == (len(ss.outputs), n) and res.output_labels == tuple(ss.outputs)
+    assert res.inputs.shape == (8, n) and res.input_labels == fullcar.ACTUATORS
+    assert np.shares_memory(res.y, res.outputs) and res.y.shape == (n, len(ss.outputs))
+    np.testing.assert_array_equal(res.u, res.inputs.T)
+    i = res.output_labels.index("seat_z_acc")
+    np.testing.assert_array_equal(res.outputs[i], res.channel("seat_z_acc"))
+    # the same layout python-control gives for a MIMO system's forced response
+    ref = control.forced_response(control.ss(-np.eye(2), np.eye(2), np.eye(2), 0), T=np.linspace(0, 1, 5), U=np.zeros((2, 5)))
+    assert ref.outputs.shape == (2, 5) and ref.time.shape == (5,)
     df = res.to_pandas()
-    assert list(df.columns) == res.output_labels and df.index.name == "t_s"
+    assert list(df.columns) == list(res.output_labels) and df.index.name == "t_s"
     np.testing.assert_array_equal(df["seat_z_acc"].to_numpy(), res.channel("seat_z_acc"))
 
 
@@ -211,7 +227,7 @@ def test_blocks_are_scipys_weak_connected_components(car):
     from scipy.sparse import csr_matrix
     from scipy.sparse.csgraph import connected_components
 
-    from chassiskit.ride.simulate import _blocks
+    from chassiskit.ride.engine.coordinates import _blocks
 
     def reference(M):
         k, label = connected_components(csr_matrix(M != 0), directed=True, connection="weak")
@@ -235,7 +251,7 @@ def test_component_labels_are_scipys_on_law_graphs(car):
     from scipy.sparse.csgraph import connected_components
 
     from chassiskit.ride.control import centralized, hierarchical, semiactive
-    from chassiskit.ride.simulate import component_labels, law_matrix
+    from chassiskit.ride.law import component_labels, law_matrix
 
     for law in (centralized.law(car, 0.001), hierarchical.law(car, 0.001), semiactive.skyhook(0.001)):
         M = law_matrix(law)

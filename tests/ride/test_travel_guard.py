@@ -17,11 +17,13 @@ import pytest
 
 from chassiskit.cli import main
 from chassiskit.errors import InputError
-from chassiskit.ride import export_c, fullcar, kernel
+from chassiskit.ride import fullcar
+from chassiskit.ride.codegen import c as export_c, compiler, replay
+from chassiskit.ride.engine import kernels as kernel
 from chassiskit.ride import road as road_mod
 from chassiskit.ride.batch import simulate_batch
 from chassiskit.ride.control import hierarchical
-from chassiskit.ride.control.travel_guard import TravelGuard, arrays
+from chassiskit.ride.law import TravelGuard, guard_arrays as arrays
 from chassiskit.ride.simulate import simulate
 from chassiskit.study.case import build_law
 from chassiskit.vehicle import preset
@@ -78,7 +80,7 @@ def test_inside_the_threshold_the_law_is_unchanged_to_the_bit(setting):
     car, model, law = setting
     w = _road(car, 40.0, 5.0, 1)
     on, off = simulate(model, w, law), simulate(model, w, replace(law, travel_guard=None))
-    meas = export_c.recorded_measurements(model, w, law, on.u)
+    meas = replay.recorded_measurements(model, w, law, on.u)
     m = list(law.measurements)
     p = np.column_stack([meas[:, m.index(f"susp_travel_{c}")] + 0.02 * meas[:, m.index(f"susp_vel_{c}")] for c in range(1, 5)])
     assert np.abs(p).max() < 0.09  # the guard never acts on this road ...
@@ -102,7 +104,7 @@ def test_every_path_runs_the_guard_alike(setting):
     car, model, law = setting
     w = _road(car, 60.0, 2.0, 2, cls="F")
     fast = simulate(model, w, law, force_limit=2000.0)
-    meas = export_c.recorded_measurements(model, w, law, fast.u)
+    meas = replay.recorded_measurements(model, w, law, fast.u)
     m = list(law.measurements)
     p = np.column_stack([meas[:, m.index(f"susp_travel_{c}")] + 0.02 * meas[:, m.index(f"susp_vel_{c}")] for c in range(1, 5)])
     assert np.mean(np.abs(p) > 0.09) > 0.01  # the guard is exercised
@@ -111,11 +113,11 @@ def test_every_path_runs_the_guard_alike(setting):
     np.testing.assert_allclose(twin.u, fast.u, rtol=0, atol=1e-9 * scale)  # the twin sums in NumPy's order
     batch = simulate_batch(model, [w, w], law, force_limit=2000.0)
     np.testing.assert_allclose(batch[0].u, fast.u, rtol=0, atol=1e-9 * scale)
-    gen, _ = export_c.python_commands(law, meas, 2000.0)
-    assert export_c.relative_difference(gen, fast.u) <= 1e-9
-    if export_c.find_compiler() is not None:
-        c, _ = export_c.run_c(export_c.c_code(law, precision="double", force_limit=2000.0), meas)
-        assert export_c.relative_difference(c, gen) <= 1e-12
+    gen, _ = replay.python_commands(law, meas, 2000.0)
+    assert replay.relative_difference(gen, fast.u) <= 1e-9
+    if compiler.find_compiler() is not None:
+        c, _ = compiler.run_c(export_c.c_code(law, precision="double", force_limit=2000.0), meas)
+        assert replay.relative_difference(c, gen) <= 1e-12
         assert "end-stop guard" in export_c.c_code(law).readme
 
 

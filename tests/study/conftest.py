@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from chassiskit.ride import road
-from chassiskit.ride.simulate import DiscreteLaw
+from chassiskit.ride.law import DiscreteLaw
 from chassiskit.vehicle import preset
 
 
@@ -44,6 +44,6 @@ def upper_level_law(wu2014, dynamic_law):
     """The dynamic law plus paper A's upper level: road feedforward (prediction 0.05 s) and carried errors."""
     from dataclasses import replace
 
-    from chassiskit.ride.allocation import parameter_vector
+    from chassiskit.ride.control.printed_upper_level import feedforward
 
-    return replace(dynamic_law, name="dyn+ff", feedforward=parameter_vector(wu2014, 0.05, 1.0), carry_error=True)
+    return replace(dynamic_law, name="dyn+ff", feedforward=feedforward(wu2014, 0.05, 1.0), carry_error=True)

@@ -8,7 +8,8 @@ import pytest
 from chassiskit.errors import InputError, SimulationError
 from chassiskit.ride import fullcar, road
 from chassiskit.ride.batch import simulate_batch
-from chassiskit.ride.simulate import DiscreteLaw, simulate
+from chassiskit.ride.law import DiscreteLaw
+from chassiskit.ride.simulate import simulate
 
 KERNELS = ["numba", "numpy"]
 RTOL = 1e-12  # the brief: "identical to ~1e-12 relative"; only the order of sums in the products differs

@@ -74,7 +74,7 @@ def test_every_flag_in_the_table_is_a_flag_of_ride_simulate_or_road_generate():
 
 
 def test_defaults_are_the_models(car):
-    from chassiskit.ride.simulate import DEFAULT_FORCE_LIMIT_N
+    from chassiskit.ride.metrics import DEFAULT_FORCE_LIMIT_N
     from chassiskit.study.sweep import BaseCase
 
     d = Case.defaults()

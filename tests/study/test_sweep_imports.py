@@ -9,7 +9,7 @@ import textwrap
 
 import pytest
 
-from chassiskit.ride import kernel, simulate
+from chassiskit.ride.engine import kernels as kernel, prepare as simulate
 
 
 def _loaded(code: str, names=("numba", "scipy", "pandas", "pydantic", "matplotlib")) -> list[str]:

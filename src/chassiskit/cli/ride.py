@@ -303,7 +303,7 @@ def export_c_cmd(
     out: Path = typer.Option(..., "--out", help="Folder for <prefix>.c, <prefix>.h and README (created)."),
 ) -> None:
     """A controller as C99 code for an ECU: source, header and a README with its I/O order, units and period."""
-    from ..ride import export_c
+    from ..ride.codegen import c as export_c
     from ..ride import fullcar
     from ..ride import road as _road
     from ..study.case import Case

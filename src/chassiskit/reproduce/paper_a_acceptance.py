@@ -54,7 +54,7 @@ def road_row(speed_kmh: float, seed: int, strategy: str, runs: dict, dt: float) 
     worst = max(ratios, key=ratios.get)
     lim = {k: v["limits"] for k, v in m.items()}
     h = runs["hierarchical"]
-    chatter = max(power_above(h.y[:, h.outputs.index(f"force_z_{i}")], dt) for i in range(1, 5))
+    chatter = max(power_above(h.channel(f"force_z_{i}"), dt) for i in range(1, 5))
     row = dict(speed_kmh=float(speed_kmh), seed=int(seed), strategy=strategy, worst_std_ratio=ratios[worst],
                worst_channel=worst,
                aw_ratio=m["hierarchical"]["iso2631"]["seat_z_aw"] / m["passive"]["iso2631"]["seat_z_aw"],

@@ -1,7 +1,7 @@
 """Paper A's Fig. 5 on the code an ECU would run: each scheme's law exported to C99, compiled, timed.
 
 :func:`c_cycle_times` exports the report's centralized and hierarchical laws
-(:func:`chassiskit.ride.export_c.c_code`, double precision, the kernel's force limit), compiles each
+(:func:`chassiskit.ride.codegen.c.c_code`, double precision, the kernel's force limit), compiles each
 once with ``cc -O2 -std=c99`` and times them alternately, round by round, keeping each one's best
 round (the least disturbed by the machine's other work): the hierarchical / centralized ratio of the
 C step is then a ratio measured side by side, as ``benchmarks/bench_c.py`` does for every controller.
@@ -23,17 +23,18 @@ ROUNDS, N_STEPS, REPEATS = 5, 20000, 5
 def c_cycle_times(laws: dict, force_limit: float, precision: str = "double") -> dict:
     """``{"ns": {label: ns per step}, "ratio": hierarchical / hinf, "compiler": path}`` for ``laws``
     (label -> DiscreteLaw, with ``"hinf"`` and ``"hierarchical"``), or ``{"ns": None, "reason": text}``."""
-    from ..ride import export_c
+    from ..ride import timing
+    from ..ride.codegen import c as export_c, compiler
 
-    cc = export_c.find_compiler()
+    cc = compiler.find_compiler()
     if cc is None:
         return {"ns": None, "reason": "no C compiler (cc or $CC) on this machine"}
     timers = {}
     try:
         for k, law in laws.items():
-            timers[k] = export_c.CTimer(export_c.c_code(law, precision=precision, force_limit=force_limit))
+            timers[k] = timing.CTimer(export_c.c_code(law, precision=precision, force_limit=force_limit))
         best = best_alternated({k: (lambda t=t: t.ns(N_STEPS, REPEATS)) for k, t in timers.items()}, ROUNDS)
-    except export_c.CompilerError as exc:  # a compiler that fails is a note in the report, not a failed run
+    except compiler.CompilerError as exc:  # a compiler that fails is a note in the report, not a failed run
         return {"ns": None, "reason": f"the C compiler failed: {' '.join(str(exc).split())[:300]}"}
     finally:
         for t in timers.values():
@@ -44,9 +45,9 @@ def c_cycle_times(laws: dict, force_limit: float, precision: str = "double") -> 
 
 def law_cycle_times(laws: dict, model, force_limit: float, rounds: int = ROUNDS) -> dict:
     """``{label: ns}``: one cycle of each law (label -> DiscreteLaw) generated as code and compiled
-    (:func:`chassiskit.ride.control.laws.control_cycle_ns`, batches of 2000 cycles, the median of 5), timed
+    (:func:`chassiskit.ride.timing.control_cycle_ns`, batches of 2000 cycles, the median of 5), timed
     alternately round by round, each law's best round kept."""
-    from ..ride.control.laws import control_cycle_ns
+    from ..ride.timing import control_cycle_ns
 
     for law in laws.values():  # compiled (or loaded from the disk cache) before any timing
         control_cycle_ns(law, model, force_limit, n=1, repeats=1)

@@ -51,7 +51,8 @@ def diagnosis(car, spec, designs=None) -> dict:
     ``designs`` provides the H-infinity designs (:mod:`chassiskit.ride.control.design_source`)."""
     from ..ride import fullcar
     from ..ride.control import hierarchical
-    from ..ride.control.laws import control_cycle_ns, spectral_radius
+    from ..ride.control.laws import spectral_radius
+    from ..ride.timing import control_cycle_ns
     from ..study.case import Case
     from ..study.compare import compare
 

@@ -7,15 +7,19 @@ What a script uses, loaded on first use (PEP 562), so ``import chassiskit.ride``
 * the model: :mod:`fullcar` (:func:`state_space` -> :class:`StateSpaceModel`, with
   ``to_control()`` for a :class:`control.StateSpace`);
 * the road: :mod:`road` (:class:`RoadSpec`, ``road.generate(spec, wheelbase)`` -> :class:`WheelInput`);
+* the law type: :class:`DiscreteLaw` (:mod:`law`: its blocks, :class:`TravelGuard`,
+  :class:`RoadFeedforward`);
 * control laws: :data:`CONTROLLERS` (name -> builder ``(model, car, dt, options) -> DiscreteLaw``,
-  ``None`` for the passive car), the law modules under :mod:`control`, :class:`DiscreteLaw`;
+  ``None`` for the passive car), the law modules under :mod:`control`;
 * simulation: :func:`simulate` and :func:`simulate_batch` -> :class:`SimulationResult`
-  (``to_pandas()``, ``plot()``, ``metrics()``), :func:`plot_time_histories`;
+  (``to_pandas()``, ``plot()``, ``metrics()``), :func:`plot_time_histories`; the engine that
+  steps them is :mod:`engine`;
 * metrics: :mod:`metrics` (:func:`ride_metrics`, :class:`Limits`), :func:`stationary_std`.
 
-``simulate`` is the module :mod:`chassiskit.ride.simulate`, which calls as its function
-(``simulate(car, road, law)`` is ``simulate.simulate(car, road, law)``), so code that imported it
-as the module keeps working. A worked example is ``docs/ride.md``, whose code runs as a test.
+The modules depend on each other in one direction: the model (``fullcar``, ``quartercar``,
+``road``, ``discretize``) < the law type (``law``) < the engine (``engine``) < ``simulate`` <
+``control``; code generation (``codegen``) and cycle timing (``timing``, on request only) sit
+beside ``simulate``. A worked example is ``docs/ride.md``, whose code runs as a test.
 """
 
 from __future__ import annotations
@@ -36,8 +40,12 @@ _EXPORTS = {
     "WheelInput": ("chassiskit.ride.road", "WheelInput"),
     "control": ("chassiskit.ride.control", None),
     "CONTROLLERS": ("chassiskit.ride.control.registry", "BUILDERS"),
-    "DiscreteLaw": ("chassiskit.ride.simulate", "DiscreteLaw"),
-    "simulate": ("chassiskit.ride.simulate", None),  # the module, which calls as simulate.simulate
+    "law": ("chassiskit.ride.law", None),
+    "DiscreteLaw": ("chassiskit.ride.law", "DiscreteLaw"),
+    "TravelGuard": ("chassiskit.ride.law", "TravelGuard"),
+    "RoadFeedforward": ("chassiskit.ride.law", "RoadFeedforward"),
+    "engine": ("chassiskit.ride.engine", None),
+    "simulate": ("chassiskit.ride.simulate", "simulate"),
     "SimulationResult": ("chassiskit.ride.simulate", "SimulationResult"),
     "simulate_batch": ("chassiskit.ride.batch", "simulate_batch"),
     "plot_time_histories": ("chassiskit.ride.plot", "plot_time_histories"),

@@ -100,7 +100,7 @@ def ride_metrics(result, limits: Limits = Limits(), drop_s: float = 0.0) -> dict
     if start >= t.size:
         raise InputError(f"leaves no sample of the {float(t[-1] - t[0]):g} s record, got {drop_s!r} s", where="drop_s")
     y = _as_columns(result.y)[start:]
-    names = list(result.outputs)
+    names = list(result.output_labels)
     col = names.index
     travel = np.array([col(f"susp_travel_{i}") for i in range(1, 5)], dtype=np.int64)
     tyre = np.array([col(f"tire_defl_{i}") for i in range(1, 5)], dtype=np.int64)

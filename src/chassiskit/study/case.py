@@ -20,7 +20,8 @@ from .. import defaults
 from ..errors import InputError, closest_hint
 from ..ride import road as _road
 from ..ride.control.registry import BUILDERS, check_options
-from ..ride.simulate import DEFAULT_FORCE_LIMIT_N, SimulationResult, simulate
+from ..ride.metrics import DEFAULT_FORCE_LIMIT_N
+from ..ride.simulate import SimulationResult, simulate
 from ..vehicle import FullCar
 
 #: Control laws by name; each entry builds a DiscreteLaw (or None) from (model, car, dt, options).
@@ -154,7 +155,7 @@ class Case:
 
     def law(self, model, dt: float):
         """The case's law at step ``dt`` [s]; returns (law, cycle_ns, build seconds)."""
-        from ..ride.control.laws import control_cycle_ns
+        from ..ride.timing import control_cycle_ns
 
         t0 = time.perf_counter()
         law = build_law(self.controller, model, self.car, dt, self.law_options())
@@ -198,7 +199,9 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
             "control_period_s": None if law is None else law.period_s,
             "synthesis_s": None if law is None else law.info.get("synthesis_s", build_s)}
     if law is not None:
-        from ..ride.control.laws import multiply_adds, plant_step_ns, spectral_radius
+        from ..ride.control.laws import spectral_radius
+        from ..ride.law import multiply_adds
+        from ..ride.timing import plant_step_ns
 
         body["plant_step_ns"] = plant_step_ns(law, model) if case.time_cycle else None
         body["multiply_adds"] = multiply_adds(law)

@@ -1,16 +1,18 @@
-"""How tests/ride/data/kernel_pin.npz and the hashes in tests/ride/test_kernel_pin.py were made (at 773d7c6).
+"""How tests/ride/data/kernel_pin.npz (the inputs of tests/ride/test_kernel_pin.py) was made.
 
-    python tests/ride/data/record_kernel_pin.py tests/ride/data/kernel_pin.npz > hashes.json
+    python tests/ride/data/record_kernel_pin.py tests/ride/data/kernel_pin.npz
 
-Builds the laws with the registry of that day and stores them with the roads; prints the sha256 of
-(y, u, saturated) of each run. Re-record only from a tree whose simulation path is known unchanged.
+Builds the laws with the registry and stores them with the roads (a law's road feedforward as its
+parameter vector); prints the sha256 of (y, u, saturated) of each run. Re-record only from a tree
+whose simulation path is known unchanged; then record_kernel_pin_outputs.py.
 """
 import hashlib, json, sys, time
 import numpy as np
 from chassiskit.vehicle import preset
 from chassiskit.ride import fullcar, road
 from chassiskit.ride.control.registry import BUILDERS
-from chassiskit.ride.simulate import simulate, DiscreteLaw
+from chassiskit.ride.law import DiscreteLaw
+from chassiskit.ride.simulate import simulate
 from chassiskit.ride.batch import simulate_batch
 
 car = preset("wu2014")
@@ -40,7 +42,8 @@ for kernel in ("numba", "numpy"):
 np.savez(sys.argv[1], road_t=roads[0].t, road_zr=roads[0].zr, road_yr=roads[0].yr,
          road2_zr=roads[1].zr, road2_yr=roads[1].yr,
          **{f"{n}__{f}": (np.asarray(getattr(l, f)) if getattr(l, f) is not None else np.array([]))
-            for n, l in laws.items() for f in ("Ac", "Bc", "Cc", "Dc", "feedforward", "allocation")},
+            for n, l in laws.items() for f in ("Ac", "Bc", "Cc", "Dc", "allocation")},
+         **{f"{n}__feedforward": (l.feedforward.params if l.feedforward is not None else np.array([])) for n, l in laws.items()},
          **{f"{n}__meta": np.array(json.dumps(dict(name=l.name, measurements=l.measurements, period_s=l.period_s,
              semi_active=l.semi_active, vrel=l.vrel, carry_error=l.carry_error,
              has_ff=l.feedforward is not None, has_alloc=l.allocation is not None))) for n, l in laws.items()})

@@ -2,7 +2,7 @@
 
 Eq. 20-24 solve the five body equations for the corner forces, each force's direction set by
 ``gamma_ei = atan(y_ei / z_ei)``: a 5x5 system that changes every cycle and turns singular
-whenever a vertical road input crosses zero (:mod:`chassiskit.ride.allocation` keeps it, as
+whenever a vertical road input crosses zero (:mod:`chassiskit.ride.control.printed_upper_level` keeps it, as
 ``upper_level="paper"``). What the body equations say about the corner forces does not depend on
 the road: vertically (heave, pitch, roll) and laterally (lateral, yaw, with the roll arm ``h``)
 apart, ``J^T f`` is the generalised force on the body, and the corner-force patterns in the null
@@ -44,7 +44,7 @@ import numpy as np
 
 from ...errors import InputError
 from ...vehicle import FullCar
-from ..simulate import DiscreteLaw
+from ..law import DiscreteLaw
 from .reference import corner_jacobians
 
 

@@ -21,7 +21,7 @@ Upper level (``upper_level``):
 * ``"reference"``: ``"body"`` plus a reference body whose corner velocities the local
   controllers track (Eq. 59-63 and 39-50's role, the model-reference part), :mod:`.reference`.
 * ``"paper"``: Eq. 59-63, 15-24 (with ``gamma_ei = atan(y_ei / z_ei)``) and 39-50 as printed,
-  added to the commands as a feedforward (:mod:`chassiskit.ride.allocation`): ill-posed, kept to
+  added to the commands as a feedforward (:mod:`chassiskit.ride.control.printed_upper_level`): ill-posed, kept to
   measure it.
 * ``"off"``: the eight local controllers alone.
 
@@ -32,15 +32,15 @@ vertical corners whose local law is a robust H-infinity design, unless the upper
 projected travel is beyond 90 % of the limit, so the linear law and its margins are unchanged.
 
 Step 6 (the actuator error carried into the next cycle) is the kernel's ``carry_error``
-(:func:`chassiskit.ride.kernel.shortfall`), on in every variant.
+(:func:`chassiskit.ride.engine.kernels.shortfall`), on in every variant.
 
 Where paper A is ambiguous, and what is chosen here:
 
 * ``t_s`` in Eq. 59-63 (``"paper"`` only) is not given: ``prediction_time_s`` (default 0.5 s).
 * Eq. 63 (yaw) uses vertical inputs over the track; replaced by lateral inputs over the
-  wheelbase (see :func:`chassiskit.ride.allocation.predicted_accelerations`).
+  wheelbase (see :func:`chassiskit.ride.control.printed_upper_level.predicted_accelerations`).
 * Eq. 42-44 and 48-50 carry signs no one geometry gives; the corner-1 form (Eq. 41, 47) is used
-  at every corner (see :func:`chassiskit.ride.allocation.quarter_car_targets`).
+  at every corner (see :func:`chassiskit.ride.control.printed_upper_level.quarter_car_targets`).
 * How a lower-level controller "tracks" the target is not specified: ``"paper"`` adds it as a
   feedforward force (``feedforward_gain`` scales it); ``"reference"`` gives it to the local
   controllers as a reference for their velocity measurement.
@@ -58,13 +58,13 @@ import numpy as np
 
 from ...errors import InputError, SynthesisError, closest_hint
 from ...vehicle import FullCar
-from ..allocation import parameter_vector
 from ..quartercar import QuarterCar, split
 from . import quarter_car_designs as qcd
 from .body_allocation import with_allocation
 from .design_source import provider
 from .hinf import HinfDesign, discretize_controller, synthesize_hinf
 from .laws import block_diagonal, lti_law, static_law
+from .printed_upper_level import feedforward as printed_feedforward
 from .travel_guard import TravelGuard
 from .lqr import quarter_car_gain, quarter_car_sampled, sampled_law
 from .reference import with_reference
@@ -355,8 +355,8 @@ def law(car: FullCar, period_s: float, strategy="hinf", designs=None, **options)
         laws.append(lw)
         made.append((qc, s, d))
     if upper == "paper":
-        P = parameter_vector(car, _opt(options, "prediction_time_s"), _opt(options, "feedforward_gain"))
-        out = block_diagonal("hierarchical", laws, feedforward=P, carry_error=True)
+        ff = printed_feedforward(car, _opt(options, "prediction_time_s"), _opt(options, "feedforward_gain"))
+        out = block_diagonal("hierarchical", laws, feedforward=ff, carry_error=True)
     else:
         out = block_diagonal("hierarchical", laws, carry_error=True)
         if upper in ("body", "reference"):

@@ -1,14 +1,12 @@
 """Building blocks for control laws: static gains, LTI controllers, block-diagonal assemblies,
-and the timing of one control cycle in the compiled kernel."""
+and the linear closed loop's spectral radius."""
 
 from __future__ import annotations
-
-import time
 
 import numpy as np
 
 from ..fullcar import ACTUATORS
-from ..simulate import DEFAULT_FORCE_LIMIT_N, DiscreteLaw
+from ..law import DiscreteLaw
 
 N_ACT = len(ACTUATORS)
 
@@ -69,80 +67,6 @@ def block_diagonal(name: str, laws, **kw) -> DiscreteLaw:
                 semi[i], vrel[i] = True, law.vrel[i]
         k += n
     return DiscreteLaw(name, tuple(meas), Ac, Bc, Cc, Dc, periods.pop(), tuple(semi), tuple(vrel), **kw)
-
-
-def _law_setup(law: DiscreteLaw, model):
-    from ..simulate import law_arrays
-
-    nx = model.A.shape[0]
-    la = law_arrays(model, law, law.period_s, np.zeros((nx, 8)))
-    rng = np.random.default_rng(0)
-    return la, rng.normal(size=nx) * 1e-3, rng.normal(size=8) * 1e-2
-
-
-def _median_ns(fn, n: int, repeats: int) -> float:
-    fn(1)  # compile
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter_ns()
-        fn(n)
-        times.append((time.perf_counter_ns() - t0) / n)
-    return float(np.median(times))
-
-
-def control_cycle_ns(law: DiscreteLaw, model, force_limit: float = DEFAULT_FORCE_LIMIT_N, n: int = 2000, repeats: int = 15) -> float:
-    """Median time of one cycle of ``law`` itself [ns]: measurements in, commands out, compiled on its own.
-
-    The law is generated as code with its coefficients in it (:mod:`chassiskit.ride.lawgen`: small
-    blocks written out term by term, a large dense block as a vectorised loop; the commands equal
-    the simulation kernel's bit for bit), then the allocation, paper A's upper level when the law
-    has one, the carried error, the semi-active rule and the limit, as an ECU's generated code
-    would run them. ``n`` cycles back to back on fixed non-zero measurements and road sample,
-    median over ``repeats`` batches, divided by ``n``. Forming the measurements from the plant's
-    state is the plant's share (:func:`plant_step_ns`); the simulation kernel's own cost per cycle
-    is :func:`kernel_cycle_ns`. The first call for a law compiles it (0.2-4 s; cached on disk).
-    """
-    from ..lawgen import law_module
-
-    la, x, wk = _law_setup(law, model)
-    mod, g = law_module(law)
-    meas = np.resize(x, la["CmT"].shape[1])
-    xc = np.zeros(law.Ac.shape[0])
-    args = (wk, xc, meas, np.full(N_ACT, force_limit), la["passive_mask"], la["vrel_index"], la["ffP"], la["carry_error"],
-            mod.DIMS)
-    return _median_ns(lambda k: mod.cycles(k, *args), n, repeats)
-
-
-def kernel_cycle_ns(law: DiscreteLaw, model, force_limit: float = DEFAULT_FORCE_LIMIT_N, n: int = 2000, repeats: int = 15) -> float:
-    """Median time of one cycle of ``law`` as the simulation kernel runs it [ns] (its generic block
-    product, :func:`chassiskit.ride.kernel.law_cycles`): what a simulation step spends on the law."""
-    from ..kernel import law_cycles
-
-    la, x, wk = _law_setup(law, model)
-    meas = np.resize(x, la["CmT"].shape[1])
-    u_max = np.full(N_ACT, force_limit)
-    args = (wk, meas, law.Ac.shape[0], la["B"], la["TT"], u_max, la["passive_mask"],
-            la["vrel_index"], la["ff_mode"], la["ffP"], la["carry_error"], la["guard_index"], la["guard_par"])
-    return _median_ns(lambda k: law_cycles(k, *args), n, repeats)
-
-
-def plant_step_ns(law: DiscreteLaw, model, n: int = 2000, repeats: int = 15) -> float:
-    """Median time of forming the law's measurements from the plant state once [ns] (the plant's
-    bookkeeping in a control cycle, common to every law in proportion to its measurement count)."""
-    from ..kernel import measure_cycles
-
-    la, x, wk = _law_setup(law, model)
-    u = np.zeros(N_ACT)
-    args = (x, wk, u, la["CmT"].shape[1], la["CmT"], la["DmuT"], la["DmwT"])
-    return _median_ns(lambda k: measure_cycles(k, *args), n, repeats)
-
-
-def multiply_adds(law: DiscreteLaw) -> int:
-    """Multiply-adds of one cycle of the law's linear part (its nonzeros and its allocation's; paper A's
-    printed upper level, a 5x5 solve with trigonometry, not included)."""
-    from ..simulate import grouped, law_blocks
-
-    return law_blocks(grouped(law))["macs"]
 
 
 def spectral_radius(law: DiscreteLaw, model, latency_s: float = 0.0) -> float:

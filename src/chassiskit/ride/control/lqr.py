@@ -21,7 +21,7 @@ import numpy as np
 
 from ...vehicle import FullCar
 from .. import fullcar
-from ..simulate import DiscreteLaw
+from ..law import DiscreteLaw
 from . import sampled_lqr
 from .design_models import fullcar_velocity_model
 from .laws import lti_law, static_law

@@ -7,7 +7,7 @@ is unstable from a 5 ms period and the centralized one at 40 ms (paper A's contr
 
 1. :func:`zoh_plant`: the continuous generalized plant seen by a controller that samples its
    measurements every ``period_s`` and whose command reaches the actuators ``latency_s`` later,
-   held until the next one (zero-order hold; the kernel's rule, :mod:`chassiskit.ride.kernel`
+   held until the next one (zero-order hold; the kernel's rule, :mod:`chassiskit.ride.engine.kernels`
    step 2). A latency ``L = d P + tau`` (``0 <= tau < P``) gives ``x+ = Phi x + G1 u[k-d-1] +
    G0 u[k-d]`` with ``G0 = int_0^(P-tau) e^(A s) ds B`` and ``G1 = e^(A (P-tau)) int_0^tau e^(A s) ds
    B`` (the modified z-transform, Franklin-Powell-Workman, *Digital Control*, Sec. 4.3.4); the

@@ -26,82 +26,18 @@ default 2000 N force limit at 0.02 m beyond the threshold), lead 0.02 s. On wu20
 30-120 km/h, five seeds) it is active 0-0.16 % of the time and removes every excursion beyond
 0.1 m.
 
-The kernels evaluate it with :func:`chassiskit.ride.kernel.travel_guard`; the law carries it
-as ``DiscreteLaw.travel_guard`` (:func:`arrays`).
+The guard is a feature of the law type (:class:`chassiskit.ride.law.TravelGuard`), which every
+simulator and code generator runs; this module holds the reasons for its defaults and gives the
+hierarchical law its guard (:func:`default_guard`).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from ..law import TravelGuard, guard_arrays
 
-import numpy as np
-
-from ...errors import InputError
+__all__ = ["TravelGuard", "default_guard", "guard_arrays"]
 
 
-@dataclass(frozen=True)
-class TravelGuard:
-    """End-stop guard parameters (see the module).
-
-    Attributes
-    ----------
-    threshold_m : float
-        Projected travel magnitude [m] beyond which the guard acts.
-    stiffness_n_per_m : float
-        Force per metre of projected travel beyond the threshold [N/m].
-    lead_s : float
-        Projection time [s]: the travel used is ``x + lead_s * v``.
-    corners : tuple of int
-        Corners (1-4) whose vertical actuator is guarded.
-    """
-
-    threshold_m: float = 0.09
-    stiffness_n_per_m: float = 1.0e5
-    lead_s: float = 0.02
-    corners: tuple[int, ...] = (1, 2, 3, 4)
-
-    def __post_init__(self):
-        for name, least, strict in (("threshold_m", 0.0, True), ("stiffness_n_per_m", 0.0, True), ("lead_s", 0.0, False)):
-            v = getattr(self, name)
-            ok = isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) and (v > least if strict else v >= least)
-            if not ok:
-                raise InputError(f"must be a finite number {'>' if strict else '>='} {least:g}, got {v!r}",
-                                 where=f"travel_guard.{name}")
-        if not self.corners or any(c not in (1, 2, 3, 4) for c in self.corners) or len(set(self.corners)) != len(self.corners):
-            raise InputError(f"must be distinct corners among 1-4, got {self.corners!r}", where="travel_guard.corners")
-
-    def signals(self) -> tuple[str, ...]:
-        """The measurements the guard needs: travel and extension velocity of each guarded corner."""
-        return tuple(s for c in self.corners for s in (f"susp_travel_{c}", f"susp_vel_{c}"))
-
-    def force(self, travel, velocity) -> np.ndarray:
-        """The guard's force [N] for travel [m] and extension velocity [m/s] (arrays of one shape):
-        the module's formula, written with NumPy (the kernels' scalar form is
-        :func:`chassiskit.ride.kernel.travel_guard`)."""
-        p = np.asarray(travel, float) + self.lead_s * np.asarray(velocity, float)
-        e = np.maximum(np.abs(p) - self.threshold_m, 0.0)
-        return -np.sign(p) * self.stiffness_n_per_m * e
-
-
-def arrays(guard: TravelGuard | None, measurements, n_actuators: int) -> tuple[np.ndarray, np.ndarray]:
-    """The guard as the kernels take it: ``index`` (n_actuators, 2) int, the travel and velocity
-    positions among ``measurements``; ``par`` (n_actuators, 3) float, ``[threshold, stiffness,
-    lead]`` per actuator, stiffness 0 where unguarded (corner ``c`` is actuator ``c - 1``).
-
-    Raises
-    ------
-    InputError
-        A signal the guard needs is not among the law's measurements.
-    """
-    index = np.zeros((n_actuators, 2), dtype=np.int64)
-    par = np.zeros((n_actuators, 3))
-    if guard is None:
-        return index, par
-    meas = list(measurements)
-    for c in guard.corners:
-        for j, name in enumerate((f"susp_travel_{c}", f"susp_vel_{c}")):
-            if name not in meas:
-                raise InputError(f"the travel guard needs '{name}' among the law's measurements", where="travel_guard")
-            index[c - 1, j] = meas.index(name)
-        par[c - 1] = (guard.threshold_m, guard.stiffness_n_per_m, guard.lead_s)
-    return index, par
+def default_guard() -> TravelGuard:
+    """The guard the hierarchical law's robust H-infinity corners carry (the defaults above)."""
+    return TravelGuard()

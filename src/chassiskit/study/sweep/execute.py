@@ -112,7 +112,7 @@ def _run_group(cases: list[CaseSpec]) -> list[dict]:
         return [_run_single(cases[0])[0]]
     from ...ride import fullcar
     from ...ride.batch import simulate_batch
-    from ...ride.simulate import DiscreteLaw
+    from ...ride.law import DiscreteLaw
 
     t0 = time.perf_counter()
     try:

@@ -1,23 +1,23 @@
-"""A control law as C99 code for an ECU: the export, a compile-and-compare harness, the timing of its step.
+"""A control law as C99 code for an ECU.
 
-:func:`c_code` writes one law (:class:`chassiskit.ride.simulate.DiscreteLaw`) as a C99 source and
+:func:`c_code` writes one law (:class:`chassiskit.ride.law.DiscreteLaw`) as a C99 source and
 header with its coefficients in the code, static state, no allocation and no libm, in ``double``
 or ``float``: ``<p>_init()``, ``<p>_reset()`` and ``<p>_step(const <p>_meas *, <p>_cmd *)`` with
 ``<p>`` the law's prefix (``ck_hinf``, ...). One step is one cycle of the kernel's law
-(:func:`chassiskit.ride.kernel.law_cycle`) in the same order of operations:
+(:func:`chassiskit.ride.engine.kernels.law_cycle`) in the same order of operations:
 
 1. ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]``, each row summed over its nonzeros in
-   ascending column order of the law as :func:`chassiskit.ride.simulate.grouped` orders it (the
-   kernel's and :mod:`chassiskit.ride.lawgen`'s order): written out term by term, or for a large dense
+   ascending column order of the law as :func:`chassiskit.ride.law.grouped` orders it (the
+   kernel's and :mod:`chassiskit.ride.codegen.lawgen`'s order): written out term by term, or for a large dense
    block in float (the centralized law) a loop over a constant array, column by column
    (:data:`STRAIGHT_LINE_MAX`);
 2. the upper level's constant allocation ``c <- T c`` when the law has one (paper A's hierarchical
    scheme: its body equations), then the end-stop guard when the law has one
-   (:mod:`chassiskit.ride.control.travel_guard`);
+   (:class:`chassiskit.ride.law.TravelGuard`);
 3. per actuator: the carried shortfall of the previous cycle added (paper A step 6, when the law
    carries it), the semi-active rule (a damper's command kept only if ``c v <= 0``, ``v`` its
    extension velocity, one of the measurements), the force limit ``|c| <= u_max``; the new
-   shortfall is ``cmd - clip(cmd)`` of this cycle's own command (:func:`chassiskit.ride.kernel.shortfall`).
+   shortfall is ``cmd - clip(cmd)`` of this cycle's own command (:func:`chassiskit.ride.engine.kernels.shortfall`).
 
 Both precisions sum in the kernel's order (``cc -std=c99`` makes no fused multiply-adds, so the
 ``double`` code agrees with the Python law to rounding, not bit for bit). ``float`` rounds every
@@ -30,27 +30,21 @@ Paper A's literal upper level (``upper_level="paper"``: a feedforward from the r
 trigonometry and a 5x5 solve, least squares when it is singular) is not exported:
 :func:`c_code` raises :class:`~chassiskit.errors.InputError` for a law with a feedforward.
 
-The harness: :func:`recorded_measurements` recomputes, from a simulation's applied forces, the
-measurements its law saw at each control instant; :func:`run_c` drives the compiled step with
-them, :func:`python_commands` drives the Python/numba law (:mod:`chassiskit.ride.lawgen`, equal
-to the kernel's law bit for bit) with the same ones. :func:`c_cycle_ns` times the compiled step.
-The C compiler is ``$CC`` or ``cc`` (:func:`find_compiler`), run as ``cc -O2 -std=c99``.
+Compiling and running the code: :mod:`chassiskit.ride.codegen.compiler`; replaying a simulation's
+measurements through the generated law to check it: :mod:`chassiskit.ride.codegen.replay`;
+timing its step: :func:`chassiskit.ride.timing.c_step_ns`.
 """
 
 from __future__ import annotations
 
-import os
-import shutil
-import subprocess
-import tempfile
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from ..errors import ChassiskitError, InputError
-from .fullcar import ACTUATORS
-from .simulate import DEFAULT_FORCE_LIMIT_N, DiscreteLaw, block_groups, grouped, law_matrix
+from ...errors import InputError
+from ..fullcar import ACTUATORS
+from ..law import DiscreteLaw, block_groups, grouped, guard_arrays, law_matrix
+from ..metrics import DEFAULT_FORCE_LIMIT_N
 
 #: Precisions of the exported code -> the C type of its coefficients, states and arithmetic.
 PRECISIONS = {"double": "double", "float": "float"}
@@ -66,10 +60,6 @@ STRAIGHT_LINE_MAX = {"double": 10**6, "float": 400}
 CFLAGS = ("-O2", "-std=c99", "-Wall", "-Wextra", "-pedantic")
 
 N_CMD = 8
-
-
-class CompilerError(ChassiskitError, RuntimeError):
-    """The C compiler is missing or rejected the generated code."""
 
 
 @dataclass(frozen=True)
@@ -215,9 +205,7 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
                 terms = [f"{lit(T[i, j])} * cmd[{j}]" for j in np.flatnonzero(T[i])]
                 body.append(f"    t8[{i}] = " + (" +\n        ".join(terms) if terms else lit(0.0)) + ";")
             body.append(f"    for (i = 0; i < {N_CMD}; ++i) cmd[i] = t8[i];")
-        if law.travel_guard is not None:  # the end-stop guard, as kernel.travel_guard evaluates it
-            from .control.travel_guard import arrays as guard_arrays
-
+        if law.travel_guard is not None:  # the end-stop guard, as the engine evaluates it
             gi, gp = guard_arrays(law.travel_guard, meas, N_CMD)
             body.append("    /* end-stop guard: beyond the threshold the projected travel p = x + lead v is pushed back */")
             for i in np.flatnonzero(gp[:, 1] > 0):
@@ -386,253 +374,3 @@ def _unit(signal: str) -> str:
     if "vel" in signal or "dot" in signal:
         return "rad/s" if angle else "m/s"
     return "rad" if angle else "m"
-
-
-def find_compiler() -> str | None:
-    """The C compiler: ``$CC`` or ``cc`` on the PATH, or None."""
-    return shutil.which(os.environ.get("CC") or "cc")
-
-
-def _compile(code: CCode, main: str, folder: Path, extra: tuple = ()) -> Path:
-    cc = find_compiler()
-    if cc is None:
-        raise CompilerError("no C compiler found (set CC or install cc, e.g. apt-get install gcc)")
-    for fname, text in code.files().items():
-        (folder / fname).write_text(text)
-    (folder / "main.c").write_text(main)
-    exe = folder / "law"
-    # two translation units, as on an ECU: the step is called, not inlined into the loop that drives it
-    cmd = [cc, *CFLAGS, *extra, "-o", str(exe), str(folder / f"{code.prefix}.c"), str(folder / "main.c")]
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
-        raise CompilerError(f"{' '.join(cmd)} failed: {r.stderr.strip()[:2000]}")
-    return exe
-
-
-def compile_warnings(code: CCode) -> str:
-    """What the compiler says about the law's source with ``-Wall -Wextra -pedantic`` ('' when nothing)."""
-    cc = find_compiler()
-    if cc is None:
-        raise CompilerError("no C compiler found (set CC or install cc, e.g. apt-get install gcc)")
-    with tempfile.TemporaryDirectory(prefix="chassiskit-c-") as d:
-        for fname, text in code.files().items():
-            (Path(d) / fname).write_text(text)
-        r = subprocess.run([cc, *CFLAGS, "-c", "-o", os.devnull, str(Path(d) / f"{code.prefix}.c")],
-                           capture_output=True, text=True)
-        if r.returncode != 0:
-            raise CompilerError(r.stderr.strip()[:2000])
-        return r.stderr
-
-
-_RUN_MAIN = """#include <stdio.h>
-#include <stdlib.h>
-#include "{p}.h"
-/* reads n rows of {nm} doubles (measurements), writes n rows of {nu} doubles (forces) and one saturation byte */
-int main(int argc, char **argv)
-{{
-    long n, k;
-    int i;
-    FILE *fi, *fo;
-    {p}_meas in;
-    {p}_cmd out;
-    double row[{nm1}], f[{nu}];
-    unsigned char s;
-    long reset_every;
-    if (argc != 5) return 2;
-    n = atol(argv[3]);
-    reset_every = atol(argv[4]);
-    fi = fopen(argv[1], "rb");
-    fo = fopen(argv[2], "wb");
-    if (!fi || !fo) return 3;
-    {p}_init();
-    for (k = 0; k < n; ++k) {{
-        if ({nm} > 0 && fread(row, sizeof(double), {nm}, fi) != {nm}) return 4;
-        for (i = 0; i < {nm}; ++i) in.m[i] = ({p}_real)row[i];
-        if (reset_every > 0 && k > 0 && k % reset_every == 0) {p}_reset();
-        {p}_step(&in, &out);
-        for (i = 0; i < {nu}; ++i) f[i] = (double)out.force[i];
-        s = (unsigned char)out.saturated;
-        if (fwrite(f, sizeof(double), {nu}, fo) != {nu} || fwrite(&s, 1, 1, fo) != 1) return 5;
-    }}
-    fclose(fi);
-    fclose(fo);
-    return 0;
-}}
-"""
-
-
-def run_c(code: CCode, meas: np.ndarray, reset_every: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """Compile ``code`` with a driver and run its step once per row of ``meas`` (n, n_meas), from init
-    (and, with ``reset_every`` > 0, calling its reset before every ``reset_every``-th row).
-
-    Returns the forces (n, 8) [N] and the saturation flags (n,). Compiled in a temporary folder.
-    """
-    meas = np.ascontiguousarray(meas, dtype=np.float64)
-    if meas.ndim != 2 or meas.shape[1] != len(code.measurements):
-        raise InputError(f"expected (n, {len(code.measurements)}) measurements, got shape {meas.shape}", where="meas")
-    n = meas.shape[0]
-    main = _RUN_MAIN.format(p=code.prefix, nm=len(code.measurements), nm1=max(len(code.measurements), 1), nu=N_CMD)
-    with tempfile.TemporaryDirectory(prefix="chassiskit-c-") as d:
-        folder = Path(d)
-        exe = _compile(code, main, folder)
-        meas.tofile(folder / "meas.bin")
-        r = subprocess.run([str(exe), str(folder / "meas.bin"), str(folder / "cmd.bin"), str(n), str(int(reset_every))], capture_output=True)
-        if r.returncode != 0:
-            raise CompilerError(f"the compiled law's driver exited with status {r.returncode}")
-        raw = np.fromfile(folder / "cmd.bin", dtype=np.uint8)
-    rec = raw.reshape(n, N_CMD * 8 + 1)
-    forces = rec[:, :N_CMD * 8].copy().view(np.float64).reshape(n, N_CMD)
-    return forces, rec[:, -1].astype(bool)
-
-
-def recorded_measurements(model, road, law: DiscreteLaw, applied: np.ndarray, start: str = "equilibrium") -> np.ndarray:
-    """The measurements ``law`` saw at each control instant of a simulation whose applied forces were ``applied``.
-
-    The plant is stepped again in its own coordinates with the simulation's applied forces
-    (``SimulationResult.u``), from the same start, and the law's measurements formed at each
-    control instant ``k`` (every ``period_s / dt`` steps) as the kernel forms them: ``m = Cm x_k +
-    Dm_w w_k + Dm_u u_(k-1)`` (the force applied up to that instant). The plant is stable and
-    open-loop here, so these equal the kernel's to rounding (checked by :func:`python_commands`
-    reproducing the simulation's commands). Returns (n_control, n_meas), in ``law.measurements`` order.
-    """
-    from .discretize import discretize
-    from .simulate import equilibrium_state
-
-    nu = model.n_actuators
-    W = np.asarray(road.r, dtype=float)
-    dt = road.dt
-    every = int(round(law.period_s / dt))
-    Ad, Bu, Bw0, Bw1 = discretize(model.A, model.B[:, :nu], model.B[:, nu:], dt)
-    Cm, Dm = model.signal_rows(law.measurements)
-    x = equilibrium_state(model, W[0]) if start == "equilibrium" else np.zeros(model.A.shape[0])
-    rows = []
-    prev = np.zeros(nu)
-    n = W.shape[0]
-    for k in range(n):
-        if k % every == 0:
-            rows.append(Cm @ x + Dm[:, :nu] @ prev + Dm[:, nu:] @ W[k])
-        x = Ad @ x + Bu @ applied[k] + Bw0 @ W[k] + Bw1 @ W[min(k + 1, n - 1)]
-        prev = applied[k]
-    return np.array(rows)
-
-
-def python_commands(law: DiscreteLaw | None, meas: np.ndarray, force_limit: float = DEFAULT_FORCE_LIMIT_N):
-    """The Python/numba law's forces for the measurement rows ``meas`` (n, n_meas), from a zero state.
-
-    The law is :mod:`chassiskit.ride.lawgen`'s generated cycle (its commands equal the simulation
-    kernel's bit for bit). Returns forces (n, 8) [N] and saturation flags (n,).
-    """
-    n = meas.shape[0]
-    if law is None:
-        return np.zeros((n, N_CMD)), np.zeros(n, dtype=bool)
-    from .lawgen import law_module
-
-    mod, g = law_module(law)
-    order = [law.measurements.index(s) for s in g.measurements]
-    nc = law.Ac.shape[0]
-    passive_mask = np.array(g.semi_active, dtype=np.bool_)
-    vrel_index = np.array([g.measurements.index(v) if s else 0 for s, v in zip(g.semi_active, g.vrel)], dtype=np.int64)
-    ffP = np.zeros(1) if g.feedforward is None else np.asarray(g.feedforward, dtype=float)
-    z = np.zeros
-    xc, o, t, t8, cmd, ff, err, out = z(nc), z(N_CMD + nc), z(N_CMD + nc), z(N_CMD), z(N_CMD), z(N_CMD), z(N_CMD), z(N_CMD)
-    u_max = np.full(N_CMD, float(force_limit))
-    wk = np.zeros(8)
-    forces = np.zeros((n, N_CMD))
-    sat = np.zeros(n, dtype=bool)
-    M = np.ascontiguousarray(meas[:, order], dtype=float)
-    for k in range(n):
-        sat[k] = mod.cycle(wk, xc, M[k], o, t, t8, cmd, ff, err, out, u_max, passive_mask, vrel_index, ffP,
-                           bool(g.carry_error), mod.DIMS)
-        forces[k] = out
-    return forces, sat
-
-
-def relative_difference(c: np.ndarray, p: np.ndarray) -> float:
-    """``max |c - p| / max |p|`` over every actuator and cycle (0 when both are all zero)."""
-    scale = float(np.max(np.abs(p))) if p.size else 0.0
-    d = float(np.max(np.abs(np.asarray(c) - p))) if p.size else 0.0
-    return d / scale if scale > 0 else d
-
-
-_TIME_MAIN = """#define _POSIX_C_SOURCE 199309L
-#include <stdio.h>
-#include <stdlib.h>
-#include <time.h>
-#include "{p}.h"
-/* n steps back to back on fixed non-zero measurements, repeated; prints ns per step of each batch */
-int main(int argc, char **argv)
-{{
-    long n, r, reps, k;
-    int i;
-    {p}_meas in;
-    {p}_cmd out;
-    struct timespec a, b;
-    volatile double sink = 0.0;
-    if (argc != 3) return 2;
-    n = atol(argv[1]);
-    reps = atol(argv[2]);
-    for (i = 0; i < {nm1}; ++i) in.m[i] = ({p}_real)(1e-3 * ((i * 7919) % 13 - 6));
-    {p}_init();
-    for (k = 0; k < n; ++k) {{ {p}_step(&in, &out); sink += out.force[0]; }}  /* warm-up */
-    for (r = 0; r < reps; ++r) {{
-        clock_gettime(CLOCK_MONOTONIC, &a);
-        for (k = 0; k < n; ++k) {{ {p}_step(&in, &out); sink += out.force[k & 7]; }}
-        clock_gettime(CLOCK_MONOTONIC, &b);
-        printf("%.6f\\n", ((b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec)) / (double)n);
-    }}
-    return sink == 12345.678 ? 1 : 0;
-}}
-"""
-
-
-class CTimer:
-    """A law's step compiled once with a timing driver; call :meth:`ns` for the median ns per step.
-
-    Use as a context manager (the executable lives in a temporary folder until it closes).
-    """
-
-    def __init__(self, code: CCode):
-        self.code = code
-        self._dir = tempfile.TemporaryDirectory(prefix="chassiskit-c-")
-        main = _TIME_MAIN.format(p=code.prefix, nm1=max(len(code.measurements), 1))
-        self.exe = _compile(code, main, Path(self._dir.name))
-
-    def times(self, n: int = 20000, repeats: int = 15) -> np.ndarray:
-        """ns per step of each of ``repeats`` batches of ``n`` steps."""
-        r = subprocess.run([str(self.exe), str(int(n)), str(int(repeats))], capture_output=True, text=True)
-        if r.returncode != 0:
-            raise CompilerError(f"the timing driver exited with status {r.returncode}")
-        return np.array([float(v) for v in r.stdout.split()])
-
-    def ns(self, n: int = 20000, repeats: int = 15) -> float:
-        return float(np.median(self.times(n, repeats)))
-
-    def close(self) -> None:
-        self._dir.cleanup()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-
-def c_cycle_ns(law: DiscreteLaw | None, model=None, precision: str = "double", n: int = 20000, repeats: int = 15,
-               force_limit: float = DEFAULT_FORCE_LIMIT_N) -> float:
-    """Median time of one step of ``law`` exported to C and compiled with ``cc -O2 -std=c99`` [ns].
-
-    The law's C code (:func:`c_code`) is compiled with a small timing driver in a temporary
-    folder (the step in its own translation unit, called once per cycle as an ECU's scheduler
-    would), run ``repeats`` batches of ``n`` steps back to back on fixed non-zero measurements
-    after one warm-up batch, and the median of the batches' ns per step returned. ``model`` is
-    accepted for symmetry with :func:`chassiskit.ride.control.laws.control_cycle_ns` and unused
-    (the step's cost does not depend on the plant). Compiling takes 0.1-1 s.
-
-    Raises
-    ------
-    CompilerError
-        No C compiler, or it failed.
-    """
-    with CTimer(c_code(law, precision=precision, force_limit=force_limit)) as t:
-        return t.ns(n, repeats)
-

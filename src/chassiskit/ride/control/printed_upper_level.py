@@ -1,8 +1,11 @@
-"""Paper A's upper level (Sec. 2-3): predicted body accelerations, corner forces, quarter-car targets.
+"""Paper A's upper level as printed (Sec. 2-3): predicted body accelerations, corner forces, quarter-car targets.
 
-Pure functions on arrays, compiled by numba (``fn.py_func`` is the plain function; the kernel's
-NumPy twin uses :data:`upper_level_py`, with no compiled code inside). Signs follow :mod:`chassiskit.conventions`; where the printed equations disagree with
-that geometry, the function says which one it replaces.
+Pure functions on arrays, compiled by numba (``fn.py_func`` is the plain function; :data:`upper_level_py`
+and :data:`rows_py` are the interpreted twins, with no compiled code inside). Signs follow
+:mod:`chassiskit.conventions`; where the printed equations disagree with that geometry, the
+function says which one it replaces. The hierarchical law carries it as a
+:class:`chassiskit.ride.law.RoadFeedforward` (:func:`feedforward`): the engine adds its forces
+to the commands without knowing what made them.
 """
 
 from __future__ import annotations
@@ -12,8 +15,9 @@ import types
 import numba
 import numpy as np
 
-from ..vehicle import FullCar
-from .quartercar import mass_shares
+from ...vehicle import FullCar
+from ..law import RoadFeedforward
+from ..quartercar import mass_shares
 
 #: Layout of the parameter vector ``P`` the compiled functions take.
 PARAMS = ("m_c", "I_y", "I_x", "I_z", "l_f", "l_r", "l_1", "l_2", "l_3", "l_4", "h", "t_s",
@@ -191,6 +195,16 @@ def upper_level(r, P, ff):
         ff[4 + i] = g * P[12 + i] * a[4 + i]
 
 
+@numba.njit(cache=True)
+def rows(R, P, FF):
+    """:func:`upper_level` for every road sample ``R[k]`` (n, 8): ``FF[k]`` (n, 8) [N]."""
+    ff = np.zeros(8)
+    for k in range(R.shape[0]):
+        upper_level(R[k], P, ff)
+        for i in range(8):
+            FF[k, i] = ff[i]
+
+
 def _interpreted(fn, names):
     """The plain-Python twin of a compiled function whose callees are also interpreted."""
     g = dict(fn.py_func.__globals__)
@@ -202,3 +216,11 @@ def _interpreted(fn, names):
 corner_forces_py = _interpreted(corner_forces, ("body_equations", "_lu_solve"))
 upper_level_py = _interpreted(upper_level, ("predicted_accelerations", "force_angles", "quarter_car_targets"))
 upper_level_py.__globals__["corner_forces"] = corner_forces_py
+rows_py = _interpreted(rows, ())
+rows_py.__globals__["upper_level"] = upper_level_py
+
+
+def feedforward(car: FullCar, prediction_time_s: float, feedforward_gain: float = 1.0) -> RoadFeedforward:
+    """Paper A's printed upper level for ``car`` as a law's road feedforward (see :func:`upper_level`)."""
+    return RoadFeedforward("paper A's printed upper level", parameter_vector(car, prediction_time_s, feedforward_gain),
+                           upper_level, rows, rows_py)

@@ -1,0 +1,58 @@
+"""The arrays the kernels take, grouped as numba-compatible named tuples (no numba imported here)."""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+
+class Plant(NamedTuple):
+    """The discrete plant in step coordinates: ``x+ = Ad x + Bu u + Bw w_k`` (matrices transposed)."""
+
+    AdT: np.ndarray  # Ad.T, banded: ad_lower sub-, ad_upper super-diagonals of Ad
+    ad_lower: int
+    ad_upper: int
+    BuT: np.ndarray
+    BwT: np.ndarray
+
+
+class Law(NamedTuple):
+    """A control law as the kernels run it (:func:`chassiskit.ride.engine.prepare.law_arrays` describes each field)."""
+
+    CmT: np.ndarray
+    DmuT: np.ndarray
+    DmwT: np.ndarray
+    B: tuple
+    LxT: np.ndarray
+    LmT: np.ndarray
+    TT: np.ndarray
+    ctrl_every: int
+    passive_mask: np.ndarray
+    vrel_index: np.ndarray
+    carry_error: bool
+    guard_index: np.ndarray
+    guard_par: np.ndarray
+
+
+class Actuators(NamedTuple):
+    """What the actuators do with a command: limit it to ``|u| <= u_max`` [N] and apply it ``delay_steps`` later."""
+
+    u_max: np.ndarray
+    delay_steps: int
+
+
+class Outputs(NamedTuple):
+    """The output rows the single kernel forms, ``Y[:, rows] = C x + Du u + Dw w`` (matrices transposed)."""
+
+    CT: np.ndarray
+    DuT: np.ndarray
+    DwT: np.ndarray
+    rows: np.ndarray
+
+
+class BatchOutputs(NamedTuple):
+    """The outputs the batched kernel forms: ``y[cols] = M [x; u; w]`` (``M`` without the rows that are identically 0)."""
+
+    M: np.ndarray
+    cols: np.ndarray
