@@ -1,9 +1,9 @@
 """Every controller exported to C, compiled with the system compiler and driven with the measurements its
 Python law saw in a simulation: the same commands, within 1e-12 (double) and 1e-5 (float).
 
-Relative difference (:func:`chassiskit.ride.export_c.relative_difference`): ``max |c - p| / max |p|``
+Relative difference (:func:`chassiskit.ride.codegen.replay.relative_difference`): ``max |c - p| / max |p|``
 over every actuator and control cycle of the run, ``c`` the C law's forces, ``p`` the Python/numba
-law's (the generated law of :mod:`chassiskit.ride.lawgen`, bit-equal to the kernel's). The scale is
+law's (the generated law of :mod:`chassiskit.ride.codegen.lawgen`, bit-equal to the kernel's). The scale is
 the run's largest force rather than each force's own, because a force that crosses zero has no
 meaningful relative error; it is the accuracy a force actuator sees.
 
@@ -32,13 +32,14 @@ import pytest
 
 from chassiskit.cli import main
 from chassiskit.errors import InputError
-from chassiskit.ride import export_c, fullcar
+from chassiskit.ride import fullcar, timing
+from chassiskit.ride.codegen import c as export_c, compiler, replay
 from chassiskit.ride import road as _road
 from chassiskit.ride.simulate import simulate
 from chassiskit.study.case import build_law
 from chassiskit.vehicle import preset
 
-needs_cc = pytest.mark.skipif(export_c.find_compiler() is None,
+needs_cc = pytest.mark.skipif(compiler.find_compiler() is None,
                               reason="no C compiler (cc or $CC) on this machine: the C export cannot be compiled here")
 
 DT = 0.001
@@ -73,8 +74,8 @@ def run_of(setting, controller):
         if law is None:
             meas = np.zeros((w.t.size, 0))
         else:
-            meas = export_c.recorded_measurements(model, w, law, res.u)
-        p, ps = export_c.python_commands(law, meas, limit)
+            meas = replay.recorded_measurements(model, w, law, res.u)
+        p, ps = replay.python_commands(law, meas, limit)
         _RUNS[controller] = law, meas, p, ps, res
     return _RUNS[controller]
 
@@ -86,11 +87,11 @@ def test_c_law_equals_the_python_law(setting, controller, precision):
     law, meas, p, ps, res = run_of(setting, controller)
     every = int(round(PERIODS[controller] / DT))
     # the recorded measurements are what the law saw: on them the Python law gives the simulation's commands
-    assert export_c.relative_difference(p, res.u[::every]) <= 1e-9
+    assert replay.relative_difference(p, res.u[::every]) <= 1e-9
     code = export_c.c_code(law, precision=precision, force_limit=FORCE_LIMITS.get(controller, FORCE_LIMIT))
-    assert export_c.compile_warnings(code) == ""
-    c, cs = export_c.run_c(code, meas)
-    assert export_c.relative_difference(c, p) <= TOLERANCE[precision]
+    assert compiler.compile_warnings(code) == ""
+    c, cs = compiler.run_c(code, meas)
+    assert replay.relative_difference(c, p) <= TOLERANCE[precision]
     if precision == "double":
         assert np.array_equal(cs, ps)  # clipped on the same cycles
     if controller != "passive":
@@ -126,24 +127,26 @@ def test_feedforward_and_bad_precision_are_input_errors():
     law = semiactive.skyhook(DT)
     with pytest.raises(InputError, match="--precision"):
         export_c.c_code(law, precision="half")
-    with pytest.raises(InputError, match="literal upper level"):
-        export_c.c_code(replace(law, feedforward=np.zeros(17)))
+    from chassiskit.ride.control.printed_upper_level import feedforward
+
+    with pytest.raises(InputError, match="road feedforward"):
+        export_c.c_code(replace(law, feedforward=feedforward(preset("wu2014"), 0.05)))
 
 
 @needs_cc
 def test_reset_restarts_the_law(setting):
     """After reset the step gives what it gave from init: the static state (the law's and the carry's) is all its memory."""
     law, meas, p, _, _ = run_of(setting, "hierarchical")
-    c, _ = export_c.run_c(export_c.c_code(law, force_limit=FORCE_LIMITS["hierarchical"]), np.vstack([meas[:300], meas[:300]]),
+    c, _ = compiler.run_c(export_c.c_code(law, force_limit=FORCE_LIMITS["hierarchical"]), np.vstack([meas[:300], meas[:300]]),
                           reset_every=300)
     np.testing.assert_allclose(c[300:], c[:300], rtol=0, atol=0)
-    assert export_c.relative_difference(c[:300], p[:300]) <= TOLERANCE["double"]
+    assert replay.relative_difference(c[:300], p[:300]) <= TOLERANCE["double"]
 
 
 @needs_cc
-def test_c_cycle_ns_times_the_step(setting):
+def test_c_step_ns_times_the_step(setting):
     law = run_of(setting, "skyhook")[0]
-    ns = export_c.c_cycle_ns(law, setting[1], n=2000, repeats=3)
+    ns = timing.c_step_ns(law, setting[1], n=2000, repeats=3)
     assert 0.0 < ns < 1e5
 
 

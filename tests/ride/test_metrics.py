@@ -86,13 +86,13 @@ def test_ride_metrics_drop_s_is_the_slice(car):
     m = res.metrics(drop_s=1.0)
     keep = res.t >= res.t[0] + 1.0
     y = res.y[keep]
-    i = list(res.outputs).index("seat_z_acc")
+    i = list(res.output_labels).index("seat_z_acc")
     assert m["std"]["seat_z_acc"] == float(np.ascontiguousarray(y).std(axis=0)[i])  # row-order sums (NumPy sums a contiguous column pairwise)
     from chassiskit.ride import iso2631
 
     assert m["iso2631"]["seat_z_vdv"] == float(iso2631.vdv(y[:, i], 1.0 / res.dt, "Wk"))
     assert m["iso2631"]["seat_z_aw"] == float(iso2631.weighted_rms(y[:, i], 1.0 / res.dt, "Wk"))
-    travel = y[:, [list(res.outputs).index(f"susp_travel_{k}") for k in range(1, 5)]]
+    travel = y[:, [list(res.output_labels).index(f"susp_travel_{k}") for k in range(1, 5)]]
     assert m["limits"]["susp_travel_exceed_frac"] == float(np.mean(np.any(np.abs(travel) > 0.1, axis=1)))
 
 

@@ -18,12 +18,12 @@ RTOL = 1e-12  # the brief: "identical to ~1e-12 relative"; only the order of sum
 def assert_same_run(batched, single):
     """Every channel within RTOL of its own scale; forces and saturation flags likewise."""
     scale = np.abs(single.y).max(axis=0)
-    for i, name in enumerate(single.outputs):
+    for i, name in enumerate(single.output_labels):
         np.testing.assert_allclose(batched.y[:, i], single.y[:, i], rtol=0, atol=RTOL * scale[i] + 1e-300, err_msg=name)
     np.testing.assert_allclose(batched.u, single.u, rtol=0, atol=RTOL * (np.abs(single.u).max() + 1e-300))
     np.testing.assert_array_equal(batched.saturated, single.saturated)
     np.testing.assert_array_equal(batched.t, single.t)
-    assert batched.outputs == single.outputs
+    assert batched.output_labels == single.output_labels
 
 
 @pytest.mark.parametrize("kernel", KERNELS)

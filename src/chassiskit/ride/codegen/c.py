@@ -26,9 +26,9 @@ the state update (``xc + ((Ac - I) xc + Bc m)``), a real Schur, a modal and a ba
 not lower its difference from the Python law reliably (rounding the measurements alone accounts for
 2.5e-6 of the largest force, the coefficients alone for 2.5e-6), so the law's own realization is kept.
 
-Paper A's literal upper level (``upper_level="paper"``: a feedforward from the road with
-trigonometry and a 5x5 solve, least squares when it is singular) is not exported:
-:func:`c_code` raises :class:`~chassiskit.errors.InputError` for a law with a feedforward.
+A law's road feedforward (paper A's printed upper level: trigonometry and a 5x5 solve, least
+squares when it is singular) is not exported: :func:`c_code` raises
+:class:`~chassiskit.errors.InputError` for a law with one.
 
 Compiling and running the code: :mod:`chassiskit.ride.codegen.compiler`; replaying a simulation's
 measurements through the generated law to check it: :mod:`chassiskit.ride.codegen.replay`;
@@ -132,7 +132,7 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
     Raises
     ------
     InputError
-        Unknown precision, a negative force limit, or a law with paper A's literal feedforward.
+        Unknown precision, a negative force limit, or a law with a road feedforward.
 
     Examples
     --------
@@ -146,8 +146,8 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
         raise InputError(f"must be >= 0 [N], got {force_limit}", where="--force-limit-n")
     name = "passive" if law is None else law.name
     if law is not None and law.feedforward is not None:
-        raise InputError(f"controller '{name}' has paper A's literal upper level (a feedforward from the road with a "
-                         "5x5 solve); it is not exported to C: use the default upper level", where="--controller")
+        raise InputError(f"controller '{name}' has a road feedforward ({law.feedforward.name}), which the C export "
+                         "does not write: use an upper level without one", where="--controller")
     p = prefix or f"ck_{''.join(ch if ch.isalnum() else '_' for ch in name).lower()}"
     P = p.upper()
     real = PRECISIONS[precision]
@@ -329,7 +329,7 @@ void {p}_step(const {p}_meas *in, {p}_cmd *out)
 
 
 def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry, allocation, guard=None) -> str:
-    from .fullcar import OUTPUT_UNITS
+    from ..fullcar import OUTPUT_UNITS
 
     lines = [f"chassiskit controller '{name}' as C99 ({precision})", "",
              f"Files: {p}.h, {p}.c (C99, no allocation, no libm, static state: one instance per program).",
