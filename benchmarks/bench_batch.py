@@ -24,6 +24,8 @@ from chassiskit.ride.batch import simulate_batch
 from chassiskit.ride.simulate import DiscreteLaw, simulate
 from chassiskit.vehicle import preset
 
+from table import record, row
+
 
 def dynamic_law(dt: float) -> DiscreteLaw:
     """A stable dynamic law using every control feature (3 states, semi-active actuators 1-2), every 2 steps."""
@@ -61,7 +63,7 @@ def main() -> None:
     n = roads[0].t.size
     run_steps = a.runs * n
     print(f"{a.runs} runs x {n} steps of {a.dt_s} s (wu2014, 28 states), best of {a.repeat}, whole calls")
-    ratios = {}
+    ratios, rows = {}, []
     for label, law in (("passive", None), ("dynamic law", dynamic_law(a.dt_s))):
         simulate(model, roads[0], law)  # compile both (cached on disk after the first run)
         simulate_batch(model, roads[:2], law)
@@ -75,6 +77,8 @@ def main() -> None:
             batch = simulate_batch(model, roads, law)
             t_batch = min(t_batch, time.perf_counter() - t0)
         ratios[label] = t_single / t_batch
+        rows.append(row(f"{a.runs} road seeds x {n:,} steps, {label}, batched", f"{t_batch / run_steps * 1e9:.0f} ns/run-step",
+                        f"one at a time {t_single / run_steps * 1e9:.0f} ns/run-step", ratios[label]))
         print(f"  {label:12s} one at a time {run_steps / t_single / 1e6:7.3f} M run-steps/s ({t_single / run_steps * 1e9:6.0f} ns)"
               f"   batched {run_steps / t_batch / 1e6:7.3f} M run-steps/s ({t_batch / run_steps * 1e9:6.0f} ns)"
               f"   ratio {ratios[label]:5.1f}x   max |diff|/scale {max_rel_diff(batch, singles):.1e}")
@@ -101,6 +105,7 @@ def main() -> None:
           f"-> {(t_road + t_metrics + per_single) / (t_road + t_metrics + per_batch):.2f}x per case")
     print("SPEEDUP batched vs one at a time (run-steps per second): "
           + ", ".join(f"{k} {v:.1f}x" for k, v in ratios.items()))
+    record(__file__, rows)
 
 
 if __name__ == "__main__":

@@ -22,6 +22,8 @@ from chassiskit.ride.control.laws import control_cycle_ns, multiply_adds
 from chassiskit.study.case import build_law
 from chassiskit.vehicle import preset
 
+from table import record, row
+
 CONTROLLERS = ("passive", "skyhook", "groundhook", "lqr", "hinf", "hierarchical")
 
 
@@ -62,6 +64,9 @@ def main() -> None:
     print(f"hierarchical / centralized: C double {r('double'):.3f}, C float {r('float'):.3f}, numba {r('numba'):.3f}, "
           f"multiply-adds {multiply_adds(laws['hierarchical']) / multiply_adds(laws['hinf']):.3f}; "
           "paper A (Matlab 6.5, 1 GHz): 11.63 / 39.52 ms = 0.294")
+    record(__file__, [row("one control cycle exported to C (double), hierarchical against centralized "
+                          "(paper A: 3.40x)", f"{best['hierarchical', 'double']:.0f} ns",
+                          f"centralized {best['hinf', 'double']:.0f} ns", 1.0 / r('double'))])
 
 
 if __name__ == "__main__":

@@ -10,9 +10,9 @@ Contenders, alternated round by round in one run (best round of each kept):
 * ``scipy.signal.lsim`` alone on the same passive 14-DOF system (28 states, 8 road inputs, 22
   outputs) and the same 600 s road, (a) warm: in this process, its second and later calls,
   (b) cold: its first call in a fresh process, whose memory is new to it as the CLI's is (a fresh
-  process on this machine pays ~2-3 ms per MB of memory it grows by, so the cold figure is what a
+  process pays ~2-3 ms per MB of memory it grows by, so the cold figure is what a
   user's script meets);
-* ``chassiskit --help`` (start-up alone), against the issue's 0.3 s.
+* ``chassiskit --help`` (start-up alone).
 
 Prints the times, the ratios (lsim / marginal CLI cost) and the CLI's peak memory.
 """
@@ -32,6 +32,8 @@ import scipy.signal
 
 from chassiskit.ride import fullcar, road
 from chassiskit.vehicle import preset
+
+from table import record, row
 
 BIN = Path(sys.executable).with_name("chassiskit")
 STEPS = 600_000
@@ -102,9 +104,12 @@ def main() -> None:
           f"cold (first call, fresh process) {best['lsim_cold']:.2f} s ({ns(best['lsim_cold']):.0f} ns/step)")
     print(f"RATIO lsim / CLI marginal: best of each warm {best['lsim_warm'] / marginal:.2f}x, cold "
           f"{best['lsim_cold'] / marginal:.2f}x; per-round median warm {best['lsim_warm'] / med:.2f}x, cold "
-          f"{best['lsim_cold'] / med:.2f}x (issue 15 asks >= 5x)")
-    print(f"chassiskit --help: {best['help']:.3f} s (issue 15 asks < 0.3 s)")
+          f"{best['lsim_cold'] / med:.2f}x")
+    print(f"chassiskit --help: {best['help']:.3f} s")
     print(json.dumps({k: round(v, 4) for k, v in best.items()}))
+    record(__file__, [row("ride simulate through the CLI, 600 000 steps (630 s run minus 30 s run)",
+                          f"{ns(marginal):.0f} ns/step", f"scipy.signal.lsim {ns(best['lsim_warm']):.0f} ns/step",
+                          best['lsim_warm'] / marginal)])
 
 
 if __name__ == "__main__":

@@ -20,6 +20,8 @@ from chassiskit.ride.simulate import simulate
 from chassiskit.study.case import Case
 from chassiskit.vehicle import preset
 
+from table import record, row
+
 
 def continuous_closed_loop(model, K, meas):
     """Plant with u = K(y) (continuous LTI K on the named measurements), road in, outputs out."""
@@ -44,6 +46,7 @@ def main() -> None:
     w = road.generate(road.RoadSpec(duration_s=a.duration_s, dt_s=0.001, seed=1), car.wheelbase)
     print(f"wu2014, class D/A road, {w.t.size} steps of 1 ms")
     print(f"{'scheme':14s} {'synthesis [s]':>14s} {'cycle [ns]':>11s} {'kernel sim [ms]':>16s} {'lsim [ms]':>10s} {'ratio':>7s} {'max|dy|/max|y|':>15s}")
+    rows = []
     for name in ("skyhook", "lqr", "hinf", "hierarchical"):
         opts = {}  # the default hierarchical law (H-inf x8, robust designs) is stable without the force limit
         case = Case(car, name, wheel_input=w, force_limit=np.inf, controller_options=opts)
@@ -75,6 +78,10 @@ def main() -> None:
             acc = slice(0, 6)
             err = float(np.max(np.abs(res.y[:, acc] - y[:, acc]).max(0) / np.abs(y[:, acc]).max(0)))
         print(f"{name:14s} {synth:14.2f} {cycle:11.0f} {t_k * 1e3:16.1f} {t_l * 1e3:10.1f} {t_l / t_k:7.1f} {err:15.2e}")
+        if name in ("lqr", "hinf"):
+            rows.append(row(f"closed loop with {name}, {w.t.size:,} steps of 1 ms", f"{t_k * 1e3:.0f} ms",
+                            f"scipy.signal.lsim of the linear closed loop {t_l * 1e3:.0f} ms", t_l / t_k))
+    record(__file__, rows)
 
 
 if __name__ == "__main__":

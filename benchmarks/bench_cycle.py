@@ -27,6 +27,8 @@ from chassiskit.ride.control import centralized, hierarchical
 from chassiskit.ride.control.laws import control_cycle_ns, kernel_cycle_ns, multiply_adds, plant_step_ns
 from chassiskit.vehicle import preset
 
+from table import record, row
+
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
@@ -58,6 +60,9 @@ def main() -> None:
         c, kc, p = best[k]
         print(f"{k:60s} {law.Ac.shape[0]:6d} {multiply_adds(law):5d} {c:9.0f} {c / ref:6.3f} {kc:11.0f} {kc / ref_k:6.3f} {p:10.0f}")
     print("paper A (Matlab 6.5, 1 GHz): hierarchical / centralized = 11.63 / 39.52 ms = 0.294")
+    hier = best["hierarchical (default: H-inf x8, body-equation upper level)"][0]
+    record(__file__, [row("one control cycle, paper A's hierarchical scheme against the centralized H-inf law "
+                          "(generated law; paper A: 3.40x)", f"{hier:.0f} ns", f"centralized {ref:.0f} ns", ref / hier)])
 
 
 if __name__ == "__main__":

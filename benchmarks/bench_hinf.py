@@ -25,6 +25,8 @@ from chassiskit.ride.control.norms import hinf_norm
 from chassiskit.threads import limit_blas_threads
 from chassiskit.vehicle import preset
 
+from table import record, row
+
 
 def best_of(fn, repeat: int) -> tuple[float, object]:
     best, out = float("inf"), None
@@ -85,6 +87,11 @@ def main() -> None:
     print(f"centralized, synthesize_hinf : {t_ver_c:6.2f} s  verified gamma {dc.gamma_verified:.4f} "
           f"({len(dc.trials)} trials); ratio {t_ver_c / t_raw_c:.2f}")
     print(f"centralized design with model reduction (what ride simulate makes): {t_full:.2f} s")
+    record(__file__, [
+        row("verified H-inf synthesis, quarter car (quick trials)", f"{t_quick * 1e3:.0f} ms",
+            f"control.hinfsyn {t_raw * 1e3:.0f} ms (unverified)", t_raw / t_quick),
+        row("verified H-inf synthesis, centralized 28-state plant", f"{t_ver_c:.2f} s",
+            f"control.hinfsyn {t_raw_c:.2f} s (unverified)", t_raw_c / t_ver_c)])
 
 
 if __name__ == "__main__":

@@ -21,6 +21,8 @@ from scipy.optimize import least_squares
 from chassiskit.kingpin import AxisGeometry, RESULT_KEYS, read_steer_test, solve, synthesize, write_steer_test
 from chassiskit.kingpin.geometry import axis_direction, axis_parameters, rotation_about
 
+from table import record, row
+
 
 def best_of(fn, repeat=3):
     times, out = [], None
@@ -86,6 +88,8 @@ def main(rows: int = 100_000):
     diff = max(abs(float(p_sp[k]) - ours[k]) for k in RESULT_KEYS)
     print(f"scipy least_squares fixed-axis fit       {t_sp * 1e3:9.1f} ms   (max |difference| to ours {diff:.3g})")
     print(f"ratio scipy / ours (axis, no intervals)  {t_sp / t_ax:9.1f} x")
+    record(__file__, [row(f"fixed steering axis from {rows:,} rows (axis method, no intervals)",
+                          f"{t_ax * 1e3:.0f} ms", f"scipy.optimize.least_squares {t_sp * 1e3:.0f} ms", t_sp / t_ax)])
 
 
 if __name__ == "__main__":

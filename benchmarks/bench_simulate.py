@@ -20,6 +20,8 @@ from chassiskit.ride import fullcar, road
 from chassiskit.ride.simulate import simulate
 from chassiskit.vehicle import preset
 
+from table import record, row
+
 
 def best_of(fn, repeat):
     best, out = np.inf, None
@@ -57,6 +59,9 @@ def main() -> None:
     print(f"  max |difference| / max |y| vs lsim:             {np.max(np.abs(res.y[:, acc] - y_lsim[:, acc]).max(0) / scale):.2e}")
     print(f"  max |difference| / max |y| vs forced_response:  {np.max(np.abs(res.y[:, acc] - y_ctl[:, acc]).max(0) / scale):.2e}")
     print(f"SPEEDUP kernel vs scipy.signal.lsim: {t_lsim / t_ck:.1f}x; vs control.forced_response: {t_ctl / t_ck:.1f}x")
+    what = f"passive 14-DOF, {n:,} steps of 1 ms, whole call"
+    record(__file__, [row(what, f"{t_ck * 1e3:.0f} ms", f"scipy.signal.lsim {t_lsim * 1e3:.0f} ms", t_lsim / t_ck),
+                      row(what, f"{t_ck * 1e3:.0f} ms", f"control.forced_response {t_ctl * 1e3:.0f} ms", t_ctl / t_ck)])
 
 
 if __name__ == "__main__":

@@ -13,7 +13,7 @@ Contenders, alternated round by round in one run (best round of each kept):
 
 Prints the times and the ratios (lsim / sweep) of the best rounds, the median and range of the
 rounds' own ratios, per case also per worker (the sweep runs on ``--workers`` cores, lsim on one).
-Issue 15 asks the sweep, start-up included, to be at least 5x faster than lsim alone. lsim's cost per 10 s case (~57 ms, ~5.7 us/step) is above its per-step
+lsim's cost per 10 s case (~57 ms, ~5.7 us/step) is above its per-step
 cost on long records (bench_cli, ~3.8 us/step): its fixed cost per call.
 """
 
@@ -34,6 +34,8 @@ import scipy.signal
 
 from chassiskit.ride import fullcar, road
 from chassiskit.vehicle import preset
+
+from table import record, row
 
 BIN = Path(sys.executable).with_name("chassiskit")
 
@@ -95,9 +97,12 @@ def main() -> None:
     print(f"  rounds, sweep: {' '.join(f'{x:.2f}' for x in rounds['sweep'])} s; lsim: "
           f"{' '.join(f'{x:.2f}' for x in rounds['lsim'])} s; per-round ratio median {np.median(ratios):.2f}x "
           f"({min(ratios):.2f}-{max(ratios):.2f}x)")
-    print(f"RATIO lsim / sweep: {best['lsim'] / best['sweep']:.2f}x with start-up, best rounds (issue 15 asks >= 5x); "
+    print(f"RATIO lsim / sweep: {best['lsim'] / best['sweep']:.2f}x with start-up, best rounds; "
           f"per case, start-up excluded: {best['lsim'] / n / per_case:.2f}x on {a.workers} workers, "
           f"{best['lsim'] / n / per_case / a.workers:.2f}x per worker (lsim runs on one core)")
+    record(__file__, [row(f"{n} passive cases of {a.duration_s:g} s on {a.workers} workers, start-up included",
+                          f"{best['sweep']:.2f} s", f"scipy.signal.lsim case after case {best['lsim']:.2f} s",
+                          float(np.median(ratios)))])
 
 
 if __name__ == "__main__":

@@ -55,7 +55,7 @@ import numpy as np
 from ..errors import InputError
 from .geometry import up_in_wheel_plane
 
-#: Pairs with |steer| below this are skipped: the differences are noise there [deg].
+#: Pairs with ``|steer|`` below this are skipped: the differences are noise there [deg].
 MIN_PAIR_STEER_DEG = 1.0
 #: Left and right steer of a pair may differ in magnitude by this fraction at most.
 PAIR_TOLERANCE = 0.15
@@ -212,7 +212,7 @@ def pair_differences(test, *, as_printed: bool = False, min_steer_deg: float = M
     as_printed : bool
         Use the printed nominal-contact formula and ``2 sin(delta_l)`` as denominator.
     min_steer_deg : float
-        Smallest |steer| paired [deg].
+        Smallest ``|steer|`` paired [deg].
     radius0_mm : float, optional
         Straight-ahead loaded radius for :func:`nominal_contact` [mm].
 
@@ -348,7 +348,7 @@ def paper_method(test, *, as_printed: bool = False, min_steer_deg: float = MIN_P
         Apply the formulas exactly as printed (``2 sin(delta)``, the printed signs of
         Eq. 2 and of the nominal contact point); for comparison only.
     min_steer_deg : float
-        Smallest |steer| paired [deg].
+        Smallest ``|steer|`` paired [deg].
 
     Returns
     -------

@@ -79,7 +79,7 @@ def radius0_variance(test, min_steer_deg: float = MIN_PAIR_STEER_DEG):
     test : SteerTest
         Data in the left-wheel frame.
     min_steer_deg : float
-        Smallest |steer| paired [deg].
+        Smallest ``|steer|`` paired [deg].
 
     Returns
     -------

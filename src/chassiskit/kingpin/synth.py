@@ -202,7 +202,7 @@ class AxisGeometry:
 
     @property
     def loaded_radius_mm(self) -> float:
-        """Straight-ahead loaded radius |W0 - C0| [mm]."""
+        """Straight-ahead loaded radius ``|W0 - C0|`` [mm]."""
         return float(np.linalg.norm(self.wheel_centre0_mm))
 
     def parameters(self) -> dict:
