@@ -118,9 +118,9 @@ def markdown(results: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def load(results_dir: Path = RESULTS) -> list[dict]:
-    """Every results file in ``results_dir``, ordered by script name."""
-    return [json.loads(p.read_text()) for p in sorted(results_dir.glob("*.json"))]
+def load(results_dir: Path | None = None) -> list[dict]:
+    """Every results file in ``results_dir`` (default :data:`RESULTS`), ordered by script name."""
+    return [json.loads(p.read_text()) for p in sorted((results_dir or RESULTS).glob("*.json"))]
 
 
 def main(argv: list[str] | None = None) -> int:
