@@ -22,7 +22,7 @@ extensions = [
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"
-exclude_patterns = ["_build", "api/generated/**/*.md"]
+exclude_patterns = ["_build"]
 templates_path = ["_templates"]
 
 # One page per public name, generated at build time from each package's ``__all__`` (or, for a
