@@ -21,7 +21,8 @@ import numpy as np
 
 from chassiskit.ride import fullcar, road
 from chassiskit.ride.batch import simulate_batch
-from chassiskit.ride.simulate import DiscreteLaw, simulate
+from chassiskit.ride.law import DiscreteLaw
+from chassiskit.ride.simulation import simulate
 from chassiskit.vehicle import preset
 
 from table import record, row

@@ -4,9 +4,9 @@
 
 Paper A's Fig. 5 claims one hierarchical cycle costs 0.294 of a centralized one (1.163 s vs 3.952 s
 per 100 cycles, Matlab 6.5, 1 GHz). This times the code that would run on an ECU: each law's C step
-(:func:`chassiskit.ride.export_c.c_cycle_ns`'s driver: 20000 steps back to back on fixed
+(:func:`chassiskit.ride.timing.c_step_ns`'s driver: 20000 steps back to back on fixed
 measurements, median of 5 batches), in double and float, beside the same law generated for numba
-(:func:`chassiskit.ride.control.laws.control_cycle_ns`, what ``ride simulate`` reports). The
+(:func:`chassiskit.ride.timing.control_cycle_ns`, what ``ride simulate`` reports). The
 executables are compiled once and the contenders alternated round by round; the best round of each
 is kept (the least disturbed by the machine's other work). Printed: ns per cycle, multiply-adds,
 the C step against numba's, and the hierarchical / centralized ratio of each.
@@ -17,8 +17,10 @@ from __future__ import annotations
 import argparse
 import os
 
-from chassiskit.ride import export_c, fullcar
-from chassiskit.ride.control.laws import control_cycle_ns, multiply_adds
+from chassiskit.ride import fullcar, timing
+from chassiskit.ride.codegen import c as export_c, compiler
+from chassiskit.ride.law import multiply_adds
+from chassiskit.ride.timing import control_cycle_ns
 from chassiskit.study.case import build_law
 from chassiskit.vehicle import preset
 
@@ -32,12 +34,12 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=7)
     ap.add_argument("--period-s", type=float, default=0.001)
     a = ap.parse_args()
-    if export_c.find_compiler() is None:
+    if compiler.find_compiler() is None:
         raise SystemExit("no C compiler (cc or $CC): nothing to time")
     car = preset("wu2014")
     model = fullcar.state_space(car)
     laws = {k: build_law(k, model, car, 0.001, {"control_period_s": a.period_s}) for k in CONTROLLERS}
-    timers = {(k, p): export_c.CTimer(export_c.c_code(law, precision=p)) for k, law in laws.items()
+    timers = {(k, p): timing.CTimer(export_c.c_code(law, precision=p)) for k, law in laws.items()
               for p in export_c.PRECISIONS}
     best = {key: float("inf") for key in [*timers, *((k, "numba") for k in laws if laws[k] is not None)]}
     for k, law in laws.items():  # compile the numba laws once (cached on disk)
@@ -53,7 +55,7 @@ def main() -> None:
         t.close()
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"wu2014, period {a.period_s:g} s; best of {a.rounds} alternated rounds; {os.cpu_count()} cores, "
-          f"load average {load:.2f}; compiler {export_c.find_compiler()} {' '.join(export_c.CFLAGS)}")
+          f"load average {load:.2f}; compiler {compiler.find_compiler()} {' '.join(export_c.CFLAGS)}")
     print(f"{'controller':14s} {'states':>6s} {'MACs':>5s} {'C double [ns]':>13s} {'C float [ns]':>12s} "
           f"{'numba [ns]':>10s} {'C/numba':>7s}")
     for k, law in laws.items():

@@ -16,7 +16,7 @@ import numpy as np
 import scipy.signal
 
 from chassiskit.ride import fullcar, road
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.simulation import simulate
 from chassiskit.study.case import Case
 from chassiskit.vehicle import preset
 

@@ -24,7 +24,8 @@ import argparse
 
 from chassiskit.ride import fullcar
 from chassiskit.ride.control import centralized, hierarchical
-from chassiskit.ride.control.laws import control_cycle_ns, kernel_cycle_ns, multiply_adds, plant_step_ns
+from chassiskit.ride.law import multiply_adds
+from chassiskit.ride.timing import control_cycle_ns, kernel_cycle_ns, plant_step_ns
 from chassiskit.vehicle import preset
 
 from table import record, row

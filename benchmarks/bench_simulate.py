@@ -17,7 +17,7 @@ import numpy as np
 import scipy.signal
 
 from chassiskit.ride import fullcar, road
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.simulation import simulate
 from chassiskit.vehicle import preset
 
 from table import record, row
@@ -48,7 +48,7 @@ def main() -> None:
     t_lsim, (_, y_lsim, _) = best_of(lambda: scipy.signal.lsim(sys_sp, w.r, w.t), a.repeat)
     sys_ct = control.ss(ss.A, ss.B[:, 8:], ss.C, ss.D[:, 8:])
     t_ctl, r_ctl = best_of(lambda: control.forced_response(sys_ct, w.t, w.r.T), a.repeat)
-    y_ctl = np.asarray(r_ctl.outputs).T
+    y_ctl = np.asarray(r_ctl.outputs).T  # python-control: (n_out, n)
     t_np, _ = best_of(lambda: simulate(ss, w, start="rest", kernel="numpy"), 1)
     acc = slice(0, 14)
     scale = np.abs(y_lsim[:, acc]).max(axis=0)

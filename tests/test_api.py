@@ -31,18 +31,19 @@ def test_every_ride_export_resolves():
     assert ride.CONTROLLERS["skyhook"] is chassiskit.ride.control.registry.skyhook
 
 
-def test_simulate_is_the_module_and_calls_as_the_function(car):
-    """``chassiskit.ride.simulate`` was the module before the package exported names; it still is (code
-    that imported it as one keeps working) and calling it runs simulate.simulate."""
+def test_simulate_is_the_function_and_simulation_its_module(car):
+    """``chassiskit.ride.simulate`` is the function, also after its module ``chassiskit.ride.simulation``
+    has been imported (a module named as the function it exports would replace it there)."""
     import importlib
-    import inspect
 
-    import numpy as np
+    import chassiskit.ride as ride
+    from chassiskit.ride import road
 
-    from chassiskit.ride import road, simulate
+    module = importlib.import_module("chassiskit.ride.simulation")
+    from chassiskit.ride import simulate
 
-    module = importlib.import_module("chassiskit.ride.simulate")
-    assert simulate is module and simulate.DiscreteLaw is module.DiscreteLaw
-    assert inspect.signature(simulate) == inspect.signature(module.simulate)
+    assert simulate is module.simulate and ride.simulate is module.simulate and callable(simulate)
     w = road.generate(road.RoadSpec(duration_s=0.2), car.wheelbase)
-    np.testing.assert_array_equal(simulate(car, w).y, module.simulate(car, w).y)
+    assert simulate(car, w).outputs.shape == (22, w.t.size)
+
+

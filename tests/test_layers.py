@@ -179,7 +179,7 @@ RIDE_PARTS = {
     "chassiskit.ride.fftlen": "model",
     "chassiskit.ride.law": "law",
     "chassiskit.ride.engine": "engine",
-    "chassiskit.ride.simulate": "simulate", "chassiskit.ride.batch": "simulate", "chassiskit.ride.plot": "simulate",
+    "chassiskit.ride.simulation": "simulate", "chassiskit.ride.batch": "simulate", "chassiskit.ride.plot": "simulate",
     "chassiskit.ride.control": "control",
     "chassiskit.ride.codegen": "codegen",
     "chassiskit.ride.timing": "timing",
@@ -234,15 +234,15 @@ def test_ride_parts_import_in_pipeline_order():
 def test_ride_order_is_enforced():
     """The rules catch each arrow they exist for."""
     fake = {"chassiskit.ride.engine.kernels": {"chassiskit.ride.control.printed_upper_level", "chassiskit.ride.timing"},
-            "chassiskit.ride.control.lqr": {"chassiskit.ride.simulate", "chassiskit.ride.codegen.lawgen", "chassiskit.ride.law"},
-            "chassiskit.ride.simulate": {"chassiskit.ride.control.travel_guard", "chassiskit.ride.engine.prepare"},
+            "chassiskit.ride.control.lqr": {"chassiskit.ride.simulation", "chassiskit.ride.codegen.lawgen", "chassiskit.ride.law"},
+            "chassiskit.ride.simulation": {"chassiskit.ride.control.travel_guard", "chassiskit.ride.engine.prepare"},
             "chassiskit.ride.fullcar": {"chassiskit.ride.engine.prepare"}}
     assert _ride_violations(fake) == sorted([
         "chassiskit.ride.engine.kernels (engine) -> chassiskit.ride.control.printed_upper_level (control)",
         "chassiskit.ride.engine.kernels (engine) -> chassiskit.ride.timing (timing)",
-        "chassiskit.ride.control.lqr (control) -> chassiskit.ride.simulate (simulate)",
+        "chassiskit.ride.control.lqr (control) -> chassiskit.ride.simulation (simulate)",
         "chassiskit.ride.control.lqr (control) -> chassiskit.ride.codegen.lawgen (codegen)",
-        "chassiskit.ride.simulate (simulate) -> chassiskit.ride.control.travel_guard (control)",
+        "chassiskit.ride.simulation (simulate) -> chassiskit.ride.control.travel_guard (control)",
         "chassiskit.ride.fullcar (model) -> chassiskit.ride.engine.prepare (engine)"])
 
 

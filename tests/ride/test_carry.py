@@ -11,7 +11,7 @@ import numba
 
 from chassiskit.ride.engine.kernels import shortfall
 from chassiskit.ride.road import WheelInput
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.simulation import simulate
 
 
 def test_shortfall_is_the_limits_cut_of_this_command():

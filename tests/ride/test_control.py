@@ -8,7 +8,7 @@ from chassiskit.ride import fullcar, road
 from chassiskit.ride.control import centralized, hierarchical, laws
 from chassiskit.ride.control.hinf import closed_loop
 from chassiskit.ride.control.norms import sigma_max
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.simulation import simulate
 from chassiskit.study.case import Case, run_case
 
 SPEC = road.RoadSpec(road_class="D", lateral_class="A", speed_kmh=60, duration_s=20, dt_s=0.001, seed=1)

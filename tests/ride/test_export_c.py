@@ -35,7 +35,7 @@ from chassiskit.errors import InputError
 from chassiskit.ride import fullcar, timing
 from chassiskit.ride.codegen import c as export_c, compiler, replay
 from chassiskit.ride import road as _road
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.simulation import simulate
 from chassiskit.study.case import build_law
 from chassiskit.vehicle import preset
 

@@ -16,7 +16,8 @@ from chassiskit.ride.control import body_allocation, centralized, hierarchical, 
 from chassiskit.ride.control import quarter_car_designs as qcd
 from chassiskit.ride.control.reference import corner_jacobians
 from chassiskit.ride.quartercar import split
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.law import multiply_adds
+from chassiskit.ride.simulation import simulate
 
 VARIANT = "hinf,hinf,hinf,hinf,skyhook,skyhook,skyhook,skyhook"
 ACC = ("seat_z_acc", "body_z_acc", "body_y_acc", "body_pitch_acc", "body_roll_acc", "body_yaw_acc")
@@ -136,11 +137,11 @@ def test_paper_literal_scheme_is_unstable_and_the_margin_over_yaw_inertia(car):
 def test_hierarchical_cheaper_than_centralized_in_multiply_adds(car):
     """The law's arithmetic per cycle (nonzeros, the allocation's: 16 vertical + 16 lateral, the auto yaw gain 0.5
     at 1 ms filling the lateral block), counted, not timed."""
-    h = laws.multiply_adds(hierarchical.law(car, 0.001))
-    c = laws.multiply_adds(centralized.law(car, 0.001))
+    h = multiply_adds(hierarchical.law(car, 0.001))
+    c = multiply_adds(centralized.law(car, 0.001))
     assert h / c < 0.3
     T = hierarchical.law(car, 0.001).allocation
-    assert laws.multiply_adds(hierarchical.law(car, 0.001, upper_level="off")) == h - np.count_nonzero(T) == h - 32
+    assert multiply_adds(hierarchical.law(car, 0.001, upper_level="off")) == h - np.count_nonzero(T) == h - 32
 
 
 @pytest.fixture(scope="module")

@@ -25,7 +25,7 @@ from chassiskit.ride.batch import simulate_batch
 from chassiskit.ride.road import WheelInput
 from chassiskit.ride.control import printed_upper_level as pul
 from chassiskit.ride.law import DiscreteLaw, RoadFeedforward
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.simulation import simulate
 
 DATA = np.load(Path(__file__).parent / "data" / "kernel_pin.npz")
 OUTPUTS = Path(__file__).parent / "data" / "kernel_pin_outputs.npz"  # read by the test (the recorder writes it)

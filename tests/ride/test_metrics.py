@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from chassiskit.ride import metrics, road
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.simulation import simulate
 
 
 def test_channel_stats_against_numpy(rng):

@@ -8,7 +8,7 @@ from chassiskit.errors import InputError, SimulationError
 from chassiskit.ride import fullcar, road, stationary
 from chassiskit.ride.control import semiactive
 from chassiskit.ride.law import DiscreteLaw
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.simulation import simulate
 
 KERNELS = ["numba", "numpy"]
 

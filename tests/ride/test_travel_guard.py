@@ -24,7 +24,7 @@ from chassiskit.ride import road as road_mod
 from chassiskit.ride.batch import simulate_batch
 from chassiskit.ride.control import hierarchical
 from chassiskit.ride.law import TravelGuard, guard_arrays as arrays
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.simulation import simulate
 from chassiskit.study.case import build_law
 from chassiskit.vehicle import preset
 

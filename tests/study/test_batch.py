@@ -9,7 +9,7 @@ from chassiskit.errors import InputError, SimulationError
 from chassiskit.ride import fullcar, road
 from chassiskit.ride.batch import simulate_batch
 from chassiskit.ride.law import DiscreteLaw
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.simulation import simulate
 
 KERNELS = ["numba", "numpy"]
 RTOL = 1e-12  # the brief: "identical to ~1e-12 relative"; only the order of sums in the products differs

@@ -77,7 +77,7 @@ def grid(car=None, speeds=SPEEDS_KMH, seeds=SEEDS, strategies=STRATEGIES, durati
     from ..ride import road as road_mod
     from ..ride.control.laws import spectral_radius
     from ..ride.control.registry import BUILDERS
-    from ..ride.simulate import simulate
+    from ..ride.simulation import simulate
     from ..vehicle import preset
 
     car = car if car is not None else preset("wu2014")

@@ -1,5 +1,5 @@
 """Many roads, one model and control law: the runs stepped together by the batched kernel
-(:func:`chassiskit.ride.engine.kernels.run_batch`), each run's result what :func:`chassiskit.ride.simulate.simulate`
+(:func:`chassiskit.ride.engine.kernels.run_batch`), each run's result what :func:`chassiskit.ride.simulation.simulate`
 gives for its road alone."""
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from .engine.prepare import KERNEL_NAMES, check_limits, diverged, prepare
 from .law import DiscreteLaw
 from .metrics import DEFAULT_FORCE_LIMIT_N
 from .road import WheelInput
-from .simulate import result
+from .simulation import result
 
 
 def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[WheelInput], law: DiscreteLaw | None = None, *,
@@ -24,7 +24,7 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
                    start: str = "equilibrium", on_error: str = "raise") -> list:
     """Simulate one car and control law on several roads at once.
 
-    Each run gives what :func:`chassiskit.ride.simulate.simulate` gives for its road alone
+    Each run gives what :func:`chassiskit.ride.simulation.simulate` gives for its road alone
     (same arguments): the same states and applied forces bit for bit, the outputs to the
     rounding of the BLAS product that forms them (in practice bit for bit too).
 

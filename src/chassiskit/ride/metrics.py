@@ -24,7 +24,7 @@ from . import iso2631
 
 
 #: Paper A's actuator force limit [N]: the default of every simulation and case (:mod:`chassiskit.defaults`;
-#: :mod:`chassiskit.ride.simulate` imports it from this module, which imports nothing of the simulation).
+#: :mod:`chassiskit.ride.simulation` imports it from this module, which imports nothing of the simulation).
 DEFAULT_FORCE_LIMIT_N = defaults.FORCE_LIMIT_N
 
 
@@ -82,7 +82,7 @@ def exceed_fraction(y: np.ndarray, limit) -> float:
 
 
 def ride_metrics(result, limits: Limits = Limits(), drop_s: float = 0.0) -> dict:
-    """Metrics of a :class:`~chassiskit.ride.simulate.SimulationResult`.
+    """Metrics of a :class:`~chassiskit.ride.simulation.SimulationResult`.
 
     Returns the ``ride simulate --json`` structure: ``std``, ``rms``, ``max_abs`` per channel;
     ``iso2631`` with ``seat_z_aw`` and ``body_z_aw`` (Wk), ``body_y_aw`` (Wd) [m/s^2] and

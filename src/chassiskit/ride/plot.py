@@ -1,6 +1,6 @@
 """Plots of simulation results (time histories); matplotlib is imported inside each function.
 
-The result objects' ``.plot()`` (:meth:`chassiskit.ride.simulate.SimulationResult.plot`) draw
+The result objects' ``.plot()`` (:meth:`chassiskit.ride.simulation.SimulationResult.plot`) draw
 through here, so physics reaches plotting downward only; :mod:`chassiskit.report.figures` builds
 the report's other figures on :func:`figure` and :func:`finish`.
 """

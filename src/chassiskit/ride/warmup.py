@@ -24,7 +24,7 @@ def compile_kernels(between=None) -> float:
     from . import fullcar, road
     from .batch import simulate_batch
     from .control import semiactive
-    from .simulate import simulate
+    from .simulation import simulate
 
     car = preset("wu2014")
     model = fullcar.state_space(car)

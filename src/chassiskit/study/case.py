@@ -21,7 +21,7 @@ from ..errors import InputError, closest_hint
 from ..ride import road as _road
 from ..ride.control.registry import BUILDERS, check_options
 from ..ride.metrics import DEFAULT_FORCE_LIMIT_N
-from ..ride.simulate import SimulationResult, simulate
+from ..ride.simulation import SimulationResult, simulate
 from ..vehicle import FullCar
 
 #: Control laws by name; each entry builds a DiscreteLaw (or None) from (model, car, dt, options).

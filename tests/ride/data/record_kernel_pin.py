@@ -12,7 +12,7 @@ from chassiskit.vehicle import preset
 from chassiskit.ride import fullcar, road
 from chassiskit.ride.control.registry import BUILDERS
 from chassiskit.ride.law import DiscreteLaw
-from chassiskit.ride.simulate import simulate
+from chassiskit.ride.simulation import simulate
 from chassiskit.ride.batch import simulate_batch
 
 car = preset("wu2014")

@@ -92,7 +92,7 @@ def run_cases(cases: Sequence[CaseSpec]) -> list[dict]:
     :func:`~chassiskit.study.case.run_case`, then all of them through
     :func:`~chassiskit.ride.batch.simulate_batch` with that run's law. The batch is used
     only if its first run reproduces the single run (rtol 1e-9); otherwise, or when the law
-    is not a plain :class:`~chassiskit.ride.simulate.DiscreteLaw`, every case runs singly.
+    is not a plain :class:`~chassiskit.ride.law.DiscreteLaw`, every case runs singly.
     Batched rows carry the single run's ``control_cycle_ns`` (the same law) and a share
     of the batch's wall time.
     """
