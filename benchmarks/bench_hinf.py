@@ -74,7 +74,7 @@ def main() -> None:
 
     car = preset("wu2014")
     G = centralized.centralized_plant(car)
-    n_meas = len(centralized.measurements(centralized.DEFAULTS["measure_travel"])[0])
+    n_meas = len(centralized.measurements(centralized.HinfOptions.measure_travel)[0])
     c = alternated({"raw": lambda: control.hinfsyn(G, n_meas, 8),
                     "ours": lambda: synthesize_hinf(G, n_meas, 8, name="full car", gamma_tol=1e-2,
                                                     stable_controller=True, compare_hinfsyn=False, quick_trials=True),

@@ -215,7 +215,7 @@ def test_design_cache_reverifies_and_rejects(quick_run, car):
 
     cache = dc.DesignCache(quick_run["cache"])
     qc = hierarchical.design_quarter_car(split(car)[0][0], "robust")  # the one vertical design
-    w = hierarchical.DEFAULTS["body_acc_weight"]
+    w = hierarchical.HierarchicalOptions.body_acc_weight
     plant = hierarchical.quarter_car_plant(qc, w, "robust")
     key = cache.key("quarter_car", (qc, w, "robust", 1.0), {}, plant)
     assert cache.has(key)  # stored by the quick run
@@ -253,7 +253,7 @@ def test_sampled_design_cache_reverifies_in_discrete_time_and_rejects(tmp_path, 
     from chassiskit.ride.quartercar import split
 
     lat_qc = hierarchical.design_quarter_car(split(car)[1][0], "robust")
-    args = (lat_qc, 0.012, 0.012, hierarchical.DEFAULTS["body_acc_weight"], "robust", qcd.sampled_mass_range(car, "y"))
+    args = (lat_qc, 0.012, 0.012, hierarchical.HierarchicalOptions.body_acc_weight, "robust", qcd.sampled_mass_range(car, "y"))
     cache = dc.DesignCache(tmp_path)
     d1, s1 = cache.quarter_car_sampled(*args)
     assert cache.stats.misses == 1 and len(list(tmp_path.glob("*.npz"))) == 1

@@ -85,10 +85,10 @@ def test_robust_designs_are_stable_for_every_body_mass_and_the_warp_gain_margin(
     """One design per direction: the closed loop splits into quarter cars with the modal masses, so
     stability for every mass 15 kg..fixed covers every yaw inertia; the fixed-body loop also under
     1.5 x warp_gain, and every mass under the pitch gain (vertically) or the yaw gain (laterally) as well."""
-    g, gp = hierarchical.WARP_GAINS[0], hierarchical.DEFAULTS["pitch_gain"]
+    g, gp = hierarchical.WARP_GAINS[0], hierarchical.HierarchicalOptions.pitch_gain
     yg = hierarchical.law(car, 0.001).info["yaw_gain"]  # auto: 0.5 at 1 ms on wu2014
     for qc, d in hierarchical.designs(car):
-        wg = g if qc.direction == "z" else hierarchical.DEFAULTS["warp_gain_y"]
+        wg = g if qc.direction == "z" else hierarchical.HierarchicalOptions.warp_gain_y
         gains = (gp, 1.0) if qc.direction == "z" else (yg, 1.0)
         assert qcd.robust_margin(d.controller, qc, warp_gain=1.5 * wg, mode_gains=gains) < -1e-3, qc.direction
         assert np.linalg.eigvals(d.controller.A).real.max() < 0  # stable controllers
@@ -154,7 +154,7 @@ def runs():
     out = {"passive": simulate(model, w), "hinf": simulate(model, w, centralized.law(car, w.dt))}
     for name, opts in {"hier": {}, "variant": {"strategy": VARIANT}, "off": {"upper_level": "off"}}.items():
         out[name] = simulate(model, w, hierarchical.law(car, w.dt, **opts))
-    return {k: (r, r.metrics()) for k, r in out.items()}
+    return {k: (r, r.metrics().to_dict()) for k, r in out.items()}
 
 
 SEEDS = range(1, 9)
@@ -174,9 +174,9 @@ def seed_runs():
     for seed in SEEDS:
         w = road.generate(road.RoadSpec(road_class="D", lateral_class="A", speed_kmh=60, duration_s=30, seed=seed),
                           car.wheelbase)
-        out["passive"].append(simulate(model, w).metrics())
+        out["passive"].append(simulate(model, w).metrics().to_dict())
         for k, law in laws_.items():
-            out[k].append(simulate(model, w, law).metrics())
+            out[k].append(simulate(model, w, law).metrics().to_dict())
     return out
 
 

@@ -23,14 +23,33 @@ def test_exceed_fraction():
 
 def test_ride_metrics_structure(car):
     w = road.generate(road.RoadSpec(duration_s=3.0, seed=1), car.wheelbase)
-    m = simulate(car, w).metrics()
-    assert set(m) == {"std", "rms", "max_abs", "iso2631", "limits"}
-    assert set(m["iso2631"]) == {"seat_z_aw", "body_z_aw", "body_y_aw", "seat_z_vdv"}
-    assert set(m["limits"]) == {"susp_travel_exceed_frac", "tire_defl_exceed_frac", "force_saturated_frac"}
-    assert m["limits"]["force_saturated_frac"] == 0.0  # passive: no actuator
-    assert m["std"]["force_z_1"] == 0.0
+    res = simulate(car, w)
+    m = res.metrics()
+    assert isinstance(m, metrics.RideMetrics)
+    assert isinstance(m.iso2631, metrics.ComfortValues) and isinstance(m.limits, metrics.LimitFractions)
+    assert list(m.std) == list(m.rms) == list(m.max_abs) == list(res.outputs)  # every channel, in output order
+    assert m.limits.force_saturated_frac == 0.0  # passive: no actuator
+    assert m.std["force_z_1"] == 0.0
     # a_w of the seat is below the unweighted RMS here (Wk < 1 below 4 Hz, where the seat moves)
-    assert 0 < m["iso2631"]["seat_z_aw"] < m["rms"]["seat_z_acc"]
+    assert 0 < m.iso2631.seat_z_aw < m.rms["seat_z_acc"]
+
+
+def test_ride_metrics_to_dict_is_the_json_structure(car):
+    """``to_dict()`` is the ``ride simulate --json`` body's metrics part: these keys in this order, plain
+    floats, the same numbers as the fields; ``from_dict`` reads it back to an equal object."""
+    import json
+
+    w = road.generate(road.RoadSpec(duration_s=3.0, seed=1), car.wheelbase)
+    m = simulate(car, w).metrics(drop_s=0.5)
+    d = m.to_dict()
+    assert list(d) == ["std", "rms", "max_abs", "iso2631", "limits"]
+    assert list(d["iso2631"]) == ["seat_z_aw", "body_z_aw", "body_y_aw", "seat_z_vdv"]
+    assert list(d["limits"]) == ["susp_travel_exceed_frac", "tire_defl_exceed_frac", "force_saturated_frac"]
+    assert d["iso2631"]["seat_z_vdv"] == m.iso2631.seat_z_vdv and d["limits"]["tire_defl_exceed_frac"] == m.limits.tire_defl_exceed_frac
+    assert d["std"] == m.std and d["std"] is not m.std  # a copy: editing the dict leaves the metrics alone
+    assert metrics.RideMetrics.from_dict(json.loads(json.dumps(d))) == m  # floats survive JSON exactly
+    with pytest.raises(AttributeError):
+        m.iso2631.seat_z_aw = 0.0  # frozen
 
 
 def test_channel_stats_are_numpys_bit_for_bit(rng):
@@ -87,13 +106,13 @@ def test_ride_metrics_drop_s_is_the_slice(car):
     keep = res.t >= res.t[0] + 1.0
     y = res.y[keep]
     i = list(res.outputs).index("seat_z_acc")
-    assert m["std"]["seat_z_acc"] == float(np.ascontiguousarray(y).std(axis=0)[i])  # row-order sums (NumPy sums a contiguous column pairwise)
+    assert m.std["seat_z_acc"] == float(np.ascontiguousarray(y).std(axis=0)[i])  # row-order sums (NumPy sums a contiguous column pairwise)
     from chassiskit.ride import iso2631
 
-    assert m["iso2631"]["seat_z_vdv"] == float(iso2631.vdv(y[:, i], 1.0 / res.dt, "Wk"))
-    assert m["iso2631"]["seat_z_aw"] == float(iso2631.weighted_rms(y[:, i], 1.0 / res.dt, "Wk"))
+    assert m.iso2631.seat_z_vdv == float(iso2631.vdv(y[:, i], 1.0 / res.dt, "Wk"))
+    assert m.iso2631.seat_z_aw == float(iso2631.weighted_rms(y[:, i], 1.0 / res.dt, "Wk"))
     travel = y[:, [list(res.outputs).index(f"susp_travel_{k}") for k in range(1, 5)]]
-    assert m["limits"]["susp_travel_exceed_frac"] == float(np.mean(np.any(np.abs(travel) > 0.1, axis=1)))
+    assert m.limits.susp_travel_exceed_frac == float(np.mean(np.any(np.abs(travel) > 0.1, axis=1)))
 
 
 def test_empty_records_give_nan_and_drop_s_past_the_end_is_refused(car):
@@ -107,4 +126,4 @@ def test_empty_records_give_nan_and_drop_s_past_the_end_is_refused(car):
     res = simulate(car, road.generate(road.RoadSpec(duration_s=1.0, seed=1), car.wheelbase))
     with pytest.raises(InputError, match="drop_s"):
         res.metrics(drop_s=2.0)
-    assert res.metrics(drop_s=0.999)["std"]["seat_z_acc"] >= 0.0  # one sample left
+    assert res.metrics(drop_s=0.999).std["seat_z_acc"] >= 0.0  # one sample left

@@ -88,8 +88,8 @@ def test_inside_the_threshold_the_law_is_unchanged_to_the_bit(setting):
 def test_guard_keeps_travel_within_the_limit(setting):
     car, model, law = setting
     w = _road(car, 100.0, 60.0, 4)
-    on = simulate(model, w, law, force_limit=2000.0).metrics()["limits"]
-    off = simulate(model, w, replace(law, travel_guard=None), force_limit=2000.0).metrics()["limits"]
+    on = simulate(model, w, law, force_limit=2000.0).metrics().to_dict()["limits"]
+    off = simulate(model, w, replace(law, travel_guard=None), force_limit=2000.0).metrics().to_dict()["limits"]
     assert off["susp_travel_exceed_frac"] == pytest.approx(4.33e-4, rel=0.05)  # measured without the guard
     assert on["susp_travel_exceed_frac"] == 0.0
     # what it costs: tyre deflection beyond its limit as often as without it (0.12603 vs 0.12605)

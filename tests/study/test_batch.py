@@ -60,7 +60,7 @@ def test_metrics_of_batched_runs_match(wu2014, short_roads):
     model = fullcar.state_space(wu2014)
     batch = simulate_batch(model, short_roads)
     for b, w in zip(batch, short_roads):
-        mb, ms = b.metrics(), simulate(model, w).metrics()
+        mb, ms = b.metrics().to_dict(), simulate(model, w).metrics().to_dict()
         for group in ("std", "rms", "iso2631"):
             for key, v in ms[group].items():
                 assert mb[group][key] == pytest.approx(v, rel=RTOL, abs=1e-300), (group, key)

@@ -49,7 +49,7 @@ def power_above(force: np.ndarray, dt: float, f_hz: float = CHATTER_HZ) -> float
 
 def road_row(speed_kmh: float, seed: int, strategy: str, runs: dict, dt: float) -> dict:
     """One road's row from its runs ``{"passive", "centralized", "hierarchical"}`` (SimulationResult each)."""
-    m = {k: r.metrics() for k, r in runs.items()}
+    m = {k: r.metrics().to_dict() for k, r in runs.items()}
     ratios = {c: m["hierarchical"]["std"][c] / m["passive"]["std"][c] for c in CHANNELS}
     worst = max(ratios, key=ratios.get)
     lim = {k: v["limits"] for k, v in m.items()}

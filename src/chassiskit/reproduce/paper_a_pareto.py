@@ -32,9 +32,9 @@ SCHEMES = ("hinf", "hierarchical")
 def options(scheme: str, scale: float) -> tuple[dict, float]:
     """``(controller options, the weight's value)`` of ``scheme`` at comfort-weight scale ``scale``."""
     if scheme == "hinf":
-        from ..ride.control.centralized import DEFAULTS
+        from ..ride.control.options import HinfOptions
 
-        v = DEFAULTS["acc_weight"] * scale
+        v = HinfOptions.acc_weight * scale
         return {"acc_weight": v}, v
     if scheme == "hierarchical":
         return {"comfort_scale": float(scale)}, float(scale)

@@ -20,7 +20,7 @@ PAPER_B_TOL = {"deg": 0.05, "mm": 0.5}
 
 #: Reasons that hold for every paper-A comparison of absolute values (facts about paper A).
 _A_UNSTATED = ("paper A prints no units for Table 2", "its H-infinity weights are not given (ours: "
-               "chassiskit.ride.control.centralized.DEFAULTS and hierarchical.DEFAULTS)",
+               "chassiskit.ride.control.options.HinfOptions and HierarchicalOptions)",
                "its road length, seed and the window of its statistics are not given")
 
 

@@ -14,7 +14,7 @@ weighted once for its a_w and its VDV.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -81,17 +81,99 @@ def exceed_fraction(y: np.ndarray, limit) -> float:
     return float(_column_moments(y, np.arange(y.shape[1], dtype=np.int64), limit)[3])
 
 
-def ride_metrics(result, limits: Limits = Limits(), drop_s: float = 0.0) -> dict:
+@dataclass(frozen=True)
+class ComfortValues:
+    """ISO 2631-1 comfort values of a run.
+
+    Attributes
+    ----------
+    seat_z_aw : float
+        Frequency-weighted RMS (Wk) of the seat's vertical acceleration [m/s^2].
+    body_z_aw : float
+        Frequency-weighted RMS (Wk) of the body's vertical acceleration [m/s^2].
+    body_y_aw : float
+        Frequency-weighted RMS (Wd) of the body's lateral acceleration [m/s^2].
+    seat_z_vdv : float
+        Vibration dose value (Wk) of the seat's vertical acceleration [m/s^1.75].
+    """
+
+    seat_z_aw: float
+    body_z_aw: float
+    body_y_aw: float
+    seat_z_vdv: float
+
+
+@dataclass(frozen=True)
+class LimitFractions:
+    """How much of a run is beyond paper A's limits (:class:`Limits`), as fractions of the time steps.
+
+    Attributes
+    ----------
+    susp_travel_exceed_frac : float
+        Fraction of steps at which any corner's suspension travel is beyond its limit [-].
+    tire_defl_exceed_frac : float
+        Fraction of steps at which any corner's tyre deflection is beyond its limit [-].
+    force_saturated_frac : float
+        Fraction of steps at which the applied command had been clipped at the force limit [-].
+    """
+
+    susp_travel_exceed_frac: float
+    tire_defl_exceed_frac: float
+    force_saturated_frac: float
+
+
+@dataclass(frozen=True)
+class RideMetrics:
+    """The ride metrics of one run (:func:`ride_metrics`).
+
+    Attributes
+    ----------
+    std : dict of str to float
+        Standard deviation of each output channel, by channel name [channel unit].
+    rms : dict of str to float
+        Root mean square of each output channel [channel unit].
+    max_abs : dict of str to float
+        Largest absolute value of each output channel [channel unit].
+    iso2631 : ComfortValues
+        ISO 2631-1 weighted comfort values.
+    limits : LimitFractions
+        Time fractions beyond the design limits.
+    """
+
+    std: dict
+    rms: dict
+    max_abs: dict
+    iso2631: ComfortValues
+    limits: LimitFractions
+
+    def to_dict(self) -> dict:
+        """The ``ride simulate --json`` structure: ``std``, ``rms``, ``max_abs`` (channel -> value),
+        ``iso2631`` and ``limits`` (field -> value), new dicts in that order."""
+        return {"std": dict(self.std), "rms": dict(self.rms), "max_abs": dict(self.max_abs),
+                "iso2631": asdict(self.iso2631), "limits": asdict(self.limits)}
+
+    @classmethod
+    def from_dict(cls, d) -> "RideMetrics":
+        """The metrics of a :meth:`to_dict` structure (e.g. read back from ``ride simulate --json``)."""
+        return cls(std=dict(d["std"]), rms=dict(d["rms"]), max_abs=dict(d["max_abs"]),
+                   iso2631=ComfortValues(**d["iso2631"]), limits=LimitFractions(**d["limits"]))
+
+
+def ride_metrics(result, limits: Limits = Limits(), drop_s: float = 0.0) -> RideMetrics:
     """Metrics of a :class:`~chassiskit.ride.simulate.SimulationResult`.
 
-    Returns the ``ride simulate --json`` structure: ``std``, ``rms``, ``max_abs`` per channel;
-    ``iso2631`` with ``seat_z_aw`` and ``body_z_aw`` (Wk), ``body_y_aw`` (Wd) [m/s^2] and
-    ``seat_z_vdv`` (Wk) [m/s^1.75]; ``limits`` with the fraction of time any corner's
-    suspension travel or tyre deflection is beyond its limit, and the fraction of time the
-    applied command had been clipped at the force limit.
+    Returns a :class:`RideMetrics`: ``std``, ``rms``, ``max_abs`` per channel; ``iso2631``
+    (:class:`ComfortValues`: a_w of seat and body, VDV of the seat); ``limits``
+    (:class:`LimitFractions`: the fraction of time any corner's suspension travel or tyre
+    deflection is beyond its limit, and the fraction of time the applied command had been clipped
+    at the force limit). :meth:`RideMetrics.to_dict` gives the ``ride simulate --json`` structure.
 
     Parameters
     ----------
+    result : SimulationResult
+        The run.
+    limits : Limits
+        The design limits the fractions are counted against.
     drop_s : float
         Initial time to leave out of every statistic [s] (start-up transient).
     """
@@ -105,18 +187,15 @@ def ride_metrics(result, limits: Limits = Limits(), drop_s: float = 0.0) -> dict
     travel = np.array([col(f"susp_travel_{i}") for i in range(1, 5)], dtype=np.int64)
     tyre = np.array([col(f"tire_defl_{i}") for i in range(1, 5)], dtype=np.int64)
     std, rms, mx, f_travel, f_tyre = _column_moments(y, travel, limits.susp_travel_m, tyre, limits.tire_defl_m)
-    out = _named(names, std, rms, mx)
+    stats = _named(names, std, rms, mx)
     fs = 1.0 / result.dt
     seat_w = iso2631.weight_signal(y[:, col("seat_z_acc")], fs, "Wk")
-    out["iso2631"] = {
-        "seat_z_aw": float(iso2631.weighted_rms(seat_w, fs, None)),
-        "body_z_aw": float(iso2631.weighted_rms(y[:, col("body_z_acc")], fs, "Wk")),
-        "body_y_aw": float(iso2631.weighted_rms(y[:, col("body_y_acc")], fs, "Wd")),
-        "seat_z_vdv": float(iso2631.vdv(seat_w, fs, None)),
-    }
-    out["limits"] = {
-        "susp_travel_exceed_frac": f_travel,
-        "tire_defl_exceed_frac": f_tyre,
-        "force_saturated_frac": float(np.mean(result.saturated[start:])),
-    }
-    return out
+    comfort = ComfortValues(
+        seat_z_aw=float(iso2631.weighted_rms(seat_w, fs, None)),
+        body_z_aw=float(iso2631.weighted_rms(y[:, col("body_z_acc")], fs, "Wk")),
+        body_y_aw=float(iso2631.weighted_rms(y[:, col("body_y_acc")], fs, "Wd")),
+        seat_z_vdv=float(iso2631.vdv(seat_w, fs, None)),
+    )
+    fractions = LimitFractions(susp_travel_exceed_frac=f_travel, tire_defl_exceed_frac=f_tyre,
+                               force_saturated_frac=float(np.mean(result.saturated[start:])))
+    return RideMetrics(std=stats["std"], rms=stats["rms"], max_abs=stats["max_abs"], iso2631=comfort, limits=fractions)

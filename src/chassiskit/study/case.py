@@ -192,7 +192,7 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
     res.controller = case.controller
     dt_s, duration_s = w.dt, float(w.t[-1] - w.t[0])
     del w  # a generated road is not needed for the metrics: its memory is free for theirs (a lower peak)
-    m = res.metrics()
+    m = res.metrics().to_dict()
     body = {"controller": case.controller, "dt_s": dt_s, "duration_s": duration_s, **m,
             "control_cycle_ns": cycle,
             "control_period_s": None if law is None else law.period_s,

@@ -438,7 +438,7 @@ def _sampled_wrappers(cache: DesignCache, centralized, hierarchical) -> tuple:
 
     def c_load(key, plant, *args, **kwargs):
         a = _bound(c_fn, args, kwargs)
-        n_meas = len(centralized.measurements(a.get("measure_travel", centralized.DEFAULTS["measure_travel"]))[0])
+        n_meas = len(centralized.measurements(a.get("measure_travel", centralized.HinfOptions.measure_travel))[0])
         return cache.load_sampled(key, plant, n_meas, 8, a["period_s"], a["latency_s"])
 
     def q_plant(*args, **kwargs):

@@ -48,6 +48,7 @@ from .design_models import fullcar_velocity_model
 from .design_source import provider
 from .hinf import HinfDesign, discretize_controller, generalized_plant, reduce_verified, synthesize_hinf
 from .laws import lti_law
+from .options import HinfOptions
 
 ACC = ("seat_z_acc", "body_z_acc", "body_y_acc", "body_pitch_acc", "body_roll_acc", "body_yaw_acc")
 VELOCITIES = (tuple(f"susp_vel_{i}" for i in range(1, 5)) + tuple(f"susp_y_vel_{i}" for i in range(1, 5))
@@ -66,14 +67,12 @@ def measurements(measure_travel: bool) -> tuple[tuple[str, ...], tuple[str, ...]
 
 
 MEASUREMENTS = measurements(False)[1]
-DEFAULTS = dict(acc_weight=3.0, acc_lowpass_hz=5.0, travel_limit=0.1, tire_limit=0.02, force_scale=100.0,
-                lateral_road_scale=0.125, noise=1e-3, measure_travel=False)
 
 
-def centralized_plant(car: FullCar, acc_weight=DEFAULTS["acc_weight"], acc_lowpass_hz=DEFAULTS["acc_lowpass_hz"],
-                      travel_limit=DEFAULTS["travel_limit"], tire_limit=DEFAULTS["tire_limit"],
-                      force_scale=DEFAULTS["force_scale"], lateral_road_scale=DEFAULTS["lateral_road_scale"],
-                      noise=DEFAULTS["noise"], measure_travel=DEFAULTS["measure_travel"]):
+def centralized_plant(car: FullCar, acc_weight=HinfOptions.acc_weight, acc_lowpass_hz=HinfOptions.acc_lowpass_hz,
+                      travel_limit=HinfOptions.travel_limit, tire_limit=HinfOptions.tire_limit,
+                      force_scale=HinfOptions.force_scale, lateral_road_scale=HinfOptions.lateral_road_scale,
+                      noise=HinfOptions.noise, measure_travel=HinfOptions.measure_travel):
     """The generalized plant above (inputs ``[w, n, u]``, outputs ``[z, z_u, y]``)."""
     import control
     import numpy as np
@@ -98,7 +97,7 @@ def design_timed(car: FullCar, **options) -> tuple[HinfDesign, float]:
     """The verified centralized design for ``car`` and the seconds its synthesis took (cached)."""
     t0 = time.perf_counter()
     G = centralized_plant(car, **options)
-    n_meas = len(measurements(options.get("measure_travel", DEFAULTS["measure_travel"]))[0])
+    n_meas = len(measurements(options.get("measure_travel", HinfOptions.measure_travel))[0])
     # control.hinfsyn's own result is not compared here (compare_hinfsyn=False): on this plant SB10AD
     # took 3.3 s of the 4.7 s design, to report gamma 9.23 for a closed loop measuring 326 (never the
     # design kept); the quarter-car designs keep the comparison (tests/ride/test_hinf.py). Its trials are
@@ -124,7 +123,7 @@ def sampled_design_timed(car: FullCar, period_s: float, latency_s: float = 0.0, 
 
     t0 = time.perf_counter()
     G = centralized_plant(car, **options)
-    n_meas = len(measurements(options.get("measure_travel", DEFAULTS["measure_travel"]))[0])
+    n_meas = len(measurements(options.get("measure_travel", HinfOptions.measure_travel))[0])
     d = sampled.design(G, n_meas, 8, period_s, latency_s, name="full car (centralized H-infinity)", gamma_tol=1e-2)
     return d, time.perf_counter() - t0
 
@@ -142,7 +141,7 @@ def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: fl
     else:
         d, seconds = designs.centralized(car, **options)
         Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
-    sim_names = measurements(options.get("measure_travel", DEFAULTS["measure_travel"]))[1]
+    sim_names = measurements(options.get("measure_travel", HinfOptions.measure_travel))[1]
     out = lti_law("hinf", sim_names, range(8), Ad, Bd, Cd, Dd, period_s)
     out.info.update(gamma=d.gamma_verified, order=d.controller.nstates, synthesis_s=seconds, designs=[("full car", d)],
                     design=design, designed_latency_s=float(latency_s) if design == "sampled" else None)

@@ -56,7 +56,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ...errors import InputError, SynthesisError, closest_hint
+from ...errors import InputError, SynthesisError
 from ...vehicle import FullCar
 from ..allocation import parameter_vector
 from ..quartercar import QuarterCar, split
@@ -67,14 +67,9 @@ from .hinf import HinfDesign, discretize_controller, synthesize_hinf
 from .laws import block_diagonal, lti_law, static_law
 from .travel_guard import TravelGuard
 from .lqr import quarter_car_gain, quarter_car_sampled, sampled_law
+from .options import STRATEGIES, UPPER_LEVELS, HierarchicalOptions, strategies  # noqa: F401  (STRATEGIES: public here)
 from .reference import with_reference
 
-STRATEGIES = ("hinf", "lqr", "skyhook", "passive")
-UPPER_LEVELS = ("body", "reference", "paper", "off")
-DEFAULTS = dict(upper_level="body", warp_gain="auto", pitch_gain=0.5, warp_gain_y=1.0, yaw_gain="auto", local_design="robust",
-                reference_damping_ratio=0.7, reference_frequency_hz=None,
-                prediction_time_s=0.5, feedforward_gain=1.0, body_acc_weight=0.6, comfort_scale=1.0, c_sky=2500.0,
-                c_sky_y=400.0, travel_guard="auto")
 
 
 #: ``yaw_gain="auto"``: the first of these for which the lateral local design exists (a design for
@@ -91,7 +86,8 @@ _AUTO = {"warp_gain": (WARP_GAINS, "z"), "yaw_gain": (YAW_GAINS, "y")}
 
 
 def _opt(options: dict, key: str):
-    return options.get(key, DEFAULTS[key])
+    """Option ``key`` of ``options``, else its default (:class:`~.options.HierarchicalOptions`)."""
+    return options.get(key, getattr(HierarchicalOptions, key))
 
 
 def design_quarter_car(qc: QuarterCar, local_design: str = "robust") -> QuarterCar:
@@ -102,8 +98,8 @@ def design_quarter_car(qc: QuarterCar, local_design: str = "robust") -> QuarterC
     return qc
 
 
-def quarter_car_plant(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_acc_weight"], local_design: str = "robust",
-                      comfort_scale: float = DEFAULTS["comfort_scale"]):
+def quarter_car_plant(qc: QuarterCar, body_acc_weight: float = HierarchicalOptions.body_acc_weight, local_design: str = "robust",
+                      comfort_scale: float = HierarchicalOptions.comfort_scale):
     """The generalized plant of one local controller (vertical or lateral quarter car);
     ``comfort_scale`` multiplies a robust design's comfort weight."""
     return qcd.plant(qc, local_design, body_acc_weight, comfort_scale)
@@ -115,8 +111,8 @@ def _design_label(qc: QuarterCar, local_design: str) -> str:
 
 
 @functools.lru_cache(maxsize=64)
-def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_acc_weight"],
-                             local_design: str = "robust", comfort_scale: float = DEFAULTS["comfort_scale"]):
+def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = HierarchicalOptions.body_acc_weight,
+                             local_design: str = "robust", comfort_scale: float = HierarchicalOptions.comfort_scale):
     """Verified H-infinity design of one quarter car and its synthesis time [s] (cached).
 
     The plant is :func:`quarter_car_plant`; the controller is required to be stable itself (an
@@ -134,9 +130,9 @@ def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = DEFAULTS["
 
 @functools.lru_cache(maxsize=64)
 def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s: float = 0.0,
-                                     body_acc_weight: float = DEFAULTS["body_acc_weight"], local_design: str = "robust",
+                                     body_acc_weight: float = HierarchicalOptions.body_acc_weight, local_design: str = "robust",
                                      mass_range_kg=qcd.ROBUST_MASS_RANGE_KG,
-                                     comfort_scale: float = DEFAULTS["comfort_scale"], upper_gains=None):
+                                     comfort_scale: float = HierarchicalOptions.comfort_scale, upper_gains=None):
     """Verified H-infinity design of one quarter car for a control period and latency [s]
     (:func:`chassiskit.ride.control.sampled.design`; a robust design must also be stable on the
     sampled quarter car for every body mass in ``mass_range_kg`` and under ``upper_gains``, the
@@ -155,8 +151,8 @@ def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s:
     return d, time.perf_counter() - t0
 
 
-def quarter_car_design(qc: QuarterCar, body_acc_weight: float = DEFAULTS["body_acc_weight"],
-                       local_design: str = "robust", comfort_scale: float = DEFAULTS["comfort_scale"],
+def quarter_car_design(qc: QuarterCar, body_acc_weight: float = HierarchicalOptions.body_acc_weight,
+                       local_design: str = "robust", comfort_scale: float = HierarchicalOptions.comfort_scale,
                        designs=None) -> HinfDesign:
     """Verified H-infinity design of one quarter car (cached), from the provider ``designs``
     (:mod:`.design_source`; default: this process's cache)."""
@@ -238,20 +234,6 @@ def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict, car
     if strategy == "passive":
         return static_law(name, (signal(qc, "susp_travel"),), {}, period_s), None
     raise InputError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}", where="strategy")
-
-
-def strategies(spec) -> tuple[str, ...]:
-    """Eight strategies (fz_1..fz_4, fy_1..fy_4) from one name, a comma list of 8, or a sequence."""
-    items = [s.strip() for s in spec.split(",")] if isinstance(spec, str) else list(spec)
-    if len(items) == 1:
-        items = items * 8
-    if len(items) != 8:
-        raise InputError(f"give one strategy or eight (fz_1..fz_4, fy_1..fy_4), got {len(items)}", where="strategy")
-    for s in items:
-        if s not in STRATEGIES:
-            hint = closest_hint(s, STRATEGIES)
-            raise InputError(f"unknown strategy '{s}'{hint}; choose from {', '.join(STRATEGIES)}", where="strategy")
-    return tuple(items)
 
 
 def _gains(car: FullCar, period_s: float, strat, options: dict, designs=None) -> dict:

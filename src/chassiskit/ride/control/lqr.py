@@ -25,10 +25,10 @@ from ..simulate import DiscreteLaw
 from . import sampled_lqr
 from .design_models import fullcar_velocity_model
 from .laws import lti_law, static_law
+from .options import LqrOptions
 
 #: ``force_scale`` plays the role of R: with paper A's 2000 N the gain asks for more than 2000 N on a
 #: class-D road (clipped 42 % of the time, body heave acceleration doubled: measured on wu2014, 60 km/h).
-DEFAULTS = dict(acc_weight=3.0, travel_limit=0.1, tire_limit=0.02, force_scale=100.0)
 
 
 def _cost(Cz, Dz, wz, force_scale):
@@ -59,16 +59,16 @@ def _fullcar_problem(car: FullCar, acc_weight, travel_limit, tire_limit):
 
 
 @functools.lru_cache(maxsize=16)
-def fullcar_gain(car: FullCar, acc_weight=DEFAULTS["acc_weight"], travel_limit=DEFAULTS["travel_limit"],
-                 tire_limit=DEFAULTS["tire_limit"], force_scale=DEFAULTS["force_scale"]) -> np.ndarray:
+def fullcar_gain(car: FullCar, acc_weight=LqrOptions.acc_weight, travel_limit=LqrOptions.travel_limit,
+                 tire_limit=LqrOptions.tire_limit, force_scale=LqrOptions.force_scale) -> np.ndarray:
     """LQR gain ``K`` (8 x 28), ``u = -K [xi; q']``."""
     return _lqr_gain(*_fullcar_problem(car, acc_weight, travel_limit, tire_limit), force_scale)
 
 
 @functools.lru_cache(maxsize=16)
-def fullcar_sampled(car: FullCar, period_s: float, latency_s: float = 0.0, acc_weight=DEFAULTS["acc_weight"],
-                    travel_limit=DEFAULTS["travel_limit"], tire_limit=DEFAULTS["tire_limit"],
-                    force_scale=DEFAULTS["force_scale"]):
+def fullcar_sampled(car: FullCar, period_s: float, latency_s: float = 0.0, acc_weight=LqrOptions.acc_weight,
+                    travel_limit=LqrOptions.travel_limit, tire_limit=LqrOptions.tire_limit,
+                    force_scale=LqrOptions.force_scale):
     """The full-car LQR of the same cost designed for ``period_s`` and ``latency_s``
     (:func:`chassiskit.ride.control.sampled_lqr.design`)."""
     A, Bu, Cz, Dz, wz = _fullcar_problem(car, acc_weight, travel_limit, tire_limit)
@@ -103,8 +103,8 @@ def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: fl
     return static_law("lqr", meas, gains, period_s)
 
 
-def quarter_car_gain(qc, acc_weight=DEFAULTS["acc_weight"], travel_limit=DEFAULTS["travel_limit"],
-                     tire_limit=DEFAULTS["tire_limit"], force_scale=DEFAULTS["force_scale"]) -> np.ndarray:
+def quarter_car_gain(qc, acc_weight=LqrOptions.acc_weight, travel_limit=LqrOptions.travel_limit,
+                     tire_limit=LqrOptions.tire_limit, force_scale=LqrOptions.force_scale) -> np.ndarray:
     """LQR gain (1 x 4) of a quarter car on its states (travel, body velocity, tyre deflection, wheel velocity)."""
     from .hinf import quarter_car_road_velocity_model
 
@@ -115,9 +115,9 @@ def quarter_car_gain(qc, acc_weight=DEFAULTS["acc_weight"], travel_limit=DEFAULT
     return _lqr_gain(A, B[:, 1:], C[rows], D[rows, 1:], [acc_weight, 1 / travel_limit, 1 / tire_limit], force_scale)
 
 
-def quarter_car_sampled(qc, period_s: float, latency_s: float = 0.0, acc_weight=DEFAULTS["acc_weight"],
-                        travel_limit=DEFAULTS["travel_limit"], tire_limit=DEFAULTS["tire_limit"],
-                        force_scale=DEFAULTS["force_scale"]):
+def quarter_car_sampled(qc, period_s: float, latency_s: float = 0.0, acc_weight=LqrOptions.acc_weight,
+                        travel_limit=LqrOptions.travel_limit, tire_limit=LqrOptions.tire_limit,
+                        force_scale=LqrOptions.force_scale):
     """:func:`quarter_car_gain`'s cost designed for ``period_s`` and ``latency_s``."""
     from .hinf import quarter_car_road_velocity_model
 

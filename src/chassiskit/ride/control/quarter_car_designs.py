@@ -47,8 +47,7 @@ from ...errors import InputError
 from ...vehicle import FullCar
 from ..quartercar import QuarterCar
 from .hinf import generalized_plant, quarter_car_generalized_plant, quarter_car_road_velocity_model
-
-LOCAL_DESIGNS = ("robust", "paper")
+from .options import LOCAL_DESIGNS  # noqa: F401  (public here too)
 
 #: Body masses [kg] over which a robust local design must be stable (plus a fixed body).
 ROBUST_MASS_RANGE_KG = (15.0, 5000.0)

@@ -3,121 +3,102 @@
 Common options: ``control_period_s`` (default: the simulation step) and ``latency_s``, the timing a
 designed law is made for (:class:`chassiskit.study.case.Case` puts its own fields there), and
 ``designs``, where the H-infinity designs come from (:mod:`.design_source`; taken out of the options
-before they are checked, and ignored by the laws without such a design). Law-specific options are
-passed through (see each module's ``DEFAULTS``); :func:`check_options` checks their names, before
-any work, against :func:`options_of`.
+before they are checked, and ignored by the laws without such a design). The rest are the law's own
+options, made into its options dataclass (:data:`chassiskit.ride.control.options.OPTIONS`) by
+:func:`law_options`, which checks names, types and ranges before any work.
 """
 
 from __future__ import annotations
 
 from ...errors import InputError, closest_hint
-
-
-def _designs(options: dict):
-    """Pop the ``designs`` provider (None: the in-process designs) from ``options``."""
-    return options.pop("designs", None)
-
-
-def _period(dt: float, options: dict) -> float:
-    _designs(options)
-    p = options.pop("control_period_s", None)
-    options.pop("latency_s", None)  # laws that are not designed do not depend on it
-    return dt if p is None else float(p)
-
-
-#: ``design`` option of the designed laws (H-infinity, LQR): ``auto`` (default) designs for the control
-#: period and latency whenever they are not the simulation step and 0, else in continuous time
-#: (Tustin-discretised); either is checked on the car and swapped for the other when only that one is
-#: stable there (:func:`_auto_checked`); ``sampled``
-#: always designs for them; ``continuous`` never does.
-DESIGNS = ("auto", "sampled", "continuous")
-
-
-def _designed_timing(dt: float, options: dict) -> float:
-    """Pop the period, resolve ``design`` into ``sampled`` / ``continuous`` and keep ``latency_s``."""
-    p = options.pop("control_period_s", None)
-    p = dt if p is None else float(p)
-    latency = float(options.get("latency_s", 0.0))
-    mode = options.get("design", "auto")
-    if mode not in DESIGNS:
-        raise InputError(f"must be one of {', '.join(DESIGNS)}, got {mode!r}", where="design")
-    if mode == "auto":
-        mode = "sampled" if (p > dt * (1 + 1e-9) or latency > 0) else "continuous"
-    options["design"] = mode
-    return p
-
+from .options import DESIGNS, OPTIONS, LawOptions  # noqa: F401  (DESIGNS: the values of ``design``)
 
 #: Options every builder takes: the timing (:class:`chassiskit.study.case.Case` fills them in).
 TIMING = ("control_period_s", "latency_s")
 
 
+def _timing(dt: float, options: dict) -> tuple[float, float]:
+    """Pop ``designs`` and the timing from ``options``: ``(control period [s], latency [s])``."""
+    options.pop("designs", None)
+    p = options.pop("control_period_s", None)
+    latency = options.pop("latency_s", None)
+    return (dt if p is None else float(p)), (0.0 if latency is None else float(latency))
+
+
+def _mode(design: str, period_s: float, dt: float, latency_s: float) -> str:
+    """``design`` resolved into ``sampled`` / ``continuous`` (``auto``: see :data:`DESIGNS`)."""
+    if design == "auto":
+        return "sampled" if (period_s > dt * (1 + 1e-9) or latency_s > 0) else "continuous"
+    return design
+
+
+def options_class(name: str) -> type[LawOptions]:
+    """The options dataclass of controller ``name``."""
+    if name not in OPTIONS:
+        raise InputError(f"unknown controller '{name}'", where="controller")
+    return OPTIONS[name]
+
+
 def options_of(name: str) -> set:
     """The law-specific option names controller ``name`` takes (timing options aside)."""
-    if name in ("passive",):
-        return set()
-    if name == "skyhook":
-        return {"c_sky", "c_sky_y"}
-    if name == "groundhook":
-        return {"c_ground", "c_ground_y"}
-    if name == "lqr":
-        from . import lqr as _lqr
+    return set(options_class(name).names())
 
-        return set(_lqr.DEFAULTS) | {"design"}
-    if name == "hinf":
-        from . import centralized
 
-        return set(centralized.DEFAULTS) | {"design"}
-    if name == "hierarchical":
-        from . import hierarchical as _h
-
-        return set(_h.DEFAULTS) | {"strategy", "design"}
-    raise InputError(f"unknown controller '{name}'", where="controller")
+def law_options(name: str, options) -> LawOptions:
+    """The options object of controller ``name`` from a mapping of its options (timing and
+    ``designs`` left out); an unknown name is refused naming the option
+    (``where="controller_options.NAME"``) with the controllers that take it or the closest name, a
+    bad value naming the option. A :class:`~.options.LawOptions` of the right class is returned as it is."""
+    cls = options_class(name)
+    if isinstance(options, LawOptions):
+        if not isinstance(options, cls):
+            raise InputError(f"{type(options).__name__} are not the options of controller '{name}'",
+                             where="controller_options")
+        return options
+    own = {k: v for k, v in dict(options).items() if k not in TIMING and k != "designs"}
+    allowed = cls.names()
+    bad = sorted(set(own) - set(allowed))
+    if bad:
+        k = bad[0]
+        others = [n for n in OPTIONS if n != name and k in options_of(n)]
+        if others:
+            hint = f"; it applies to controller {' or '.join(others)} only"
+        else:
+            hint = closest_hint(k, allowed, otherwise=f"; allowed: {', '.join(allowed) or 'none'}")
+        raise InputError(f"unknown option '{k}' for controller '{name}'{hint}", where=f"controller_options.{k}")
+    return cls(**own)
 
 
 def check_options(name: str, options) -> None:
-    """Refuse an option controller ``name`` does not take; the message names the option
-    (``where="controller_options.NAME"``), the controllers that take it, or the closest name. A law
+    """Refuse an option controller ``name`` does not take, or a bad value (:func:`law_options`). A law
     registered elsewhere (not in :data:`BUILDERS`) checks its own options."""
-    if name not in BUILDERS:
-        return
-    allowed = options_of(name)
-    bad = sorted(set(options) - allowed - set(TIMING))
-    if not bad:
-        return
-    k = bad[0]
-    others = [n for n in BUILDERS if n != name and k in options_of(n)]
-    if others:
-        hint = f"; it applies to controller {' or '.join(others)} only"
-    else:
-        hint = closest_hint(k, sorted(allowed), otherwise=f"; allowed: {', '.join(sorted(allowed)) or 'none'}")
-    raise InputError(f"unknown option '{k}' for controller '{name}'{hint}", where=f"controller_options.{k}")
+    if name in BUILDERS:
+        law_options(name, options)
 
 
 def passive(model, car, dt, options):
-    _period(dt, options)
-    check_options("passive", options)
+    _timing(dt, options)
+    law_options("passive", options)
     return None
 
 
 def skyhook(model, car, dt, options):
     from . import semiactive
 
-    p = _period(dt, options)
-    check_options("skyhook", options)
-    return semiactive.skyhook(p, **options)
+    p, _ = _timing(dt, options)
+    return semiactive.skyhook(p, **law_options("skyhook", options).changed())
 
 
 def groundhook(model, car, dt, options):
     from . import semiactive
 
-    p = _period(dt, options)
-    check_options("groundhook", options)
-    return semiactive.groundhook(p, **options)
+    p, _ = _timing(dt, options)
+    return semiactive.groundhook(p, **law_options("groundhook", options).changed())
 
 
-def _auto_checked(make, model, options: dict, auto: bool):
-    """``make(options)``, and when ``design`` was ``auto`` the law is also checked on the car
-    (:func:`chassiskit.ride.control.laws.spectral_radius`, with the latency): if it is not stable
+def _auto_checked(make, model, mode: str, latency_s: float, auto: bool):
+    """``make(mode)`` (``mode``: ``sampled`` or ``continuous``), and when ``design`` was ``auto`` the
+    law is also checked on the car (:func:`chassiskit.ride.control.laws.spectral_radius`, with the latency): if it is not stable
     there, the other kind of design is made and used when it is (a continuous design's Tustin image
     replaced by a design for the period; a design for the period by the continuous one). A design for
     the period that cannot be made raises (:class:`~chassiskit.errors.SynthesisError`); with neither
@@ -132,53 +113,56 @@ def _auto_checked(make, model, options: dict, auto: bool):
       under the upper level's warp gain 3 (radius 1.013; 1.023 at 12 / 5 ms), the continuous gains
       are (0.987).
     """
-    law = make(options)
+    law = make(mode)
     if not auto or law is None:
         return law
     from .laws import spectral_radius
 
-    latency = float(options.get("latency_s", 0.0))
-    rho = spectral_radius(law, model, latency)
+    rho = spectral_radius(law, model, latency_s)
     if rho < 1.0:
         return law
-    other = "sampled" if options.get("design") == "continuous" else "continuous"
-    alt = make(dict(options, design=other))
-    rho_alt = spectral_radius(alt, model, latency)
+    other = "sampled" if mode == "continuous" else "continuous"
+    alt = make(other)
+    rho_alt = spectral_radius(alt, model, latency_s)
     if not rho_alt < 1.0:
         return law
-    alt.info["design_note"] = (f"the {options.get('design')} design is unstable on the car (spectral radius "
+    alt.info["design_note"] = (f"the {mode} design is unstable on the car (spectral radius "
                                f"{rho:.4g}); the {other} one is used (radius {rho_alt:.4g})")
     return alt
+
+
+def _designed(name: str, dt: float, options: dict):
+    """``(non-default options without design, period [s], latency [s], resolved design, whether it
+    was auto, design provider)`` of a designed law, from its builder's ``options``."""
+    designs = options.get("designs")
+    p, latency = _timing(dt, options)
+    opts = law_options(name, options)
+    kw = opts.changed()
+    kw.pop("design", None)
+    return kw, p, latency, _mode(opts.design, p, dt, latency), opts.design == "auto", designs
 
 
 def lqr(model, car, dt, options):
     from . import lqr as _lqr
 
-    _designs(options)
-    auto = options.get("design", "auto") == "auto"
-    p = _designed_timing(dt, options)
-    check_options("lqr", options)
-    return _auto_checked(lambda o: _lqr.law(car, p, **o), model, options, auto)
+    kw, p, latency, mode, auto, _ = _designed("lqr", dt, options)
+    return _auto_checked(lambda m: _lqr.law(car, p, design=m, latency_s=latency, **kw), model, mode, latency, auto)
 
 
 def hinf(model, car, dt, options):
     from . import centralized
 
-    designs = _designs(options)
-    auto = options.get("design", "auto") == "auto"
-    p = _designed_timing(dt, options)
-    check_options("hinf", options)
-    return _auto_checked(lambda o: centralized.law(car, p, designs=designs, **o), model, options, auto)
+    kw, p, latency, mode, auto, designs = _designed("hinf", dt, options)
+    return _auto_checked(lambda m: centralized.law(car, p, design=m, latency_s=latency, designs=designs, **kw),
+                         model, mode, latency, auto)
 
 
 def hierarchical(model, car, dt, options):
     from . import hierarchical as _h
 
-    designs = _designs(options)
-    auto = options.get("design", "auto") == "auto"
-    p = _designed_timing(dt, options)
-    check_options("hierarchical", options)
-    return _auto_checked(lambda o: _h.law(car, p, designs=designs, **o), model, options, auto)
+    kw, p, latency, mode, auto, designs = _designed("hierarchical", dt, options)
+    return _auto_checked(lambda m: _h.law(car, p, designs=designs, design=m, latency_s=latency, **kw),
+                         model, mode, latency, auto)
 
 
 BUILDERS = {"passive": passive, "skyhook": skyhook, "groundhook": groundhook, "lqr": lqr, "hinf": hinf,
@@ -189,25 +173,21 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
     """The verified H-infinity designs behind controller ``name``: ``[(label, generalized plant, HinfDesign)]``
     (``options["designs"]``: the provider, :mod:`.design_source`)."""
     options = dict(options or {})
-    designs = _designs(options)
-    options.pop("control_period_s", None)
-    options.pop("latency_s", None)
-    options.pop("design", None)
+    designs = options.get("designs")
+    _timing(0.0, options)
+    if name not in ("hinf", "hierarchical"):
+        raise InputError(f"controller '{name}' has no H-infinity design; choose hinf or hierarchical", where="controller")
+    opts = law_options(name, options)
     if name == "hinf":
         from . import centralized
 
-        check_options("hinf", options)
-        return [("full_car", centralized.centralized_plant(car, **options), centralized.design(car, designs=designs, **options))]
-    if name == "hierarchical":
-        from . import hierarchical as _h
+        kw = opts.changed()
+        kw.pop("design", None)
+        return [("full_car", centralized.centralized_plant(car, **kw), centralized.design(car, designs=designs, **kw))]
+    from . import hierarchical as _h
 
-        check_options("hierarchical", options)
-        strategy = options.pop("strategy", "hinf")
-        w = options.get("body_acc_weight", _h.DEFAULTS["body_acc_weight"])
-        ld = options.get("local_design", _h.DEFAULTS["local_design"])
-        cs = float(options.get("comfort_scale", _h.DEFAULTS["comfort_scale"]))
-        label = lambda qc: f"quarter_car_{'vertical' if qc.direction == 'z' else 'lateral'}" + (f"_{qc.corner}" if qc.corner else "")
-        return [(label(qc), _h.quarter_car_plant(qc, w, ld, cs), d)
-                for qc, d in _h.designs(car, strategy, designs=designs, body_acc_weight=w, local_design=ld,
-                                        comfort_scale=cs)]
-    raise InputError(f"controller '{name}' has no H-infinity design; choose hinf or hierarchical", where="controller")
+    w, ld, cs = opts.body_acc_weight, opts.local_design, opts.comfort_scale
+    label = lambda qc: f"quarter_car_{'vertical' if qc.direction == 'z' else 'lateral'}" + (f"_{qc.corner}" if qc.corner else "")
+    return [(label(qc), _h.quarter_car_plant(qc, w, ld, cs), d)
+            for qc, d in _h.designs(car, opts.strategy, designs=designs, body_acc_weight=w, local_design=ld,
+                                    comfort_scale=cs)]

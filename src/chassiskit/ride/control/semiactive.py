@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 from .laws import static_law
-
-#: Default skyhook / groundhook gains [N s/m], vertical and lateral.
-DEFAULTS = {"c_sky": 2500.0, "c_sky_y": 400.0, "c_ground": 1500.0, "c_ground_y": 200.0}
+from .options import GroundhookOptions, SkyhookOptions
 
 
 def _hook(name: str, signal: str, c_z: float, c_y: float, period_s: float):
@@ -22,7 +20,7 @@ def _hook(name: str, signal: str, c_z: float, c_y: float, period_s: float):
     return static_law(name, meas, gains, period_s, semi_active=(True,) * 8, vrel=tuple(vrel))
 
 
-def skyhook(period_s: float, c_sky: float = DEFAULTS["c_sky"], c_sky_y: float = DEFAULTS["c_sky_y"]):
+def skyhook(period_s: float, c_sky: float = SkyhookOptions.c_sky, c_sky_y: float = SkyhookOptions.c_sky_y):
     """Skyhook: ``f_i = -c_sky * v_body_i`` at each corner (body point velocity), semi-active.
 
     Parameters
@@ -30,12 +28,13 @@ def skyhook(period_s: float, c_sky: float = DEFAULTS["c_sky"], c_sky_y: float = 
     period_s : float
         Control period [s].
     c_sky, c_sky_y : float
-        Vertical and lateral skyhook damping [N s/m].
+        Vertical and lateral skyhook damping [N s/m] (:class:`~.options.SkyhookOptions`).
     """
     return _hook("skyhook", "body_{axis}_vel_{i}", -c_sky, -c_sky_y, period_s)
 
 
-def groundhook(period_s: float, c_ground: float = DEFAULTS["c_ground"], c_ground_y: float = DEFAULTS["c_ground_y"]):
+def groundhook(period_s: float, c_ground: float = GroundhookOptions.c_ground,
+               c_ground_y: float = GroundhookOptions.c_ground_y):
     """Groundhook: a damper from each wheel to the ground, ``f_i = +c * v_wheel_i`` (the force on
     the wheel is ``-f_i``), semi-active.
 
@@ -44,6 +43,6 @@ def groundhook(period_s: float, c_ground: float = DEFAULTS["c_ground"], c_ground
     period_s : float
         Control period [s].
     c_ground, c_ground_y : float
-        Vertical and lateral groundhook damping [N s/m].
+        Vertical and lateral groundhook damping [N s/m] (:class:`~.options.GroundhookOptions`).
     """
     return _hook("groundhook", "{axis}u_{i}_dot", c_ground, c_ground_y, period_s)

@@ -148,7 +148,7 @@ def _run_group(cases: list[CaseSpec]) -> list[dict]:
             row = result_row(cs, "error", error_text(res), None, True, 0.0)
         else:
             res.controller = case.controller
-            row = result_row(cs, "ok", None, _metrics_row({**res.metrics(), **same_law}), True, 0.0)
+            row = result_row(cs, "ok", None, _metrics_row({**res.metrics().to_dict(), **same_law}), True, 0.0)
         row["wall_s"] = t_road + t_batch + (time.perf_counter() - t2)
         rows.append(row)
     if rows[0]["status"] != "ok" or not _same_metrics(rows[0], ref_row):  # the batch must reproduce the single run
