@@ -125,9 +125,53 @@ def test_simulate_with_controller(capsys):
     assert code == 0
     d = json.loads(out)
     assert d["controller"] == "skyhook" and d["control_period_s"] == pytest.approx(0.002, rel=1e-12)
-    assert d["control_cycle_ns"] > 0 and d["closed_loop_spectral_radius"] < 1.0
+    assert d["control_cycle_ns"] is None and d["plant_step_ns"] is None and d["control_cycle_source"] is None  # not asked
+    assert d["closed_loop_spectral_radius"] < 1.0
     code, _, err = run(capsys, "ride", "simulate", "--road-class", "D", "--controller", "lqr", "--strategy", "hinf")
     assert code == 2 and "--strategy" in err
+
+
+def test_simulate_times_the_cycle_on_request(capsys):
+    code, out, _ = run(capsys, "ride", "simulate", "--road-class", "D", "--duration-s", "0.5", "--controller", "skyhook",
+                       "--time-cycle", "--json")
+    assert code == 0
+    d = json.loads(out)
+    assert d["control_cycle_source"] == "generated law" and d["control_cycle_ns"] > 0 and d["plant_step_ns"] > 0
+    code, out, _ = run(capsys, "ride", "simulate", "--road-class", "D", "--duration-s", "0.5", "--controller", "skyhook",
+                       "--time-cycle")
+    assert code == 0 and "control cycle" in out and "generated law" in out
+
+
+def test_law_option_reaches_the_law(capsys):
+    """--law-option sets the law's option, parsed to its type: the run is the one of a Case with that option."""
+    from chassiskit.ride.road import RoadSpec
+    from chassiskit.study.case import Case, run_case
+    from chassiskit.vehicle import preset
+
+    code, out, _ = run(capsys, "ride", "simulate", "--road-class", "D", "--duration-s", "1", "--controller", "skyhook",
+                       "--law-option", "c_sky=1200", "--law-option", "c_sky_y=0", "--json")
+    assert code == 0
+    d = json.loads(out)
+    body = run_case(Case(preset("wu2014"), "skyhook", road=RoadSpec(road_class="D", duration_s=1.0),
+                         controller_options={"c_sky": 1200.0, "c_sky_y": 0.0}))[1]
+    default = run_case(Case(preset("wu2014"), "skyhook", road=RoadSpec(road_class="D", duration_s=1.0)))[1]
+    assert d["std"] == body["std"] and d["iso2631"] == body["iso2631"]
+    assert d["iso2631"]["seat_z_aw"] != default["iso2631"]["seat_z_aw"]
+
+
+def test_list_options(capsys):
+    from chassiskit.ride.control.options import LqrOptions
+
+    code, out, _ = run(capsys, "ride", "simulate", "--controller", "lqr", "--list-options")
+    assert code == 0
+    lines = out.strip().splitlines()
+    assert lines[0].startswith("lqr options") and lines[1].split()[:4] == ["name", "type", "default", "unit"]
+    assert [ln.split()[0] for ln in lines[2:]] == LqrOptions.names()
+    assert lines[2].split()[:4] == ["acc_weight", "float", "3", "s^2/m"]
+    code, out, _ = run(capsys, "ride", "simulate", "--controller", "passive", "--list-options")
+    assert code == 0 and out.strip() == "passive: no options"
+    code, _, err = run(capsys, "ride", "simulate", "--controller", "lqrr", "--list-options")
+    assert code == 2 and "did you mean 'lqr'" in err and err.count("\n") == 1
 
 
 def test_design_hierarchical_json_and_mat(capsys, tmp_path):

@@ -136,11 +136,27 @@ def test_hierarchical_strategies_and_twins(car):
     assert np.any(a.u != 0)
 
 
-def test_ecu_slowdown_sets_period(car):
-    w = road.generate(road.RoadSpec(duration_s=1.0, seed=1), car.wheelbase)
-    res, body = run_case(Case(car, "lqr", wheel_input=w, ecu_slowdown=2e5))
-    expect_steps = max(1, int(np.ceil(body["control_cycle_ns"] * 1e-9 * 2e5 / 0.001 - 1e-9)))
-    assert body["control_period_s"] == pytest.approx(expect_steps * 0.001, rel=1e-9)
+@pytest.mark.parametrize("ecu_cycle_s, steps", [(0.0035, 4), (0.004, 4), (0.0002, 1), (0.0120000001, 13)])
+def test_ecu_cycle_sets_the_period_in_whole_steps(car, ecu_cycle_s, steps):
+    """The period is the ECU's cycle time rounded up to whole 1 ms steps (a time of exactly k steps is k
+    steps); nothing is timed, and the run equals the one given that period directly, bit for bit."""
+    w = road.generate(road.RoadSpec(duration_s=0.3, seed=1), car.wheelbase)
+    res, body = run_case(Case(car, "skyhook", wheel_input=w, ecu_cycle_s=ecu_cycle_s))
+    assert body["control_period_s"] == pytest.approx(steps * 0.001, rel=1e-12)
+    assert body["control_cycle_ns"] is None and body["plant_step_ns"] is None and body["control_cycle_source"] is None
+    same, _ = run_case(Case(car, "skyhook", wheel_input=w, control_period_s=steps * 0.001))
+    assert np.array_equal(res.y, same.y)
+
+
+def test_time_cycle_times_the_generated_law_on_request(car):
+    w = road.generate(road.RoadSpec(duration_s=0.2, seed=1), car.wheelbase)
+    plain = run_case(Case(car, "skyhook", wheel_input=w))[1]
+    timed = run_case(Case(car, "skyhook", wheel_input=w, time_cycle=True))[1]
+    assert plain["control_cycle_ns"] is None and plain["plant_step_ns"] is None
+    assert timed["control_cycle_source"] == "generated law"
+    assert 0 < timed["control_cycle_ns"] < 1e6 and 0 < timed["plant_step_ns"] < 1e6  # ns per cycle: a law of 16 gains
+    measured = ("control_cycle_ns", "plant_step_ns", "control_cycle_source", "synthesis_s")  # synthesis_s: the build time
+    assert {k: v for k, v in timed.items() if k not in measured} == {k: v for k, v in plain.items() if k not in measured}
 
 
 def test_unknown_option(car):

@@ -20,8 +20,13 @@ def car():
 @pytest.mark.parametrize("kwargs, where", [
     ({"control_period_s": -1.0}, "control_period_s"),
     ({"control_period_s": math.nan}, "control_period_s"),
-    ({"ecu_slowdown": 0.0}, "ecu_slowdown"),
-    ({"ecu_slowdown": 2.0, "control_period_s": 0.01}, "ecu_slowdown with control_period_s"),
+    ({"ecu_cycle_s": 0.0}, "ecu_cycle_s"),
+    ({"ecu_cycle_s": 0.002, "control_period_s": 0.01}, "ecu_cycle_s with control_period_s"),
+    ({"time_cycle": 1}, "time_cycle"),
+    ({"controller": "lqr", "controller_options": {"acc_weight": "high"}}, "controller_options.acc_weight"),
+    ({"controller": "lqr", "controller_options": {"tire_limit": 0.0}}, "controller_options.tire_limit"),
+    ({"controller": "hierarchical", "controller_options": {"strategy": "hinf,lqr"}}, "controller_options.strategy"),
+    ({"controller": "hierarchical", "controller_options": {"upper_level": "top"}}, "controller_options.upper_level"),
     ({"latency_s": -1.0}, "latency_s"),
     ({"force_limit": math.nan}, "force_limit"),
     ({"controller": "pasive"}, "controller"),
@@ -53,7 +58,7 @@ def test_the_period_that_is_not_a_multiple_of_the_step_names_the_field(car):
 
 def test_the_cli_translates_fields_to_flags():
     assert flag_of("control_period_s") == "--control-period-s"
-    assert flag_of("ecu_slowdown with control_period_s") == "--ecu-slowdown with --control-period-s"
+    assert flag_of("ecu_cycle_s with control_period_s") == "--ecu-cycle-s with --control-period-s"
     assert flag_of("controller_options.travel_guard") == "--travel-guard"
     assert flag_of("road_class", {"road_class": "--class"}) == "--class"
     assert flag_of("spec.toml: seed") == "spec.toml: seed" and flag_of(None) is None

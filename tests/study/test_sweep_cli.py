@@ -95,8 +95,8 @@ def test_bad_input_exits_2_with_one_line(main, finished, spec_file, tmp_path, ca
 
 
 @pytest.mark.parametrize("body, names", [
-    ('controller = "lqr"\necu_slowdown = 2.0\ncontrol_period_s = 0.002\n[grid]\nseed = [1, 2]\n',
-     "ecu_slowdown with control_period_s"),
+    ('controller = "lqr"\necu_cycle_s = 0.002\ncontrol_period_s = 0.002\n[grid]\nseed = [1, 2]\n',
+     "ecu_cycle_s with control_period_s"),
     ('[vehicle_overrides]\nsprung_mass = 1e300\n[grid]\nspeed_kmh = [40, 60]\n', "sprung_mass"),
 ], ids=["contradictory-timing", "implausible-override"])
 def test_a_case_the_model_refuses_fails_the_sweep_at_load(main, tmp_path, capsys, body, names):

@@ -166,3 +166,27 @@ def test_parse_spec_from_a_mapping():
     spec = parse_spec({"duration_s": 2, "grid": {"road_class": ["C", "D"], "speed_kmh": [50]}})
     assert spec.n_combinations == 2
     assert [c.params["road_class"] for c in spec.cases()] == ["C", "D"]
+
+
+def test_ecu_cycle_s_is_a_case_key_and_a_spec_with_ecu_slowdown_is_refused_naming_it(tmp_path):
+    for text in ('controller = "lqr"\necu_slowdown = 2.0\n', 'controller = "lqr"\n[grid]\necu_slowdown = [2.0, 3.0]\n'):
+        with pytest.raises(InputError, match="'ecu_slowdown' is no longer a spec key: give ecu_cycle_s"):
+            load_spec(write(tmp_path, text))
+    plain = load_spec(write(tmp_path, 'controller = "lqr"\nduration_s = 1\n')).cases()[0]
+    ecu = load_spec(write(tmp_path, 'controller = "lqr"\nduration_s = 1\necu_cycle_s = 0.0035\n')).cases()[0]
+    assert ecu.params["ecu_cycle_s"] == 0.0035 and ecu.to_case().ecu_cycle_s == 0.0035
+    assert plain.params["ecu_cycle_s"] is None and plain.to_case().ecu_cycle_s is None
+    assert ecu.case_id != plain.case_id  # a key added later enters the id only off its default
+
+
+def test_controller_options_of_a_spec_are_checked_by_the_laws_options(tmp_path):
+    from chassiskit.study.sweep.spec import check_cases
+
+    ok = load_spec(write(tmp_path, 'controller = "lqr"\nduration_s = 1\n[grid]\n"controller_options.acc_weight" = [1, 10]\n'))
+    check_cases(ok.cases(), "spec.toml")
+    assert ok.cases()[1].to_case().controller_options == {"acc_weight": 10}
+    for body, where in (('"controller_options.acc_wieght" = [1, 10]', "did you mean 'acc_weight'"),
+                        ('"controller_options.acc_weight" = ["a", "b"]', "controller_options.acc_weight")):
+        bad = load_spec(write(tmp_path, f'controller = "lqr"\nduration_s = 1\n[grid]\n{body}\n'))
+        with pytest.raises(InputError, match=where):
+            check_cases(bad.cases(), "spec.toml")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 from pathlib import Path
-from typing import Optional
+from typing import List, Optional
 
 import typer
 
@@ -12,14 +12,29 @@ from ..errors import InputError
 from ..ride.control.registry import BUILDERS
 from .common import atomic_outputs, atomic_path, check_outputs, design_cache, dumps, field_flags, print_json
 from .common_options import model_default, resolve_vehicle
+from .law_options import LAW_OPTION_HELP, format_law_options, parse_law_options
 
 NAME = "ride"
 app = typer.Typer(help="Ride dynamics: the 14-DOF model, simulations, metrics.", no_args_is_help=True)
 
 _VEHICLE = typer.Option("wu2014", "--vehicle", help="Vehicle preset name.")
 _VEHICLE_FILE = typer.Option(None, "--vehicle-file", help="Vehicle TOML file (same fields as the dataclass).")
+_ECU_CYCLE = typer.Option(None, "--ecu-cycle-s", help="The ECU's compute time per control cycle \\[s]: the control period "
+                                                      "follows it, rounded up to whole time steps (instead of --control-period-s).")
+#: The flag ``--ecu-cycle-s`` replaced: still parsed, so that it is refused with the new one's name.
+_ECU_SLOWDOWN = typer.Option(None, "--ecu-slowdown", hidden=True)
+_TIME_CYCLE = typer.Option(False, "--time-cycle",
+                           help="Time one control cycle of the law on this host (it is generated as code and compiled): "
+                                "adds control_cycle_ns, plant_step_ns and control_cycle_source (what was timed) to the "
+                                "output; without it nothing is compiled or timed and they are null.")
 #: The case flags hold no defaults: a flag not given leaves the case model's (chassiskit.study.case.Case,
 #: chassiskit.ride.road.RoadSpec), written there once.
+
+
+def _refuse_slowdown(value) -> None:
+    if value is not None:
+        raise InputError("is no longer taken (the period followed the host's timing): give --ecu-cycle-s S, the "
+                         "ECU's compute time per control cycle [s]", where="--ecu-slowdown")
 
 
 def given(**values) -> dict:
@@ -96,8 +111,9 @@ def simulate(
     force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Actuator force limit \\[N]" + model_default("force_limit")),
     latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency \\[s]" + model_default("latency_s")),
     control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period \\[s] (default: the time step)."),
-    ecu_slowdown: Optional[float] = typer.Option(None, "--ecu-slowdown",
-                                                 help="Set the control period from the law's measured cycle time times this factor."),
+    ecu_cycle_s: Optional[float] = _ECU_CYCLE,
+    ecu_slowdown: Optional[float] = _ECU_SLOWDOWN,
+    time_cycle: bool = _TIME_CYCLE,
     design: Optional[str] = typer.Option(None, "--design",
                                          help="hinf, lqr, hierarchical: auto (default: designed for the control period and latency "
                                               "when they are not the time step and 0) | sampled | continuous."),
@@ -111,15 +127,25 @@ def simulate(
     travel_guard: Optional[str] = typer.Option(None, "--travel-guard",
                                                help="hierarchical: auto (default: an end-stop guard beyond 90 % of the travel "
                                                     "limit on the robust H-infinity corners) | off."),
+    law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
+    list_options: bool = typer.Option(False, "--list-options", help="List the options of --controller and exit."),
     out: Optional[Path] = typer.Option(None, "--out", help="Write t_s and every channel to this CSV."),
     json_: bool = typer.Option(False, "--json", help="Print the metrics as JSON."),
     json_out: Optional[Path] = typer.Option(None, "--json-out", help="Write the JSON metrics to this file."),
     plot: Optional[Path] = typer.Option(None, "--plot", help="Write a figure of paper A's six acceleration channels (.png, .pdf, .svg, ...)."),
 ) -> None:
-    """Simulate the full car on a road file or a generated ISO 8608 road; print ride metrics."""
+    """Simulate the full car on a road file or a generated ISO 8608 road; print ride metrics.
+
+    The control cycle is timed only with --time-cycle (control_cycle_ns, plant_step_ns and
+    control_cycle_source are null in the JSON otherwise).
+    """
     from ..ride import road as _road
     from ..study.case import Case, run_case
 
+    if list_options:
+        print(format_law_options(controller))
+        return
+    _refuse_slowdown(ecu_slowdown)
     check_outputs({"--out": out, "--json-out": json_out, "--plot": plot},
                   {"--road": road_file, "--vehicle-file": vehicle_file})
     car = resolve_vehicle(vehicle, vehicle_file)
@@ -129,11 +155,13 @@ def simulate(
         raise InputError("--road-sample-s applies to a generated road (--road-class)", where="--road-sample-s")
     options = {k: v for k, v in (("strategy", strategy), ("upper_level", upper_level), ("local_design", local_design),
                                  ("travel_guard", travel_guard), ("design", design)) if v is not None}
+    options = parse_law_options(controller, law_option, options)
     road = None if road_file is not None else _road.RoadSpec(**given(
         road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh, duration_s=duration_s, dt_s=dt_s,
         seed=seed, sample_s=road_sample_s))
-    case = Case(car, controller, road=road, controller_options=options, designs=design_cache(), **given(
-        force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s, ecu_slowdown=ecu_slowdown))
+    case = Case(car, controller, road=road, controller_options=options, designs=design_cache(), time_cycle=time_cycle,
+                **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
+                        ecu_cycle_s=ecu_cycle_s))
     if road_file is not None:
         case = replace(case, wheel_input=_road.read_wheel_input(road_file))
     res, body = run_case(case)
@@ -169,7 +197,7 @@ def _print_table(body: dict) -> None:
     c.print(f"ISO 2631-1: seat a_w {iso['seat_z_aw']:.4g} m/s² (Wk), body a_w {iso['body_z_aw']:.4g} m/s² (Wk), "
             f"lateral a_w {iso['body_y_aw']:.4g} m/s² (Wd), seat VDV {iso['seat_z_vdv']:.4g} m/s^1.75")
     if body.get("control_cycle_ns") is not None:
-        c.print(f"control cycle {body['control_cycle_ns']:.0f} ns (the law alone as generated code, median; forming its "
+        c.print(f"control cycle {body['control_cycle_ns']:.0f} ns ({body['control_cycle_source']} alone, median; forming its "
                 f"measurements {body['plant_step_ns']:.0f} ns), {body['multiply_adds']} multiply-adds, period "
                 f"{body['control_period_s']:g} s")
     lim = body["limits"]
@@ -186,6 +214,7 @@ def design(
     strategy: Optional[str] = typer.Option(None, "--strategy", help="hierarchical: strategies per local controller."),
     local_design: Optional[str] = typer.Option(None, "--local-design",
                                                help="hierarchical: robust (default, one design per direction) | paper."),
+    law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
     json_: bool = typer.Option(False, "--json", help="Print the designs as JSON."),
     mat: Optional[Path] = typer.Option(None, "--mat", help="Write one .mat file per design into this folder."),
 ) -> None:
@@ -198,6 +227,7 @@ def design(
         if controller != "hierarchical":
             raise InputError("--local-design applies to --controller hierarchical only", where="--local-design")
         opts["local_design"] = local_design
+    opts = parse_law_options(controller, law_option, opts)
     entries = []
     for name, P, d in hinf_designs(controller, car, dict(opts, designs=design_cache())):
         n_u = d.controller.noutputs
@@ -244,7 +274,9 @@ def compare_cmd(
     dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step \\[s]" + model_default("dt_s")),
     control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period \\[s]."),
     latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency \\[s]" + model_default("latency_s")),
-    ecu_slowdown: Optional[float] = typer.Option(None, "--ecu-slowdown", help="Control period from measured cycle time x factor."),
+    ecu_cycle_s: Optional[float] = _ECU_CYCLE,
+    ecu_slowdown: Optional[float] = _ECU_SLOWDOWN,
+    time_cycle: bool = _TIME_CYCLE,
     json_: bool = typer.Option(False, "--json", help="Print the comparison as JSON."),
 ) -> None:
     """Passive, centralized H-infinity and hierarchical 4WIV on the same road: paper A's Table 2."""
@@ -252,13 +284,15 @@ def compare_cmd(
     from ..study.case import Case
     from ..study.compare import compare
 
+    _refuse_slowdown(ecu_slowdown)
     car = resolve_vehicle(vehicle, vehicle_file)
     spec = _road.RoadSpec(**given(road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh,
                                   duration_s=duration_s, dt_s=dt_s, seed=seed))
-    out = compare(Case(car, road=spec, designs=design_cache(), **given(control_period_s=control_period_s,
-                                                                       latency_s=latency_s, ecu_slowdown=ecu_slowdown)))
+    out = compare(Case(car, road=spec, designs=design_cache(), time_cycle=time_cycle,
+                       **given(control_period_s=control_period_s, latency_s=latency_s, ecu_cycle_s=ecu_cycle_s)))
     body = {"road": out["road"], "table2": out["table2"], "paper_cycle_ms": out["paper_cycle_ms"],
-            "schemes": {k: {kk: v[kk] for kk in ("iso2631", "limits", "control_cycle_ns", "control_period_s", "synthesis_s")}
+            "schemes": {k: {kk: v[kk] for kk in ("iso2631", "limits", "control_cycle_ns", "control_cycle_source", "control_period_s",
+                                              "synthesis_s")}
                         for k, v in out["schemes"].items()}}
     if json_:
         print_json(body)
@@ -299,6 +333,7 @@ def export_c_cmd(
     latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency the law is designed for \\[s]" + model_default("latency_s")),
     design: Optional[str] = typer.Option(None, "--design", help="hinf, lqr, hierarchical: auto (default) | sampled | continuous."),
     force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Actuator force limit built into the code \\[N]" + model_default("force_limit")),
+    law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
     precision: str = typer.Option("double", "--precision", help="float | double: the C type of the code."),
     out: Path = typer.Option(..., "--out", help="Folder for <prefix>.c, <prefix>.h and README (created)."),
 ) -> None:
@@ -313,7 +348,8 @@ def export_c_cmd(
     if out.exists() and not out.is_dir():
         raise InputError("exists and is not a folder", where=f"--out {out}")
     car = resolve_vehicle(vehicle, vehicle_file)
-    case = Case(car, controller, controller_options=given(design=design), time_cycle=False, designs=design_cache(),
+    case = Case(car, controller, controller_options=parse_law_options(controller, law_option, given(design=design)),
+                designs=design_cache(),
                 **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s))
     dt = _road.RoadSpec.dt_s  # ride simulate's default step: the same law as `ride simulate --control-period-s P`
     law = case.law(fullcar.state_space(car), dt)[0]

@@ -68,7 +68,7 @@ def diagnosis(car, spec, designs=None) -> dict:
                      for design in ("robust", "paper")}
     ablation = {}
     for label, opts in ABLATION.items():
-        body = compare(Case(car, road=spec, designs=designs), schemes=("hierarchical",), options={"hierarchical": opts})["schemes"]["hierarchical"]
+        body = compare(Case(car, road=spec, designs=designs, time_cycle=True), schemes=("hierarchical",), options={"hierarchical": opts})["schemes"]["hierarchical"]
         ablation[label] = {k: body.get(k) for k in _KEEP}
     upper = hierarchical.law(car, dt, strategy="passive", designs=designs, upper_level="paper")
     return {"spectral_radius": radius, "strategies": dict(MIXES), "yaw_inertia_sweep": sweep,

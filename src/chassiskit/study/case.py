@@ -19,9 +19,13 @@ from dataclasses import dataclass, field, fields
 from .. import defaults
 from ..errors import InputError, closest_hint
 from ..ride import road as _road
+from ..ride.control.options import LawOptions
 from ..ride.control.registry import BUILDERS, check_options
 from ..ride.simulate import DEFAULT_FORCE_LIMIT_N, SimulationResult, simulate
 from ..vehicle import FullCar
+
+#: What ``control_cycle_ns`` times (:func:`run_case`): the law generated as code and compiled on its own.
+CYCLE_SOURCE = "generated law"
 
 #: Control laws by name; each entry builds a DiscreteLaw (or None) from (model, car, dt, options).
 CONTROLLERS: dict[str, object] = dict(BUILDERS)
@@ -63,25 +67,25 @@ class Case:
     wheel_input : WheelInput, optional
         The wheel inputs to use instead of generating ``road`` (a road file, or ``road`` generated
         once for several cases); ``road``, when given too, describes them (the step check's road band).
-    controller_options : dict
-        The law's own options (each module's ``DEFAULTS``; ``design``; ``strategy``, ...); their
-        names are checked against the controller.
+    controller_options : dict or LawOptions
+        The law's own options (its options dataclass, :data:`chassiskit.ride.control.options.OPTIONS`,
+        or a dict of its fields); names, types and ranges are checked against the controller.
     force_limit : float
         Actuator force limit [N], ``inf`` for none.
     latency_s : float
         Control latency [s]; a designed law (``design``) is made for it.
     control_period_s : float, optional
         The law's update period [s] (default: the time step), a whole multiple of the time step.
-    ecu_slowdown : float, optional
-        Instead of ``control_period_s``: the period from the law's own measured cycle time times
-        this factor (a slower target processor), rounded up to whole steps: paper A's mechanism,
-        where a slower scheme acts on a coarser grid.
+    ecu_cycle_s : float, optional
+        Instead of ``control_period_s``: the ECU's compute time per control cycle [s]; the control
+        period is that time rounded up to whole time steps (paper A's mechanism, where a slower
+        scheme acts on a coarser grid), so the result does not depend on the host.
     kernel : {"numba", "numpy"}
         The stepping kernel.
     time_cycle : bool
-        ``False`` skips timing the law's cycle (``control_cycle_ns`` and ``plant_step_ns`` are then
-        ``None``; timing compiles the law as code, 0.2-4 s per new law); ``ecu_slowdown`` times it
-        regardless, as it needs the cycle time.
+        Whether to time the law's cycle on this host (``control_cycle_ns`` and ``plant_step_ns``;
+        default ``False``: they are ``None``, and nothing is compiled or timed). Timing compiles the
+        law as code (0.2-4 s per new law); no result depends on it.
     designs : object, optional
         Where the law's H-infinity designs come from (:mod:`chassiskit.ride.control.design_source`:
         ``None``, the in-process designs, or a :class:`chassiskit.study.design_cache.DesignCache`);
@@ -102,9 +106,9 @@ class Case:
     force_limit: float = DEFAULT_FORCE_LIMIT_N
     latency_s: float = defaults.LATENCY_S
     control_period_s: float | None = None
-    ecu_slowdown: float | None = None
+    ecu_cycle_s: float | None = None
     kernel: str = "numba"
-    time_cycle: bool = True
+    time_cycle: bool = False
     designs: object = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
@@ -113,21 +117,25 @@ class Case:
         check_controller(self.controller)
         if self.road is not None and not isinstance(self.road, _road.RoadSpec):
             raise InputError(f"must be a RoadSpec, got {type(self.road).__name__}", where="road")
-        object.__setattr__(self, "controller_options", dict(self.controller_options or {}))  # the case's own copy
+        opts = self.controller_options
+        opts = opts.changed() if isinstance(opts, LawOptions) else dict(opts or {})  # the case's own copy
+        object.__setattr__(self, "controller_options", opts)
         check_options(self.controller, self.controller_options)
         if not _number(self.force_limit) or math.isnan(self.force_limit) or self.force_limit < 0:
             raise InputError(f"must be >= 0 [N], got {self.force_limit}", where="force_limit")
         if not (_number(self.latency_s) and math.isfinite(self.latency_s) and self.latency_s >= 0):
             raise InputError(f"must be >= 0 [s], got {self.latency_s}", where="latency_s")
-        if self.control_period_s is not None and self.ecu_slowdown is not None:
-            raise InputError("give one of them: the slowdown sets the control period",
-                             where="ecu_slowdown with control_period_s")
+        if self.control_period_s is not None and self.ecu_cycle_s is not None:
+            raise InputError("give one of them: the ECU's cycle time sets the control period",
+                             where="ecu_cycle_s with control_period_s")
         if self.control_period_s is not None and not (_number(self.control_period_s) and math.isfinite(self.control_period_s)
                                                       and self.control_period_s > 0):
             raise InputError(f"must be > 0 [s], got {self.control_period_s}", where="control_period_s")
-        if self.ecu_slowdown is not None and not (_number(self.ecu_slowdown) and math.isfinite(self.ecu_slowdown)
-                                                  and self.ecu_slowdown > 0):
-            raise InputError(f"must be > 0, got {self.ecu_slowdown}", where="ecu_slowdown")
+        if self.ecu_cycle_s is not None and not (_number(self.ecu_cycle_s) and math.isfinite(self.ecu_cycle_s)
+                                                 and self.ecu_cycle_s > 0):
+            raise InputError(f"must be > 0 [s], got {self.ecu_cycle_s}", where="ecu_cycle_s")
+        if not isinstance(self.time_cycle, bool):
+            raise InputError(f"must be true or false, got {self.time_cycle!r}", where="time_cycle")
 
     @classmethod
     def defaults(cls) -> dict:
@@ -152,29 +160,34 @@ class Case:
             opts["designs"] = self.designs
         return opts
 
+    def control_period(self, dt: float) -> float | None:
+        """The law's period at step ``dt`` [s]: ``control_period_s``, or ``ecu_cycle_s`` rounded up to
+        whole steps, or ``None`` (the step itself)."""
+        if self.ecu_cycle_s is None:
+            return self.control_period_s
+        return max(1, math.ceil(self.ecu_cycle_s / dt - 1e-9)) * dt  # 1e-9: a cycle of exactly k steps is k steps
+
     def law(self, model, dt: float):
-        """The case's law at step ``dt`` [s]; returns (law, cycle_ns, build seconds)."""
+        """The case's law at step ``dt`` [s]; returns (law, cycle_ns, build seconds), ``cycle_ns``
+        the median time of one cycle of the generated law on this host with ``time_cycle``, else ``None``."""
+        t0 = time.perf_counter()
+        law = build_law(self.controller, model, self.car, dt, self.law_options(self.control_period(dt)))
+        build_s = time.perf_counter() - t0
+        if law is None or not self.time_cycle:
+            return law, None, build_s
         from ..ride.control.laws import control_cycle_ns
 
-        t0 = time.perf_counter()
-        law = build_law(self.controller, model, self.car, dt, self.law_options())
-        build_s = time.perf_counter() - t0
-        if law is None:
-            return None, None, build_s
-        cycle = control_cycle_ns(law, model, self.force_limit) if (self.time_cycle or self.ecu_slowdown is not None) else None
-        if self.ecu_slowdown is not None:
-            steps = max(1, math.ceil(cycle * 1e-9 * self.ecu_slowdown / dt - 1e-9))
-            law = build_law(self.controller, model, self.car, dt, self.law_options(steps * dt))
-        return law, cycle, build_s
+        return law, control_cycle_ns(law, model, self.force_limit), build_s
 
 
 def run_case(case: Case) -> tuple[SimulationResult, dict]:
     """Simulate ``case``; returns the result and its metrics (the ``ride simulate --json`` body).
 
-    The body adds ``control_cycle_ns`` (median time of one cycle of the law itself, generated
-    as code and compiled on its own, measurements in, commands out; ``None`` for the passive car),
-    ``control_period_s`` and ``synthesis_s``; with a law also ``plant_step_ns`` (forming its
-    measurements from the plant state, timed apart), ``multiply_adds`` (the law's nonzeros per
+    The body adds ``control_cycle_ns`` (with ``case.time_cycle``: the median time of one cycle of
+    the law itself, generated as code and compiled on its own, measurements in, commands out; else,
+    and for the passive car, ``None``), ``control_cycle_source`` (what was timed: ``"generated law"``,
+    or ``None``), ``control_period_s`` and ``synthesis_s``; with a law also ``plant_step_ns`` (with
+    ``time_cycle``: forming its measurements from the plant state, timed apart; else ``None``), ``multiply_adds`` (the law's nonzeros per
     cycle) and ``closed_loop_spectral_radius``; ``warnings`` (a list of text) when the step is
     doubtful for the model or the road (:func:`chassiskit.ride.step_check.check_step`, which
     refuses, with a SimulationError, a step that cannot represent the model at all).
@@ -194,7 +207,7 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
     del w  # a generated road is not needed for the metrics: its memory is free for theirs (a lower peak)
     m = res.metrics().to_dict()
     body = {"controller": case.controller, "dt_s": dt_s, "duration_s": duration_s, **m,
-            "control_cycle_ns": cycle,
+            "control_cycle_ns": cycle, "control_cycle_source": None if cycle is None else CYCLE_SOURCE,
             "control_period_s": None if law is None else law.period_s,
             "synthesis_s": None if law is None else law.info.get("synthesis_s", build_s)}
     if law is not None:

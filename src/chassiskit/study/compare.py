@@ -29,7 +29,7 @@ def compare(case: Case, *, schemes=SCHEMES, options: dict | None = None, progres
 
     ``case`` (a :class:`~chassiskit.study.case.Case` with a generated ``road``) gives the car, the
     road, the limits and the timing; its controller is replaced by each scheme in turn, with
-    ``options[scheme]`` as its options; the passive car runs without a control period or slowdown.
+    ``options[scheme]`` as its options; the passive car runs without a control period or ECU cycle time.
 
     Returns ``{"schemes": {name: ride-simulate body}, "table2": [rows], "results": {name: SimulationResult}}``;
     each row: ``channel, label, paper_full, paper_hier, paper_reduction_pct, ours_passive, ours_hinf,
@@ -47,7 +47,7 @@ def compare(case: Case, *, schemes=SCHEMES, options: dict | None = None, progres
         active = name != "passive"
         one = replace(case, controller=name, road=None, wheel_input=w, controller_options=dict(options.get(name, {})),
                       control_period_s=case.control_period_s if active else None,
-                      ecu_slowdown=case.ecu_slowdown if active else None)
+                      ecu_cycle_s=case.ecu_cycle_s if active else None)
         res, body = run_case(one)
         bodies[name], results[name] = body, res
     rows = []

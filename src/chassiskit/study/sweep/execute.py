@@ -46,7 +46,7 @@ def _metrics_row(body: Mapping[str, Any]) -> dict:
     for k in ("susp_travel_exceed_frac", "tire_defl_exceed_frac", "force_saturated_frac"):
         row[k] = _num(lim.get(k))
     row["control_cycle_ns"] = _num(body.get("control_cycle_ns"))
-    row["law_period_s"] = _num(body.get("control_period_s"))  # the period the law ran at (ecu_slowdown sets it)
+    row["law_period_s"] = _num(body.get("control_period_s"))  # the period the law ran at (ecu_cycle_s sets it)
     return row
 
 

@@ -33,7 +33,12 @@ _ID_VERSION = "chassiskit-case-v1"  # part of every case id: bump when the meani
 _TABLES = ("controller_options", "vehicle_overrides")
 
 #: The case keys of the first ids: always hashed. A key added since enters an id only off its default.
-_ID_V1_KEYS = ("controller", "force_limit_n", "latency_s", "control_period_s", "ecu_slowdown")
+_ID_V1_KEYS = ("controller", "force_limit_n", "latency_s", "control_period_s")
+#: A key of the first ids that no spec takes any more, hashed with the only value it can have now: the ids stay.
+_ID_V1_RETIRED = {"ecu_slowdown": None}
+#: Keys a spec once took, and what to give instead.
+RETIRED_KEYS = {"ecu_slowdown": "give ecu_cycle_s instead, the ECU's compute time per control cycle [s] (the control "
+                                "period follows it, rounded up to whole time steps)"}
 _CASE = Case.defaults()
 _ROAD = _road.RoadSpec()
 
@@ -72,7 +77,7 @@ class BaseCase(BaseModel):
     force_limit_n: Annotated[float, Field(ge=0)] = _CASE["force_limit"]  # [N]
     latency_s: _NonNegative = _CASE["latency_s"]  # [s]
     control_period_s: Optional[_Positive] = _CASE["control_period_s"]  # [s]
-    ecu_slowdown: Optional[_Positive] = _CASE["ecu_slowdown"]  # [-]
+    ecu_cycle_s: Optional[_Positive] = _CASE["ecu_cycle_s"]  # [s]
 
 
 SCALAR_KEYS = tuple(BaseCase.model_fields)
@@ -129,6 +134,8 @@ def _flat_key(key: str, where: str) -> str:
     """A spec name as written: a scalar key, or ``vehicle_overrides.NAME`` / ``controller_options.NAME``."""
     head, dot, tail = key.partition(".")
     if not dot:
+        if key in RETIRED_KEYS:
+            raise InputError(f"'{key}' is no longer a spec key: {RETIRED_KEYS[key]}", where=where)
         if key not in SCALAR_KEYS:
             hint = closest_hint(key, SCALAR_KEYS + _TABLES)
             if key in _TABLES:
@@ -195,6 +202,8 @@ def parse_spec(data: Mapping[str, Any], source: str = "<spec>", root: str | os.P
     where = source
     data = dict(data)
     for key in data:
+        if key in RETIRED_KEYS:
+            raise InputError(f"'{key}' is no longer a spec key: {RETIRED_KEYS[key]}", where=where)
         if key not in SPEC_KEYS:
             raise InputError(f"unknown key '{key}'{closest_hint(key, SPEC_KEYS)}", where=where)
     grid_in = data.pop("grid", {})
@@ -373,7 +382,7 @@ def identity(vehicle: Mapping[str, float], options: Mapping[str, Any], road: Map
     """What determines a case's result, as hashed into its id: the vehicle's resolved parameters,
     the controller's options, the road (:data:`ROAD_KEYS`) and the case keys (:data:`CASE_KEYS`)."""
     return {"v": _ID_VERSION, "vehicle": dict(vehicle), "controller_options": _normalise(dict(options)),
-            "road": _normalise(dict(road)),
+            "road": _normalise(dict(road)), **_ID_V1_RETIRED,
             **{key: form(params[key]) for key, (fld, form) in CASE_KEYS.items()
                if key in _ID_V1_KEYS or params[key] != _CASE[fld]}}  # a later key: only when not its default
 
@@ -403,7 +412,7 @@ def check_cases(cases: Iterable[CaseSpec], source: str) -> None:
     Each group's :class:`~chassiskit.study.case.Case` is made once (the cases of a group differ in the
     seed only). When some are refused and others not, the refused ones become error rows as the run
     reaches them (a grid may reach past the model's range on purpose); when every one is refused
-    (``ecu_slowdown`` with ``control_period_s`` in the base case, an implausible base override), the
+    (``ecu_cycle_s`` with ``control_period_s`` in the base case, an implausible base override), the
     spec itself is wrong, and this says so once instead of a results table of errors.
 
     Raises
