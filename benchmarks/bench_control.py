@@ -46,7 +46,7 @@ def main() -> None:
     print(f"{'scheme':14s} {'synthesis [s]':>14s} {'cycle [ns]':>11s} {'kernel sim [ms]':>16s} {'lsim [ms]':>10s} {'ratio':>7s} {'max|dy|/max|y|':>15s}")
     for name in ("skyhook", "lqr", "hinf", "hierarchical"):
         opts = {}  # the default hierarchical law (H-inf x8, robust designs) is stable without the force limit
-        case = Case(car, name, wheel_input=w, force_limit=np.inf, controller_options=opts)
+        case = Case(car, name, wheel_input=w, force_limit=np.inf, controller_options=opts, time_cycle=True)
         t0 = time.perf_counter()
         law, cycle, _ = case.law(model, w.dt)
         synth = law.info.get("synthesis_s", time.perf_counter() - t0)

@@ -22,7 +22,7 @@ def runs():
     w = road.generate(SPEC, car.wheelbase)
     out = {}
     for name in ("passive", "skyhook", "groundhook", "lqr", "hinf"):
-        out[name] = run_case(Case(car, name, wheel_input=w))
+        out[name] = run_case(Case(car, name, wheel_input=w, time_cycle=True))
     return out
 
 
@@ -113,7 +113,8 @@ def test_control_cycle_time_measured(runs):
     for name in ("skyhook", "lqr", "hinf"):
         ns = runs[name][1]["control_cycle_ns"]
         assert np.isfinite(ns) and 1.0 < ns < 1e6, name
-    assert runs["passive"][1]["control_cycle_ns"] is None
+        assert runs[name][1]["control_cycle_source"] == "generated law"
+    assert runs["passive"][1]["control_cycle_ns"] is None and runs["passive"][1]["control_cycle_source"] is None
 
 
 def test_hierarchical_strategies_and_twins(car):
