@@ -136,8 +136,7 @@ def simulate(
 ) -> None:
     """Simulate the full car on a road file or a generated ISO 8608 road; print ride metrics.
 
-    The control cycle is timed only with --time-cycle (control_cycle_ns, plant_step_ns and
-    control_cycle_source are null in the JSON otherwise).
+    The control cycle is timed only with --time-cycle (control_cycle_ns, plant_step_ns and control_cycle_source are null in the JSON otherwise).
     """
     from ..ride import road as _road
     from ..study.case import Case, run_case
