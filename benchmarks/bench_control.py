@@ -49,7 +49,7 @@ def main() -> None:
     rows = []
     for name in ("skyhook", "lqr", "hinf", "hierarchical"):
         opts = {}  # the default hierarchical law (H-inf x8, robust designs) is stable without the force limit
-        case = Case(car, name, wheel_input=w, force_limit=np.inf, controller_options=opts)
+        case = Case(car, name, wheel_input=w, force_limit=np.inf, controller_options=opts, time_cycle=True)
         t0 = time.perf_counter()
         law, cycle, _ = case.law(model, w.dt)
         synth = law.info.get("synthesis_s", time.perf_counter() - t0)

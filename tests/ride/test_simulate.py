@@ -104,7 +104,7 @@ def test_time_domain_std_matches_stationary(car):
     ss = fullcar.state_space(car)
     exact = stationary.stationary_std(ss, spec, car.wheelbase)
     res = simulate(ss, road.generate(spec, car.wheelbase))
-    m = res.metrics(drop_s=5.0)["std"]
+    m = res.metrics(drop_s=5.0).std
     for ch in ("seat_z_acc", "body_z_acc", "body_y_acc", "body_pitch_acc", "body_roll_acc", "body_yaw_acc",
                "susp_travel_1", "susp_travel_4", "tire_defl_2", "tire_defl_3"):
         assert m[ch] == pytest.approx(exact[ch], rel=0.04), ch

@@ -46,7 +46,7 @@ def _metrics_row(body: Mapping[str, Any]) -> dict:
     for k in ("susp_travel_exceed_frac", "tire_defl_exceed_frac", "force_saturated_frac"):
         row[k] = _num(lim.get(k))
     row["control_cycle_ns"] = _num(body.get("control_cycle_ns"))
-    row["law_period_s"] = _num(body.get("control_period_s"))  # the period the law ran at (ecu_slowdown sets it)
+    row["law_period_s"] = _num(body.get("control_period_s"))  # the period the law ran at (ecu_cycle_s sets it)
     return row
 
 
@@ -148,7 +148,7 @@ def _run_group(cases: list[CaseSpec]) -> list[dict]:
             row = result_row(cs, "error", error_text(res), None, True, 0.0)
         else:
             res.controller = case.controller
-            row = result_row(cs, "ok", None, _metrics_row({**res.metrics(), **same_law}), True, 0.0)
+            row = result_row(cs, "ok", None, _metrics_row({**res.metrics().to_dict(), **same_law}), True, 0.0)
         row["wall_s"] = t_road + t_batch + (time.perf_counter() - t2)
         rows.append(row)
     if rows[0]["status"] != "ok" or not _same_metrics(rows[0], ref_row):  # the batch must reproduce the single run
