@@ -27,7 +27,7 @@ def test_ride_metrics_structure(car):
     m = res.metrics()
     assert isinstance(m, metrics.RideMetrics)
     assert isinstance(m.iso2631, metrics.ComfortValues) and isinstance(m.limits, metrics.LimitFractions)
-    assert list(m.std) == list(m.rms) == list(m.max_abs) == list(res.outputs)  # every channel, in output order
+    assert list(m.std) == list(m.rms) == list(m.max_abs) == list(res.output_labels)  # every channel, in output order
     assert m.limits.force_saturated_frac == 0.0  # passive: no actuator
     assert m.std["force_z_1"] == 0.0
     # a_w of the seat is below the unweighted RMS here (Wk < 1 below 4 Hz, where the seat moves)
