@@ -40,7 +40,7 @@ def main() -> None:
         "hierarchical (default: H-inf x8, body-equation upper level)": hierarchical.law(car, dt),
         "hierarchical, H-inf vertical + skyhook lateral": hierarchical.law(car, dt, strategy="hinf,hinf,hinf,hinf,skyhook,skyhook,skyhook,skyhook"),
         "hierarchical, H-inf x8, upper level off": hierarchical.law(car, dt, upper_level="off"),
-        "hierarchical, H-inf x8, paper-literal upper level": hierarchical.law(car, dt, upper_level="paper"),
+        "hierarchical, H-inf x8, paper-literal upper level": hierarchical.law(car, dt, upper_level="printed_equations"),
     }
     timers = (control_cycle_ns, kernel_cycle_ns, plant_step_ns)
     best = {k: [float("inf")] * len(timers) for k in laws}

@@ -70,7 +70,7 @@ def main(rows: int = 100_000):
     cases = [
         ("axis, no intervals", dict(method="axis", n_boot=0)),
         ("axis, 400 bootstrap replicates", dict(method="axis", n_boot=400)),
-        ("paper, with intervals", dict(method="paper", n_boot=1)),
+        ("symmetric_difference, with intervals", dict(method="symmetric_difference", n_boot=1)),
         ("virtual, no intervals", dict(method="virtual", n_boot=0)),
         ("virtual, with intervals", dict(method="virtual", n_boot=400)),
     ]

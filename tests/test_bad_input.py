@@ -261,7 +261,7 @@ def _noise_test(path, seed=1, n=41):
     return path
 
 
-@pytest.mark.parametrize("method", ["axis", "paper", "virtual"])
+@pytest.mark.parametrize("method", ["axis", "symmetric_difference", "virtual"])
 def test_kingpin_on_noise_refused_unless_forced(capsys, tmp_path, method):
     f = _noise_test(tmp_path / "noise.csv")
     line = assert_refused(capsys, tmp_path, ["kingpin", "solve", f, "--method", method, "--bootstrap", "0",

@@ -143,7 +143,7 @@ def test_design_hierarchical_json_and_mat(capsys, tmp_path):
     assert [e["name"] for e in d] == ["quarter_car_vertical"] and d[0]["gamma"] > 0
     # the paper-literal designs, one per corner on its static mass share
     code, out, _ = run(capsys, "ride", "design", "--controller", "hierarchical", "--strategy", strat, "--json",
-                       "--local-design", "paper", "--mat", str(tmp_path / "mat"))
+                       "--local-design", "static_mass_share", "--mat", str(tmp_path / "mat"))
     assert code == 0
     d = json.loads(out)["controllers"]
     assert [e["name"] for e in d] == [f"quarter_car_vertical_{i}" for i in range(1, 5)]
@@ -244,3 +244,11 @@ def test_a_bad_hierarchical_option_names_its_flag(capsys, flag, value):
     code, _, err = run(capsys, "ride", "simulate", "--controller", "hierarchical", "--road-class", "D", "--duration-s", "0.1",
                        flag, value)
     assert code == 2 and err.strip().count("\n") == 0 and err.startswith(f"chassiskit: error: {flag}:")
+
+
+@pytest.mark.parametrize("flag, new", [("--upper-level", "printed_equations"), ("--local-design", "static_mass_share")])
+def test_the_old_option_value_paper_is_refused_with_its_new_name(capsys, flag, new):
+    code, out, err = run(capsys, "ride", "simulate", "--controller", "hierarchical", "--road-class", "D", "--duration-s", "0.1",
+                         flag, "paper")
+    assert code == 2 and out == "" and err.strip().count("\n") == 0
+    assert err.startswith(f"chassiskit: error: {flag}:") and f"'{new}'" in err

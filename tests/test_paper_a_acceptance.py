@@ -1,4 +1,4 @@
-"""The hierarchical scheme's acceptance grid (chassiskit.reproduce.paper_a_acceptance) on one short road.
+"""The hierarchical scheme's acceptance grid (chassiskit.reproduce.wu2014.acceptance) on one short road.
 
 Reference values: the chatter measure on signals whose spectrum is known (a pure tone below / above
 200 Hz); the road row on wu2014, class D/A, 100 km/h, seed 4, 10 s, measured when the grid was written
@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from chassiskit.reproduce import paper_a_acceptance as acc
+from chassiskit.reproduce.wu2014 import acceptance as acc
 
 
 def test_power_above_on_tones():

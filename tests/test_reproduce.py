@@ -1,8 +1,8 @@
 """`chassiskit reproduce --quick` end to end, its summary's structure and values, the verdicts'
 wiring, the verified design cache, and nothing partial on failure.
 
-Reference values: paper A Table 2 and Sec. 4 (Wu 2014; chassiskit.study.compare.PAPER_TABLE2,
-PAPER_CYCLE_MS), paper B Table 2 (Guo, Li & Jing 2011; chassiskit.reproduce.paper_b.PAPER_B_TABLE2),
+Reference values: paper A Table 2 and Sec. 4 (Wu 2014; chassiskit.reproduce.wu2014.table2.PAPER_TABLE2,
+PAPER_CYCLE_MS), paper B Table 2 (Guo, Li & Jing 2011; chassiskit.reproduce.guo2011.runs.PAPER_B_TABLE2),
 both as printed in the papers (see /work/shared/notes/seed-digest.md).
 """
 
@@ -19,10 +19,12 @@ import pytest
 from chassiskit.cli import main
 from chassiskit.reproduce import run as R
 from chassiskit.reproduce import verdicts as V
-from chassiskit.reproduce.paper_a_signals import std_standard_error
-from chassiskit.reproduce.paper_b import PAPER_B_TABLE2
+from chassiskit.reproduce.guo2011.runs import PAPER_B_TABLE2
+from chassiskit.reproduce.guo2011.verdicts import PAPER_B_TOL
+from chassiskit.reproduce.wu2014.signals import std_standard_error
+from chassiskit.reproduce.wu2014.table2 import PAPER_CYCLE_MS, PAPER_TABLE2
+from chassiskit.reproduce.wu2014.verdicts import REDUCTION_TOL_PP
 from chassiskit.study import design_cache as dc
-from chassiskit.study.compare import PAPER_CYCLE_MS, PAPER_TABLE2
 
 FIGURES = {"a_fig05_cycle_time.png", "a_fig06_seat_z_acc.png", "a_fig07_body_z_acc.png", "a_fig08_body_y_acc.png",
            "a_fig09_body_pitch_acc.png", "a_fig10_body_roll_acc.png", "a_fig11_body_yaw_acc.png", "a_road_psd.png",
@@ -162,7 +164,7 @@ def test_verdicts_follow_the_numbers(quick_run):
     for r in rows:
         dev = 100 * (r["ours_hinf"] / r["paper_full"] - 1)
         assert _v(s, f"a.table2.hinf.{r['channel']}")["status"] == ("agrees" if abs(dev) <= V.MATCH_TOL_PCT else "differs")
-    within = all(abs(r["ours_reduction_pct"] - r["paper_reduction_pct"]) <= V.REDUCTION_TOL_PP for r in rows)
+    within = all(abs(r["ours_reduction_pct"] - r["paper_reduction_pct"]) <= REDUCTION_TOL_PP for r in rows)
     v = _v(s, "a.reduction.ours")
     assert v["status"] == ("agrees" if within else "differs")
     assert ("NOT reproduced" in v["text"]) == (not within)
@@ -174,7 +176,7 @@ def test_verdicts_follow_the_numbers(quick_run):
     r = s["paper_a"]["cycle_ratio_hier_over_hinf"]
     assert _v(s, "a.fig5.ratio")["status"] == ("agrees" if abs(r["ours"] / r["paper"] - 1) <= 0.1 else "differs")
     for row in s["paper_b"]["table2"]:
-        tol = V.PAPER_B_TOL["deg" if row["parameter"].endswith("_deg") else "mm"]
+        tol = PAPER_B_TOL["deg" if row["parameter"].endswith("_deg") else "mm"]
         ok = abs(row["ours_paper_method"] - row["paper"]) <= tol
         assert _v(s, f"b.table2.vs_paper.{row['parameter']}")["status"] == ("agrees" if ok else "differs")
 
@@ -354,7 +356,7 @@ def test_summary_paper_experiment_contract(quick_run):
     from chassiskit import vehicle
     from chassiskit.ride import road
     from chassiskit.study.case import Case, run_case
-    from chassiskit.reproduce.paper_a_experiment import interval
+    from chassiskit.reproduce.wu2014.experiment import interval
 
     s = quick_run["summary"]["paper_a"]
     pe = s["paper_experiment"]
@@ -447,7 +449,7 @@ def test_summary_pareto_contract_and_default_designs(quick_run):
 def test_pareto_weight_without_a_design_is_a_gap():
     """A weight whose design cannot be verified is a row without metrics: left out of the fronts
     and the matched comparison, counted in the verdict (hand-made rows)."""
-    from chassiskit.reproduce import paper_a_pareto as pa
+    from chassiskit.reproduce.wu2014 import pareto as pa
 
     mk = lambda scheme, k, aw, tv: {"scheme": scheme, "weight": k, "weight_value": k, "seat_z_aw": aw,
                                     "susp_travel_rms_m": tv, "tire_defl_rms_m": tv / 2, "force_saturated_frac": 0.0}
@@ -464,7 +466,7 @@ def test_pareto_weight_without_a_design_is_a_gap():
 
 def test_period_effects_split_is_multiplicative():
     """effects(): (1 - total) = (1 - sample rate)(1 - architecture), from hand-made rows."""
-    from chassiskit.reproduce import paper_a_periods as pp
+    from chassiskit.reproduce.wu2014 import periods as pp
 
     mk = lambda scheme, P, v: {"scheme": scheme, "control_period_s": P, "latency_s": P, "std": {"seat_z_acc": v}}
     rows = [mk("hinf", 0.04, 0.5), mk("hinf", 0.012, 0.4), mk("hierarchical", 0.012, 0.3)]
@@ -476,7 +478,7 @@ def test_period_effects_split_is_multiplicative():
 
 def test_student_t_interval_closed_form():
     """Mean +- t_(0.975, n-1) s / sqrt(n); t_(0.975, 2) = 4.302653 (tables)."""
-    from chassiskit.reproduce.paper_a_experiment import interval
+    from chassiskit.reproduce.wu2014.experiment import interval
 
     m, lo, hi = interval([1.0, 2.0, 3.0])
     assert m == 2.0 and hi - m == pytest.approx(4.302653 * 1.0 / np.sqrt(3), rel=1e-6) and m - lo == pytest.approx(hi - m)

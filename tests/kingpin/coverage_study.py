@@ -31,14 +31,17 @@ RIG_BEHAVIOURS = {
     "drifting-pad": dict(rig="fixed-pad", pad_drift_mm_per_deg=0.1, pad_drift_mm_per_deg2=0.005),
 }
 
-#: method -> steer targets [deg]. The paper method is checked on +-8 deg, where its
+#: method -> steer targets [deg]. The symmetric-difference method is checked on +-8 deg, where its
 #: small-angle bias (< 0.01 deg, < 0.05 mm) is well inside the noise; its intervals do
 #: not cover that bias (docs/kingpin.md).
 SWEEPS = {
     "axis": np.linspace(-20.0, 20.0, 21),
     "virtual": np.linspace(-20.0, 20.0, 41),
-    "paper": np.linspace(-8.0, 8.0, 33),
+    "symmetric_difference": np.linspace(-8.0, 8.0, 33),
 }
+#: method -> the number that, with the seed and the rig, picks the random stream of its trials
+#: (the coverages in docs/kingpin.md were measured on these streams).
+STREAMS = {"axis": 4, "virtual": 7, "symmetric_difference": 5}
 
 
 def random_geometry(rng) -> AxisGeometry:
@@ -54,7 +57,7 @@ def coverage(method: str, rig: str, trials: int, seed: int = 0, n_boot: int = 20
 
     Parameters
     ----------
-    method : {"axis", "paper", "virtual"}
+    method : {"axis", "symmetric_difference", "virtual"}
     rig : str
         A key of :data:`RIG_BEHAVIOURS`.
     trials : int
@@ -68,7 +71,7 @@ def coverage(method: str, rig: str, trials: int, seed: int = 0, n_boot: int = 20
     dict of str to float
         Coverage of every :data:`RESULT_KEYS` entry [-].
     """
-    rng = np.random.default_rng([seed, len(rig), len(method)])
+    rng = np.random.default_rng([seed, len(rig), STREAMS[method]])
     hits = dict.fromkeys(RESULT_KEYS, 0)
     for i in range(trials):
         g = random_geometry(rng)
@@ -76,7 +79,7 @@ def coverage(method: str, rig: str, trials: int, seed: int = 0, n_boot: int = 20
         t = synthesize(g, SWEEPS[method], noise_deg=nd, noise_mm=nm, seed=rng.integers(2**32),
                        **RIG_BEHAVIOURS[rig])
         if method == "virtual":  # the reported (straight-ahead) window only: the curves' windows are not needed
-            ci = virtual_axis(t, centres_deg=[0.0], n_boot=n_boot, seed=i)[1]["ci95"]
+            ci = virtual_axis(t, centres_deg=[0.0], n_boot=n_boot, seed=i).straight_ahead.ci95
         else:
             ci = solve(t, method, n_boot=n_boot, seed=i, detect_sweeps=False).ci95
         truth = g.parameters()
@@ -86,12 +89,12 @@ def coverage(method: str, rig: str, trials: int, seed: int = 0, n_boot: int = 20
 
 
 def main(trials: int = 200) -> None:
-    for method in ("axis", "virtual", "paper"):
+    for method in ("axis", "virtual", "symmetric_difference"):
         for rig in RIG_BEHAVIOURS:
             t0 = time.perf_counter()
             cov = coverage(method, rig, trials)
             c = np.array(list(cov.values()))
-            print(f"{method:8s} {rig:14s} trials {trials}: min {c.min():.3f} mean {c.mean():.3f} max {c.max():.3f}  "
+            print(f"{method:20s} {rig:14s} trials {trials}: min {c.min():.3f} mean {c.mean():.3f} max {c.max():.3f}  "
                   + " ".join(f"{k.split('_')[0]}{'_wc' if '_wc' in k else ''}={v:.3f}" for k, v in cov.items())
                   + f"  ({time.perf_counter() - t0:.1f} s)", flush=True)
 

@@ -68,7 +68,7 @@ BAD = {
 def test_bad_input_exits_2_with_one_line(name, tmp_path, good_csv, capsys):
     edit, words = BAD[name]
     p = _lines(tmp_path, good_csv, edit)
-    for method in ("axis", "paper", "virtual"):
+    for method in ("axis", "symmetric_difference", "virtual"):
         code, out, err = _run(capsys, "solve", p, "--method", method)
         assert code == 2, (name, err)
         assert err.count("\n") == 1 and err.startswith("chassiskit: error: "), err
@@ -145,7 +145,7 @@ def test_json_schema_and_values(good_csv, capsys):
                           "--window-deg", "12")
     d = json.loads(out)
     assert d["method"] == "virtual" and {"steer_deg", *RESULT_KEYS} <= set(d["vs_steer"][0])
-    code, out, err = _run(capsys, "solve", good_csv, "--method", "paper")
+    code, out, err = _run(capsys, "solve", good_csv, "--method", "symmetric_difference")
     assert code == 0 and "scrub_radius_mm" in out and "95% interval" in out
 
 

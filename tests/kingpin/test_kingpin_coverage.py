@@ -18,7 +18,7 @@ TRIALS = 60
 MIN_HITS = 51
 
 
-@pytest.mark.parametrize("method", ["axis", "virtual", "paper"])
+@pytest.mark.parametrize("method", ["axis", "virtual", "symmetric_difference"])
 @pytest.mark.parametrize("rig", sorted(RIG_BEHAVIOURS))
 def test_intervals_cover_the_truth(method, rig):
     cov = coverage(method, rig, TRIALS, seed=60)

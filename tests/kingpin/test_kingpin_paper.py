@@ -9,7 +9,7 @@ from chassiskit.errors import InputError
 from chassiskit.files import read_toml
 from chassiskit.kingpin import AxisGeometry, RESULT_KEYS, solve, synthesize
 from chassiskit.kingpin.paper import aggregate_slopes, pair_differences, pair_rows, paper_method, parameters_from_slopes
-from chassiskit.reproduce.paper_b import reproduce_paper_b
+from chassiskit.reproduce.guo2011.runs import reproduce_paper_b
 
 TABLES = read_toml(Path(__file__).parent / "data" / "paper_b_tables.toml")
 TOL = {"deg": 0.002, "mm": 0.01}
@@ -27,7 +27,7 @@ def test_small_angle_limit_is_exact(geometry, side):
     g = AxisGeometry.from_parameters(p["caster_deg"], p["kpi_deg"], p["scrub_radius_mm"], p["caster_trail_mm"],
                                      geometry.loaded_radius_mm)
     t = synthesize(g, np.linspace(-2, 2, 9), side=side)
-    agg = solve(t, "paper", side=side, n_boot=0).parameters
+    agg = solve(t, "symmetric_difference", side=side, n_boot=0).parameters
     truth = g.parameters()
     for k in RESULT_KEYS:
         np.testing.assert_allclose(agg[k], truth[k], atol=_tol(k) * (3 if k.endswith("mm") else 1), err_msg=k)
@@ -47,7 +47,7 @@ def test_static_camber_first_order_error_and_its_correction():
     np.testing.assert_allclose(raw["caster_deg"], ref, atol=0.002)
     assert abs(raw["caster_deg"] - tau) > 0.05
     np.testing.assert_allclose(pairs.static_camber_deg, g0, atol=1e-6)
-    agg = paper_method(t, min_steer_deg=0.2)[0]
+    agg = paper_method(t, min_steer_deg=0.2).parameters
     truth = g.parameters()
     for k in RESULT_KEYS:
         np.testing.assert_allclose(agg[k], truth[k], atol=0.002 if k.endswith("_deg") else 0.01, err_msg=k)
@@ -58,7 +58,7 @@ def test_bias_grows_with_steer_range():
     g = AxisGeometry.from_parameters(5.0, 12.0, 16.0, 13.0, 300.0)
     err = []
     for m in (5.0, 10.0, 20.0):
-        agg = paper_method(synthesize(g, np.linspace(-m, m, 21)))[0]
+        agg = paper_method(synthesize(g, np.linspace(-m, m, 21))).parameters
         err.append(abs(agg["scrub_radius_mm"] - 16.0))
     assert err[0] < err[1] < err[2]
     np.testing.assert_allclose(err[2] / err[1], 4.0, rtol=0.35)
@@ -69,10 +69,10 @@ def test_printed_formulas_have_wrong_signs():
     # so scrub_printed ~ scrub + 2 R tan(KPI); Eq. (2) as printed gives -KPI
     g = AxisGeometry.from_parameters(5.0, 12.0, 16.0, 13.0, 300.0)
     t = synthesize(g, np.linspace(-2, 2, 9))
-    printed = paper_method(t, as_printed=True, min_steer_deg=0.4)[0]
+    printed = paper_method(t, as_printed=True, min_steer_deg=0.4).parameters
     np.testing.assert_allclose(printed["kpi_deg"], -12.0, atol=0.01)
     np.testing.assert_allclose(printed["scrub_radius_mm"] - 16.0, 2 * 300.0 * np.tan(np.radians(12.0)), rtol=0.01)
-    ours = paper_method(t, min_steer_deg=0.4)[0]
+    ours = paper_method(t, min_steer_deg=0.4).parameters
     np.testing.assert_allclose(ours["kpi_deg"], 12.0, atol=0.002)
     np.testing.assert_allclose(ours["scrub_radius_mm"], 16.0, atol=0.01)
 
@@ -112,7 +112,7 @@ def test_no_pairs_is_an_input_error():
     g = AxisGeometry.from_parameters(5.0, 12.0, 16.0, 13.0, 300.0)
     t = synthesize(g, np.array([-1.5, 0.0, 6.0, 12.0, 18.0]))
     with pytest.raises(InputError, match="pair"):
-        solve(t, "paper", n_boot=0)
+        solve(t, "symmetric_difference", n_boot=0)
 
 
 def test_reproduce_table2():

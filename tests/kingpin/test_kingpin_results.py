@@ -37,7 +37,7 @@ def test_to_pandas_and_dict_agree(noisy):
     json.dumps(d)  # plain JSON types
 
 
-@pytest.mark.parametrize("method", ["axis", "paper", "virtual"])
+@pytest.mark.parametrize("method", ["axis", "symmetric_difference", "virtual"])
 def test_plots_take_a_figure_axes_or_path(method, noisy, tmp_path):
     from matplotlib.figure import Figure
 
@@ -54,7 +54,7 @@ def test_plots_take_a_figure_axes_or_path(method, noisy, tmp_path):
 
 
 def test_reproduction_plot(tmp_path):
-    from chassiskit.reproduce.paper_b import reproduce_paper_b
+    from chassiskit.reproduce.guo2011.runs import reproduce_paper_b
 
     r = reproduce_paper_b(n_boot=0 + 50)
     p = tmp_path / "moving.png"

@@ -5,7 +5,7 @@ import pytest
 
 from chassiskit.kingpin import RESULT_KEYS, AxisGeometry, fit_screw_axis, solve, synthesize
 from chassiskit.kingpin.geometry import axis_parameters
-from chassiskit.reproduce.paper_b import paper_b_geometry
+from chassiskit.reproduce.guo2011.runs import paper_b_geometry
 
 RIGS = {
     "fixed-pad": dict(rig="fixed-pad"),
@@ -14,7 +14,7 @@ RIGS = {
     "constant-load-drifting": dict(rig="constant-load", pad_drift_mm_per_deg=-0.15),
 }
 #: Acceptance of the issue: the exact methods within 0.005 deg / 0.02 mm, paper B's within 0.1 deg / 0.5 mm.
-TOL = {"axis": (0.005, 0.02), "virtual": (0.005, 0.02), "paper": (0.1, 0.5)}
+TOL = {"axis": (0.005, 0.02), "virtual": (0.005, 0.02), "symmetric_difference": (0.1, 0.5)}
 
 
 def _random_geometries(n, seed=14):
@@ -34,7 +34,7 @@ GEOMETRIES = {"table2": paper_b_geometry(), "corner_hi": AxisGeometry.from_param
 #: and on the asymmetric steps its even terms leak (0.09 deg, 0.74 mm of n_tau), on these geometries.
 SWEEPS = {"sym": np.linspace(-20, 20, 41), "sym25": np.linspace(-25, 25, 20),
           "asym": np.random.default_rng(3).permutation(np.linspace(-27.3, 22.1, 23))}
-METHODS = {"sym": ("axis", "paper", "virtual"), "sym25": ("axis",), "asym": ("axis",)}
+METHODS = {"sym": ("axis", "symmetric_difference", "virtual"), "sym25": ("axis",), "asym": ("axis",)}
 
 
 def _check(r, truth, method, what):
@@ -57,7 +57,7 @@ def test_every_method_is_exact_on_every_rig(name, rig):
                 _check(r, truth, method, f"{method} {side} {sweep}")
 
 
-@pytest.mark.parametrize("method", ["axis", "paper", "virtual"])
+@pytest.mark.parametrize("method", ["axis", "symmetric_difference", "virtual"])
 def test_the_rig_does_not_change_the_result(method):
     # same wheel motion, four pad behaviours: the results agree with each other to the exact tolerance
     g = GEOMETRIES["random3"]

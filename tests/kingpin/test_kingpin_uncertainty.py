@@ -50,7 +50,7 @@ def test_virtual_straight_ahead_interval_coverage():
 
     def make(i):
         t = synthesize(g, steer, noise_deg=0.02, noise_mm=0.2, seed=7000 + i)
-        return virtual_axis(t, 8.0, centres_deg=[0.0], n_boot=200, seed=i)[1]["ci95"]
+        return virtual_axis(t, 8.0, centres_deg=[0.0], n_boot=200, seed=i).straight_ahead.ci95
 
     cov = _coverage(make, g.parameters())
     assert all(LOW <= c <= HIGH for c in cov.values()), cov
@@ -63,7 +63,7 @@ def test_paper_interval_coverage_where_its_bias_is_small():
 
     def make(i):
         t = synthesize(g, steer, noise_deg=0.02, noise_mm=0.2, seed=9000 + i)
-        return solve(t, "paper", n_boot=200, seed=i, detect_sweeps=False).ci95
+        return solve(t, "symmetric_difference", n_boot=200, seed=i, detect_sweeps=False).ci95
 
     cov = _coverage(make, g.parameters())
     assert all(LOW <= c <= HIGH for c in cov.values()), cov

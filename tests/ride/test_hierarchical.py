@@ -97,7 +97,7 @@ def test_robust_designs_are_stable_for_every_body_mass_and_the_warp_gain_margin(
 
 
 def test_paper_literal_scheme_is_unstable_and_the_margin_over_yaw_inertia(car):
-    """Kept to measure it: local designs on the static shares (local_design='paper') destabilise the
+    """Kept to measure it: local designs on the static shares (local_design='static_mass_share') destabilise the
     lateral loop for yaw inertias up to 1500 kg m^2 (wu2014: 615). Independent check: the continuous closed loop of the
     14-DOF car with the four continuous lateral paper-literal controllers has an eigenvalue with Re > 0."""
     model = fullcar.state_space(car)
@@ -105,7 +105,7 @@ def test_paper_literal_scheme_is_unstable_and_the_margin_over_yaw_inertia(car):
     n = model.A.shape[0]
     blocks = []
     for i, qc in enumerate(lat):
-        K = hierarchical.quarter_car_design(qc, local_design="paper").controller
+        K = hierarchical.quarter_car_design(qc, local_design="static_mass_share").controller
         Cm = model.signal_rows([hierarchical.signal(qc, "susp_travel"), hierarchical.signal(qc, "body_vel")])[0]
         blocks.append((K, Cm, 4 + i))
     nk = sum(K.nstates for K, _, _ in blocks)
@@ -123,13 +123,13 @@ def test_paper_literal_scheme_is_unstable_and_the_margin_over_yaw_inertia(car):
     radius = {}
     for iz in (400.0, 615.0, 1500.0, 2500.0):
         c = replace(car, yaw_inertia=iz)
-        law = hierarchical.law(c, 0.001, local_design="paper", upper_level="off")
+        law = hierarchical.law(c, 0.001, local_design="static_mass_share", upper_level="off")
         radius[iz] = laws.spectral_radius(law, fullcar.state_space(c))
     # unstable below m_c l_f l_r = 2409 kg m^2 (where the paper's own I_z^h = I_z - m_c l_f l_r turns positive)
     assert all(radius[iz] > 1.0 for iz in (400.0, 615.0, 1500.0)), radius
     assert radius[2500.0] < 1.0
     vert_only = hierarchical.law(car, 0.001, strategy="hinf,hinf,hinf,hinf,passive,passive,passive,passive",
-                                 local_design="paper", upper_level="off")
+                                 local_design="static_mass_share", upper_level="off")
     assert laws.spectral_radius(vert_only, model) < 1.0  # its vertical designs are fine
 
 

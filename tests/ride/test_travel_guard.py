@@ -66,8 +66,8 @@ def test_auto_guards_the_robust_hinf_corners_only(setting):
     car, model, law = setting
     assert law.travel_guard == TravelGuard()
     assert law.info["travel_guard"]["corners"] == [1, 2, 3, 4]
-    assert hierarchical.travel_guard("auto", "paper", "robust", ("hinf",) * 8) is None  # the paper-literal variant
-    assert hierarchical.travel_guard("auto", "body", "paper", ("hinf",) * 8) is None
+    assert hierarchical.travel_guard("auto", "printed_equations", "robust", ("hinf",) * 8) is None  # the paper-literal variant
+    assert hierarchical.travel_guard("auto", "body", "static_mass_share", ("hinf",) * 8) is None
     assert hierarchical.travel_guard("auto", "body", "robust", ("hinf", "skyhook") * 4).corners == (1, 3)
     assert hierarchical.travel_guard("off", "body", "robust", ("hinf",) * 8) is None
     with pytest.raises(InputError, match="travel_guard"):

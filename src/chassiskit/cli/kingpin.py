@@ -50,7 +50,7 @@ def _rates(items: List[str]):
 def solve(
     file: str = typer.Argument(..., help="Steering-test CSV (canonical columns, or any export with --columns)."),
     side: str = typer.Option("left", "--side", help="Wheel: left or right (a right wheel's file is mirrored)."),
-    method: str = typer.Option("axis", "--method", help="axis (exact screw-axis fit), paper (paper B), virtual (moving axis)."),
+    method: str = typer.Option("axis", "--method", help="axis (exact screw-axis fit), symmetric_difference (paper B's method), virtual (moving axis)."),
     columns: Optional[str] = typer.Option(None, "--columns", help="Column-map TOML for rig exports."),
     json_: bool = typer.Option(False, "--json", help="Print the result as JSON."),
     json_out: Optional[str] = typer.Option(None, "--json-out", help="Also write the JSON result to this file."),
@@ -153,7 +153,7 @@ def reproduce(
     plot: Optional[str] = typer.Option(None, "--plot", help="Write the moving-axis figure."),
 ):
     """Reproduce paper B: Table 2, a rig-like sweep for Table 3, and a moving axis."""
-    from ..reproduce.paper_b import reproduce_paper_b
+    from ..reproduce.guo2011.runs import reproduce_paper_b
 
     check_outputs({"--plot": plot})
     r = reproduce_paper_b(noise_seed=seed)

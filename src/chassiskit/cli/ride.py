@@ -105,9 +105,9 @@ def simulate(
                                                   help="Generated road known every this many seconds, interpolated between (paper A: 0.02)."),
     strategy: Optional[str] = typer.Option(None, "--strategy", help="hierarchical: hinf|lqr|skyhook|passive, one or 8 comma-separated."),
     upper_level: Optional[str] = typer.Option(None, "--upper-level",
-                                              help="hierarchical: body (default) | reference | paper (Eq. 59-63 as printed) | off."),
+                                              help="hierarchical: body (default) | reference | printed_equations (paper A's Eq. 59-63, 15-24, 39-50 as printed) | off."),
     local_design: Optional[str] = typer.Option(None, "--local-design",
-                                               help="hierarchical: robust (default) | paper (each corner on its mass share)."),
+                                               help="hierarchical: robust (default) | static_mass_share (each corner on its static mass share)."),
     travel_guard: Optional[str] = typer.Option(None, "--travel-guard",
                                                help="hierarchical: auto (default: an end-stop guard beyond 90 % of the travel "
                                                     "limit on the robust H-infinity corners) | off."),
@@ -185,7 +185,7 @@ def design(
     controller: str = typer.Option("hinf", "--controller", help="hinf (centralized) or hierarchical (its local H-infinity designs)."),
     strategy: Optional[str] = typer.Option(None, "--strategy", help="hierarchical: strategies per local controller."),
     local_design: Optional[str] = typer.Option(None, "--local-design",
-                                               help="hierarchical: robust (default, one design per direction) | paper."),
+                                               help="hierarchical: robust (default, one design per direction) | static_mass_share."),
     json_: bool = typer.Option(False, "--json", help="Print the designs as JSON."),
     mat: Optional[Path] = typer.Option(None, "--mat", help="Write one .mat file per design into this folder."),
 ) -> None:
@@ -250,7 +250,7 @@ def compare_cmd(
     """Passive, centralized H-infinity and hierarchical 4WIV on the same road: paper A's Table 2."""
     from ..ride import road as _road
     from ..study.case import Case
-    from ..study.compare import compare
+    from ..reproduce.wu2014.table2 import compare
 
     car = resolve_vehicle(vehicle, vehicle_file)
     spec = _road.RoadSpec(**given(road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh,

@@ -12,7 +12,7 @@ ground plane), :mod:`.axis` (the exact fixed screw axis), :mod:`.paper` (paper B
 symmetric differences, signs re-derived) and :mod:`.paper_intervals`, :mod:`.virtual`
 (the moving axis), :mod:`.uncertainty` (bootstrap intervals), :mod:`.pipeline` (choose
 the method, split up/down sweeps), :mod:`.results`, :mod:`.plot`. Paper B's tables are
-reproduced in :mod:`chassiskit.reproduce.paper_b` (orchestration, not physics).
+reproduced in :mod:`chassiskit.reproduce.guo2011.runs` (orchestration, not physics).
 
 Examples
 --------
@@ -28,13 +28,13 @@ from .axis import ScrewAxisFit, fit_screw_axis, fit_steer_test
 from .data import CANONICAL_COLUMNS, SteerTest, validate
 from .geometry import RESULT_KEYS, axis_parameters, pose_from_angles
 from .io import ColumnMap, load_column_map, parse_steer_test, read_steer_test, write_steer_test
-from .paper import paper_method
+from .paper import PaperMethodResult, paper_method
 from .plot import plot_parameters_vs_steer, plot_result, plot_sweep
 from .results import KingpinResult
 from .pipeline import METHODS, solve, split_sweeps
 from .rig import RIGS, steer_sweep, synthesize
 from .synth import AxisGeometry, MovingAxisGeometry
-from .virtual import virtual_axis
+from .virtual import StraightAheadWindow, VirtualAxisResult, virtual_axis
 
 __all__ = [
     "AxisGeometry",
@@ -43,10 +43,13 @@ __all__ = [
     "KingpinResult",
     "METHODS",
     "MovingAxisGeometry",
+    "PaperMethodResult",
     "RESULT_KEYS",
     "RIGS",
     "ScrewAxisFit",
     "SteerTest",
+    "StraightAheadWindow",
+    "VirtualAxisResult",
     "axis_parameters",
     "fit_screw_axis",
     "fit_steer_test",

@@ -337,6 +337,29 @@ def aggregate_slopes(pairs: PairTable, weights=None):
 MAX_LISTED_PAIRS = 200
 
 
+@dataclass(frozen=True)
+class PaperMethodResult:
+    """Paper B's symmetric-difference solution of one steering test (:func:`paper_method`).
+
+    Attributes
+    ----------
+    parameters : dict of str to float
+        :data:`~chassiskit.kingpin.geometry.RESULT_KEYS` from the aggregated slopes [deg, mm].
+    per_pair : list of dict
+        ``steer_left_deg``, ``steer_right_deg`` [deg] and the parameters [deg, mm] of each pair, by
+        increasing steer (at most :data:`MAX_LISTED_PAIRS`, evenly spaced).
+    pairs : PairTable
+        The left/right pairs and their differences.
+    residual_rms_mm : float
+        RMS of the pair differences about the aggregate slope [mm] (see :func:`aggregate_slopes`).
+    """
+
+    parameters: dict
+    per_pair: list
+    pairs: PairTable
+    residual_rms_mm: float
+
+
 def paper_method(test, *, as_printed: bool = False, min_steer_deg: float = MIN_PAIR_STEER_DEG):
     """Paper B's symmetric-difference solution, per pair and aggregated.
 
@@ -352,14 +375,8 @@ def paper_method(test, *, as_printed: bool = False, min_steer_deg: float = MIN_P
 
     Returns
     -------
-    aggregate : dict of str to float
-        :data:`~chassiskit.kingpin.geometry.RESULT_KEYS` from the aggregated slopes.
-    per_pair : list of dict
-        ``steer_left_deg``, ``steer_right_deg`` and the parameters of each pair, by
-        increasing steer (at most :data:`MAX_LISTED_PAIRS`, evenly spaced).
-    pairs : PairTable
-    residual_rms_mm : float
-        See :func:`aggregate_slopes`.
+    PaperMethodResult
+        The aggregate ``parameters``, ``per_pair``, the ``pairs`` and ``residual_rms_mm``.
     """
     pairs = pair_differences(test, as_printed=as_printed, min_steer_deg=min_steer_deg)
     slopes, rms = aggregate_slopes(pairs)
@@ -373,4 +390,4 @@ def paper_method(test, *, as_printed: bool = False, min_steer_deg: float = MIN_P
          **{k: float(v[j]) for k, v in each.items()}}
         for j, i in enumerate(listed)
     ]
-    return agg, per_pair, pairs, float(rms)
+    return PaperMethodResult(agg, per_pair, pairs, float(rms))

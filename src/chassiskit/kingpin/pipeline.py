@@ -16,7 +16,7 @@ from .uncertainty import DEFAULT_BOOTSTRAP, SCREW_FIT_K, axis_estimator, percent
 from .virtual import DEFAULT_WINDOW_DEG, virtual_axis
 
 #: The methods :func:`solve` knows.
-METHODS = ("axis", "paper", "virtual")
+METHODS = ("axis", "symmetric_difference", "virtual")
 #: Contact columns disagreeing with the wheel-centre columns by more than this warn [mm].
 CONSISTENCY_WARN_MM = 2.0
 #: A fixed-axis residual above this warns that the axis may move [mm] ...
@@ -48,16 +48,16 @@ def solve(
     ----------
     test : SteerTest
         Canonical data as the rig reports them (a right wheel in the vehicle frame).
-    method : {"axis", "paper", "virtual"}
-        ``axis``: the exact fixed screw-axis fit (default). ``paper``: paper B's
-        symmetric differences with corrected signs. ``virtual``: the moving axis over a
+    method : {"axis", "symmetric_difference", "virtual"}
+        ``axis``: the exact fixed screw-axis fit (default). ``symmetric_difference``: paper B's
+        method, the differences of left/right pairs of steer, with corrected signs. ``virtual``: the moving axis over a
         sliding steer window.
     side : {"left", "right"}
         The wheel; a right wheel's data are mirrored first so the results have the same
         signs on both sides.
     n_boot : int
         Bootstrap replicates for the 95 % intervals of ``axis`` and ``virtual`` (0: no
-        intervals); ``paper`` computes residual-based intervals whenever this is > 0.
+        intervals); ``symmetric_difference`` computes residual-based intervals whenever this is > 0.
     seed : int, optional
         Bootstrap seed (results are reproducible for a given seed).
     window_deg : float
@@ -80,6 +80,8 @@ def solve(
         The data are not one rigid rotation of the wheel within :data:`RIGID_TOLERANCE_MM`
         (not a steering test), unless ``force``.
     """
+    if method == "paper":
+        raise InputError("'paper' is now called 'symmetric_difference' (paper B's method)", where="method")
     if method not in METHODS:
         raise InputError(f"unknown method {method!r}; use one of {', '.join(METHODS)}", where="method")
     if side not in ("left", "right"):
@@ -224,13 +226,14 @@ def _check_finite(est, data):
                          where=data.where(column="steer_deg"))
 
 
-def _paper(data, n_boot, seed, window_deg):
-    agg, per_pair, pairs, rms = paper_method(data)
+def _symmetric_difference(data, n_boot, seed, window_deg):
+    pm = paper_method(data)
+    agg, per_pair, pairs, rms = pm.parameters, pm.per_pair, pm.pairs, pm.residual_rms_mm
     # residual-based (the aggregate is a linear regression; a row bootstrap of ~15 pairs
     # under-covered at 0.89-0.93 in the Monte Carlo test): intervals whenever n_boot > 0
     ci = slope_intervals(pairs, extra_var=radius0_variance(data)) if (n_boot and pairs.n_pairs >= 3) else {}
     res = KingpinResult(
-        method="paper", side="left", parameters=agg, ci95=ci, residual_rms_mm=rms, n_rows=data.n_rows,
+        method="symmetric_difference", side="left", parameters=agg, ci95=ci, residual_rms_mm=rms, n_rows=data.n_rows,
         source=data.source,
         diagnostics={"n_pairs": pairs.n_pairs, "interval": "residual-based, t, plus the straight-ahead radius",
                      "static_camber_deg": pairs.static_camber_deg},
@@ -242,17 +245,18 @@ def _paper(data, n_boot, seed, window_deg):
 
 
 def _virtual(data, n_boot, seed, window_deg):
-    rows, sa, motion = virtual_axis(data, window_deg, n_boot=n_boot, seed=seed)
+    va = virtual_axis(data, window_deg, n_boot=n_boot, seed=seed)
+    sa = va.straight_ahead
     return KingpinResult(
-        method="virtual", side="left", parameters=sa["parameters"], ci95=sa["ci95"] or {},
-        residual_rms_mm=sa["residual_rms_mm"], n_rows=data.n_rows, source=data.source,
-        diagnostics={"residual_rot_rms_deg": sa["residual_rot_rms_deg"], "pitch_mm_per_deg": sa["pitch_mm_per_deg"],
-                     "straight_ahead_window_rows": sa["n_rows"], "window_deg": float(window_deg), "n_boot": n_boot},
-        vs_steer=rows, axis_motion=motion,
+        method="virtual", side="left", parameters=sa.parameters, ci95=sa.ci95 or {},
+        residual_rms_mm=sa.residual_rms_mm, n_rows=data.n_rows, source=data.source,
+        diagnostics={"residual_rot_rms_deg": sa.residual_rot_rms_deg, "pitch_mm_per_deg": sa.pitch_mm_per_deg,
+                     "straight_ahead_window_rows": sa.n_rows, "window_deg": float(window_deg), "n_boot": n_boot},
+        vs_steer=va.vs_steer, axis_motion=va.axis_motion,
     )
 
 
-_SOLVERS = {"axis": _axis, "paper": _paper, "virtual": _virtual}
+_SOLVERS = {"axis": _axis, "symmetric_difference": _symmetric_difference, "virtual": _virtual}
 
 
 def turning_points(steer_deg, threshold_deg: float | None = None):

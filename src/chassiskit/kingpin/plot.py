@@ -122,7 +122,7 @@ def plot_parameters_vs_steer(result, target=None, data=None):
             from .virtual import virtual_axis
 
             try:
-                rows = virtual_axis(data)[0]
+                rows = virtual_axis(data).vs_steer
                 x = np.array([r["steer_deg"] for r in rows])
                 label = "steer [deg] (curves: sliding-window instantaneous axis)"
             except InputError:

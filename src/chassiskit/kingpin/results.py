@@ -16,7 +16,7 @@ class KingpinResult:
     Attributes
     ----------
     method : str
-        ``"axis"``, ``"paper"`` or ``"virtual"``.
+        ``"axis"``, ``"symmetric_difference"`` (paper B's method) or ``"virtual"``.
     side : str
         The wheel (``"left"`` or ``"right"``); results have the same signs on both.
     parameters : dict of str to float
@@ -24,7 +24,7 @@ class KingpinResult:
     ci95 : dict of str to (float, float)
         95 % intervals of the parameters (empty without a bootstrap).
     residual_rms_mm : float
-        Fit residual RMS [mm] (axis, virtual: wheel-centre position; paper: pair
+        Fit residual RMS [mm] (axis, virtual: wheel-centre position; symmetric_difference: pair
         differences about the aggregate slope).
     n_rows : int
         Rows used.

@@ -107,6 +107,58 @@ def window_centres(steer_deg, window_deg: float = DEFAULT_WINDOW_DEG, max_centre
     return np.unique(c)
 
 
+@dataclasses.dataclass(frozen=True)
+class StraightAheadWindow:
+    """The virtual-axis fit of the window centred on steer 0.
+
+    Attributes
+    ----------
+    parameters : dict of str to float
+        :data:`~chassiskit.kingpin.geometry.RESULT_KEYS` [deg, mm].
+    ci95 : dict of str to (float, float) or None
+        95 % bootstrap intervals [deg, mm]; None without a bootstrap.
+    residual_rms_mm : float
+        Wheel-centre position residual RMS of the window's fit [mm].
+    residual_rot_rms_deg : float
+        Rotation residual RMS of the window's fit [deg].
+    pitch_mm_per_deg : float
+        Screw pitch: translation along the axis per degree of rotation about it [mm/deg].
+    n_rows : int
+        Rows in the window.
+    """
+
+    parameters: dict
+    ci95: dict | None
+    residual_rms_mm: float
+    residual_rot_rms_deg: float
+    pitch_mm_per_deg: float
+    n_rows: int
+
+
+@dataclasses.dataclass(frozen=True)
+class VirtualAxisResult:
+    """The instantaneous steering axis versus steer (:func:`virtual_axis`).
+
+    Attributes
+    ----------
+    vs_steer : list of dict
+        Per window: ``steer_deg`` (centre) [deg], ``n_rows``, the :data:`RESULT_KEYS` [deg, mm],
+        ``residual_rms_mm`` [mm], ``pitch_mm_per_deg`` [mm/deg] and, with a bootstrap, ``ci95``.
+    straight_ahead : StraightAheadWindow
+        The window at steer 0.
+    axis_motion : dict
+        How far the axis moves over the sweep: ``range`` (max - min of every parameter) [deg, mm],
+        ``max_direction_change_deg`` (largest angle between a window's axis and the straight-ahead
+        one) [deg], ``ground_point_travel_mm`` and ``wheel_centre_height_point_travel_mm`` (largest
+        distance of G and H from their straight-ahead positions) [mm], ``fixed_axis_residual_rms_mm``
+        (one fixed axis fitted to all rows; large when the axis moves) [mm], ``window_deg`` [deg].
+    """
+
+    vs_steer: list
+    straight_ahead: StraightAheadWindow
+    axis_motion: dict
+
+
 def virtual_axis(test, window_deg: float = DEFAULT_WINDOW_DEG, *, centres_deg=None, n_boot: int = 0, seed=0,
                  n_boot_curve: int | None = None):
     """The instantaneous steering axis versus steer.
@@ -130,19 +182,8 @@ def virtual_axis(test, window_deg: float = DEFAULT_WINDOW_DEG, *, centres_deg=No
 
     Returns
     -------
-    vs_steer : list of dict
-        Per window: ``steer_deg`` (centre), ``n_rows``, the :data:`RESULT_KEYS`,
-        ``residual_rms_mm``, ``pitch_mm_per_deg`` and, with a bootstrap, ``ci95``.
-    straight_ahead : dict
-        The window at steer 0: ``parameters``, ``ci95``, ``residual_rms_mm``,
-        ``residual_rot_rms_deg``, ``pitch_mm_per_deg``, ``n_rows``.
-    axis_motion : dict
-        How far the axis moves over the sweep: ``range`` (max - min of every parameter),
-        ``max_direction_change_deg`` (largest angle between a window's axis and the
-        straight-ahead one), ``ground_point_travel_mm`` and
-        ``wheel_centre_height_point_travel_mm`` (largest distance of G and H from their
-        straight-ahead positions), ``fixed_axis_residual_rms_mm`` (one fixed axis fitted
-        to all rows; large when the axis moves).
+    VirtualAxisResult
+        ``vs_steer`` (every window), ``straight_ahead`` (the window at steer 0) and ``axis_motion``.
 
     Raises
     ------
@@ -198,12 +239,12 @@ def virtual_axis(test, window_deg: float = DEFAULT_WINDOW_DEG, *, centres_deg=No
         gs.append(f.parameters["ground_point_mm"])
         hs.append(f.parameters["wheel_centre_height_point_mm"])
         if c == 0.0:
-            sa = {"parameters": est, "ci95": ci, "residual_rms_mm": float(f.residual_rms_mm),
-                  "residual_rot_rms_deg": float(f.residual_rot_rms_deg),
-                  "pitch_mm_per_deg": float(f.pitch_mm_per_deg), "n_rows": int(sel.size), "index": j}
+            j0 = j
+            sa = StraightAheadWindow(parameters=est, ci95=ci, residual_rms_mm=float(f.residual_rms_mm),
+                                     residual_rot_rms_deg=float(f.residual_rot_rms_deg),
+                                     pitch_mm_per_deg=float(f.pitch_mm_per_deg), n_rows=int(sel.size))
     if sa is None:
         raise InputError("the window centres must include straight-ahead (0 deg)", where="centres_deg")
-    j0 = sa.pop("index")
     dirs, gs, hs = np.array(dirs), np.array(gs), np.array(hs)
     angle = np.degrees(np.arctan2(np.linalg.norm(np.cross(dirs, dirs[j0]), axis=-1), dirs @ dirs[j0]))
     whole = fit_screw_axis(R, wc, w0)
@@ -215,4 +256,4 @@ def virtual_axis(test, window_deg: float = DEFAULT_WINDOW_DEG, *, centres_deg=No
         "fixed_axis_residual_rms_mm": float(whole.residual_rms_mm),
         "window_deg": float(window_deg),
     }
-    return rows, sa, motion
+    return VirtualAxisResult(rows, sa, motion)

@@ -1,4 +1,5 @@
-"""Figures: frequency responses, road PSD; time histories from :mod:`chassiskit.ride.plot` (re-exported here).
+"""Figures: frequency responses, road PSD; time histories from :mod:`chassiskit.ride.plot` (re-exported here);
+the report's PNG format (:func:`pyplot`, :func:`save`).
 
 Matplotlib is imported inside each function.
 """
@@ -9,7 +10,31 @@ import numpy as np
 
 from ..ride.plot import PAPER_A_CHANNELS, figure, finish, plot_time_histories
 
-__all__ = ["PAPER_A_CHANNELS", "plot_frequency_response", "plot_road_psd", "plot_time_histories"]
+__all__ = ["PAPER_A_CHANNELS", "REPORT_DPI", "plot_frequency_response", "plot_road_psd", "plot_time_histories",
+           "pyplot", "save"]
+
+#: Resolution of the report's PNG figures [dots per inch].
+REPORT_DPI = 100
+
+
+def pyplot():
+    """``matplotlib.pyplot`` on the non-interactive Agg backend (unless one is chosen already)."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def save(fig, path) -> None:
+    """Save ``fig`` as the report's PNG at ``path`` (folder made, :data:`REPORT_DPI`, tight box) and close it."""
+    from pathlib import Path
+
+    plt = pyplot()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=REPORT_DPI, bbox_inches="tight")
+    plt.close(fig)
 
 
 def plot_frequency_response(f_hz: np.ndarray, H: dict, path=None, ylabel="|H|"):

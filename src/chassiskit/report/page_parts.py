@@ -1,4 +1,4 @@
-"""Small pieces the reproduction's page is built from: the verdicts under one id prefix as blocks,
+"""Small pieces a page of verdicts is built from: the verdicts under one id prefix as blocks,
 a verdict's short form for a table cell, a drawn figure by its key."""
 
 from __future__ import annotations
@@ -20,7 +20,6 @@ def short(v: dict) -> str:
 
 
 def figure(figs: dict, key: str) -> Figure:
-    """The figure ``key`` of ``figs`` (name -> (path, caption), as drawn by
-    :func:`chassiskit.report.reproduce_figures.draw_figures`)."""
+    """The figure ``key`` of ``figs`` (name -> (path to a PNG, caption))."""
     path, caption = figs[key]
     return Figure(path, caption)

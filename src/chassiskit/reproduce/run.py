@@ -6,8 +6,9 @@ absorbing (4WIV) vehicle", J. Chongqing Univ. 37(4), 2014 (Table 1 vehicle, Tabl
 Paper B: Guo Konghui, Li Ning, Jing Lixin, "Calculation of vehicle kingpin positional parameters
 based on steering test", Trans. CSAM 42(10), 2011 (Tables 2-3, Figs. 4-7).
 
-:func:`reproduce` runs everything (:mod:`.paper_a`, :mod:`.paper_b`), decides the verdicts
-(:mod:`.verdicts`), draws the figures and the page (:mod:`chassiskit.report`) and writes
+:func:`reproduce` runs everything (:mod:`.wu2014.runs`, :mod:`.guo2011.runs`), decides the verdicts
+(:mod:`.wu2014.verdicts`, :mod:`.guo2011.verdicts`), draws the figures (:mod:`.wu2014.figures`,
+:mod:`.guo2011.figures`) and the page (:mod:`.page`, rendered by :mod:`chassiskit.report.html`) and writes
 ``report.html``, ``figures/*.png`` and ``summary.json`` (:mod:`.summary`) into an output folder,
 all at once at the end (nothing partial on failure).
 """
@@ -23,12 +24,13 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..files import dumps, usual_permissions
-from . import paper_a_experiment, paper_a_pareto, paper_a_periods
-from .paper_a import add_variant, run_paper_a
-from .paper_b import run_paper_b
+from .guo2011.runs import run_paper_b
+from .guo2011.verdicts import paper_b_verdicts
 from .settings import STEPS, Settings
 from .summary import summary
-from .verdicts import paper_a_verdicts, paper_b_verdicts
+from .wu2014 import experiment, pareto, periods
+from .wu2014.runs import add_variant, run_paper_a
+from .wu2014.verdicts import paper_a_verdicts
 
 
 def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool = True, progress=None,
@@ -58,8 +60,9 @@ def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool =
         The summary (the content of ``summary.json``), plus ``"paths"``.
     """
     from ..report.html import render
-    from ..report.reproduce_figures import draw_figures
-    from ..report.reproduce_page import page
+    from .guo2011.figures import draw_figures as draw_b
+    from .page import page
+    from .wu2014.figures import draw_figures as draw_a
     from ..study import design_cache as dc
 
     out_dir = Path(out_dir)
@@ -93,11 +96,11 @@ def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool =
                     stack.callback(job.cancel)
                 # the studies' centralized designs (the slow ones) in a second worker
                 # (less the ones this process makes first: the experiment's 40 ms and the default design)
-                Pc = paper_a_experiment.paper_periods(s.dt_s)["hinf"]
+                Pc = experiment.paper_periods(s.dt_s)["hinf"]
                 own = {(Pc, 0.0), (Pc, Pc), (s.dt_s, 0.0)}
-                studies = [c for c in paper_a_periods.cases(s.dt_s) + paper_a_pareto.cases() if c[0] == "hinf"
+                studies = [c for c in periods.cases(s.dt_s) + pareto.cases() if c[0] == "hinf"
                            and (c[1].get("control_period_s"), c[1].get("latency_s")) not in own
-                           and c[1] != paper_a_pareto.options("hinf", 1.0)[0]]
+                           and c[1] != pareto.options("hinf", 1.0)[0]]
                 jobs = cache.prefetch_laws(preset("wu2014"), s.dt_s, studies)
                 for job in jobs:
                     stack.callback(job.cancel)
@@ -110,7 +113,7 @@ def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool =
         verdicts = va + vb
         step(10)
         fig_dir = tmp / "figures"
-        figs = draw_figures(a, b, fig_dir)
+        figs = {**draw_a(a, fig_dir), **draw_b(b, fig_dir)}
         step(11)
         cache_stats = None if cache is None else {**cache.stats.to_dict(), "directory": str(cache.directory),
                                                   "notes": list(cache.notes)}

@@ -37,7 +37,7 @@ class Settings:
     dt_s: float = 0.001
     seed: int = 1
     n_boot: int = 400
-    #: Seeds of paper A's experiment as the paper ran it (:mod:`.paper_a_experiment`).
+    #: Seeds of paper A's experiment as the paper ran it (:mod:`.wu2014.experiment`).
     seeds: tuple = (1, 2, 3, 4, 5)
 
     @classmethod

@@ -6,10 +6,12 @@ from __future__ import annotations
 import datetime as _dt
 
 from .. import __version__
-from . import paper_a_experiment
-from .paper_a import RUN_LABELS, VARIANT_STRATEGY
+from .guo2011.verdicts import PAPER_B_TOL
 from .settings import Settings
-from .verdicts import MATCH_TOL_PCT, PAPER_B_TOL, REDUCTION_TOL_PP
+from .verdicts import MATCH_TOL_PCT
+from .wu2014 import experiment
+from .wu2014.runs import RUN_LABELS, VARIANT_STRATEGY
+from .wu2014.verdicts import REDUCTION_TOL_PP
 
 def summary(a: dict, b: dict, verdicts: list, fixed_axis: dict, s: Settings, timings: dict, cache_stats) -> dict:
     """The ``summary.json`` body."""
@@ -34,7 +36,7 @@ def summary(a: dict, b: dict, verdicts: list, fixed_axis: dict, s: Settings, tim
                       "synthesis_s": v.get("synthesis_s"),
                       "std": {ch: v["std"][ch] for ch in (r["channel"] for r in cmp["table2"])}}
     diag = a["diagnosis"]
-    cyc = {**a["cycles"], "paper_upper_level_only": diag["paper_upper_level_cycle_ns"]}  # side by side (paper_a_ccode)
+    cyc = {**a["cycles"], "paper_upper_level_only": diag["paper_upper_level_cycle_ns"]}  # side by side (wu2014.ccode)
     road = {k: {kk: vv for kk, vv in v.items() if kk not in ("n", "G")} for k, v in a["road"].items()}
     bd = b["dict"]
     return {
@@ -54,7 +56,7 @@ def summary(a: dict, b: dict, verdicts: list, fixed_axis: dict, s: Settings, tim
                     "ablation": diag["ablation"],
                     "modes": [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
                                "dominant_dof": m.dominant_dof, "energy_share": m.energy_share} for m in a["modes"]],
-                    "road": road, **paper_a_experiment.summary(a["experiment"]),
+                    "road": road, **experiment.summary(a["experiment"]),
                     "period_study": a["periods"], "pareto": a["pareto"]},
         "paper_b": {"table2": [{k: r[k] for k in ("parameter", "symbol", "design", "paper", "synth_truth", "ours_axis",
                                                   "ours_paper_method")} for r in bd["table2"]],

@@ -1,30 +1,20 @@
-"""The verdicts: every comparison of ours with a paper's number, decided by a rule on the numbers
-(never written by hand), with the likely reasons when they differ.
+"""The verdict rules both reproductions share: a verdict record, the relative-deviation rule and how
+a fraction is printed. Each paper's verdicts are in :mod:`.wu2014.verdicts` and :mod:`.guo2011.verdicts`;
+every one is decided by a rule on the numbers (never written by hand), with the likely reasons when
+ours differ.
 """
 
 from __future__ import annotations
 
 import math
 
-import numpy as np
-
-from . import paper_a_experiment, paper_a_hierarchical, paper_a_pareto, paper_a_periods
-from ..study.compare import PAPER_TABLE2
-
 #: Relative deviation [%] within which one of our numbers "matches" the paper's.
 MATCH_TOL_PCT = 10.0
-#: Paper A's reductions [%]: ours "matches" when within this many percentage points.
-REDUCTION_TOL_PP = 5.0
-#: Paper B's stated accuracy of its method (max error 0.05 deg, 0.5 mm against the Adams design).
-PAPER_B_TOL = {"deg": 0.05, "mm": 0.5}
-
-#: Reasons that hold for every paper-A comparison of absolute values (facts about paper A).
-_A_UNSTATED = ("paper A prints no units for Table 2", "its H-infinity weights are not given (ours: "
-               "chassiskit.ride.control.centralized.DEFAULTS and hierarchical.DEFAULTS)",
-               "its road length, seed and the window of its statistics are not given")
 
 
-def _verdict(vid: str, section: str, status: str, text: str) -> dict:
+def verdict(vid: str, section: str, status: str, text: str) -> dict:
+    """One verdict: ``id`` (dotted, the paper first: ``a.`` or ``b.``), the page ``section``, ``status``
+    (``agrees``, ``differs`` or ``note``) and its ``text``."""
     return {"id": vid, "section": section, "status": status, "text": text}
 
 
@@ -33,216 +23,12 @@ def relative_verdict(vid: str, section: str, what: str, ours: float, paper: floa
     """``agrees`` when ``|ours / paper - 1| <= tol_pct`` %, else ``differs`` with ``reasons``."""
     dev = 100.0 * (ours / paper - 1.0)
     if math.isfinite(dev) and abs(dev) <= tol_pct:
-        return _verdict(vid, section, "agrees", f"{what}: ours {ours:.4g}, paper {paper:.4g}: matches within "
+        return verdict(vid, section, "agrees", f"{what}: ours {ours:.4g}, paper {paper:.4g}: matches within "
                                                 f"{abs(dev):.1f} % (tolerance {tol_pct:g} %).")
     why = f" Likely reasons: {'; '.join(reasons)}." if reasons else ""
-    return _verdict(vid, section, "differs", f"{what}: ours {ours:.4g}, paper {paper:.4g}: differs by {dev:+.1f} %.{why}")
+    return verdict(vid, section, "differs", f"{what}: ours {ours:.4g}, paper {paper:.4g}: differs by {dev:+.1f} %.{why}")
 
 
 def pct(x: float) -> str:
     """A fraction as a percentage text: 0.123 -> '12.3 %'."""
     return f"{100.0 * x:.1f} %"
-
-
-def paper_a_verdicts(a: dict) -> list[dict]:
-    """Every paper-A verdict, computed from the run ``a`` (:func:`chassiskit.reproduce.paper_a.run_paper_a`)."""
-    cmp = a["compare"]
-    rows = cmp["table2"]
-    bodies = cmp["schemes"]
-    hier, var = bodies["hierarchical"], a["variant"]["body"]
-    rho_h = hier.get("closed_loop_spectral_radius", float("nan"))
-    rho_v = var.get("closed_loop_spectral_radius", float("nan"))
-    out = []
-    for r in rows:
-        out.append(relative_verdict(f"a.table2.hinf.{r['channel']}", "paper A Table 2",
-                                    f"{r['label']} std, centralized H-inf vs the paper's full-car control",
-                                    r["ours_hinf"], r["paper_full"], _A_UNSTATED))
-    unstable = []
-    if rho_h > 1.0:
-        unstable = [f"our hierarchical closed loop is unstable (linear spectral radius {rho_h:.4f} > 1); "
-                    f"its response is bounded only by the {a['results']['hierarchical'].force_limit:g} N force limit "
-                    f"(commands clipped {pct(hier['limits']['force_saturated_frac'])} of the time)"]
-    for r in rows:
-        out.append(relative_verdict(f"a.table2.hier.{r['channel']}", "paper A Table 2",
-                                    f"{r['label']} std, hierarchical (ours) vs the paper's hierarchical",
-                                    r["ours_hierarchical"], r["paper_hier"], unstable + list(_A_UNSTATED)))
-
-    # The paper's claim: the hierarchical scheme lowers every channel's std by 10-27 % against full-car control.
-    def claim(key: str, label: str, rho: float, vid: str) -> dict:
-        red = np.array([r[key] for r in rows])
-        paper = np.array([r["paper_reduction_pct"] for r in rows])
-        within = np.abs(red - paper) <= REDUCTION_TOL_PP
-        lower = int(np.sum(red > 0))
-        span = f"ours {red.min():+.1f} % to {red.max():+.1f} % (paper {paper.min():.1f} % to {paper.max():.1f} %)"
-        if within.all():
-            return _verdict(vid, "paper A Table 2", "agrees",
-                            f"{label}: the paper's std reductions against full-car control are reproduced on all six "
-                            f"channels within {REDUCTION_TOL_PP:g} percentage points: {span}.")
-        why = [f"stability: linear closed-loop spectral radius {rho:.4f}" + (" > 1 (unstable)" if rho > 1 else " < 1 (stable)")]
-        worse = [r["label"] for r in rows if r[key] < 0]
-        if worse:
-            why.append("higher std than our centralized H-inf on " + ", ".join(worse))
-        why.append("our centralized design is not the paper's (weights not given), so the baseline differs")
-        return _verdict(vid, "paper A Table 2", "differs",
-                        f"{label}: the paper's claim (every channel 10-27 % lower than full-car control) is NOT "
-                        f"reproduced: {lower} of 6 channels lower, {int(within.sum())} of 6 within "
-                        f"{REDUCTION_TOL_PP:g} points of the paper; {span}. Why, from our numbers: {'; '.join(why)}.")
-
-    out.append(claim("ours_reduction_pct", "Hierarchical 4WIV, ours (H-inf in all 8 local controllers, robust "
-                     "designs, body-equation upper level; both at the same 1 ms period as the centralized law)",
-                     rho_h, "a.reduction.ours"))
-    out.append(claim("ours_variant_reduction_pct", "Ours with lateral skyhook (vertical H-inf)",
-                     rho_v, "a.reduction.variant"))
-    out.extend(paper_a_hierarchical.verdicts(a, _verdict, pct))
-    out.extend(paper_a_experiment.verdicts(a["experiment"], _verdict, REDUCTION_TOL_PP))
-    chans = [(r[0], r[1]) for r in PAPER_TABLE2]
-    out.extend(paper_a_periods.verdicts(a["periods"], a["experiment"]["control_period_s"], chans, _verdict))
-    out.extend(paper_a_pareto.verdicts(a["pareto"], _verdict))
-
-    # Fig. 5: the ratio hierarchical / centralized of one control cycle is the comparable quantity.
-    ns_h, ns_c = a["cycles"]["hierarchical"], a["cycles"]["hinf"]  # timed side by side (paper_a_ccode.law_cycle_times)
-    ratio, pratio = ns_h / ns_c, cmp["paper_cycle_ms"]["hierarchical"] / cmp["paper_cycle_ms"]["hinf"]
-    up = a["diagnosis"]["paper_upper_level_cycle_ns"]
-    law_h, law_c = a["results"]["hierarchical"].info["law"], a["results"]["hinf"].info["law"]
-    reasons = [f"ours are cycles of each law generated as code and compiled, on this machine ({ns_c:.0f} ns centralized, {ns_h:.0f} ns hierarchical, "
-               f"best of alternated rounds), "
-               f"the paper's Matlab 6.5 on a 1 GHz CPU (ms), and what its 'one round of solving the control quantities' "
-               f"contained is not stated",
-               f"the paper's printed upper level alone (Eq. 59-63, 15-24, 39-50; all local laws passive) measured "
-               f"{up:.0f} ns per cycle; ours is a constant 8 x 8 allocation",
-               f"multiply-adds per cycle: centralized {bodies['hinf']['multiply_adds']}, hierarchical "
-               f"{hier['multiply_adds']} (ratio {hier['multiply_adds'] / bodies['hinf']['multiply_adds']:.2f}); ours "
-               f"time each law generated as code and compiled on its own, as an ECU runs it (the simulation "
-               f"kernel's generic block product runs the eight small blocks at a lower rate per multiply-add: "
-               f"benchmarks/bench_cycle.py)",
-               f"controller states: centralized {law_c.Ac.shape[0]}, hierarchical {law_h.Ac.shape[0]} in total"]
-    out.append(relative_verdict("a.fig5.ratio", "paper A Fig. 5",
-                                "control-cycle time ratio hierarchical / centralized", ratio, pratio, reasons))
-    cc = a["ccode"]
-    if cc["ns"] is None:
-        out.append(_verdict("a.fig5.c", "paper A Fig. 5", "note", f"C step not timed: {cc['reason']}."))
-    else:
-        out.append(relative_verdict("a.fig5.c", "paper A Fig. 5", "control-cycle time ratio hierarchical / centralized "
-                                    "of the laws exported to C99 (ride export-c, double)", cc["ratio"], pratio,
-                                    [f"C step {cc['ns']['hinf']:.0f} ns centralized, {cc['ns']['hierarchical']:.0f} ns "
-                                     f"hierarchical ({cc['compiler']} {cc['flags']}, best of alternated rounds)"]))
-    syn_c = bodies["hinf"].get("synthesis_s")
-    syn_par = law_h.info.get("synthesis_parallel_s")
-    if syn_c and syn_par:
-        out.append(_verdict("a.fig5.synthesis", "paper A Fig. 5", "note",
-                            f"If the paper's cycle included controller synthesis (not stated): ours took {syn_c:.1f} s "
-                            f"centralized vs {syn_par:.1f} s for the slowest of the 8 quarter-car designs run in "
-                            f"parallel (ratio {syn_par / syn_c:.3f}; paper's cycle ratio {pratio:.3f}); "
-                            f"{law_h.info.get('synthesis_s', float('nan')):.1f} s for the 8 in series."))
-
-    # Our own consistency: the simulated passive std against the exact stationary std, within two
-    # standard errors of a record this long.
-    st, se = a["stationary"], a["passive_std_se"]
-    dev = {r["channel"]: 100.0 * (r["ours_passive"] / st[r["channel"]] - 1.0) for r in rows}
-    tol = {ch: 200.0 * se[ch] for ch in dev}
-    bad = [r["label"] for r in rows if abs(dev[r["channel"]]) > tol[r["channel"]]]
-    worst = max(rows, key=lambda r: abs(dev[r["channel"]]) / tol[r["channel"]])
-    out.append(_verdict("a.passive.stationary", "paper A set-up", "differs" if bad else "agrees",
-                        f"Check of our simulation: passive std from the {a['spec'].duration_s:g} s run against the exact "
-                        f"stationary std (frequency domain, infinite run): "
-                        + ", ".join(f"{r['label']} {dev[r['channel']]:+.1f} % (±{tol[r['channel']]:.0f} %)" for r in rows)
-                        + f"; tolerance two standard errors of a {a['spec'].duration_s:g} s record's std. "
-                        + (f"Outside on {', '.join(bad)}." if bad else
-                           f"All within (closest to its limit: {worst['label']}).")))
-    for key, rd in a["road"].items():
-        ok = rd["fit_class"] == rd["class"]
-        out.append(_verdict(f"a.road.{key}", "paper A road", "agrees" if ok else "differs",
-                            f"{key.capitalize()} road ({rd['track']}, {rd['length_m']:.0f} m): fitted Gd(n0) = "
-                            f"{rd['fit_gd0']:.3g} m³ ({rd['fit_gd0'] / rd['class_gd0']:.2f} x the class {rd['class']} mean), "
-                            f"waviness {rd['fit_waviness']:.2f} (ISO 8608: 2), i.e. class {rd['fit_class']}; "
-                            f"the paper asks for class {rd['class']}."))
-    m = a["frf"]["passive_estimate_over_exact_median"]
-    out.append(_verdict("a.frf.passive", "paper A frequency responses",
-                        "agrees" if abs(m - 1.0) <= MATCH_TOL_PCT / 100 else "differs",
-                        f"Check of our estimate: the passive run's sqrt(PSD seat / PSD road) over the exact passive "
-                        f"response, median over 1-8 Hz: {m:.3f} (tolerance {MATCH_TOL_PCT:g} %)."))
-    return out
-
-
-def _unit(key: str) -> str:
-    return "deg" if key.endswith("_deg") else "mm"
-
-
-def paper_b_verdicts(b: dict) -> tuple[list[dict], dict]:
-    """Every paper-B verdict, computed from the run ``b`` (:func:`chassiskit.reproduce.paper_b.run_paper_b`), and the moving
-    axis's fixed-axis errors (method -> parameter -> largest error against the instantaneous
-    truth over the sweep [deg or mm])."""
-    from ..kingpin.geometry import RESULT_KEYS
-
-    d = b["dict"]
-    out = []
-    rows = d["table2"]
-    for method, key in (("our axis method", "ours_axis"), ("our implementation of the paper's method", "ours_paper_method")):
-        errs = {r["parameter"]: r[key] - r["design"] for r in rows}
-        worst = {u: max((abs(v) for k, v in errs.items() if _unit(k) == u), default=0.0) for u in PAPER_B_TOL}
-        ok = all(worst[u] <= PAPER_B_TOL[u] for u in PAPER_B_TOL)
-        out.append(_verdict(f"b.table2.{key}", "paper B Table 2", "agrees" if ok else "differs",
-                            f"Against the Adams design values, {method} is off by at most {worst['deg']:.3g} deg and "
-                            f"{worst['mm']:.3g} mm; paper B claims its method within {PAPER_B_TOL['deg']} deg / "
-                            f"{PAPER_B_TOL['mm']} mm."))
-    perr = {r["parameter"]: r["paper"] - r["design"] for r in rows}
-    pw = {u: max(abs(v) for k, v in perr.items() if _unit(k) == u) for u in PAPER_B_TOL}
-    out.append(_verdict("b.table2.paper_claim", "paper B Table 2",
-                        "agrees" if all(pw[u] <= PAPER_B_TOL[u] for u in PAPER_B_TOL) else "differs",
-                        f"Paper B's own solved values against its design: at most {pw['deg']:.3g} deg and {pw['mm']:.3g} mm "
-                        f"(its stated accuracy {PAPER_B_TOL['deg']} deg / {PAPER_B_TOL['mm']} mm)."))
-    for r in rows:
-        u = _unit(r["parameter"])
-        diff = r["ours_paper_method"] - r["paper"]
-        ok = abs(diff) <= PAPER_B_TOL[u]
-        txt = (f"{r['parameter']} ({r['symbol']}): our paper-method value {r['ours_paper_method']:.3f} vs the paper's "
-               f"{r['paper']:.2f} {u}: {'within' if ok else 'outside'} {PAPER_B_TOL[u]} {u} ({diff:+.3f}).")
-        if not ok:
-            txt += (" Likely reason: paper B prints neither its Adams sweep's steer range and step nor the loaded "
-                    "radius, so its small-angle bias differs from that of our synthesised sweep.")
-        out.append(_verdict(f"b.table2.vs_paper.{r['parameter']}", "paper B Table 2", "agrees" if ok else "differs", txt))
-
-    nz = b["noisy_table2"]
-    for m, label in (("axis", "axis method"), ("paper", "paper's method")):
-        c = nz["covered"][m]
-        out.append(_verdict(f"b.noisy.{m}", "paper B Table 2 with rig noise",
-                            "agrees" if c and all(c.values()) else "differs",
-                            f"Table 2 sweep with rig noise ({nz['rows']} rows, {nz['noise_deg']} deg / {nz['noise_mm']} mm): "
-                            f"the {label}'s 95 % intervals hold the design value for {sum(c.values())} of {len(c)} "
-                            f"parameters" + ("." if all(c.values()) else
-                                             f"; missed: {', '.join(k for k, v in c.items() if not v)}.")))
-    rl = d["rig_like"]
-    cov = rl["covered"]
-    n_cov = sum(bool(v) for v in cov.values())
-    pci = rl["paper"].get("ci95") or {}
-    p_cov = sum(1 for k in RESULT_KEYS if k in pci and pci[k][0] <= rl["truth"][k] <= pci[k][1])
-    out.append(_verdict("b.rig.coverage", "paper B rig-like sweep", "agrees" if n_cov == len(cov) else "differs",
-                        f"Rig-like sweep ({rl['setup']['rows']} rows, noise {rl['setup']['noise_deg']} deg / "
-                        f"{rl['setup']['noise_mm']} mm): the axis method's 95 % intervals hold the true value for "
-                        f"{n_cov} of {len(cov)} parameters; the paper method's for {p_cov} of {len(pci) or len(cov)}."))
-    t3 = rl["setup"]["table3"]
-    for k, v in t3.items():
-        if v["rig_report"] is None:
-            continue
-        u = _unit(k)
-        gap = v["paper_method"] - v["rig_report"]
-        out.append(_verdict(f"b.table3.{k}", "paper B Table 3", "agrees" if abs(gap) <= PAPER_B_TOL[u] else "differs",
-                            f"{k} ({v['symbol']}): paper B's method {v['paper_method']} vs the SPMM rig's own report "
-                            f"{v['rig_report']} {u} ({gap:+.2f}; the rig data are not public, so this row is the "
-                            f"paper's, not re-run)."))
-
-    mv = d["moving_axis"]
-    err_v = mv["virtual_max_abs_error"]
-    truth = mv["truth_vs_steer"]
-    fixed = {m: {k: float(np.max(np.abs(np.asarray(truth[k]) - mv[m][k]))) for k in RESULT_KEYS} for m in ("axis", "paper")}
-    ev = {u: max(v for k, v in err_v.items() if _unit(k) == u) for u in PAPER_B_TOL}
-    ef = {u: max(v for m in fixed for k, v in fixed[m].items() if _unit(k) == u) for u in PAPER_B_TOL}
-    ok = all(ev[u] <= PAPER_B_TOL[u] for u in PAPER_B_TOL)
-    out.append(_verdict("b.moving.virtual", "paper B moving axis", "agrees" if ok else "differs",
-                        f"Moving axis (multi-link-like; per degree of rotation about the axis: "
-                        + ", ".join(f"{k} {v:+g}" for k, v in mv["rates"].items())
-                        + "): the virtual-axis method follows the "
-                        f"instantaneous truth within {ev['deg']:.3g} deg / {ev['mm']:.3g} mm over the sweep; one fixed "
-                        f"axis (the axis and paper methods) is off by up to {ef['deg']:.3g} deg / {ef['mm']:.3g} mm, "
-                        f"as paper B warns for multi-link suspensions."))
-    return out, fixed

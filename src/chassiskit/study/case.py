@@ -2,7 +2,7 @@
 limits) with its defaults and checks in one place, and the run itself -> result and metrics.
 
 Everything that runs a case builds a :class:`Case`: ``ride simulate`` and ``ride compare`` (the CLI
-only maps its flags to the fields), :func:`chassiskit.study.compare.compare`, the sweep's resolved
+only maps its flags to the fields), :func:`chassiskit.reproduce.wu2014.table2.compare`, the sweep's resolved
 cases (:meth:`chassiskit.study.sweep.CaseSpec.to_case`) and paper A's reproduction. The road part
 is a :class:`chassiskit.ride.road.RoadSpec` (class, speed, duration, time step ``dt_s``, seed), or
 the wheel inputs of a file. Errors name the fields (``where="control_period_s"``); the CLI shows

@@ -18,7 +18,7 @@ model = fullcar.state_space(car)
 dt = 0.001
 roads = [road.generate(road.RoadSpec(road_class="D", duration_s=0.5, dt_s=dt, seed=s), car.wheelbase) for s in (3, 4)]
 laws = {}
-for name, opts in [("skyhook", {}), ("lqr", {"control_period_s": 0.002, "latency_s": 0.001}), ("hierarchical", {}), ("hierarchical_paper", {"upper_level": "paper"})]:
+for name, opts in [("skyhook", {}), ("lqr", {"control_period_s": 0.002, "latency_s": 0.001}), ("hierarchical", {}), ("hierarchical_paper", {"upper_level": "printed_equations"})]:
     t0 = time.time()
     laws[name] = BUILDERS[name.split("_")[0]](model, car, dt, dict(opts))
     print(name, "built in", time.time() - t0, file=sys.stderr)

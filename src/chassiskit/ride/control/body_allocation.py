@@ -3,7 +3,7 @@
 Eq. 20-24 solve the five body equations for the corner forces, each force's direction set by
 ``gamma_ei = atan(y_ei / z_ei)``: a 5x5 system that changes every cycle and turns singular
 whenever a vertical road input crosses zero (:mod:`chassiskit.ride.allocation` keeps it, as
-``upper_level="paper"``). What the body equations say about the corner forces does not depend on
+``upper_level="printed_equations"``). What the body equations say about the corner forces does not depend on
 the road: vertically (heave, pitch, roll) and laterally (lateral, yaw, with the roll arm ``h``)
 apart, ``J^T f`` is the generalised force on the body, and the corner-force patterns in the null
 space of ``J^T`` move no body DOF at all (:func:`body_free_patterns`): vertically one, warp

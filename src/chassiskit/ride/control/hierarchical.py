@@ -6,7 +6,7 @@ corner's actuator from its own corner's measurements. The strategy is chosen per
 (quarter-car full state: travel, body-point velocity, tyre deflection, wheel velocity),
 ``skyhook`` (semi-active) or ``passive``. ``local_design`` picks the H-infinity problem:
 ``"robust"`` (default: one design per direction, stable for every body mass the split can
-present, shaped weights) or ``"paper"`` (each corner on its static mass share with a flat
+present, shaped weights) or ``"static_mass_share"`` (each corner on its static mass share with a flat
 comfort weight, as paper A describes; unstable laterally on wu2014: see that module).
 
 Upper level (``upper_level``):
@@ -20,14 +20,14 @@ Upper level (``upper_level``):
   :data:`YAW_GAINS`).
 * ``"reference"``: ``"body"`` plus a reference body whose corner velocities the local
   controllers track (Eq. 59-63 and 39-50's role, the model-reference part), :mod:`.reference`.
-* ``"paper"``: Eq. 59-63, 15-24 (with ``gamma_ei = atan(y_ei / z_ei)``) and 39-50 as printed,
+* ``"printed_equations"``: Eq. 59-63, 15-24 (with ``gamma_ei = atan(y_ei / z_ei)``) and 39-50 as printed,
   added to the commands as a feedforward (:mod:`chassiskit.ride.allocation`): ill-posed, kept to
   measure it.
 * ``"off"``: the eight local controllers alone.
 
 End-stop guard (``travel_guard``, :mod:`.travel_guard`): ``"auto"`` (default) adds it to the
 vertical corners whose local law is a robust H-infinity design, unless the upper level is
-``"paper"`` (the paper-literal variant stays as printed); ``"off"``; or a
+``"printed_equations"`` (the paper-literal variant stays as printed); ``"off"``; or a
 :class:`~.travel_guard.TravelGuard` (or a dict of its fields). It acts only when a corner's
 projected travel is beyond 90 % of the limit, so the linear law and its margins are unchanged.
 
@@ -36,12 +36,12 @@ Step 6 (the actuator error carried into the next cycle) is the kernel's ``carry_
 
 Where paper A is ambiguous, and what is chosen here:
 
-* ``t_s`` in Eq. 59-63 (``"paper"`` only) is not given: ``prediction_time_s`` (default 0.5 s).
+* ``t_s`` in Eq. 59-63 (``"printed_equations"`` only) is not given: ``prediction_time_s`` (default 0.5 s).
 * Eq. 63 (yaw) uses vertical inputs over the track; replaced by lateral inputs over the
   wheelbase (see :func:`chassiskit.ride.allocation.predicted_accelerations`).
 * Eq. 42-44 and 48-50 carry signs no one geometry gives; the corner-1 form (Eq. 41, 47) is used
   at every corner (see :func:`chassiskit.ride.allocation.quarter_car_targets`).
-* How a lower-level controller "tracks" the target is not specified: ``"paper"`` adds it as a
+* How a lower-level controller "tracks" the target is not specified: ``"printed_equations"`` adds it as a
   feedforward force (``feedforward_gain`` scales it); ``"reference"`` gives it to the local
   controllers as a reference for their velocity measurement.
 * Step 5 (mapping the quarter cars back to the body) needs no computation in closed loop: the
@@ -70,7 +70,7 @@ from .lqr import quarter_car_gain, quarter_car_sampled, sampled_law
 from .reference import with_reference
 
 STRATEGIES = ("hinf", "lqr", "skyhook", "passive")
-UPPER_LEVELS = ("body", "reference", "paper", "off")
+UPPER_LEVELS = ("body", "reference", "printed_equations", "off")
 DEFAULTS = dict(upper_level="body", warp_gain="auto", pitch_gain=0.5, warp_gain_y=1.0, yaw_gain="auto", local_design="robust",
                 reference_damping_ratio=0.7, reference_frequency_hz=None,
                 prediction_time_s=0.5, feedforward_gain=1.0, body_acc_weight=0.6, comfort_scale=1.0, c_sky=2500.0,
@@ -94,8 +94,19 @@ def _opt(options: dict, key: str):
     return options.get(key, DEFAULTS[key])
 
 
+def check_upper_level(value: str) -> str:
+    """``value`` if it is one of :data:`UPPER_LEVELS`, else :class:`~chassiskit.errors.InputError`
+    (the earlier name ``"paper"`` is refused with the new one)."""
+    if value in UPPER_LEVELS:
+        return value
+    if value == "paper":
+        raise InputError("'paper' is now called 'printed_equations' (paper A's Eq. 59-63, 15-24 and 39-50 as printed)",
+                         where="upper_level")
+    raise InputError(f"must be one of {', '.join(UPPER_LEVELS)}, got {value!r}", where="upper_level")
+
+
 def design_quarter_car(qc: QuarterCar, local_design: str = "robust") -> QuarterCar:
-    """The quarter car a local design is made on: ``qc`` itself (``"paper"``), or one per
+    """The quarter car a local design is made on: ``qc`` itself (``"static_mass_share"``), or one per
     direction (``"robust"``: corner and body share do not enter its plant)."""
     if local_design == "robust":
         return replace(qc, corner=0, sprung_mass=qcd.ROBUST[qc.direction]["sprung_mass"])
@@ -180,7 +191,7 @@ def _upper_gains(car: FullCar, qc: QuarterCar, options: dict):
     ``(warp gain, mode gains, light gain)`` (:func:`~chassiskit.ride.control.quarter_car_designs.robust_margin`'s
     ``warp_gain``, ``mode_gains``, ``light_gain``): vertically ``(warp_gain, (pitch_gain, 1), None)``;
     laterally ``(warp_gain_y, (1,), (lateral-translation modal mass, yaw_gain))`` (the masses below
-    it are the yaw mode's); None without an allocation (upper level ``paper`` or ``off``)."""
+    it are the yaw mode's); None without an allocation (upper level ``printed_equations`` or ``off``)."""
     if _opt(options, "upper_level") not in ("body", "reference"):
         return None
     if qc.direction == "z":
@@ -341,12 +352,8 @@ def law(car: FullCar, period_s: float, strategy="hinf", designs=None, **options)
     """The whole hierarchical controller as one kernel law (upper level + 8 local laws); ``designs``
     provides the local H-infinity designs (:mod:`.design_source`; default: this process's cache)."""
     strat = strategies(strategy)
-    upper = _opt(options, "upper_level")
-    if upper not in UPPER_LEVELS:
-        raise InputError(f"must be one of {', '.join(UPPER_LEVELS)}, got {upper!r}", where="upper_level")
-    if _opt(options, "local_design") not in qcd.LOCAL_DESIGNS:
-        raise InputError(f"must be one of {', '.join(qcd.LOCAL_DESIGNS)}, got {options['local_design']!r}",
-                         where="local_design")
+    upper = check_upper_level(_opt(options, "upper_level"))
+    qcd.check_local_design(_opt(options, "local_design"))
     vert, lat = split(car)
     options = dict(options, **_gains(car, period_s, strat, options, designs))
     laws, made = [], []
@@ -354,7 +361,7 @@ def law(car: FullCar, period_s: float, strategy="hinf", designs=None, **options)
         lw, d = local_law(qc, s, period_s, options, car, designs)
         laws.append(lw)
         made.append((qc, s, d))
-    if upper == "paper":
+    if upper == "printed_equations":
         P = parameter_vector(car, _opt(options, "prediction_time_s"), _opt(options, "feedforward_gain"))
         out = block_diagonal("hierarchical", laws, feedforward=P, carry_error=True)
     else:
@@ -398,7 +405,7 @@ def travel_guard(value, upper_level: str, local_design: str, strat) -> TravelGua
     if value != "auto":
         raise InputError(f"must be auto, off, a TravelGuard or a dict of its fields, got {value!r}", where="travel_guard")
     corners = tuple(i + 1 for i in range(4) if strat[i] == "hinf")
-    if upper_level == "paper" or local_design != "robust" or not corners:
+    if upper_level == "printed_equations" or local_design != "robust" or not corners:
         return None
     return TravelGuard(corners=corners)
 
@@ -408,7 +415,7 @@ def designs(car: FullCar, strategy="hinf", designs=None, **options) -> list[tupl
     from the provider ``designs`` (:mod:`.design_source`; default: this process's cache)."""
     strat = strategies(strategy)
     vert, lat = split(car)
-    ld = _opt(options, "local_design")
+    ld = qcd.check_local_design(_opt(options, "local_design"))
     w = _opt(options, "body_acc_weight")
     cs = float(_opt(options, "comfort_scale"))
     out, seen = [], set()

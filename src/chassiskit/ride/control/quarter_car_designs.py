@@ -1,7 +1,7 @@
 """The lower level's quarter-car H-infinity problems: paper-literal, and robust to what the split ignores.
 
 Paper A designs each local controller on its own quarter car, the body mass being the corner's
-static share ``m_ci`` (:func:`chassiskit.ride.quartercar.mass_shares`). ``"paper"`` keeps that
+static share ``m_ci`` (:func:`chassiskit.ride.quartercar.mass_shares`). ``"static_mass_share"`` keeps that
 (with the flat comfort weight of :func:`chassiskit.ride.control.hinf.quarter_car_generalized_plant`).
 Measured on wu2014 it fails in two ways:
 
@@ -48,7 +48,20 @@ from ...vehicle import FullCar
 from ..quartercar import QuarterCar
 from .hinf import generalized_plant, quarter_car_generalized_plant, quarter_car_road_velocity_model
 
-LOCAL_DESIGNS = ("robust", "paper")
+#: The local H-infinity problems: ``"robust"`` (one design per direction, robust to the body's modal
+#: corner masses) and ``"static_mass_share"`` (each corner on its static mass share, as paper A).
+LOCAL_DESIGNS = ("robust", "static_mass_share")
+
+
+def check_local_design(value: str) -> str:
+    """``value`` if it is one of :data:`LOCAL_DESIGNS`, else :class:`~chassiskit.errors.InputError`
+    (the earlier name ``"paper"`` is refused with the new one)."""
+    if value in LOCAL_DESIGNS:
+        return value
+    if value == "paper":
+        raise InputError("'paper' is now called 'static_mass_share' (each corner on its static mass share)",
+                         where="local_design")
+    raise InputError(f"must be one of {', '.join(LOCAL_DESIGNS)}, got {value!r}", where="local_design")
 
 #: Body masses [kg] over which a robust local design must be stable (plus a fixed body).
 ROBUST_MASS_RANGE_KG = (15.0, 5000.0)
@@ -121,16 +134,14 @@ def robust_plant(qc: QuarterCar, comfort_scale: float = 1.0) -> control.StateSpa
 
 
 def plant(qc: QuarterCar, local_design: str = "robust", body_acc_weight=0.6, comfort_scale: float = 1.0) -> control.StateSpace:
-    """The generalized plant of one local controller; ``body_acc_weight`` applies to ``"paper"``
-    only, ``comfort_scale`` to ``"robust"`` only."""
+    """The generalized plant of one local controller; ``body_acc_weight`` applies to
+    ``"static_mass_share"`` only, ``comfort_scale`` to ``"robust"`` only."""
     if not (np.isfinite(comfort_scale) and comfort_scale > 0):
         raise InputError(f"must be finite and > 0, got {comfort_scale!r}", where="comfort_scale")
-    if local_design == "robust":
+    if check_local_design(local_design) == "robust":
         return robust_plant(qc, comfort_scale)
-    if local_design == "paper":
-        return quarter_car_generalized_plant(qc.sprung_mass, qc.unsprung_mass, qc.susp_stiffness, qc.susp_damping,
-                                             qc.tire_stiffness, body_acc_weight=body_acc_weight)
-    raise InputError(f"must be one of {', '.join(LOCAL_DESIGNS)}, got {local_design!r}", where="local_design")
+    return quarter_car_generalized_plant(qc.sprung_mass, qc.unsprung_mass, qc.susp_stiffness, qc.susp_damping,
+                                         qc.tire_stiffness, body_acc_weight=body_acc_weight)
 
 
 def measurement_kinds(local_design: str, direction: str) -> tuple[str, ...]:

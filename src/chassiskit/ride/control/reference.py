@@ -3,7 +3,7 @@
 Paper A (Sec. 3) calls its scheme model-reference: the upper level turns the road into body-level
 targets (Eq. 59-63), corner forces (Eq. 15-24) and quarter-car target accelerations (Eq. 39-50),
 and the eight lower-level controllers track them. Taken literally
-(:mod:`chassiskit.ride.allocation`, still selectable as ``upper_level="paper"``) that is
+(:mod:`chassiskit.ride.allocation`, still selectable as ``upper_level="printed_equations"``) that is
 ill-posed: the force angle ``gamma_ei = atan(y_ei / z_ei)`` swings to +-90 deg whenever the
 vertical road input crosses zero, the 5x5 system then turns near-singular (corner forces of
 173 kN before clipping measured on wu2014, class D), the "target" is a 99.7 % bound proportional

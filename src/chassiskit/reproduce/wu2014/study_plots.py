@@ -1,11 +1,11 @@
-"""Figures of paper A's period study and Pareto fronts (:mod:`chassiskit.reproduce.paper_a_periods`,
-:mod:`chassiskit.reproduce.paper_a_pareto`)."""
+"""Figures of paper A's period study and Pareto fronts (:mod:`chassiskit.reproduce.wu2014.periods`,
+:mod:`chassiskit.reproduce.wu2014.pareto`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .paper_figures import pyplot, save
+from ...report.figures import pyplot, save
 
 _COLOURS = {"hinf": "C0", "hierarchical": "C1"}
 _LABELS = {"hinf": "centralized", "hierarchical": "hierarchical"}
@@ -17,7 +17,7 @@ def period_study(rows: list, channels: list, metrics: dict, path, paper_periods_
     Parameters
     ----------
     rows : list of dict
-        :func:`chassiskit.reproduce.paper_a_periods.run` rows (a row without a design is a gap).
+        :func:`chassiskit.reproduce.wu2014.periods.run` rows (a row without a design is a gap).
     channels : list of (str, str)
         ``(channel, label)`` of the std panels.
     metrics : dict of str -> str

@@ -23,7 +23,7 @@ ROUNDS, N_STEPS, REPEATS = 5, 20000, 5
 def c_cycle_times(laws: dict, force_limit: float, precision: str = "double") -> dict:
     """``{"ns": {label: ns per step}, "ratio": hierarchical / hinf, "compiler": path}`` for ``laws``
     (label -> DiscreteLaw, with ``"hinf"`` and ``"hierarchical"``), or ``{"ns": None, "reason": text}``."""
-    from ..ride import export_c
+    from ...ride import export_c
 
     cc = export_c.find_compiler()
     if cc is None:
@@ -46,7 +46,7 @@ def law_cycle_times(laws: dict, model, force_limit: float, rounds: int = ROUNDS)
     """``{label: ns}``: one cycle of each law (label -> DiscreteLaw) generated as code and compiled
     (:func:`chassiskit.ride.control.laws.control_cycle_ns`, batches of 2000 cycles, the median of 5), timed
     alternately round by round, each law's best round kept."""
-    from ..ride.control.laws import control_cycle_ns
+    from ...ride.control.laws import control_cycle_ns
 
     for law in laws.values():  # compiled (or loaded from the disk cache) before any timing
         control_cycle_ns(law, model, force_limit, n=1, repeats=1)

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import SynthesisError
+from ...errors import SynthesisError
 
 #: Control periods of the study [ms]: 1, 2, 5, 10, 20, 40 and paper A's 11.63 ms rounded (12).
 PERIODS_MS = (1.0, 2.0, 5.0, 10.0, 12.0, 20.0, 40.0)
@@ -77,7 +77,7 @@ def cases(dt_s: float, schemes=SCHEMES, latencies=LATENCIES, periods=None) -> li
 def run(car, wheel_input, schemes=SCHEMES, latencies=LATENCIES, periods=None, designs=None) -> list[dict]:
     """The study's rows (see the module), on ``wheel_input`` (a generated road's wheel inputs);
     ``designs`` provides the H-infinity designs (:mod:`chassiskit.ride.control.design_source`)."""
-    from ..study.case import Case, run_case
+    from ...study.case import Case, run_case
 
     rows = []
     for scheme in schemes:
@@ -98,7 +98,7 @@ def run(car, wheel_input, schemes=SCHEMES, latencies=LATENCIES, periods=None, de
 
 def _lowered(r: dict) -> bool:
     """Whether a hierarchical row's upper level runs below the first gains of its ladders."""
-    from ..ride.control.hierarchical import WARP_GAINS, YAW_GAINS
+    from ...ride.control.hierarchical import WARP_GAINS, YAW_GAINS
 
     g = r.get("upper_level_gains")
     return bool(g) and (g.get("warp_gain"), g.get("yaw_gain")) != (WARP_GAINS[0], YAW_GAINS[0])

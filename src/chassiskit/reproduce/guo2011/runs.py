@@ -16,14 +16,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..kingpin.geometry import RESULT_KEYS
-from ..kingpin.pipeline import solve
-from ..kingpin.plot import figure_axes, save_figure
-from ..kingpin.rig import steer_sweep, synthesize
-from ..kingpin.synth import AxisGeometry, MovingAxisGeometry
+from ...kingpin.geometry import RESULT_KEYS
+from ...kingpin.pipeline import solve
+from ...kingpin.plot import figure_axes, save_figure
+from ...kingpin.rig import steer_sweep, synthesize
+from ...kingpin.synth import AxisGeometry, MovingAxisGeometry
 
 if TYPE_CHECKING:
-    from .settings import Settings
+    from ..settings import Settings
 
 #: Paper B Table 2 (Adams model): key -> (symbol, design value, value the paper solved).
 PAPER_B_TABLE2 = {
@@ -188,7 +188,7 @@ def reproduce_paper_b(noise_seed: int = 0, n_boot: int = 400) -> PaperBReproduct
     s2, _ = steer_sweep(TABLE2_STEER_MAX_DEG, TABLE2_STEPS)
     t2 = synthesize(g2, s2, source="paper B Table 2 geometry (synthesised)")
     ax2 = solve(t2, "axis", n_boot=0)
-    pp2 = solve(t2, "paper", n_boot=0)
+    pp2 = solve(t2, "symmetric_difference", n_boot=0)
     truth2 = g2.parameters()
     table2 = [
         {"parameter": k, "symbol": sym, "design": design, "paper": paper, "synth_truth": truth2[k],
@@ -205,7 +205,7 @@ def reproduce_paper_b(noise_seed: int = 0, n_boot: int = 400) -> PaperBReproduct
     t3 = synthesize(g3, s3, direction=d3, noise_deg=RIG_NOISE_DEG, noise_mm=RIG_NOISE_MM, seed=noise_seed,
                     source="rig-like sweep (synthesised)")
     ax3 = solve(t3, "axis", n_boot=n_boot, seed=noise_seed)
-    pp3 = solve(t3, "paper", n_boot=n_boot, seed=noise_seed)
+    pp3 = solve(t3, "symmetric_difference", n_boot=n_boot, seed=noise_seed)
     truth3 = g3.parameters()
     covered = {k: bool(ax3.ci95[k][0] <= truth3[k] <= ax3.ci95[k][1]) for k in RESULT_KEYS}
     rig = {"truth": {k: truth3[k] for k in RESULT_KEYS}, "axis": ax3.to_dict(), "paper": pp3.to_dict(),
@@ -223,7 +223,7 @@ def reproduce_paper_b(noise_seed: int = 0, n_boot: int = 400) -> PaperBReproduct
     tm = synthesize(mg, sm, source="moving axis (synthesised)")
     vm = solve(tm, "virtual", n_boot=0)
     axm = solve(tm, "axis", n_boot=0)
-    ppm = solve(tm, "paper", n_boot=0)
+    ppm = solve(tm, "symmetric_difference", n_boot=0)
     centres = np.array([r["steer_deg"] for r in vm.vs_steer])
     truth_v = mg.parameters_at(mg.theta_for_steer(centres))
     err = {k: float(np.max(np.abs(np.array([r[k] for r in vm.vs_steer]) - truth_v[k]))) for k in RESULT_KEYS}
@@ -262,7 +262,7 @@ def run_paper_b(s: Settings) -> dict:
     test = synthesize(g, steer, noise_deg=RIG_NOISE_DEG, noise_mm=RIG_NOISE_MM, seed=NOISE_SEED,
                       source="paper B Table 2 geometry with rig noise (synthesised)")
     ax = solve(test, "axis", n_boot=s.n_boot, seed=NOISE_SEED).to_dict()
-    pp = solve(test, "paper", n_boot=s.n_boot, seed=NOISE_SEED).to_dict()
+    pp = solve(test, "symmetric_difference", n_boot=s.n_boot, seed=NOISE_SEED).to_dict()
     truth = {k: float(v) for k, v in g.parameters().items() if k in RESULT_KEYS}
     cover = {m: {k: bool(res["ci95"][k][0] <= truth[k] <= res["ci95"][k][1]) for k in RESULT_KEYS if k in (res.get("ci95") or {})}
              for m, res in (("axis", ax), ("paper", pp))}

@@ -23,7 +23,7 @@ from dataclasses import replace
 import numpy as np
 
 #: The scheme exactly as paper A describes it (as far as it can be run).
-PAPER_LITERAL = {"local_design": "paper", "upper_level": "paper"}
+PAPER_LITERAL = {"local_design": "static_mass_share", "upper_level": "printed_equations"}
 
 #: Local-controller mixes (fz_1..4 | fy_1..4) whose closed-loop stability is reported.
 MIXES = {"hinf x8": "hinf",
@@ -37,9 +37,12 @@ ABLATION = {"ours (default: robust local H-inf, body-equation upper level)": {},
             "end-stop guard off (the linear law alone)": {"travel_guard": "off"},
             "upper level without its pitch gain (warp only)": {"pitch_gain": 1.0},
             "reference-body upper level": {"upper_level": "reference"},
-            "paper's printed upper level (Eq. 59-63, 15-24, 39-50)": {"upper_level": "paper"},
-            "paper-literal local designs (static mass shares)": {"local_design": "paper"},
+            "paper's printed upper level (Eq. 59-63, 15-24, 39-50)": {"upper_level": "printed_equations"},
+            "paper-literal local designs (static mass shares)": {"local_design": "static_mass_share"},
             "paper-literal scheme (both)": dict(PAPER_LITERAL)}
+
+#: The two local designs compared, by the key they have in ``summary.json`` (``robust``, ``paper``).
+DESIGNS = {"robust": "robust", "paper": "static_mass_share"}
 
 YAW_INERTIAS = (400.0, 615.0, 1000.0, 1500.0, 2000.0, 2400.0, 2500.0)
 
@@ -49,28 +52,28 @@ _KEEP = ("std", "limits", "iso2631", "closed_loop_spectral_radius", "control_cyc
 def diagnosis(car, spec, designs=None) -> dict:
     """Spectral radii per mix and over yaw inertia, the ablation runs, the paper-literal upper level's cycle;
     ``designs`` provides the H-infinity designs (:mod:`chassiskit.ride.control.design_source`)."""
-    from ..ride import fullcar
-    from ..ride.control import hierarchical
-    from ..ride.control.laws import control_cycle_ns, spectral_radius
-    from ..study.case import Case
-    from ..study.compare import compare
+    from ...ride import fullcar
+    from ...ride.control import hierarchical
+    from ...ride.control.laws import control_cycle_ns, spectral_radius
+    from ...study.case import Case
+    from .table2 import compare
 
     model = fullcar.state_space(car)
     dt = spec.dt_s
-    radius = {design: {k: spectral_radius(hierarchical.law(car, dt, strategy=v, designs=designs, local_design=design,
-                                                          upper_level="off"), model)
-                       for k, v in MIXES.items()} for design in ("robust", "paper")}
+    radius = {key: {k: spectral_radius(hierarchical.law(car, dt, strategy=v, designs=designs, local_design=design,
+                                                       upper_level="off"), model)
+                    for k, v in MIXES.items()} for key, design in DESIGNS.items()}
     sweep = {}
     for iz in YAW_INERTIAS:
         c = replace(car, yaw_inertia=iz)
         m = fullcar.state_space(c)
-        sweep[iz] = {design: spectral_radius(hierarchical.law(c, dt, designs=designs, local_design=design, upper_level="off"), m)
-                     for design in ("robust", "paper")}
+        sweep[iz] = {key: spectral_radius(hierarchical.law(c, dt, designs=designs, local_design=design, upper_level="off"), m)
+                     for key, design in DESIGNS.items()}
     ablation = {}
     for label, opts in ABLATION.items():
         body = compare(Case(car, road=spec, designs=designs), schemes=("hierarchical",), options={"hierarchical": opts})["schemes"]["hierarchical"]
         ablation[label] = {k: body.get(k) for k in _KEEP}
-    upper = hierarchical.law(car, dt, strategy="passive", designs=designs, upper_level="paper")
+    upper = hierarchical.law(car, dt, strategy="passive", designs=designs, upper_level="printed_equations")
     return {"spectral_radius": radius, "strategies": dict(MIXES), "yaw_inertia_sweep": sweep,
             "critical_yaw_inertia": car.sprung_mass * car.cg_to_front_axle * car.cg_to_rear_axle,
             "ablation": ablation, "paper_upper_level_cycle_ns": control_cycle_ns(upper, model)}

@@ -4,17 +4,17 @@ every number comes from the run and the summary."""
 
 from __future__ import annotations
 
-from ..ride.metrics import Limits
-from ..reproduce import paper_a_experiment, paper_a_hierarchical, paper_a_pareto, paper_a_periods
-from ..reproduce.paper_a import RUN_LABELS
-from ..reproduce.verdicts import MATCH_TOL_PCT, pct
-from ..study.compare import PAPER_TABLE2
-from .html import Details, Para, Section, Table, Verdict
-from .page_parts import figure, short, verdict_blocks
+from ...ride.metrics import Limits
+from . import diagnosis, experiment, pareto, periods
+from .runs import RUN_LABELS
+from ..verdicts import MATCH_TOL_PCT, pct
+from .table2 import PAPER_TABLE2
+from ...report.html import Details, Para, Section, Table, Verdict
+from ...report.page_parts import figure, short, verdict_blocks
 
 
 def sections(a: dict, summ: dict, figs: dict) -> list:
-    """The page's paper-A sections, from the run ``a`` (:func:`chassiskit.reproduce.paper_a.run_paper_a`),
+    """The page's paper-A sections, from the run ``a`` (:func:`chassiskit.reproduce.wu2014.runs.run_paper_a`),
     the summary ``summ`` (its verdicts) and the drawn figures ``figs``."""
     V = summ["verdicts"]
     byid = {v["id"]: v for v in V}
@@ -63,7 +63,7 @@ def sections(a: dict, summ: dict, figs: dict) -> list:
                   pct(v["limits"]["tire_defl_exceed_frac"]), pct(v["limits"]["force_saturated_frac"]),
                   v.get("closed_loop_spectral_radius"), v.get("gamma")] for k, v in bodies.items()],
                 "ISO 2631-1 weighted RMS and limit fractions (fraction of time any corner is beyond the limit)")
-    td, tz, tab = paper_a_hierarchical.tables(a, Table, pct)
+    td, tz, tab = diagnosis.tables(a, Table, pct)
     sections.append(Section("Paper A: Table 2, comfort and limits", [
         t2, tv, Details("Every per-channel verdict in full", [Verdict(v["status"], v["text"]) for v in V
                                                             if v["id"].startswith("a.table2.")], open=False),
@@ -85,15 +85,15 @@ def sections(a: dict, summ: dict, figs: dict) -> list:
              "these periods are unstable. The equal-period table above separates the architecture from the sample "
              "rate: there both schemes run every 1 ms." + (" Quick mode runs 3 seeds on 6 s roads: its intervals are "
                                                             "wide." if summ["settings"]["quick"] else "")),
-        *paper_a_experiment.tables(exp, Table),
+        *experiment.tables(exp, Table),
         *verdict_blocks(V, "a.experiment."),
         Para("Period study: both schemes at every period, latency 0 and = period, on the road of the tables above; "
              "the split of the experiment's gap into sample rate and architecture follows."),
-        fig("periods"), paper_a_periods.table(a["periods"], Table, [(r[0], r[1]) for r in PAPER_TABLE2]),
+        fig("periods"), periods.table(a["periods"], Table, [(r[0], r[1]) for r in PAPER_TABLE2]),
         *verdict_blocks(V, "a.period."),
         Para("Pareto fronts: a scheme's numbers at one weight say nothing about its architecture unless the "
              "constraints match; each front sweeps the scheme's comfort weight at equal timing (1 ms)."),
-        fig("pareto"), paper_a_pareto.table(a["pareto"], Table),
+        fig("pareto"), pareto.table(a["pareto"], Table),
         *verdict_blocks(V, "a.pareto."),
     ], "a-experiment"))
 

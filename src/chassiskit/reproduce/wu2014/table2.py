@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from ..errors import InputError
-from ..ride import road as _road
-from .case import Case, run_case
+from ...errors import InputError
+from ...ride import road as _road
+from ...study.case import Case, run_case
 
 #: Paper A Table 2 (std of acceleration, units not printed): channel, label, full-car, hierarchical, reduction %.
 PAPER_TABLE2 = (

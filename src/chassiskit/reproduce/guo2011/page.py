@@ -4,14 +4,14 @@ number comes from the run and the summary."""
 
 from __future__ import annotations
 
-from ..kingpin.geometry import RESULT_KEYS
-from ..reproduce.paper_b import TABLE3_NOTE
-from .html import Para, Section, Table
-from .page_parts import figure, verdict_blocks
+from ...kingpin.geometry import RESULT_KEYS
+from .runs import TABLE3_NOTE
+from ...report.html import Para, Section, Table
+from ...report.page_parts import figure, verdict_blocks
 
 
 def sections(b: dict, summ: dict, figs: dict) -> list:
-    """The page's paper-B sections, from the run ``b`` (:func:`chassiskit.reproduce.paper_b.run_paper_b`),
+    """The page's paper-B sections, from the run ``b`` (:func:`chassiskit.reproduce.guo2011.runs.run_paper_b`),
     the summary ``summ`` and the drawn figures ``figs``."""
     V = summ["verdicts"]
     byid = {v["id"]: v for v in V}

@@ -1,6 +1,6 @@
 """Paper A's runs: the Table 1 car on a class D / A road at 60 km/h, every scheme on the same road,
-and the studies around them (:mod:`.paper_a_experiment`, :mod:`.paper_a_periods`,
-:mod:`.paper_a_pareto`, :mod:`.paper_a_hierarchical`, :mod:`.paper_a_signals`, :mod:`.paper_a_ccode`).
+and the studies around them (:mod:`.experiment`, :mod:`.periods`, :mod:`.pareto`, :mod:`.diagnosis`,
+:mod:`.signals`, :mod:`.ccode`); Table 2 itself is :mod:`.table2`.
 
 Paper A: Wu Long, "Hierarchical modeling and control of four-wheel-independent-vibration-
 absorbing (4WIV) vehicle", J. Chongqing Univ. 37(4), 2014 (Table 1 vehicle, Table 2, Figs. 5-11).
@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import contextlib
 
-from . import paper_a_ccode, paper_a_experiment, paper_a_hierarchical, paper_a_pareto, paper_a_periods, paper_a_signals
-from .paper_a_signals import std_standard_error
-from .settings import Settings
+from . import ccode, diagnosis, experiment, pareto, periods, signals
+from .signals import std_standard_error
+from ..settings import Settings
 
 #: Our variant of the hierarchical scheme (not the paper's): H-infinity on the four vertical
 #: quarter cars, skyhook on the four lateral ones.
@@ -25,7 +25,7 @@ RUN_LABELS = {"passive": "passive", "hinf": "centralized H-inf",
 
 
 def road_spec(s: Settings):
-    from ..ride import road
+    from ...ride import road
 
     return road.RoadSpec(road_class="D", lateral_class="A", speed_kmh=60.0, duration_s=s.duration_s, dt_s=s.dt_s,
                          seed=s.seed)
@@ -49,16 +49,16 @@ def run_paper_a(s: Settings, step=lambda i: None, background=(), designs=None) -
     Returns
     -------
     dict
-        ``compare`` (the :func:`chassiskit.study.compare.compare` output for passive, hinf and
+        ``compare`` (the :func:`chassiskit.reproduce.wu2014.table2.compare` output for passive, hinf and
         hierarchical), ``variant`` (body and result of our variant), ``diagnosis``, ``modes``,
         ``frf``, ``road``, ``stationary`` (exact passive std), ``wheel_input``.
     """
-    from ..ride import fullcar
-    from ..ride import road as _road
-    from ..ride.stationary import stationary_std
-    from ..vehicle import preset
-    from ..study.case import Case
-    from ..study.compare import compare
+    from ...ride import fullcar
+    from ...ride import road as _road
+    from ...ride.stationary import stationary_std
+    from ...vehicle import preset
+    from ...study.case import Case
+    from .table2 import compare
 
     car = preset("wu2014")
     spec = road_spec(s)
@@ -68,29 +68,29 @@ def run_paper_a(s: Settings, step=lambda i: None, background=(), designs=None) -
     step(5)
     var = compare(Case(car, road=spec, designs=designs), schemes=("hierarchical",), options={"hierarchical": {"strategy": VARIANT_STRATEGY}})
     step(6)
-    diag = paper_a_hierarchical.diagnosis(car, spec, designs)
+    diag = diagnosis.diagnosis(car, spec, designs)
     step(7)
     w = _road.generate(spec, car.wheelbase)
     results = {"passive": cmp["results"]["passive"], "hinf": cmp["results"]["hinf"],
                "hierarchical": cmp["results"]["hierarchical"], "hierarchical_variant": var["results"]["hierarchical"]}
     step(8)
-    experiment = paper_a_experiment.run(car, spec, s.seeds, designs=designs)
+    exp = experiment.run(car, spec, s.seeds, designs=designs)
     step(9)
     for job in background:
         with contextlib.suppress(Exception):  # a design the worker did not make is made here
             job.result()
-    periods = paper_a_periods.run(car, w, designs=designs)
-    pareto = paper_a_pareto.run(car, w, designs=designs)
+    period_rows = periods.run(car, w, designs=designs)
+    pareto_rows = pareto.run(car, w, designs=designs)
     model = fullcar.state_space(car)
     channels = [r["channel"] for r in cmp["table2"]]
-    ccode = paper_a_ccode.c_cycle_times({k: cmp["results"][k].info["law"] for k in ("hinf", "hierarchical")},
-                                        cmp["results"]["hinf"].force_limit)
-    cycles = paper_a_ccode.law_cycle_times({k: results[k].info["law"] for k in ("hinf", "hierarchical", "hierarchical_variant")},
-                                           model, cmp["results"]["hinf"].force_limit)
-    return {"car": car, "spec": spec, "compare": cmp, "experiment": experiment, "periods": periods, "pareto": pareto,
-            "ccode": ccode, "cycles": cycles, "variant": {"body": var["schemes"]["hierarchical"]},
+    c_times = ccode.c_cycle_times({k: cmp["results"][k].info["law"] for k in ("hinf", "hierarchical")},
+                                  cmp["results"]["hinf"].force_limit)
+    cycles = ccode.law_cycle_times({k: results[k].info["law"] for k in ("hinf", "hierarchical", "hierarchical_variant")},
+                                     model, cmp["results"]["hinf"].force_limit)
+    return {"car": car, "spec": spec, "compare": cmp, "experiment": exp, "periods": period_rows, "pareto": pareto_rows,
+            "ccode": c_times, "cycles": cycles, "variant": {"body": var["schemes"]["hierarchical"]},
             "results": results, "diagnosis": diag, "modes": fullcar.modes(car),
-            "frf": paper_a_signals.frequency_responses(car, spec, results, w), "road": paper_a_signals.road_psd(car, spec, w),
+            "frf": signals.frequency_responses(car, spec, results, w), "road": signals.road_psd(car, spec, w),
             "stationary": stationary_std(model, spec, car.wheelbase, outputs=channels),
             "passive_std_se": {ch: std_standard_error(results["passive"].channel(ch), w.dt, 4096) for ch in channels}}
 

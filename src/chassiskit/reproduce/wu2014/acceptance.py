@@ -17,7 +17,7 @@ travel never beyond 0.1 m (without the end-stop guard, :mod:`chassiskit.ride.con
 0.017 % and 0.043 % of the corner-samples at 100 km/h on seeds 2 and 4, where the centralized
 design has none), force power above 200 Hz at most 2e-5.
 
-Run it: ``python -m chassiskit.reproduce.paper_a_acceptance [--speeds 30,60,100] [--seeds 1,2] [--duration-s 60]``
+Run it: ``python -m chassiskit.reproduce.wu2014.acceptance [--speeds 30,60,100] [--seeds 1,2] [--duration-s 60]``
 (about 10 s per road and strategy on one core).
 """
 
@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..ride.metrics import DEFAULT_FORCE_LIMIT_N
+from ...ride.metrics import DEFAULT_FORCE_LIMIT_N
 
 #: Acceleration channels whose std must stay within MAX_STD_RATIO x passive.
 CHANNELS = ("seat_z_acc", "body_z_acc", "body_y_acc", "body_pitch_acc", "body_roll_acc", "body_yaw_acc")
@@ -73,12 +73,12 @@ def road_row(speed_kmh: float, seed: int, strategy: str, runs: dict, dt: float) 
 def grid(car=None, speeds=SPEEDS_KMH, seeds=SEEDS, strategies=STRATEGIES, duration_s: float = 60.0, dt: float = 0.001,
          force_limit: float = DEFAULT_FORCE_LIMIT_N, hierarchical_options: dict | None = None, progress=None) -> list[dict]:
     """The acceptance rows (:func:`road_row`), one per speed, seed and strategy, on class D / A roads."""
-    from ..ride import fullcar
-    from ..ride import road as road_mod
-    from ..ride.control.laws import spectral_radius
-    from ..ride.control.registry import BUILDERS
-    from ..ride.simulate import simulate
-    from ..vehicle import preset
+    from ...ride import fullcar
+    from ...ride import road as road_mod
+    from ...ride.control.laws import spectral_radius
+    from ...ride.control.registry import BUILDERS
+    from ...ride.simulate import simulate
+    from ...vehicle import preset
 
     car = car if car is not None else preset("wu2014")
     model = fullcar.state_space(car)
@@ -114,7 +114,7 @@ def _main(argv=None) -> int:
     import argparse
     import json
 
-    ap = argparse.ArgumentParser(prog="python -m chassiskit.reproduce.paper_a_acceptance", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="python -m chassiskit.reproduce.wu2014.acceptance", description=__doc__.split("\n")[0])
     floats = lambda s: tuple(float(x) for x in s.split(","))  # noqa: E731
     ap.add_argument("--speeds", type=floats, default=SPEEDS_KMH, help="km/h, comma-separated")
     ap.add_argument("--seeds", type=lambda s: tuple(int(x) for x in s.split(",")), default=SEEDS)
@@ -132,7 +132,7 @@ def _main(argv=None) -> int:
     s = summary(rows)
     print(json.dumps(s))
     if a.json_out:
-        from ..files import write_json
+        from ...files import write_json
 
         write_json(dict(rows=rows, summary=s), a.json_out)
     return 0 if s["all_pass"] else 1

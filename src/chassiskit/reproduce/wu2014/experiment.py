@@ -17,7 +17,7 @@ uses the road value interpolated at the time its own computation finishes; 100 c
   Student-t interval over the seeds (:func:`interval`).
 
 A reduction "agrees" with the paper only when the paper's value is inside the interval or within
-:data:`chassiskit.reproduce.verdicts.REDUCTION_TOL_PP` of it.
+:data:`chassiskit.reproduce.wu2014.verdicts.REDUCTION_TOL_PP` of it.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..study.compare import PAPER_CYCLE_MS, PAPER_TABLE2
+from .table2 import PAPER_CYCLE_MS, PAPER_TABLE2
 
 #: The road's sample interval in paper A Sec. 4 item 6 [s].
 ROAD_SAMPLE_S = 0.02
@@ -56,8 +56,8 @@ def run(car, spec, seeds, latencies=("zero", "period"), designs=None) -> dict:
     Returns ``{"control_period_s", "road_sample_s", "seeds", "runs": {latency: {seed: {scheme: body}}}}``
     (bodies as ``ride simulate --json``).
     """
-    from ..ride import road as _road
-    from ..study.case import Case, run_case
+    from ...ride import road as _road
+    from ...study.case import Case, run_case
 
     periods = paper_periods(spec.dt_s)
     runs = {}

@@ -1,12 +1,16 @@
-"""The reproduction's page assembled: the summary on top, paper A's sections (:mod:`.paper_a_page`),
-paper B's (:mod:`.paper_b_page`), and how the page was made; rendered by :func:`.html.render`."""
+"""The reproduction's page assembled: the summary on top, paper A's sections (:mod:`.wu2014.page`),
+paper B's (:mod:`.guo2011.page`), and how the page was made; rendered by
+:func:`chassiskit.report.html.render`."""
 
 from __future__ import annotations
 
-from ..reproduce.verdicts import MATCH_TOL_PCT, PAPER_B_TOL, REDUCTION_TOL_PP
+from ..report.html import Para, Section, Table, Verdict
 from ..study.design_cache import GAMMA_RTOL
-from . import paper_a_page, paper_b_page
-from .html import Para, Section, Table, Verdict
+from .guo2011 import page as paper_b_page
+from .guo2011.verdicts import PAPER_B_TOL
+from .verdicts import MATCH_TOL_PCT
+from .wu2014 import page as paper_a_page
+from .wu2014.verdicts import REDUCTION_TOL_PP
 
 
 def page(a: dict, b: dict, summ: dict, figs: dict):

@@ -11,7 +11,7 @@ def frequency_responses(car, spec, results: dict, wheel_input) -> dict:
     (``S_road`` the mean PSD of the two vertical tracks)."""
     from scipy.signal import welch
 
-    from ..ride import fullcar
+    from ...ride import fullcar
 
     model = fullcar.state_space(car)
     f = np.logspace(np.log10(0.3), np.log10(30.0), 300)
@@ -75,7 +75,7 @@ def std_standard_error(y: np.ndarray, dt: float, nperseg: int) -> float:
 def road_psd(car, spec, wheel_input) -> dict:
     """PSD of the stretch of road the car drove (front wheels' inputs, ``x = v t``) and its ISO
     8608 fit, per direction."""
-    from ..ride import road
+    from ...ride import road
 
     dx = spec.speed_ms * wheel_input.dt
     out = {}

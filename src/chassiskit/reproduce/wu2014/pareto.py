@@ -8,7 +8,7 @@ robust local designs' comfort weights), each design verified, on one road, both 
 simulation step (1 ms, latency 0): equal timing, so what differs is the architecture and the
 weights. Rows (``summary.json`` ``paper_a.pareto``): ``scheme``, ``weight`` (the scale factor [-];
 ``weight_value`` the weight itself), ``seat_z_aw`` [m/s^2], ``susp_travel_rms_m``,
-``tire_defl_rms_m`` [m] (quadratic means over the four corners, as in :mod:`.paper_a_periods`),
+``tire_defl_rms_m`` [m] (quadratic means over the four corners, as in :mod:`.periods`),
 ``force_saturated_frac``.
 
 :func:`matched` states the comparison at matched constraints: the other scheme's seat a_w at the
@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .paper_a_periods import corner_rms
+from .periods import corner_rms
 
 #: Comfort-weight scale factors of the sweep [-] (1 = the scheme's default design).
 WEIGHT_SCALES = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0)
@@ -32,7 +32,7 @@ SCHEMES = ("hinf", "hierarchical")
 def options(scheme: str, scale: float) -> tuple[dict, float]:
     """``(controller options, the weight's value)`` of ``scheme`` at comfort-weight scale ``scale``."""
     if scheme == "hinf":
-        from ..ride.control.centralized import DEFAULTS
+        from ...ride.control.centralized import DEFAULTS
 
         v = DEFAULTS["acc_weight"] * scale
         return {"acc_weight": v}, v
@@ -49,9 +49,9 @@ def cases(schemes=SCHEMES, scales=WEIGHT_SCALES) -> list[tuple[str, dict]]:
 def run(car, wheel_input, schemes=SCHEMES, scales=WEIGHT_SCALES, designs=None) -> list[dict]:
     """The fronts' rows (see the module) on ``wheel_input``; ``designs`` provides the H-infinity designs
     (:mod:`chassiskit.ride.control.design_source`)."""
-    from ..study.case import Case, run_case
+    from ...study.case import Case, run_case
 
-    from ..errors import SynthesisError
+    from ...errors import SynthesisError
 
     rows = []
     for scheme in schemes:
