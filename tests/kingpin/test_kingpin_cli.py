@@ -85,6 +85,7 @@ def test_missing_file(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, words", [
     (["--method", "magic"], ["unknown method", "magic"]),
+    (["--method", "paper"], ["'paper' is now called 'symmetric_difference'"]),
     (["--side", "middle"], ["unknown side", "middle"]),
     (["--columns", "missing_map.toml"], ["missing_map.toml", "no such file"]),
     (["--window-deg", "60", "--method", "virtual"], ["window"]),

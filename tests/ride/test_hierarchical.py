@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from scipy.signal import welch
 
+from chassiskit.errors import InputError
 from chassiskit.ride import fullcar, road
 from chassiskit.ride.control import body_allocation, centralized, hierarchical, laws
 from chassiskit.ride.control import quarter_car_designs as qcd
@@ -131,6 +132,13 @@ def test_paper_literal_scheme_is_unstable_and_the_margin_over_yaw_inertia(car):
     vert_only = hierarchical.law(car, 0.001, strategy="hinf,hinf,hinf,hinf,passive,passive,passive,passive",
                                  local_design="static_mass_share", upper_level="off")
     assert laws.spectral_radius(vert_only, model) < 1.0  # its vertical designs are fine
+
+
+@pytest.mark.parametrize("option, new", [("upper_level", "printed_equations"), ("local_design", "static_mass_share")])
+def test_the_old_value_paper_is_refused_with_its_new_name(car, option, new):
+    with pytest.raises(InputError, match=f"'paper' is now called '{new}'") as e:
+        hierarchical.law(car, 0.001, **{option: "paper"})
+    assert e.value.where == option
 
 
 def test_hierarchical_cheaper_than_centralized_in_multiply_adds(car):
