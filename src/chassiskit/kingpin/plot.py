@@ -89,7 +89,7 @@ _LENGTHS = ("scrub_radius_mm", "caster_trail_mm", "kingpin_offset_wc_mm", "caste
 def plot_parameters_vs_steer(result, target=None, data=None):
     """The fitted parameters versus steer.
 
-    ``virtual``: every window's parameters with their 95 % bands; ``paper``: each pair's
+    ``virtual``: every window's parameters with their 95 % bands; ``symmetric_difference``: each pair's
     parameters at the pair's left steer; ``axis``: the fitted constants (dashed) over the
     sliding-window instantaneous axis of ``data`` when given (else over the rows'
     wheel-centre residuals).
