@@ -95,7 +95,7 @@ def table2(exp: dict, latency: str = "zero") -> list[dict]:
 
 
 def summary(exp: dict) -> dict:
-    """``paper_a.paper_experiment`` and ``paper_a.seeds`` of ``summary.json`` (contract of the issue);
+    """``paper_a.paper_experiment`` and ``paper_a.seeds`` of ``summary.json``;
     the main table has latency = period, ``table2_latency_zero`` the other reading."""
     t0 = table2(exp, "period")
     keep = ("channel", "paper_full", "paper_hier", "ours_hinf", "ours_hierarchical", "ours_reduction_pct")

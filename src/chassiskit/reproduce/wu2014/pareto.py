@@ -24,7 +24,7 @@ from .periods import corner_rms
 
 #: Comfort-weight scale factors of the sweep [-] (1 = the scheme's default design).
 WEIGHT_SCALES = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0)
-#: A front point counts only below this force-saturation share [-] (the issue: under 1 %).
+#: A front point counts only below this force-saturation share [-] (1 %).
 SATURATION_MAX = 0.01
 SCHEMES = ("hinf", "hierarchical")
 

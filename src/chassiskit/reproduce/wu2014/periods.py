@@ -1,7 +1,7 @@
 """Paper A's two schemes over the control period: what the sample rate alone does.
 
 Both schemes (centralized H-infinity ``hinf`` and the hierarchical ``hierarchical``) are run at
-control periods :data:`PERIODS_MS` (the issue's grid and paper A's two compute times rounded to
+control periods :data:`PERIODS_MS` (1, 2, 5, 10 and 20 ms, and paper A's two compute times rounded to
 the step, 11.63 -> 12 ms and 39.52 -> 40 ms), each with latency 0 (the command applied at the
 control instant) and latency = period (applied when a computation that took the period ends),
 on one road (the report's, ``Settings.road``). Every law is designed for its period and latency
