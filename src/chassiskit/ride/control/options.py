@@ -37,9 +37,11 @@ DESIGNS = ("auto", "sampled", "continuous")
 #: Local control strategies of the hierarchical law, per force channel.
 STRATEGIES = ("hinf", "lqr", "skyhook", "passive")
 #: Upper levels of the hierarchical law.
-UPPER_LEVELS = ("body", "reference", "paper", "off")
+UPPER_LEVELS = ("body", "reference", "printed_equations", "off")
 #: Local H-infinity designs of the hierarchical law: one per direction (``robust``) or paper A's per corner.
-LOCAL_DESIGNS = ("robust", "paper")
+LOCAL_DESIGNS = ("robust", "static_mass_share")
+#: Option values that were called otherwise: the old name is refused with the new one.
+RENAMED = {"paper": ("printed_equations", "static_mass_share", "symmetric_difference")}
 
 _FLOAT, _BOOL, _CHOICE, _AUTO_FLOAT, _OPTIONAL_FLOAT, _STRATEGY, _GUARD = (
     "float", "bool", "choice", "auto|float", "none|float", "strategy", "travel_guard")
@@ -110,6 +112,9 @@ def _checked(name: str, value, meta: dict):
             raise InputError(f"must be true or false, got {value!r}", where=where)
         return value
     if kind == _CHOICE:
+        renamed = [new for new in RENAMED.get(value, ()) if new in meta["choices"]] if isinstance(value, str) else []
+        if renamed:
+            raise InputError(f"{value!r} is now called {renamed[0]!r}", where=where)
         if value not in meta["choices"]:
             raise InputError(f"must be one of {', '.join(meta['choices'])}, got {value!r}", where=where)
         return value
@@ -350,7 +355,7 @@ class HierarchicalOptions(LawOptions):
         Local strategy, one for all or eight (fz_1..fz_4, fy_1..fy_4) from :data:`STRATEGIES` (default hinf).
     design : {"auto", "sampled", "continuous"}
         How the local designs are made (:data:`DESIGNS`; default auto).
-    upper_level : {"body", "reference", "paper", "off"}
+    upper_level : {"body", "reference", "printed_equations", "off"}
         The upper level (default body).
     warp_gain : float or "auto"
         Gain of the vertical local laws on the warp pattern [-] (default auto: the first stable of
@@ -362,14 +367,14 @@ class HierarchicalOptions(LawOptions):
     yaw_gain : float or "auto"
         Gain on the yaw pattern [-] (default auto: the first stable of
         :data:`~chassiskit.ride.control.hierarchical.YAW_GAINS`).
-    local_design : {"robust", "paper"}
+    local_design : {"robust", "static_mass_share"}
         One robust local design per direction, or paper A's per corner (default robust).
     reference_damping_ratio : float
         Damping ratio of the reference model (``upper_level="reference"``) [-] (default 0.7).
     reference_frequency_hz : float or None
         Natural frequency of the reference model [Hz] (default none: the car's own).
     prediction_time_s : float
-        Preview time of paper A's upper level (``upper_level="paper"``) [s] (default 0.5).
+        Preview time of paper A's upper level (``upper_level="printed_equations"``) [s] (default 0.5).
     feedforward_gain : float
         Gain of paper A's feedforward [-] (default 1).
     body_acc_weight : float

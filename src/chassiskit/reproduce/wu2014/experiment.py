@@ -17,7 +17,7 @@ uses the road value interpolated at the time its own computation finishes; 100 c
   Student-t interval over the seeds (:func:`interval`).
 
 A reduction "agrees" with the paper only when the paper's value is inside the interval or within
-:data:`chassiskit.reproduce.verdicts.REDUCTION_TOL_PP` of it.
+:data:`chassiskit.reproduce.wu2014.verdicts.REDUCTION_TOL_PP` of it.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..study.compare import PAPER_CYCLE_MS, PAPER_TABLE2
+from .table2 import PAPER_CYCLE_MS, PAPER_TABLE2
 
 #: The road's sample interval in paper A Sec. 4 item 6 [s].
 ROAD_SAMPLE_S = 0.02
@@ -56,8 +56,8 @@ def run(car, spec, seeds, latencies=("zero", "period"), designs=None) -> dict:
     Returns ``{"control_period_s", "road_sample_s", "seeds", "runs": {latency: {seed: {scheme: body}}}}``
     (bodies as ``ride simulate --json``).
     """
-    from ..ride import road as _road
-    from ..study.case import Case, run_case
+    from ...ride import road as _road
+    from ...study.case import Case, run_case
 
     periods = paper_periods(spec.dt_s)
     runs = {}
@@ -95,7 +95,7 @@ def table2(exp: dict, latency: str = "zero") -> list[dict]:
 
 
 def summary(exp: dict) -> dict:
-    """``paper_a.paper_experiment`` and ``paper_a.seeds`` of ``summary.json`` (contract of the issue);
+    """``paper_a.paper_experiment`` and ``paper_a.seeds`` of ``summary.json``;
     the main table has latency = period, ``table2_latency_zero`` the other reading."""
     t0 = table2(exp, "period")
     keep = ("channel", "paper_full", "paper_hier", "ours_hinf", "ours_hierarchical", "ours_reduction_pct")
