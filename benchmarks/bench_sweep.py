@@ -1,20 +1,22 @@
-"""A sweep through the CLI against lsim on the same cases one after another.
+"""A sweep through the CLI against ``scipy.signal.lsim`` on the same cases one after another.
 
-    .venv/bin/python benchmarks/bench_sweep.py [--cases 200] [--duration-s 10] [--workers 2] [--rounds 2]
+    .venv/bin/python benchmarks/bench_sweep.py [--cases 2000] [--duration-s 10] [--workers 2] [--rounds 3]
+                                               [--lsim-cases 200] [--lqr-cases 200] [--quick]
 
-Contenders, alternated round by round in one run (best round of each kept):
+Part 1, passive car, alternated round by round in one run:
 
-* ``chassiskit sweep SPEC --out DIR --workers 2``: passive car, class D, seeds 1..N, each case
-  ``--duration-s`` at 1 ms, a fresh process each time: start-up, the loopback Dask cluster,
-  road synthesis, the batched kernel, metrics and the Parquet results all included; the same
-  sweep of 2 cases gives the fixed cost, so the marginal cost per case is printed too;
-* ``scipy.signal.lsim`` alone on each of the same N roads (pre-generated, not timed), one after
-  another in this process: no road, no metrics, nothing written.
+* ``chassiskit sweep SPEC --out DIR --workers 2``: class D roads, seeds 1..N, each case ``--duration-s`` at
+  1 ms, a fresh process each round: start-up, the loopback Dask cluster and its workers' start, road
+  synthesis, the batched kernel, metrics and the Parquet results all included;
+* ``scipy.signal.lsim`` alone on the same roads (made beforehand, not timed), one case after another in
+  this process, on one core: no road, no metrics, nothing written. lsim's cost per case does not depend
+  on the road, so it is timed on the first ``--lsim-cases`` roads and scaled to N (the output says so).
 
-Prints the times and the ratios (lsim / sweep) of the best rounds, the median and range of the
-rounds' own ratios, per case also per worker (the sweep runs on ``--workers`` cores, lsim on one).
-Issue 15 asks the sweep, start-up included, to be at least 5x faster than lsim alone. lsim's cost per 10 s case (~57 ms, ~5.7 us/step) is above its per-step
-cost on long records (bench_cli, ~3.8 us/step): its fixed cost per call.
+Each round prints both times and their ratio (lsim / sweep); the verdict is the median of the rounds'
+ratios (asked: at least 15x at 2,000 cases of 10 s on 2 workers).
+
+Part 2: sweeps of ``--lqr-cases`` cases with the LQR law and with the passive car (the same roads),
+alternated; the verdict is the median of the rounds' ratios LQR / passive (asked: at most 2x).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import argparse
 import json
 import os
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -37,67 +40,111 @@ from chassiskit.vehicle import preset
 
 BIN = Path(sys.executable).with_name("chassiskit")
 
+#: Asked of the sweep at 2,000 cases, start-up included: lsim's time over the sweep's, at least.
+MIN_LSIM_RATIO = 15.0
+#: Asked of a sweep of the LQR law: its time over the passive car's, at most.
+MAX_LQR_RATIO = 2.0
 
-def spec_text(n: int, duration_s: float) -> str:
-    return (f'controller = "passive"\nroad_class = "D"\nduration_s = {duration_s}\n'
+
+def spec_text(n: int, duration_s: float, controller: str) -> str:
+    return (f'controller = "{controller}"\nroad_class = "D"\nduration_s = {duration_s}\n'
             f"[grid]\nseed = {{ start = 1, stop = {n + 1} }}\n")
 
 
 def sweep(folder: Path, spec: Path, workers: int) -> float:
+    """Wall time of ``chassiskit sweep SPEC`` in a fresh process [s]; every case must be ok."""
     shutil.rmtree(folder, ignore_errors=True)
     t0 = time.perf_counter()
-    out = subprocess.run([str(BIN), "sweep", str(spec), "--out", str(folder), "--workers", str(workers), "--no-progress",
-                          "--json"], check=True, capture_output=True, text=True).stdout
+    done = subprocess.run([str(BIN), "sweep", str(spec), "--out", str(folder), "--workers", str(workers),
+                           "--no-progress", "--json"], capture_output=True, text=True)
     t = time.perf_counter() - t0
-    report = json.loads(out)
+    if done.returncode != 0:
+        raise SystemExit(f"sweep failed ({done.returncode}): {done.stderr.strip()}")
+    report = json.loads(done.stdout)
     if report.get("ok") != report.get("cases"):
         raise SystemExit(f"sweep failed: {report}")
     return t
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", type=int, default=200)
-    ap.add_argument("--duration-s", type=float, default=10.0)
-    ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--rounds", type=int, default=2)
-    a = ap.parse_args()
+def lsim_inputs(n: int, duration_s: float):
+    """The wheel inputs of seeds 1..n and the state space lsim runs (road inputs only)."""
     car = preset("wu2014")
     ss = fullcar.state_space(car)
-    sys_sp = scipy.signal.StateSpace(ss.A, ss.B[:, 8:], ss.C, ss.D[:, 8:])
-    roads = [road.generate(road.RoadSpec(road_class="D", duration_s=a.duration_s, seed=s), car.wheelbase)
-             for s in range(1, a.cases + 1)]
-    inputs = [(np.ascontiguousarray(w.r), w.t) for w in roads]
-    del roads
+    system = scipy.signal.StateSpace(ss.A, ss.B[:, 8:], ss.C, ss.D[:, 8:])
+    roads = [road.generate(road.RoadSpec(road_class="D", duration_s=duration_s, seed=s), car.wheelbase)
+             for s in range(1, n + 1)]
+    return system, [(np.ascontiguousarray(w.r), w.t) for w in roads]
+
+
+def lsim_time(system, inputs) -> float:
+    t0 = time.perf_counter()
+    for r, t in inputs:
+        scipy.signal.lsim(system, r, t)
+    return time.perf_counter() - t0
+
+
+def part_lsim(tmp: Path, a) -> float:
+    n, m = a.cases, min(a.lsim_cases, a.cases)
+    system, inputs = lsim_inputs(m, a.duration_s)
+    spec = tmp / "passive.toml"
+    spec.write_text(spec_text(n, a.duration_s, "passive"))
+    print(f"part 1: {n} passive cases of {a.duration_s:g} s at 1 ms, {a.workers} local workers, start-up included; "
+          f"lsim timed on {m} of the {n} cases, scaled by {n / m:g}")
+    ratios = []
+    for i in range(a.rounds):
+        t_sweep = sweep(tmp / "out", spec, a.workers)
+        t_lsim = lsim_time(system, inputs) * n / m
+        ratios.append(t_lsim / t_sweep)
+        print(f"  round {i + 1}: sweep {t_sweep:6.2f} s, lsim {t_lsim:7.2f} s ({t_lsim / n * 1e3:.1f} ms per case): "
+              f"{ratios[-1]:.2f}x  (load {os.getloadavg()[0]:.1f})", flush=True)
+    ratio = statistics.median(ratios)
+    print(f"RATIO lsim / sweep: median {ratio:.2f}x of {a.rounds} rounds "
+          f"({'meets' if ratio >= MIN_LSIM_RATIO else 'misses'} >= {MIN_LSIM_RATIO:g}x)")
+    return ratio
+
+
+def part_lqr(tmp: Path, a) -> float:
+    n = a.lqr_cases
+    specs = {}
+    for controller in ("lqr", "passive"):
+        specs[controller] = tmp / f"{controller}-{n}.toml"
+        specs[controller].write_text(spec_text(n, a.duration_s, controller))
+    print(f"part 2: {n} cases of {a.duration_s:g} s, LQR law against the passive car, {a.workers} local workers, "
+          "start-up included")
+    ratios = []
+    for i in range(a.rounds):
+        order = ("lqr", "passive") if i % 2 == 0 else ("passive", "lqr")
+        t = {c: sweep(tmp / f"out-{c}", specs[c], a.workers) for c in order}
+        ratios.append(t["lqr"] / t["passive"])
+        print(f"  round {i + 1}: LQR {t['lqr']:6.2f} s, passive {t['passive']:6.2f} s: {ratios[-1]:.2f}x  "
+              f"(load {os.getloadavg()[0]:.1f})", flush=True)
+    ratio = statistics.median(ratios)
+    print(f"RATIO LQR / passive: median {ratio:.2f}x of {a.rounds} rounds "
+          f"({'meets' if ratio <= MAX_LQR_RATIO else 'misses'} <= {MAX_LQR_RATIO:g}x)")
+    return ratio
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cases", type=int, default=2000, help="passive cases of part 1")
+    ap.add_argument("--duration-s", type=float, default=10.0, help="road length of each case [s]")
+    ap.add_argument("--workers", type=int, default=2, help="local Dask workers")
+    ap.add_argument("--rounds", type=int, default=3, help="alternated rounds of each part")
+    ap.add_argument("--lsim-cases", type=int, default=200, help="cases lsim is timed on (scaled to --cases)")
+    ap.add_argument("--lqr-cases", type=int, default=200, help="cases of each sweep of part 2 (0: no part 2)")
+    ap.add_argument("--quick", action="store_true", help="a short check: 200 cases, lsim on 50, part 2 on 50, 1 round")
+    a = ap.parse_args()
+    if a.quick:
+        a.cases, a.lsim_cases, a.lqr_cases, a.rounds = 200, 50, 50, 1
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        big, small = tmp / "big.toml", tmp / "small.toml"
-        big.write_text(spec_text(a.cases, a.duration_s))
-        small.write_text(spec_text(2, a.duration_s))
-        sweep(tmp / "warm", small, a.workers)  # disk caches (numba's, the interpreter's)
-        rounds = {"sweep": [], "sweep2": [], "lsim": []}
-        for _ in range(a.rounds):
-            rounds["sweep"].append(sweep(tmp / "out", big, a.workers))
-            rounds["sweep2"].append(sweep(tmp / "out2", small, a.workers))
-            t0 = time.perf_counter()
-            for r, t in inputs:
-                scipy.signal.lsim(sys_sp, r, t)
-            rounds["lsim"].append(time.perf_counter() - t0)
-    best = {k: min(v) for k, v in rounds.items()}
-    n = a.cases
-    per_case = (best["sweep"] - best["sweep2"]) / (n - 2)
-    print(f"{n} passive cases of {a.duration_s:g} s at 1 ms, {a.workers} local workers, best of {a.rounds} rounds "
-          f"(load {os.getloadavg()[0]:.1f})")
-    print(f"  chassiskit sweep: {best['sweep']:.2f} s wall (2 cases: {best['sweep2']:.2f} s, the fixed cost); "
-          f"marginal {per_case * 1e3:.1f} ms per case")
-    print(f"  scipy.signal.lsim one after another: {best['lsim']:.2f} s, {best['lsim'] / n * 1e3:.1f} ms per case")
-    ratios = [lsim / sw for lsim, sw in zip(rounds["lsim"], rounds["sweep"])]
-    print(f"  rounds, sweep: {' '.join(f'{x:.2f}' for x in rounds['sweep'])} s; lsim: "
-          f"{' '.join(f'{x:.2f}' for x in rounds['lsim'])} s; per-round ratio median {np.median(ratios):.2f}x "
-          f"({min(ratios):.2f}-{max(ratios):.2f}x)")
-    print(f"RATIO lsim / sweep: {best['lsim'] / best['sweep']:.2f}x with start-up, best rounds (issue 15 asks >= 5x); "
-          f"per case, start-up excluded: {best['lsim'] / n / per_case:.2f}x on {a.workers} workers, "
-          f"{best['lsim'] / n / per_case / a.workers:.2f}x per worker (lsim runs on one core)")
+        warm = tmp / "warm.toml"
+        for controller in ("passive", "lqr"):  # disk caches (numba's, the interpreter's) before any timing
+            warm.write_text(spec_text(2, a.duration_s, controller))
+            sweep(tmp / "warm", warm, a.workers)
+        part_lsim(tmp, a)
+        if a.lqr_cases > 0:
+            part_lqr(tmp, a)
 
 
 if __name__ == "__main__":

@@ -244,3 +244,39 @@ def test_a_bad_hierarchical_option_names_its_flag(capsys, flag, value):
     code, _, err = run(capsys, "ride", "simulate", "--controller", "hierarchical", "--road-class", "D", "--duration-s", "0.1",
                        flag, value)
     assert code == 2 and err.strip().count("\n") == 0 and err.startswith(f"chassiskit: error: {flag}:")
+
+
+def test_ctrl_c_exits_130_with_one_line(capsys, tmp_path, monkeypatch):
+    """A KeyboardInterrupt inside a command: status 130 (128 + SIGINT, as a shell reports it), one line."""
+    from chassiskit.ride import road
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(road, "generate", interrupted)
+    code, out, err = run(capsys, "road", "generate", "--out", str(tmp_path / "r.csv"), "--duration-s", "1")
+    assert code == 130 and out == "" and err == "chassiskit: interrupted\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_bare_group_prints_its_help_and_exits_2(capsys):
+    for group in ([], ["ride"], ["sweep"]):
+        code, out, err = run(capsys, *group)
+        assert code == 2 and out == "" and "Usage:" in err and "Commands" in err, group
+
+
+def test_installed_script_and_module_return_the_status(tmp_path):
+    """The console script (chassiskit.cli:main) and `python -m chassiskit` exit with main's status."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(sys.executable).with_name("chassiskit")
+    for cmd in ([str(script)], [sys.executable, "-m", "chassiskit"]):
+        if not Path(cmd[0]).exists():
+            continue
+        ok = subprocess.run(cmd + ["--help"], capture_output=True, text=True)
+        assert ok.returncode == 0 and "Usage:" in ok.stdout, cmd
+        bad = subprocess.run(cmd + ["road", "generate", "--out", str(tmp_path / "r.csv"), "--class", "Z"],
+                             capture_output=True, text=True)
+        assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "road class" in bad.stderr, (cmd, bad.stderr)

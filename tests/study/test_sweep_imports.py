@@ -1,13 +1,11 @@
-"""What each process of a local sweep imports (its start-up cost): the command that plans the cases and
-writes the results loads neither numba nor SciPy nor pandas; the workers' preload loads no pydantic.
+"""What each process of a local sweep imports: the command that plans the cases loads neither numba nor
+SciPy nor pandas; the case code a worker runs loads no pydantic (the spec's parsing stays in the command).
 Reference: ``sys.modules`` of a fresh interpreter after exactly those steps."""
 
 import json
 import subprocess
 import sys
 import textwrap
-
-import pytest
 
 from chassiskit.ride import kernel, simulate
 
@@ -40,32 +38,15 @@ def test_planning_a_sweep_loads_no_numba_or_scipy(tmp_path):
 
 
 def test_the_workers_case_code_loads_no_pydantic():
-    """What the fork server preloads for the workers (distributed's worker, the case code) and what a task
-    unpickles (CaseSpec, now in chassiskit.study.sweep.cases): not the spec's parsing."""
+    """What a worker loads for its tasks (distributed's worker, the case code, its kernels) and what a task
+    unpickles (CaseSpec, in chassiskit.study.sweep.cases): not the spec's parsing."""
     got = _loaded("""
         import pickle
         import distributed.worker
-        from chassiskit.ride.warmup import compile_kernels  # what chassiskit.study.worker_preload runs
+        from chassiskit.ride.warmup import compile_kernels
         from chassiskit.study.sweep import execute
         from chassiskit.study.sweep.cases import CaseSpec
         compile_kernels()
         pickle.loads(pickle.dumps(CaseSpec("id", "g", {}, {}, {}, {})))
     """, names=("pydantic", "chassiskit.study.sweep.spec", "chassiskit.study.sweep.run"))
-    assert got == []
-
-
-def test_a_local_sweep_leaves_pandas_unimported_in_its_own_process(tmp_path):
-    """distributed's first use of the forkserver method would import pandas here to name it as a preload
-    (0.3 s; kept off by forkserver.keep_preload), and pyarrow's pa.array / read_table would (storage.arrow_array)."""
-    pytest.importorskip("distributed")
-    from chassiskit.study import forkserver
-
-    if not forkserver.available():
-        pytest.skip("no forkserver start method here")
-    got = _loaded(f"""
-        from chassiskit.study.sweep import parse_spec, run_sweep
-        report = run_sweep(parse_spec({{"duration_s": 0.5, "grid": {{"seed": [1, 2, 3]}}}}), {str(tmp_path / "out")!r},
-                           workers=1, progress=False)
-        assert report.n_ok == 3, report
-    """, names=("pandas",))
     assert got == []

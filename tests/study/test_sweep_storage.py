@@ -1,5 +1,5 @@
-"""Sweep storage: Arrow arrays made from buffers equal pyarrow's own, and writing and merging parts
-leaves pandas unimported (pyarrow's pa.array / read_table import it: 0.25 s of the sweep's process)."""
+"""Sweep storage: the result columns' Arrow arrays (values of each column's own kind only), and
+parts written and merged into results.parquet in the order asked for."""
 
 import json
 import math
@@ -49,6 +49,8 @@ def test_arrow_array_empty_and_all_null_and_unencodable_text():
     got = arrow_array(["bad \udcff name", "ok"], pa.string())
     got.validate(full=True)
     assert got.to_pylist() == ["bad \\udcff name", "ok"]
+    big = arrow_array([2**63 - 1, 3], pa.float64())  # an int of a float column: float(), as NumPy's float64
+    assert big.type == pa.float64() and big.to_pylist() == [float(2**63 - 1), 3.0]
     with pytest.raises(TypeError):
         arrow_array([1], pa.int32())
     for vals, type_ in (([3], pa.string()), ([b"x"], pa.string()), ([True], pa.int64()), ([2.5], pa.int64()),
@@ -57,9 +59,9 @@ def test_arrow_array_empty_and_all_null_and_unencodable_text():
             arrow_array(vals, type_)
 
 
-def test_writing_and_consolidating_parts_leaves_pandas_unimported(tmp_path):
+def test_writing_and_consolidating_parts(tmp_path):
     code = textwrap.dedent(f"""
-        import json, sys
+        import json
         from pathlib import Path
         from chassiskit.study.sweep import consolidate, parse_spec
         from chassiskit.study.sweep.execute import result_row
@@ -73,11 +75,10 @@ def test_writing_and_consolidating_parts_leaves_pandas_unimported(tmp_path):
             row = result_row(cs, "ok" if i else "error", None if i else "ValueError: x", None, bool(i), 0.5)
             write_table(rows_table([row], plan, schema), out / PARTS_DIR / f"part-{{i:020d}}.parquet")
         path = consolidate(out, [cs.case_id for cs in reversed(cases)])
-        print(json.dumps({{"pandas": "pandas" in sys.modules, "path": str(path)}}))
+        print(json.dumps({{"path": str(path)}}))
     """)
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     got = json.loads(done.stdout)
-    assert got["pandas"] is False
     import pyarrow.parquet as pq
 
     table = pq.read_table(got["path"])

@@ -11,13 +11,6 @@ import sys
 
 import typer
 
-try:  # recent typer vendors click as typer._click (its exceptions are not click's); older typer uses click
-    from typer._click.exceptions import ClickException as _ClickException
-    from typer._click.exceptions import NoArgsIsHelpError as _NoArgsIsHelp
-except ImportError:  # pragma: no cover
-    from click.exceptions import ClickException as _ClickException
-    from click.exceptions import NoArgsIsHelpError as _NoArgsIsHelp
-
 from ..errors import ChassiskitError, InputError
 
 app = typer.Typer(
@@ -30,6 +23,9 @@ app = typer.Typer(
 
 
 _REGISTERED = False
+
+#: Exit status of a command stopped by Ctrl-C (128 + SIGINT, as a shell reports it).
+INTERRUPTED = 130
 
 #: Longest error line [characters]; longer ones keep their start (where) and end.
 MAX_LINE = 400
@@ -62,23 +58,45 @@ def _register() -> None:
     app.command(reproduce.NAME)(reproduce.reproduce)
 
 
+def _is_help(exc: typer.TyperException) -> bool:
+    """Whether ``exc`` is the usage error of a group called bare (``no_args_is_help``): its message is
+    the group's help text."""
+    ctx = getattr(exc, "ctx", None)
+    return ctx is not None and exc.format_message() == ctx.get_help()
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``chassiskit`` script; returns the exit status."""
+    """Entry point of the ``chassiskit`` script (``python -m chassiskit`` too).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the command name (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status: 0 success, 1 failure or internal error, 2 bad input or usage,
+        130 stopped by Ctrl-C.
+    """
     from ..threads import limit_blas_threads
 
     limit_blas_threads()  # one BLAS thread here and in the workers started: see chassiskit.threads
     _register()
     debug = bool(os.environ.get("CHASSISKIT_DEBUG"))
     try:
-        app(args=argv, standalone_mode=False)
-    except typer.Exit as exc:  # --help, or typer.Exit
+        # Outside standalone mode typer returns the status of --help and of typer.Exit (130 for a
+        # KeyboardInterrupt), else the command's own return value (None here).
+        status = app(args=argv, standalone_mode=False)
+    except typer.Exit as exc:  # raised outside typer's own handling
         return int(getattr(exc, "exit_code", 0) or 0)
-    except _NoArgsIsHelp as exc:  # a group called bare: its help is the answer
-        sys.stderr.write(exc.format_message() + "\n")  # our own help text: several lines on purpose
-        return 2
-    except _ClickException as exc:  # usage errors: exit 2, one line
+    except typer.TyperException as exc:  # usage errors (typer's click exceptions derive from it)
+        if _is_help(exc):  # a group called bare: its help is the answer
+            sys.stderr.write(exc.format_message() + "\n")  # our own help text: several lines on purpose
+            return 2
         _say(f"chassiskit: error: {exc.format_message()}")
-        return exc.exit_code if exc.exit_code else 2
+        code = getattr(exc, "exit_code", 2)
+        return code if isinstance(code, int) and code else 2
     except typer.Abort:
         _say("chassiskit: aborted")
         return 1
@@ -97,4 +115,8 @@ def main(argv: list[str] | None = None) -> int:
             raise
         _say(f"chassiskit: internal error: {type(exc).__name__}: {exc} (set CHASSISKIT_DEBUG=1 for the traceback)")
         return 1
+    if isinstance(status, int) and not isinstance(status, bool):
+        if status == INTERRUPTED:
+            _say("chassiskit: interrupted")
+        return status
     return 0

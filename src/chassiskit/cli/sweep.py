@@ -45,10 +45,6 @@ def run(
     json_: bool = typer.Option(False, "--json", help="Print the run's summary as JSON."),
 ) -> None:
     """Run every case of SPEC and write DIR/results.parquet (one row per case)."""
-    if scheduler is None:  # the local workers' fork server loads the case code while this process loads its own
-        from ..study import forkserver
-
-        forkserver.start()
     from ..study.sweep import check_start, load_spec, run_sweep, undo_failed_start
 
     if check_start(workers, dashboard):

@@ -42,7 +42,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError, closest_hint
-from .fftlen import next_fast_len
 
 __all__ = [
     "WEIGHTINGS",
@@ -339,30 +338,36 @@ def _sampled_response(name: str, n_fft: int, fs: float) -> np.ndarray:
 
     Cached by the weighting's parameters, not its name alone, so a changed :data:`WEIGHTINGS`
     entry is never answered from the cache; above :data:`CACHED_FFT_MAX` points not cached."""
+    import scipy.fft  # here, not at the top: checking a weighting's name loads no SciPy
+
     if n_fft > CACHED_FFT_MAX:
-        return _response(weighting_zpk(name), np.fft.rfftfreq(n_fft, d=1.0 / fs))
+        return _response(weighting_zpk(name), scipy.fft.rfftfreq(n_fft, d=1.0 / fs))
     return _sampled_response_of(name, weighting_parameters(name), n_fft, fs)
 
 
 @functools.lru_cache(maxsize=8)
 def _sampled_response_of(name: str, par: WeightingParameters, n_fft: int, fs: float) -> np.ndarray:
-    h = _response(weighting_zpk(name), np.fft.rfftfreq(n_fft, d=1.0 / fs))
+    import scipy.fft
+
+    h = _response(weighting_zpk(name), scipy.fft.rfftfreq(n_fft, d=1.0 / fs))
     h.flags.writeable = False
     return h
 
 
 def _weight(a: np.ndarray, fs: float, axis: int, name: str) -> np.ndarray:
+    import scipy.fft
+
     zpk = weighting_zpk(name)
     n = a.shape[axis]
     slowest = float(np.min(-zpk[1].real))  # decay rate of the slowest pole [1/s]
     n_pad = int(math.ceil(_PAD_DECAY_NEPERS / slowest * fs))
-    n_fft = next_fast_len(n + n_pad)
+    n_fft = scipy.fft.next_fast_len(n + n_pad, real=True)
     h = _sampled_response(name, n_fft, fs)
     shape = [1] * a.ndim
     shape[axis] = h.size
-    spectrum = np.fft.rfft(a, n=n_fft, axis=axis)  # NumPy's: scipy.fft's bits (chassiskit.ride.fftlen says why)
+    spectrum = scipy.fft.rfft(a, n=n_fft, axis=axis)
     spectrum *= h.reshape(shape)
-    y = np.fft.irfft(spectrum, n=n_fft, axis=axis)
+    y = scipy.fft.irfft(spectrum, n=n_fft, axis=axis)
     del spectrum
     return np.take(y, np.arange(n), axis=axis)
 

@@ -27,7 +27,6 @@ from ..conventions import CORNER_IS_REAR, CORNER_TRACK
 from ..csvread import read_text
 from ..csvread import records as csv_records
 from ..errors import InputError, closest_hint
-from .fftlen import next_fast_len
 
 N0 = 0.1  #: ISO 8608 reference spatial frequency [cycles/m]
 CLASSES = "ABCDEFGH"
@@ -196,16 +195,20 @@ def _short_band(length_m: float, dx: float, N: int, n_lo: float, n_hi: float, k_
 def _grid_size(points: float) -> int:
     """The smallest even 5-smooth size of at least ``points`` (an FFT-friendly one: ``next_fast_len`` may be
     odd, and one plus it can be twice a large prime, 10x slower; the same size whenever it was even)."""
-    return 2 * next_fast_len(max(int(math.ceil(points / 2.0)), 1))
+    import scipy.fft  # here, not at the top: reading a road spec (planning a sweep) loads no SciPy
+
+    return 2 * scipy.fft.next_fast_len(max(int(math.ceil(points / 2.0)), 1), real=True)
 
 
 def _irfft_band(n: int, k0: int, phase: np.ndarray, amp: np.ndarray) -> np.ndarray:
     """``sum_k amp_k cos(2 pi k i / n + phase_k)`` for ``k = k0 .. k0 + len(amp) - 1`` at ``i = 0 .. n - 1``,
     by an inverse real FFT of the nonzero bins only."""
+    import scipy.fft
+
     spec = np.zeros(n // 2 + 1, dtype=complex)
     if amp.size:
         spec[k0:k0 + amp.size] = 0.5 * n * amp * np.exp(1j * phase[:amp.size])
-    return np.fft.irfft(spec, n=n)  # NumPy's: scipy.fft's bits (chassiskit.ride.fftlen says why)
+    return scipy.fft.irfft(spec, n=n)
 
 
 def _band_bins(n_lo: float, n_hi: float, dn: float, n_bins: int) -> tuple[int, int]:

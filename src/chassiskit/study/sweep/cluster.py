@@ -8,8 +8,30 @@ import os
 from contextlib import contextmanager
 
 from ...errors import InputError
-from .. import forkserver
-from ..forkserver import DASK_DEFAULT_TRIM, worker_environ  # noqa: F401  (re-exported: the sweep's Dask side)
+
+#: Dask's own default of ``MALLOC_TRIM_THRESHOLD_`` for the worker processes it spawns [bytes].
+DASK_DEFAULT_TRIM = 65536
+#: Dask's configuration key of the environment its nannies give the workers they start.
+ENVIRON_KEY = "distributed.nanny.pre-spawn-environ"
+
+
+def worker_environ() -> dict:
+    """The environment Dask's nannies give the local workers, without Dask's default ``MALLOC_TRIM_THRESHOLD_``.
+
+    Setting that variable (to any value) turns off glibc's dynamic mmap threshold, so every array above
+    128 KiB is a fresh mapping whose pages fault in anew: a sweep case of 10 s took 20-21 ms instead of
+    13-14 ms with it (one process, the same 96 cases; thresholds from 64 KiB to 128 MiB alike). The
+    price: memory freed by a task stays with the worker's allocator for the next task instead of going
+    back to the system, so Dask may report it as unmanaged memory. A value other than Dask's default
+    (the user's own configuration) is kept.
+    """
+    import dask
+    import distributed  # noqa: F401  (loads distributed's configuration defaults)
+
+    environ = dict(dask.config.get(ENVIRON_KEY, default={}) or {})
+    if str(environ.get("MALLOC_TRIM_THRESHOLD_")) == str(DASK_DEFAULT_TRIM):
+        del environ["MALLOC_TRIM_THRESHOLD_"]
+    return environ
 
 
 def check_start(workers: int | None, dashboard_address: str | None) -> bool:
@@ -38,11 +60,9 @@ def require_study_extra() -> None:
 def connected(scheduler: str | None, workers: int | None, processes: bool, dashboard_address: str | None):
     """The client of a running ``scheduler``, or of a loopback LocalCluster started here; both closed on exit.
 
-    A local cluster of processes forks its workers from :mod:`chassiskit.study.forkserver`'s server
-    (started now unless it runs already), for as long as it lives: a worker its nanny restarts is forked
-    too. They are spawned where that method is missing, when Dask's configuration holds a variable read
-    at process start (``MALLOC_*``), or when the forked workers turn out not to have this configuration's
-    environment (asked of each).
+    The local cluster's workers get :func:`worker_environ` (Dask's configuration, set for as long as the
+    cluster lives: a nanny reads it again when it restarts its worker) and are started as Dask starts
+    them (``distributed.worker.multiprocessing-method``, spawn by default).
     """
     import dask
     from distributed import Client
@@ -58,47 +78,14 @@ def connected(scheduler: str | None, workers: int | None, processes: bool, dashb
     n = workers if workers is not None else (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
     if n < 1:
         raise InputError(f"must be >= 1, got {n}", where="--workers")
-    env = worker_environ()
-    fork = processes and forkserver.usable(env) and forkserver.start()
-    for forked in ((True, False) if fork else (False,)):
-        config = dask.config.set(_cluster_config(env, forked))  # for the cluster's life: nannies read it at restarts
-        config.__enter__()
-        client = cluster = None
+    with dask.config.set({ENVIRON_KEY: worker_environ()}):
+        cluster = _local_cluster(n, processes, dashboard_address)
+        client = None
         try:
-            if forked:
-                forkserver.keep_preload()  # before the nannies' first use of the method (distributed is imported now)
-            cluster = _local_cluster(n, processes, dashboard_address)
-            if forked:
-                forkserver.keep_preload()
             client = Client(cluster)
-            if forked and not _workers_have(client, env):  # the server's environment is not this configuration's
-                raise RuntimeError("forked workers without the configured environment")
-            break
-        except Exception:
+            yield client
+        finally:
             _close(client, cluster)
-            config.__exit__(None, None, None)
-            if not forked:
-                raise
-            # a server that died, a check that failed: the workers are spawned instead
-    try:
-        yield client
-    finally:
-        _close(client, cluster)
-        config.__exit__(None, None, None)
-
-
-def _cluster_config(env: dict, forked: bool) -> dict:
-    """Dask's configuration while a local cluster lives: the workers' environment, and their start method
-    (the fork server, or the user's own unless that is the fork server; spawn by default). Process-wide,
-    as Dask's configuration is."""
-    import dask
-
-    method = dask.config.get("distributed.worker.multiprocessing-method", default="spawn")
-    if forked:
-        method = forkserver.METHOD
-    elif method == forkserver.METHOD:
-        method = "spawn"
-    return {"distributed.nanny.pre-spawn-environ": env, "distributed.worker.multiprocessing-method": method}
 
 
 def _close(client, cluster) -> None:
@@ -119,11 +106,3 @@ def _local_cluster(n: int, processes: bool, dashboard_address: str | None):
     kw = {} if dashboard_address else {"scheduler_kwargs": {"dashboard": False, "dashboard_address": "127.0.0.1:0"}}
     return LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, host="127.0.0.1", protocol="tcp://",
                         dashboard_address=dashboard_address, **kw)
-
-
-def _workers_have(client, env: dict) -> bool:
-    """Whether every worker of ``client``'s cluster comes from a server that set ``env`` as Dask's nanny
-    would now (:func:`~chassiskit.study.forkserver.applied`) before it imported NumPy."""
-    want = forkserver.applied(env)
-    seen = client.run(forkserver.server_environ)
-    return bool(seen) and all(got == want for got in seen.values())

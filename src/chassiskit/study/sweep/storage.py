@@ -72,14 +72,11 @@ def rows_table(rows: Sequence[Mapping], plan, schema):
 def arrow_array(values: Sequence, type):
     """``values`` (None for a null) as an Arrow array of ``type`` (string, bool, int64 or float64).
 
-    Made from its buffers (``pa.Array.from_buffers``) rather than by ``pa.array``: pyarrow's first
-    ``pa.array`` (and ``pq.read_table``, ``Table.take`` of a list) in a process imports pandas when it is
-    installed, to check whether the values are pandas objects: 0.25 s of the sweep's own process, while
-    its workers compute, for a table of a few Python numbers (the 2-core reference machine). For values of
-    the type's own kind (``str``; ``bool``; ``int``; ``int`` or ``float``; NumPy scalars of those kinds too)
-    the arrays are those ``pa.array(values, type=type)`` makes (tested), but for text that cannot be UTF-8
-    (a lone surrogate in an error message), which is written with a backslash escape instead of failing.
-    Any other value is a TypeError (``pa.array`` converts some: ``True`` to 1.0, 2.5 to the int 2).
+    ``pa.array(values, type=type)``, after two checks of the values: each is of the type's own kind
+    (``str``; ``bool``; ``int``; ``int`` or ``float``; NumPy scalars of those kinds too), else a
+    TypeError (``pa.array`` converts some: ``True`` to 1.0, 2.5 to the int 2); and text that cannot be
+    UTF-8 (a lone surrogate in an error message) is written with a backslash escape instead of failing.
+    An ``int`` in a float64 column is converted by ``float`` (beyond 2^53, to the nearest double).
     """
     import numpy as np
     import pyarrow as pa
@@ -91,37 +88,20 @@ def arrow_array(values: Sequence, type):
     for v in values:
         if v is not None and (not isinstance(v, kinds[type]) or (type != pa.bool_() and isinstance(v, (bool, np.bool_)))):
             raise TypeError(f"{v!r} ({builtins.type(v).__name__}) is not a value of an Arrow {type} column")
-    n = len(values)
-    valid = np.fromiter((v is not None for v in values), dtype=bool, count=n)
-    nulls = n - int(np.count_nonzero(valid))
-    mask = pa.py_buffer(np.packbits(valid, bitorder="little")) if nulls else None
     if pa.types.is_string(type):
-        data = [b"" if v is None else v.encode("utf-8", "backslashreplace") for v in values]
-        offsets = np.zeros(n + 1, dtype=np.int64)
-        np.cumsum([len(b) for b in data], out=offsets[1:])
-        if offsets[-1] > np.iinfo(np.int32).max:
-            raise ValueError(f"{offsets[-1]} bytes of text do not fit one Arrow string array")
-        buffers = [mask, pa.py_buffer(offsets.astype(np.int32)), pa.py_buffer(b"".join(data))]
-    elif pa.types.is_boolean(type):
-        bits = np.fromiter((v is not None and bool(v) for v in values), dtype=bool, count=n)
-        buffers = [mask, pa.py_buffer(np.packbits(bits, bitorder="little"))]
-    else:
-        dtype = np.int64 if type == pa.int64() else np.float64
-        buffers = [mask, pa.py_buffer(np.array([0 if v is None else v for v in values], dtype=dtype))]
-    return pa.Array.from_buffers(type, n, buffers, null_count=nulls)
+        values = [None if v is None else v.encode("utf-8", "backslashreplace").decode("utf-8") for v in values]
+    elif type == pa.float64():  # an int beyond 2^53 rounds, as NumPy's float64 does (pa.array refuses it)
+        values = [None if v is None else float(v) for v in values]
+    return pa.array(values, type=type)
 
 
 def read_table(path: Path):
-    """A Parquet file of the folder, or an InputError naming it when it is corrupt.
-
-    Read with ``ParquetFile`` (one file, as ``pq.read_table`` of it), which leaves pandas unimported
-    (:func:`arrow_array` says why that matters)."""
+    """A Parquet file of the folder, or an InputError naming it when it is corrupt."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
     try:
-        with pq.ParquetFile(path) as f:
-            return f.read()
+        return pq.read_table(path)
     except (pa.ArrowException, OSError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise InputError(f"not a readable Parquet file ({first}); move it away to start over", where=str(path)) from None
@@ -160,7 +140,7 @@ def merged_table(out: Path, order: Sequence[str] | None = None):
     rank = {cid: k for k, cid in enumerate(order or [])}
     first_seen = {cid: best[cid] for cid in best}
     keep = sorted(best.values(), key=lambda i: (rank.get(ids[i], len(rank)), first_seen[ids[i]]))
-    return merged.take(arrow_array(keep, pa.int64())), sources
+    return merged.take(pa.array(keep, type=pa.int64())), sources
 
 
 def consolidate(out: str | os.PathLike, order: Sequence[str] | None = None) -> Path | None:
