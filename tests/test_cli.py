@@ -262,7 +262,10 @@ def test_ctrl_c_exits_130_with_one_line(capsys, tmp_path, monkeypatch):
 def test_a_bare_group_prints_its_help_and_exits_2(capsys):
     for group in ([], ["ride"], ["sweep"]):
         code, out, err = run(capsys, *group)
-        assert code == 2 and out == "" and "Usage:" in err and "Commands" in err, group
+        both = out + err  # the help goes to stdout where typer prints it with rich
+        assert code == 2 and both.count("Usage:") == 1 and "Commands" in both, group
+    code, out, err = run(capsys, "--no-such-flag")  # a usage error of the group itself: one line
+    assert code == 2 and err.count("\n") == 1 and "--no-such-flag" in err
 
 
 def test_installed_script_and_module_return_the_status(tmp_path):

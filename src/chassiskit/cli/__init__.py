@@ -59,10 +59,11 @@ def _register() -> None:
 
 
 def _is_help(exc: typer.TyperException) -> bool:
-    """Whether ``exc`` is the usage error of a group called bare (``no_args_is_help``): its message is
-    the group's help text."""
-    ctx = getattr(exc, "ctx", None)
-    return ctx is not None and exc.format_message() == ctx.get_help()
+    """Whether ``exc`` is the usage error of a group called bare (``no_args_is_help``). Its message is the
+    group's help text, or empty where typer has printed that help with rich already; a usage error
+    proper says what is wrong."""
+    message = exc.format_message()
+    return getattr(exc, "ctx", None) is not None and (not message.strip() or message.lstrip().startswith("Usage:"))
 
 
 def main(argv: list[str] | None = None) -> int:
