@@ -296,3 +296,42 @@ def test_the_old_option_value_paper_is_refused_with_its_new_name(capsys, flag, n
                          flag, "paper")
     assert code == 2 and out == "" and err.strip().count("\n") == 0
     assert err.startswith(f"chassiskit: error: {flag}:") and f"'{new}'" in err
+
+
+def test_ctrl_c_exits_130_with_one_line(capsys, tmp_path, monkeypatch):
+    """A KeyboardInterrupt inside a command: status 130 (128 + SIGINT, as a shell reports it), one line."""
+    from chassiskit.ride import road
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(road, "generate", interrupted)
+    code, out, err = run(capsys, "road", "generate", "--out", str(tmp_path / "r.csv"), "--duration-s", "1")
+    assert code == 130 and out == "" and err == "chassiskit: interrupted\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_bare_group_prints_its_help_and_exits_2(capsys):
+    for group in ([], ["ride"], ["sweep"]):
+        code, out, err = run(capsys, *group)
+        both = out + err  # the help goes to stdout where typer prints it with rich
+        assert code == 2 and both.count("Usage:") == 1 and "Commands" in both, group
+    code, out, err = run(capsys, "--no-such-flag")  # a usage error of the group itself: one line
+    assert code == 2 and err.count("\n") == 1 and "--no-such-flag" in err
+
+
+def test_installed_script_and_module_return_the_status(tmp_path):
+    """The console script (chassiskit.cli:main) and `python -m chassiskit` exit with main's status."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(sys.executable).with_name("chassiskit")
+    for cmd in ([str(script)], [sys.executable, "-m", "chassiskit"]):
+        if not Path(cmd[0]).exists():
+            continue
+        ok = subprocess.run(cmd + ["--help"], capture_output=True, text=True)
+        assert ok.returncode == 0 and "Usage:" in ok.stdout, cmd
+        bad = subprocess.run(cmd + ["road", "generate", "--out", str(tmp_path / "r.csv"), "--class", "Z"],
+                             capture_output=True, text=True)
+        assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "road class" in bad.stderr, (cmd, bad.stderr)

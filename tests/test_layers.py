@@ -84,7 +84,7 @@ def _upward(edges) -> set[tuple[str, str]]:
 def test_the_graph_is_read():
     edges = _graph()
     assert "chassiskit.study.sweep" in edges["chassiskit.cli.sweep"]  # a lazy import inside a function
-    assert "chassiskit.reproduce.paper_a_periods" in edges["chassiskit.reproduce.run"]  # from . import name
+    assert "chassiskit.reproduce.wu2014.periods" in edges["chassiskit.reproduce.run"]  # from . import name
     assert "chassiskit.files" in edges["chassiskit.study.sweep.folder"]  # from ...files import name
     fake = {"chassiskit.ride.road": {"chassiskit.report.html", "chassiskit.errors"}, "chassiskit.study.case": {"chassiskit.cli"},
             "chassiskit.report.html": {"chassiskit.reproduce.verdicts"}}

@@ -14,7 +14,7 @@ from chassiskit.ride.engine.prepare import law_arrays
 LAWS = {
     "hierarchical": lambda car: hierarchical.law(car, 0.001),
     "hierarchical, lateral skyhook": lambda car: hierarchical.law(car, 0.001, strategy="hinf,hinf,hinf,hinf,skyhook,skyhook,skyhook,skyhook"),
-    "hierarchical, paper's upper level": lambda car: hierarchical.law(car, 0.001, upper_level="paper"),
+    "hierarchical, paper's upper level": lambda car: hierarchical.law(car, 0.001, upper_level="printed_equations"),
     "hierarchical, reference body": lambda car: hierarchical.law(car, 0.001, upper_level="reference"),
     "centralized": lambda car: centralized.law(car, 0.001),
     "skyhook": lambda car: semiactive.skyhook(0.001),
