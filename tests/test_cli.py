@@ -136,10 +136,13 @@ def test_simulate_times_the_cycle_on_request(capsys):
                        "--time-cycle", "--json")
     assert code == 0
     d = json.loads(out)
-    assert d["control_cycle_source"] == "generated law" and d["control_cycle_ns"] > 0 and d["plant_step_ns"] > 0
+    from chassiskit.ride.codegen.compiler import find_compiler
+
+    source = "C step" if find_compiler() else "generated law"  # the C step where a compiler exists
+    assert d["control_cycle_source"] == source and d["control_cycle_ns"] > 0 and d["plant_step_ns"] > 0
     code, out, _ = run(capsys, "ride", "simulate", "--road-class", "D", "--duration-s", "0.5", "--controller", "skyhook",
                        "--time-cycle")
-    assert code == 0 and "control cycle" in out and "generated law" in out
+    assert code == 0 and "control cycle" in out and source in out
 
 
 def test_law_option_reaches_the_law(capsys):

@@ -5,6 +5,7 @@ import pytest
 
 from chassiskit.errors import InputError
 from chassiskit.ride import fullcar, road
+from chassiskit.ride.codegen.compiler import find_compiler
 from chassiskit.ride.control import centralized, hierarchical, laws
 from chassiskit.ride.control.hinf import closed_loop
 from chassiskit.ride.control.norms import sigma_max
@@ -113,7 +114,7 @@ def test_control_cycle_time_measured(runs):
     for name in ("skyhook", "lqr", "hinf"):
         ns = runs[name][1]["control_cycle_ns"]
         assert np.isfinite(ns) and 1.0 < ns < 1e6, name
-        assert runs[name][1]["control_cycle_source"] == "generated law"
+        assert runs[name][1]["control_cycle_source"] == ("C step" if find_compiler() else "generated law")
     assert runs["passive"][1]["control_cycle_ns"] is None and runs["passive"][1]["control_cycle_source"] is None
 
 
@@ -149,15 +150,30 @@ def test_ecu_cycle_sets_the_period_in_whole_steps(car, ecu_cycle_s, steps):
     assert np.array_equal(res.y, same.y)
 
 
-def test_time_cycle_times_the_generated_law_on_request(car):
+def test_time_cycle_times_the_law_on_request(car):
+    """Timed only when asked: the C step where a C compiler exists (CI installs one), else the generated
+    law; ``cycle_source="generated law"`` asks for the latter; nothing else in the body changes."""
     w = road.generate(road.RoadSpec(duration_s=0.2, seed=1), car.wheelbase)
     plain = run_case(Case(car, "skyhook", wheel_input=w))[1]
     timed = run_case(Case(car, "skyhook", wheel_input=w, time_cycle=True))[1]
+    generated = run_case(Case(car, "skyhook", wheel_input=w, time_cycle=True, cycle_source="generated law"))[1]
     assert plain["control_cycle_ns"] is None and plain["plant_step_ns"] is None
-    assert timed["control_cycle_source"] == "generated law"
+    assert timed["control_cycle_source"] == ("C step" if find_compiler() else "generated law")
+    assert generated["control_cycle_source"] == "generated law" and 0 < generated["control_cycle_ns"] < 1e6
     assert 0 < timed["control_cycle_ns"] < 1e6 and 0 < timed["plant_step_ns"] < 1e6  # ns per cycle: a law of 16 gains
     measured = ("control_cycle_ns", "plant_step_ns", "control_cycle_source", "synthesis_s")  # synthesis_s: the build time
     assert {k: v for k, v in timed.items() if k not in measured} == {k: v for k, v in plain.items() if k not in measured}
+    with pytest.raises(InputError, match="cycle_source"):
+        Case(car, "skyhook", wheel_input=w, time_cycle=True, cycle_source="wall clock")
+
+
+def test_a_law_with_a_road_feedforward_times_the_generated_law(car):
+    """The C export writes no road feedforward: such a law's cycle is the generated law's."""
+    from chassiskit.ride import fullcar, timing
+
+    law = hierarchical.law(car, 0.001, strategy="passive", upper_level="printed_equations")
+    ns, source = timing.cycle_ns(law, fullcar.state_space(car))
+    assert source == "generated law" and 0 < ns < 1e6
 
 
 def test_unknown_option(car):

@@ -209,3 +209,34 @@ def c_step_ns(law: DiscreteLaw | None, model=None, precision: str = "double", n:
     with CTimer(c_code(law, precision=precision, force_limit=force_limit)) as t:
         return t.ns(n, repeats)
 
+
+
+#: What :func:`cycle_ns` timed: the law exported to C and compiled, or generated as numba code.
+C_STEP, GENERATED_LAW = "C step", "generated law"
+
+
+#: The choices of :func:`cycle_ns`'s ``source``.
+CYCLE_SOURCES = ("auto", C_STEP, GENERATED_LAW)
+
+
+def cycle_ns(law: DiscreteLaw, model, force_limit: float = DEFAULT_FORCE_LIMIT_N, source: str = "auto") -> tuple[float, str]:
+    """One control cycle of ``law`` as an ECU would run it [ns], and what was timed.
+
+    ``source="auto"``: the C step (:func:`c_step_ns`: the law exported to C99, compiled with
+    ``cc -O2``) where a C compiler exists and the law can be exported (a law with a road
+    feedforward cannot), otherwise the law generated as numba code (:func:`control_cycle_ns`).
+    ``GENERATED_LAW`` times the generated law in any case (several laws compared on one footing).
+    Returns ``(ns, C_STEP)`` or ``(ns, GENERATED_LAW)``.
+    """
+    from .codegen.compiler import find_compiler
+
+    if source not in CYCLE_SOURCES:
+        from ..errors import InputError
+
+        raise InputError(f"must be one of {', '.join(CYCLE_SOURCES)}, got {source!r}", where="cycle source")
+    if source != GENERATED_LAW and law.feedforward is None and find_compiler() is not None:
+        try:
+            return c_step_ns(law, model, force_limit=force_limit), C_STEP
+        except CompilerError:
+            pass  # a compiler that fails: the generated law is timed instead
+    return control_cycle_ns(law, model, force_limit), GENERATED_LAW

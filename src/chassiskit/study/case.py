@@ -25,9 +25,6 @@ from ..ride.metrics import DEFAULT_FORCE_LIMIT_N
 from ..ride.simulation import SimulationResult, simulate
 from ..vehicle import FullCar
 
-#: What ``control_cycle_ns`` times (:func:`run_case`): the law generated as code and compiled on its own.
-CYCLE_SOURCE = "generated law"
-
 #: Control laws by name; each entry builds a DiscreteLaw (or None) from (model, car, dt, options).
 CONTROLLERS: dict[str, object] = dict(BUILDERS)
 
@@ -87,6 +84,10 @@ class Case:
         Whether to time the law's cycle on this host (``control_cycle_ns`` and ``plant_step_ns``;
         default ``False``: they are ``None``, and nothing is compiled or timed). Timing compiles the
         law as code (0.2-4 s per new law); no result depends on it.
+    cycle_source : {"auto", "C step", "generated law"}
+        What ``time_cycle`` times (:func:`chassiskit.ride.timing.cycle_ns`): ``"auto"`` the law
+        exported to C and compiled where a C compiler exists, else the law generated as numba code;
+        ``"generated law"`` the latter always (laws compared on one footing).
     designs : object, optional
         Where the law's H-infinity designs come from (:mod:`chassiskit.ride.control.design_source`:
         ``None``, the in-process designs, or a :class:`chassiskit.study.design_cache.DesignCache`);
@@ -110,6 +111,7 @@ class Case:
     ecu_cycle_s: float | None = None
     kernel: str = "numba"
     time_cycle: bool = False
+    cycle_source: str = "auto"
     designs: object = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
@@ -135,6 +137,8 @@ class Case:
         if self.ecu_cycle_s is not None and not (_number(self.ecu_cycle_s) and math.isfinite(self.ecu_cycle_s)
                                                  and self.ecu_cycle_s > 0):
             raise InputError(f"must be > 0 [s], got {self.ecu_cycle_s}", where="ecu_cycle_s")
+        if self.cycle_source not in ("auto", "C step", "generated law"):
+            raise InputError(f"must be 'auto', 'C step' or 'generated law', got {self.cycle_source!r}", where="cycle_source")
         if not isinstance(self.time_cycle, bool):
             raise InputError(f"must be true or false, got {self.time_cycle!r}", where="time_cycle")
 
@@ -169,25 +173,19 @@ class Case:
         return max(1, math.ceil(self.ecu_cycle_s / dt - 1e-9)) * dt  # 1e-9: a cycle of exactly k steps is k steps
 
     def law(self, model, dt: float):
-        """The case's law at step ``dt`` [s]; returns (law, cycle_ns, build seconds), ``cycle_ns``
-        the median time of one cycle of the generated law on this host with ``time_cycle``, else ``None``."""
+        """The case's law at step ``dt`` [s]; returns (law, build seconds)."""
         t0 = time.perf_counter()
         law = build_law(self.controller, model, self.car, dt, self.law_options(self.control_period(dt)))
-        build_s = time.perf_counter() - t0
-        if law is None or not self.time_cycle:
-            return law, None, build_s
-        from ..ride.timing import control_cycle_ns
-
-        return law, control_cycle_ns(law, model, self.force_limit), build_s
+        return law, time.perf_counter() - t0
 
 
 def run_case(case: Case) -> tuple[SimulationResult, dict]:
     """Simulate ``case``; returns the result and its metrics (the ``ride simulate --json`` body).
 
     The body adds ``control_cycle_ns`` (with ``case.time_cycle``: the median time of one cycle of
-    the law itself, generated as code and compiled on its own, measurements in, commands out; else,
-    and for the passive car, ``None``), ``control_cycle_source`` (what was timed: ``"generated law"``,
-    or ``None``), ``control_period_s`` and ``synthesis_s``; with a law also ``plant_step_ns`` (with
+    the law itself, measurements in, commands out, as an ECU runs it: :func:`chassiskit.ride.timing.cycle_ns`;
+    else, and for the passive car, ``None``), ``control_cycle_source`` (what was timed: ``"C step"``
+    where a C compiler exists, else ``"generated law"``; or ``None``), ``control_period_s`` and ``synthesis_s``; with a law also ``plant_step_ns`` (with
     ``time_cycle``: forming its measurements from the plant state, timed apart; else ``None``), ``multiply_adds`` (the law's nonzeros per
     cycle) and ``closed_loop_spectral_radius``; ``warnings`` (a list of text) when the step is
     doubtful for the model or the road (:func:`chassiskit.ride.step_check.check_step`, which
@@ -201,21 +199,23 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
     model = fullcar.state_space(case.car)
     road_hz = case.road.speed_ms * case.road.band[1] if case.road is not None else None
     warnings = check_step(model.A, w.dt, road_hz)  # before any design: a step that cannot represent the car is refused
-    law, cycle, build_s = case.law(model, w.dt)
+    law, build_s = case.law(model, w.dt)
     res = simulate(model, w, law, force_limit=case.force_limit, latency_s=case.latency_s, kernel=case.kernel)
     res.controller = case.controller
     dt_s, duration_s = w.dt, float(w.t[-1] - w.t[0])
     del w  # a generated road is not needed for the metrics: its memory is free for theirs (a lower peak)
     m = res.metrics().to_dict()
     body = {"controller": case.controller, "dt_s": dt_s, "duration_s": duration_s, **m,
-            "control_cycle_ns": cycle, "control_cycle_source": None if cycle is None else CYCLE_SOURCE,
+            "control_cycle_ns": None, "control_cycle_source": None,
             "control_period_s": None if law is None else law.period_s,
             "synthesis_s": None if law is None else law.info.get("synthesis_s", build_s)}
     if law is not None:
         from ..ride.control.laws import spectral_radius
         from ..ride.law import multiply_adds
-        from ..ride.timing import plant_step_ns
+        from ..ride.timing import cycle_ns, plant_step_ns
 
+        if case.time_cycle:
+            body["control_cycle_ns"], body["control_cycle_source"] = cycle_ns(law, model, case.force_limit, case.cycle_source)
         body["plant_step_ns"] = plant_step_ns(law, model) if case.time_cycle else None
         body["multiply_adds"] = multiply_adds(law)
         body["closed_loop_spectral_radius"] = spectral_radius(law, model, case.latency_s)

@@ -72,7 +72,7 @@ def diagnosis(car, spec, designs=None) -> dict:
                      for key, design in DESIGNS.items()}
     ablation = {}
     for label, opts in ABLATION.items():
-        body = compare(Case(car, road=spec, designs=designs, time_cycle=True), schemes=("hierarchical",), options={"hierarchical": opts})["schemes"]["hierarchical"]
+        body = compare(Case(car, road=spec, designs=designs, time_cycle=True, cycle_source="generated law"), schemes=("hierarchical",), options={"hierarchical": opts})["schemes"]["hierarchical"]
         ablation[label] = {k: body.get(k) for k in _KEEP}
     upper = hierarchical.law(car, dt, strategy="passive", designs=designs, upper_level="printed_equations")
     return {"spectral_radius": radius, "strategies": dict(MIXES), "yaw_inertia_sweep": sweep,

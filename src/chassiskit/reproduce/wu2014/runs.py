@@ -64,7 +64,7 @@ def run_paper_a(s: Settings, step=lambda i: None, background=(), designs=None) -
     spec = road_spec(s)
     order = {"passive": 2, "hierarchical": 3, "hinf": 4}
     # The centralized scheme last: its design may still be synthesizing in the background.
-    cmp = compare(Case(car, road=spec, designs=designs, time_cycle=True), schemes=("passive", "hierarchical", "hinf"), progress=lambda name: step(order[name]))
+    cmp = compare(Case(car, road=spec, designs=designs, time_cycle=True, cycle_source="generated law"), schemes=("passive", "hierarchical", "hinf"), progress=lambda name: step(order[name]))
     step(5)
     var = compare(Case(car, road=spec, designs=designs), schemes=("hierarchical",), options={"hierarchical": {"strategy": VARIANT_STRATEGY}})
     step(6)
