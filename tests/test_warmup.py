@@ -1,12 +1,13 @@
 """chassiskit.ride.warmup (run by make's install step) compiles what a run and a sweep would compile."""
 
-from chassiskit.ride import batch, kernel, moments, road, warmup
+from chassiskit.ride import moments, road, warmup
+from chassiskit.ride.engine import kernels
 from chassiskit.study.sweep import load_spec
 from chassiskit.study.sweep.execute import run_cases
 
 
 def _signatures():
-    dispatchers = [kernel.run_numba, batch.BATCH_KERNELS["numba"], moments.moments, road._periodic_interp_compiled()]
+    dispatchers = [kernels.KERNELS["numba"], kernels.BATCH_KERNELS["numba"], moments.moments, road._periodic_interp_compiled()]
     return [sorted(map(str, d.signatures)) for d in dispatchers]
 
 
