@@ -23,7 +23,7 @@ def test_every_ride_export_resolves():
     for name in ride.__all__:
         assert getattr(ride, name) is not None, name
         assert name in dir(ride)
-    from chassiskit.kingpin import solve  # noqa: F401 (the issue's acceptance line)
+    from chassiskit.kingpin import solve  # noqa: F401 (the public import docs/kingpin.md uses)
     from chassiskit.ride import FullCar, simulate
 
     assert callable(simulate) and simulate is ride.simulate

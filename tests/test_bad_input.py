@@ -1,4 +1,4 @@
-"""Issue 13: bad input, hostile files and contradictory options, class by class, through the CLI.
+"""Bad input, hostile files and contradictory options, class by class, through the CLI.
 
 Each refused case must exit 2 with exactly one stderr line (no traceback, no control
 characters from the input) that names the file and line/column or the option, and must leave

@@ -1,4 +1,4 @@
-"""Issue 13, property tests: any bytes into a reader (road CSV, vehicle TOML, sweep spec) give a
+"""Property tests: any bytes into a reader (road CSV, vehicle TOML, sweep spec) give a
 result or an InputError, nothing else.
 
 Each reader gets 2,000 generated inputs (derandomized, so CI sees the same ones every run):

@@ -164,7 +164,7 @@ def _free_port() -> int:
 @pytest.fixture(scope="module")
 def report(request, tmp_path_factory):
     _require_chromium()
-    cache = getattr(request.config, "cache", None)  # the designs persist across sessions, as in test_reproduce
+    cache = getattr(request.config, "cache", None)  # the designs persist across pytest runs, as in test_reproduce
     designs = cache.mkdir("chassiskit-designs") if cache is not None else tmp_path_factory.mktemp("designs")
     out = tmp_path_factory.mktemp("browser") / "out"
     assert main(["reproduce", "--out", str(out), "--quick", "--cache-dir", str(designs)]) == 0

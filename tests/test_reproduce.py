@@ -34,7 +34,7 @@ FIGURES = {"a_fig05_cycle_time.png", "a_fig06_seat_z_acc.png", "a_fig07_body_z_a
 
 
 def design_cache_dir(request, tmp_path_factory):
-    """A design cache that persists across test sessions (pytest's cache folder) when available."""
+    """A design cache that persists across pytest runs (pytest's cache folder) when available."""
     cache = getattr(request.config, "cache", None)
     return cache.mkdir("chassiskit-designs") if cache is not None else tmp_path_factory.mktemp("designs")
 
@@ -351,7 +351,7 @@ def test_failure_stops_the_background_synthesis(tmp_path, monkeypatch):
 
 
 def test_summary_paper_experiment_contract(quick_run):
-    """paper_a.paper_experiment and paper_a.seeds (issue contract); numbers re-derived from a run
+    """paper_a.paper_experiment and paper_a.seeds (keys as docs/report.md lists them); numbers re-derived from a run
     through the API with the same flags (independent of the summary code)."""
     from chassiskit import vehicle
     from chassiskit.ride import road
@@ -391,7 +391,7 @@ def test_summary_paper_experiment_contract(quick_run):
 
 
 def test_summary_period_study_contract_and_a_row_equals_ride_simulate(quick_run, tmp_path):
-    """paper_a.period_study (issue contract): both schemes at 1, 2, 5, 10, 12, 20, 40 ms, latency 0
+    """paper_a.period_study (as docs/report.md describes it): both schemes at 1, 2, 5, 10, 12, 20, 40 ms, latency 0
     and = period; every design present is stable; a row equals `ride simulate` with the same flags
     (relative 1e-6)."""
     rows = quick_run["summary"]["paper_a"]["period_study"]
@@ -423,7 +423,7 @@ def test_summary_period_study_contract_and_a_row_equals_ride_simulate(quick_run,
 
 
 def test_summary_pareto_contract_and_default_designs(quick_run):
-    """paper_a.pareto (issue contract): at least 6 weights per scheme; the weight-1 designs are the
+    """paper_a.pareto (as docs/report.md describes it): at least 6 weights per scheme; the weight-1 designs are the
     default ones, so their seat a_w equals the equal-period table's (computed on another path)."""
     s = quick_run["summary"]["paper_a"]
     rows = s["pareto"]
@@ -436,7 +436,7 @@ def test_summary_pareto_contract_and_default_designs(quick_run):
         assert default["seat_z_aw"] == pytest.approx(s["schemes"][scheme]["iso2631"]["seat_z_aw"], rel=1e-9)
         # a larger comfort weight buys comfort: the heaviest weight with a design rides better than the
         # lightest (hierarchical x3 has none: its continuous design is unstable on the car at 1 ms and no
-        # design for 1 ms passes the quarter-car checks; session 5 had reported that unstable law's numbers)
+        # design for 1 ms passes the quarter-car checks: a design error is reported, not that unstable law's numbers)
         made = [r for r in mine if r["seat_z_aw"] is not None]
         assert len(made) >= 5
         assert all(r["design_error"] for r in mine if r["seat_z_aw"] is None)

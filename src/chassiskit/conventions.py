@@ -27,7 +27,7 @@ An actuator force ``fz_i`` (``fy_i``) acts between body and wheel i, pushing the
 (positive: extension); tyre deflection = wheel minus road (positive: tyre extended, the
 tyre spring force on the wheel is ``-k_t * tire_defl``).
 
-Kingpin side (issue 3): ISO 8855 for a LEFT wheel, origin at the straight-ahead contact-patch
+Kingpin side: ISO 8855 for a LEFT wheel, origin at the straight-ahead contact-patch
 centre; right-wheel files are mirrored before solving (see ``chassiskit.kingpin``).
 
 Glossary

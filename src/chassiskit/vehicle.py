@@ -28,7 +28,7 @@ _MAY_BE_ANY_SIGN = {"lateral_attachment_height"}
 
 #: Largest magnitude of a parameter, by unit: beyond any road vehicle by a wide margin (a 450 t mining
 #: truck, a rail wagon's suspension, a 20 m articulated bus all stay far inside). A value past it is a
-#: unit or typing mistake: a 1e300 kg body simulated without complaint (issue 13), its slow modes no
+#: unit or typing mistake: a 1e300 kg body would simulate without complaint, its slow modes no
 #: step check could catch. Small values are left to the step check of a simulation
 #: (:mod:`chassiskit.ride.step_check`), which names the fastest mode they make.
 PLAUSIBLE_MAX: dict[str, float] = {"kg": 1e6, "kg m^2": 1e8, "N/m": 1e10, "N s/m": 1e9, "m": 100.0}

@@ -45,7 +45,8 @@ STREAMS = {"axis": 4, "virtual": 7, "symmetric_difference": 5}
 
 
 def random_geometry(rng) -> AxisGeometry:
-    """A geometry from the issue's ranges (uniform)."""
+    """A geometry drawn uniformly from the tested ranges (caster 0-10 deg, KPI 5-18 deg, scrub -20..60 mm,
+    trail -10..40 mm, loaded radius 280-340 mm, static camber +-2 deg)."""
     return AxisGeometry.from_parameters(
         caster_deg=rng.uniform(0.0, 10.0), kpi_deg=rng.uniform(5.0, 18.0), scrub_radius_mm=rng.uniform(-20.0, 60.0),
         caster_trail_mm=rng.uniform(-10.0, 40.0), loaded_radius_mm=rng.uniform(280.0, 340.0),

@@ -1,4 +1,4 @@
-"""The command line and the files (references: the forward model; the issue's list of bad inputs)."""
+"""The command line and the files (references: the forward model; the bad inputs listed in docs/kingpin.md)."""
 
 import json
 from pathlib import Path

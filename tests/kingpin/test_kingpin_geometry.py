@@ -1,4 +1,4 @@
-"""Frame, poses and the parameter definitions (references: the issue's definitions, closed forms)."""
+"""Frame, poses and the parameter definitions (references: the definitions in docs/kingpin.md, closed forms)."""
 
 import ast
 import inspect

@@ -13,12 +13,12 @@ RIGS = {
     "drifting-pad": dict(rig="fixed-pad", pad_drift_mm_per_deg=0.1, pad_drift_mm_per_deg2=0.005),
     "constant-load-drifting": dict(rig="constant-load", pad_drift_mm_per_deg=-0.15),
 }
-#: Acceptance of the issue: the exact methods within 0.005 deg / 0.02 mm, paper B's within 0.1 deg / 0.5 mm.
+#: Required accuracy on synthesized data: the exact methods within 0.005 deg / 0.02 mm, paper B's within 0.1 deg / 0.5 mm.
 TOL = {"axis": (0.005, 0.02), "virtual": (0.005, 0.02), "symmetric_difference": (0.1, 0.5)}
 
 
 def _random_geometries(n, seed=14):
-    # the issue's ranges: caster 0-10 deg, KPI 5-18 deg, scrub -20..+60 mm, trail -10..+40 mm, camber +-2 deg
+    # the tested ranges: caster 0-10 deg, KPI 5-18 deg, scrub -20..+60 mm, trail -10..+40 mm, camber +-2 deg
     rng = np.random.default_rng(seed)
     return [AxisGeometry.from_parameters(rng.uniform(0, 10), rng.uniform(5, 18), rng.uniform(-20, 60),
                                          rng.uniform(-10, 40), rng.uniform(280, 340), rng.uniform(-2, 2))
@@ -68,7 +68,7 @@ def test_the_rig_does_not_change_the_result(method):
 
 
 def test_the_old_mean_ground_was_biased_on_constant_load_data():
-    # the issue's case: KPI 17.5 deg, design scrub 21.39 mm and trail 62.11 mm. W0 as the plain mean of the
+    # a case with KPI 17.5 deg, design scrub 21.39 mm and trail 62.11 mm. W0 as the plain mean of the
     # per-row estimates puts the ground at the mean pad height: scrub and trail off by 0.1-0.3 mm, KPI exact
     g = AxisGeometry.from_parameters(8.0, 17.5, 21.39, 62.11, 310.0, static_camber_deg=-1.0)
     t = synthesize(g, np.linspace(-25, 25, 51), rig="constant-load")

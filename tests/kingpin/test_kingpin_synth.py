@@ -1,4 +1,4 @@
-"""The forward model (references: the issue's definitions, paper B Table 2, closed forms)."""
+"""The forward model (references: the definitions in docs/kingpin.md, paper B Table 2, closed forms)."""
 
 from pathlib import Path
 
@@ -28,7 +28,7 @@ def test_from_offsets_holds_all_six_design_values():
 
 
 def test_straight_ahead_rows(geometry):
-    # issue: at straight-ahead W0 = C0 + R * (in-plane up), contact and wc displacements vanish
+    # by definition (docs/kingpin.md): at straight-ahead W0 = C0 + R * (in-plane up), contact and wc displacements vanish
     t = synthesize(geometry, np.array([-5.0, 0.0, 5.0]))
     np.testing.assert_allclose([t.wc_x_mm[1], t.wc_y_mm[1], t.wc_z_mm[1], t.contact_x_mm[1], t.contact_y_mm[1]],
                                0.0, atol=1e-10)

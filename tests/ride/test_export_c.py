@@ -7,7 +7,7 @@ law's (the generated law of :mod:`chassiskit.ride.codegen.lawgen`, bit-equal to 
 the run's largest force rather than each force's own, because a force that crosses zero has no
 meaningful relative error; it is the accuracy a force actuator sees.
 
-Why 1e-5 in float (the issue's figure): float32 rounds each coefficient, measurement, state and
+Why 1e-5 in float: float32 rounds each coefficient, measurement, state and
 product by up to 2^-24 = 6e-8. A static law (skyhook, groundhook, LQR) sums a few dozen such terms:
 measured 0.6-2.2e-7 of the largest force (this run and seeds 1, 2). A dynamic law carries its
 rounding in its state, whose slowest poles at 1 ms sit at |z| = 0.998-0.999, and the hierarchical
@@ -40,7 +40,7 @@ from chassiskit.study.case import build_law
 from chassiskit.vehicle import preset
 
 needs_cc = pytest.mark.skipif(compiler.find_compiler() is None,
-                              reason="no C compiler (cc or $CC) on this machine: the C export cannot be compiled here")
+                              reason="no C compiler (cc or $CC) on the host: the C export cannot be compiled here")
 
 DT = 0.001
 #: force limit of the comparison runs [N]: low enough that every active law clips in part of the run

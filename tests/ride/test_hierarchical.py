@@ -2,7 +2,8 @@
 
 References: closed forms for the modal corner masses and the body-free force pattern (rigid-body
 statics), the independent continuous-time closed loop for stability, the passive and centralized
-runs on the same road for performance (the issue's acceptance ratios).
+runs on the same roads for performance (ratios to them: every acceleration std at most 1.05 x passive,
+seat a_w at most 0.9 x passive).
 """
 
 from dataclasses import replace

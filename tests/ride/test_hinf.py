@@ -115,13 +115,13 @@ def test_generalized_plant_with_dynamic_weight_matches_hand_series():
 # ---------------------------------------------------------------------------- the failure
 
 def test_raw_hinfsyn_reports_a_gamma_its_controller_does_not_achieve(plant, raw_hinfsyn):
-    # Measured on this plant (python-control 0.10.2, slycot 0.7.1, this venv's OpenBLAS):
+    # Measured on this plant (python-control 0.10.2, slycot 0.7.1, OpenBLAS):
     # hinfsyn reports gamma = 3.1732, below the closed-form bound 8.7108 that no controller can
     # beat, while its controller's closed loop peaks at 154.6 at 66.08 rad/s, next to the
-    # wheel-hop frequency 66.24 rad/s. The issue quotes ~3 vs ~270 for its (not fully
-    # specified) configuration; the discrepancy reproduces. The exact peak is not pinned: it
-    # comes from an ill-conditioned Riccati solution (rcond ~1e-13) and moves with the noise
-    # scales, the measurements and SB10AD's starting gamma (110.6 from 1e6 instead of 1e100).
+    # wheel-hop frequency 66.24 rad/s: a claimed gamma far below its own loop's norm. The exact
+    # peak is not pinned: it comes from an ill-conditioned Riccati solution (rcond ~1e-13) and
+    # moves with the noise scales, the measurements and SB10AD's starting gamma (110.6 from 1e6
+    # instead of 1e100).
     K, CL, gam, rcond = raw_hinfsyn
     actual, w_peak = hinf_norm(CL)
     assert gam < BOUND                    # an impossible claim (closed-form bound)
@@ -173,7 +173,7 @@ def test_verified_gamma_is_the_true_closed_loop_norm(plant, design):
 
 def test_verified_gamma_sits_just_above_the_invariant_point_bound(design):
     # Closed-form lower bound 8.7108; measured optimum ~8.777 (within 1 % of it), reached at
-    # the wheel-hop frequency. The issue's "optimum ~8.7" is this bound.
+    # the wheel-hop frequency.
     assert design.gamma_verified >= BOUND * (1 - 1e-9)
     assert design.gamma_verified <= BOUND * 1.02
     assert design.gamma_verified <= design.gamma_target * (1 + 1e-3)

@@ -1,4 +1,4 @@
-"""Issue 13, numerical nonsense: a step that cannot represent the model is refused, a doubtful one warned about."""
+"""Numerical nonsense: a step that cannot represent the model is refused, a doubtful one warned about."""
 
 import json
 import re
@@ -62,7 +62,7 @@ def test_simulation_the_step_cannot_represent_is_refused(capsys, tmp_path, field
                                                ("cg_to_front_axle", "1500", "m")])
 def test_parameter_beyond_any_vehicle_is_refused_at_load(capsys, tmp_path, field, value, unit):
     """A value past chassiskit.vehicle.PLAUSIBLE_MAX (a unit or typing mistake) is an input error naming
-    the file and the field, before any work; a 1e300 kg body used to simulate with exit 0."""
+    the file and the field, before any work; without the bound a 1e300 kg body would simulate with exit 0."""
     car = _car(tmp_path, **{field: value})
     code = main(["ride", "simulate", "--vehicle-file", str(car), "--road-class", "D", "--duration-s", "1", "--json"])
     err = capsys.readouterr().err

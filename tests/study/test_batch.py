@@ -12,7 +12,7 @@ from chassiskit.ride.law import DiscreteLaw
 from chassiskit.ride.simulation import simulate
 
 KERNELS = ["numba", "numpy"]
-RTOL = 1e-12  # the brief: "identical to ~1e-12 relative"; only the order of sums in the products differs
+RTOL = 1e-12  # identical to ~1e-12 relative: only the order of sums in the products differs
 
 
 def assert_same_run(batched, single):

@@ -1,4 +1,4 @@
-"""Issue 13, sweeps: the case limit, a foreign spec on --resume, links planted in --out, corrupt results.
+"""Sweeps: the case limit, a foreign spec on --resume, links planted in --out, corrupt results.
 
 Each refusal: exit 2, one stderr line naming the spec or folder entry, nothing written anywhere.
 """

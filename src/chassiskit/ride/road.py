@@ -7,10 +7,8 @@ waviness ``w = 2``; class geometric means ``Gd(n0) = 16e-6 * 4^k m^3`` for class
 "harmonic superposition"), on a periodic spatial grid evaluated by an inverse FFT. The harmonics
 are those of a period of at least 20 of the longest waves (1818 m for the default band); a road
 shorter than half of it takes its shorter waves from a period of its own length (same spectrum, a
-tenth of the work for 10 s at 60 km/h): see :func:`synthesize_profile`. Since 2026-12-16 (issue
-15) such short roads differ from the earlier ones bit for bit, not in their statistics; so do about
-5 % of the longer ones, whose grid size was an odd FFT-friendly size plus one (now the next even
-5-smooth size: e.g. 116 s at 60 km/h, 177148 -> 180000 points; the 1818 m grid is unchanged).
+tenth of the work for 10 s at 60 km/h): see :func:`synthesize_profile`. Every grid has the smallest
+even 5-smooth size of at least the points it needs (e.g. 180000 points for 116 s at 60 km/h).
 """
 
 from __future__ import annotations
@@ -71,7 +69,7 @@ class Profile:
         s = np.asarray(s, dtype=float)
         dst = np.empty(s.size) if out is None else out
         _periodic_interp_compiled()(np.ascontiguousarray(s.ravel()), np.asarray(self.z, dtype=float), float(self.dx), dst)
-        return dst if out is not None else dst.reshape(s.shape)[()]  # a scalar position: a NumPy scalar, as before
+        return dst if out is not None else dst.reshape(s.shape)[()]  # a scalar position: a NumPy scalar
 
 
 def _periodic_interp(s, z, dx, out):  # pragma: no cover - compiled (numba; its bits tested against the NumPy expression)
@@ -194,7 +192,8 @@ def _short_band(length_m: float, dx: float, N: int, n_lo: float, n_hi: float, k_
 
 def _grid_size(points: float) -> int:
     """The smallest even 5-smooth size of at least ``points`` (an FFT-friendly one: ``next_fast_len`` may be
-    odd, and one plus it can be twice a large prime, 10x slower; the same size whenever it was even)."""
+    odd, and one plus it can be twice a large prime, 10x slower; the same size as ``next_fast_len``'s
+    whenever that is even)."""
     import scipy.fft  # here, not at the top: reading a road spec (planning a sweep) loads no SciPy
 
     return 2 * scipy.fft.next_fast_len(max(int(math.ceil(points / 2.0)), 1), real=True)

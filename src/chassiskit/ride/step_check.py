@@ -5,7 +5,7 @@ makes the simulation unstable; it makes it answer a different question. Between 
 road is a straight line (first-order hold), and a mode faster than the step's Nyquist frequency
 responds to the kinks of that line, not to the road: with every mass at 1e-6 kg (modes at
 50-64 kHz) and a 1 ms step the seat acceleration std comes out 6921 m/s^2 where the exact
-stationary value is 62.4 (issue 13). Such a step is refused; one with fewer than
+stationary value is 62.4. Such a step is refused; one with fewer than
 :data:`STEPS_PER_PERIOD` steps per period of the fastest mode, or a road whose band reaches past
 the Nyquist frequency, is run with a warning.
 """

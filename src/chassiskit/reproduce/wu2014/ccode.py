@@ -28,7 +28,7 @@ def c_cycle_times(laws: dict, force_limit: float, precision: str = "double") -> 
 
     cc = compiler.find_compiler()
     if cc is None:
-        return {"ns": None, "reason": "no C compiler (cc or $CC) on this machine"}
+        return {"ns": None, "reason": "no C compiler (cc or $CC) on the host that ran the report"}
     timers = {}
     try:
         for k, law in laws.items():

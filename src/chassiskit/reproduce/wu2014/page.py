@@ -117,7 +117,7 @@ def sections(a: dict, summ: dict, figs: dict) -> list:
                "Fig. 5: control-cycle compute time (ours: the law alone, measurements in, commands out, generated as "
                "code and compiled on its own, median over 15 batches of 2000 cycles; C99: the same law exported by "
                "ride export-c, double, compiled once, best of alternated rounds; "
-               "in this run on this machine, so they move with the machine's load; "
+               "in this run on the host that ran the report, so they move with its load; "
                "paper: 100 cycles / 100 on Matlab 6.5, 1 GHz). Synthesis times are those measured when each design "
                "was made (it may come from the design cache).")
     sections.append(Section("Paper A: Fig. 5, control-cycle time", [tc, *verdict_blocks(V, "a.fig5."), fig("fig5")], "a-fig5"))

@@ -78,7 +78,7 @@ def control_cycle_times(ours_ns: dict, paper_ms: dict, path, c_ns: dict | None =
     if c_ns:
         a1.bar([f"{n}\n(C99)" for n in c_ns], [c_ns[n] / 1e3 for n in c_ns], color="C9", label="C99, cc -O2")
         a1.legend(fontsize=7)
-    a1.set_ylabel("ours: one cycle [µs]\n(this machine)")
+    a1.set_ylabel("ours: one cycle [µs]\n(host that ran the report)")
     a1.set_title("ours", fontsize=9)
     a2.bar(list(paper_ms), list(paper_ms.values()), color=["C1", "C2"])
     a2.set_ylabel("paper: one cycle [ms]\n(Matlab 6.5, 1 GHz CPU)")

@@ -78,7 +78,7 @@ def paper_a_verdicts(a: dict) -> list[dict]:
     ratio, pratio = ns_h / ns_c, cmp["paper_cycle_ms"]["hierarchical"] / cmp["paper_cycle_ms"]["hinf"]
     up = a["diagnosis"]["paper_upper_level_cycle_ns"]
     law_h, law_c = a["results"]["hierarchical"].info["law"], a["results"]["hinf"].info["law"]
-    reasons = [f"ours are cycles of each law generated as code and compiled, on this machine ({ns_c:.0f} ns centralized, {ns_h:.0f} ns hierarchical, "
+    reasons = [f"ours are cycles of each law generated as code and compiled, on the host that ran the report ({ns_c:.0f} ns centralized, {ns_h:.0f} ns hierarchical, "
                f"best of alternated rounds), "
                f"the paper's Matlab 6.5 on a 1 GHz CPU (ms), and what its 'one round of solving the control quantities' "
                f"contained is not stated",

@@ -56,7 +56,7 @@ PRECISIONS = {"double": "double", "float": "float"}
 #: The sums are in the same order either way.
 STRAIGHT_LINE_MAX = {"double": 10**6, "float": 400}
 
-#: The flags the harness and the timing compile with (the issue's ``cc -O2 -std=c99``), warnings on.
+#: The flags the harness and the timing compile with (the generated file's build line ``cc -O2 -std=c99``), warnings on.
 CFLAGS = ("-O2", "-std=c99", "-Wall", "-Wextra", "-pedantic")
 
 N_CMD = 8

@@ -302,7 +302,7 @@ def quarter_car_generalized_plant(sprung_mass: float, unsprung_mass: float,
     body_acc_weight : float or SISO LTI, optional
         Comfort weight on body acceleration [s^2/m, i.e. per m/s^2]; a frequency-shaped
         weight (for example an ISO 2631 approximation) may be given as an LTI. The default
-        0.6 with the paper-A corner gives the invariant-point bound ~8.71 quoted in the issue.
+        0.6 with the paper-A corner gives the invariant-point bound ~8.71 (:func:`wheel_hop_invariant_bound`).
     travel_limit : float, optional
         Suspension travel scale [m] (paper A: 0.1 m).
     tire_defl_limit : float, optional

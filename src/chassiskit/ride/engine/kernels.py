@@ -225,11 +225,11 @@ def shortfall(c, u_max):
 
     It is carried into the next command once and never again: the carry is not fed back into
     itself, so it is exactly 0 whenever the command is within the limit and cannot oscillate or
-    wind up. (The earlier rule, ``cmd - applied`` with ``applied`` computed from ``cmd + carry``,
-    gave ``err_k = -err_(k-1)`` whenever nothing clipped: a carry that flipped sign every cycle
-    and never decayed, so one clipped spike started a permanent force oscillation at the
-    control rate.) A semi-active actuator's zeroed command is not a shortfall: a damper cannot
-    deliver it in the next cycle either.
+    wind up. (The rule ``cmd - applied``, with ``applied`` computed from ``cmd + carry``, gives
+    ``err_k = -err_(k-1)`` whenever nothing clips: a carry that flips sign every cycle and never
+    decays, so one clipped spike starts a permanent force oscillation at the control rate.)
+    A semi-active actuator's zeroed command is not a shortfall: a damper cannot deliver it in the
+    next cycle either.
     """
     return c - clip(c, u_max)
 

@@ -36,7 +36,7 @@ def worker_environ() -> dict:
 
 def check_start(workers: int | None, dashboard_address: str | None) -> bool:
     """Options of the local cluster checked before the folder is touched; True when the dashboard
-    would listen beyond this machine (the caller says so: it is unauthenticated)."""
+    would listen beyond the local host (the caller says so: it is unauthenticated)."""
     if workers is not None and workers < 1:
         raise InputError(f"must be >= 1, got {workers}", where="--workers")
     if dashboard_address is None:
