@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+import scipy.integrate
 import scipy.signal
 
 from chassiskit.errors import InputError, SimulationError
@@ -126,7 +127,7 @@ def test_stationary_against_direct_integration():
     S = road.psd(f / v, spec.vertical_gd0) / v
     GL = H[0] + H[2] * np.exp(-2j * np.pi * f * tau)
     GR = H[1] + H[3] * np.exp(-2j * np.pi * f * tau)
-    ref = np.sqrt(np.trapezoid(S * (np.abs(GL) ** 2 + np.abs(GR) ** 2), f))
+    ref = np.sqrt(scipy.integrate.trapezoid(S * (np.abs(GL) ** 2 + np.abs(GR) ** 2), f))
     assert got == pytest.approx(ref, rel=2e-3)
 
 

@@ -14,12 +14,9 @@ from __future__ import annotations
 import time
 
 
-def compile_kernels(between=None) -> float:
-    """Run every compiled path once on short roads; returns the seconds it took (compiling, or loading).
-
-    ``between``, if given, is called between the steps (a caller that may have to stop meanwhile)."""
+def compile_kernels() -> float:
+    """Run every compiled path once on short roads; returns the seconds it took (compiling, or loading)."""
     t0 = time.perf_counter()
-    step = between if between is not None else (lambda: None)
     from ..vehicle import preset
     from . import fullcar, road
     from .batch import simulate_batch
@@ -31,17 +28,14 @@ def compile_kernels(between=None) -> float:
     roads = [road.generate(road.RoadSpec(duration_s=0.2, seed=seed), car.wheelbase) for seed in (1, 2)]
     road.tracks(road.RoadSpec(duration_s=0.2), 1.0)["z_left"].at(0.5)
     law = semiactive.skyhook(roads[0].dt)
-    step()
     for a_law in (None, law):  # the single-run kernel, then the batched one, each without and with a law
         run = simulate(model, roads[0], a_law)
         run.metrics()
         run.metrics(drop_s=0.05)
-        step()
     for a_law in (None, law):
         for run in simulate_batch(model, roads, a_law):
             run.metrics()
             run.metrics(drop_s=0.05)
-        step()
     return time.perf_counter() - t0
 
 
