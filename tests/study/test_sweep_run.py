@@ -59,8 +59,7 @@ def test_batched_rows_equal_single_runs_with_a_control_law():
     assert [r["batched"] for r in rows] == [False, True, True]  # the batch reproduced the single run, so it was used
     for row, cs in zip(rows, cases):
         assert_row_matches_single_run(row, cs)
-    assert all(r["control_cycle_ns"] > 0 for r in rows)  # measured by the single run, the same law for the batch
-    assert rows[1]["control_cycle_ns"] == rows[0]["control_cycle_ns"]
+    assert all(math.isnan(r["control_cycle_ns"]) for r in rows)  # a sweep times nothing: rows never depend on host load
 
 
 def test_a_bad_case_is_an_error_row_and_the_rest_run():
