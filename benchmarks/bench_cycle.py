@@ -7,14 +7,14 @@ Paper A's Fig. 5 claims one hierarchical cycle costs 0.29 of a centralized one (
 round, and the best round of each is kept (the least disturbed by the machine's other work):
 
 * ``law``: the law itself, generated as code with its coefficients in it and compiled on its own,
-  measurements in, commands out (:func:`chassiskit.ride.control.laws.control_cycle_ns`; what an ECU's
+  measurements in, commands out (:func:`chassiskit.ride.timing.control_cycle_ns`; what an ECU's
   generated code runs; its commands equal the kernel's bit for bit);
 * ``kernel``: the same cycle as the simulation kernel runs it, through its generic block product
-  (:func:`chassiskit.ride.control.laws.kernel_cycle_ns`);
+  (:func:`chassiskit.ride.timing.kernel_cycle_ns`);
 * ``plant``: forming the law's measurements from the plant state, common bookkeeping
-  (:func:`chassiskit.ride.control.laws.plant_step_ns`);
+  (:func:`chassiskit.ride.timing.plant_step_ns`);
 * ``MACs``: the law's nonzero multiply-adds per cycle, its allocation's included
-  (:func:`chassiskit.ride.control.laws.multiply_adds`); the paper-literal upper level adds its 5x5
+  (:func:`chassiskit.ride.law.multiply_adds`); the paper-literal upper level adds its 5x5
   solve and trigonometry, not counted there.
 """
 

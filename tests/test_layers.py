@@ -2,8 +2,9 @@
 (every ``import`` statement, also those inside functions), against the layers
 
     cli/                         the command line, on top
-    reproduce/, report/          the papers redone, and their page and figures
-    study/                       single cases, comparisons, the design cache, sweeps
+    reproduce/                   the papers redone, each in one package (runs, studies, page, figures)
+    report/                      the generic parts of an HTML page and its figures (no paper)
+    study/                       single cases, the design cache, sweeps
     physics and foundations      vehicle, conventions, errors, files, csvread, threads, ride/, kingpin/
 
 A lower layer imports nothing from a higher one; cycles between modules of the layers above
@@ -26,12 +27,9 @@ FORBIDDEN = {
     **{name: {"study", "reproduce", "report", "cli"} for name in PHYSICS},
     "study": {"reproduce", "cli"},
     "reproduce": {"cli"},
-    "report": {"cli"},
+    "report": {"reproduce", "cli"},
 }
-#: Known upward imports, each (importer, imported) exactly, with who removes it. None is left:
-#: ride.simulate -> report.figures went with the ride-API change (plotting through ride/plot.py),
-#: kingpin.reproduce -> reproduce.paper_b with the compatibility module (paper B's reproduction
-#: is imported from chassiskit.reproduce.paper_b).
+#: Known upward imports, each (importer, imported) exactly. None is left.
 ALLOWED: set[tuple[str, str]] = set()
 #: Layers in which no two modules may import each other, directly or through others.
 ACYCLIC = {"study", "reproduce", "report", "files"}
@@ -88,7 +86,8 @@ def test_the_graph_is_read():
     assert "chassiskit.files" in edges["chassiskit.study.sweep.folder"]  # from ...files import name
     fake = {"chassiskit.ride.road": {"chassiskit.report.html", "chassiskit.errors"}, "chassiskit.study.case": {"chassiskit.cli"},
             "chassiskit.report.html": {"chassiskit.reproduce.verdicts"}}
-    assert _upward(fake) == {("chassiskit.ride.road", "chassiskit.report.html"), ("chassiskit.study.case", "chassiskit.cli")}
+    assert _upward(fake) == {("chassiskit.ride.road", "chassiskit.report.html"), ("chassiskit.study.case", "chassiskit.cli"),
+                             ("chassiskit.report.html", "chassiskit.reproduce.verdicts")}  # the page parts know no paper
 
 
 def test_imports_point_only_downward():
@@ -176,7 +175,6 @@ RIDE_PARTS = {
     "chassiskit.ride.fullcar": "model", "chassiskit.ride.quartercar": "model", "chassiskit.ride.road": "model",
     "chassiskit.ride.discretize": "model", "chassiskit.ride.stationary": "model", "chassiskit.ride.step_check": "model",
     "chassiskit.ride.metrics": "metrics", "chassiskit.ride.moments": "metrics", "chassiskit.ride.iso2631": "metrics",
-    "chassiskit.ride.fftlen": "model",
     "chassiskit.ride.law": "law",
     "chassiskit.ride.engine": "engine",
     "chassiskit.ride.simulation": "simulate", "chassiskit.ride.batch": "simulate", "chassiskit.ride.plot": "simulate",

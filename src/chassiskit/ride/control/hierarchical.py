@@ -67,7 +67,7 @@ from .laws import block_diagonal, lti_law, static_law
 from .printed_upper_level import feedforward as printed_feedforward
 from .travel_guard import TravelGuard
 from .lqr import quarter_car_gain, quarter_car_sampled, sampled_law
-from .options import STRATEGIES, UPPER_LEVELS, HierarchicalOptions, strategies  # noqa: F401  (STRATEGIES: public here)
+from .options import STRATEGIES, UPPER_LEVELS, HierarchicalOptions, check_value, strategies  # noqa: F401  (STRATEGIES: public here)
 from .reference import with_reference
 
 
@@ -93,12 +93,7 @@ def _opt(options: dict, key: str):
 def check_upper_level(value: str) -> str:
     """``value`` if it is one of :data:`UPPER_LEVELS`, else :class:`~chassiskit.errors.InputError`
     (the earlier name ``"paper"`` is refused with the new one)."""
-    if value in UPPER_LEVELS:
-        return value
-    if value == "paper":
-        raise InputError("'paper' is now called 'printed_equations' (paper A's Eq. 59-63, 15-24 and 39-50 as printed)",
-                         where="upper_level")
-    raise InputError(f"must be one of {', '.join(UPPER_LEVELS)}, got {value!r}", where="upper_level")
+    return check_value(HierarchicalOptions, "upper_level", value, where="upper_level")
 
 
 def design_quarter_car(qc: QuarterCar, local_design: str = "robust") -> QuarterCar:

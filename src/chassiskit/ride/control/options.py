@@ -137,6 +137,25 @@ def _checked(name: str, value, meta: dict):
     raise AssertionError(kind)  # pragma: no cover - every kind is listed above
 
 
+def check_value(options_class, name: str, value, where: str | None = None):
+    """``value`` of the field ``name`` of ``options_class`` checked as the dataclass checks it (a
+    law's builder called directly from Python checks its arguments with this); ``where`` names it
+    in the error (default ``controller_options.NAME``).
+
+    Raises
+    ------
+    InputError
+        The value is not one the field takes (an old name of a value: the new one is named).
+    """
+    meta = {f.name: f.metadata for f in fields(options_class)}[name]
+    try:
+        return _checked(name, value, meta)
+    except InputError as e:
+        if where is None:
+            raise
+        raise InputError(e.detail, where=where) from None
+
+
 @dataclass(frozen=True)
 class LawOptions:
     """Base of the options dataclasses: checks every field when made (see the module)."""

@@ -53,12 +53,10 @@ from .options import LOCAL_DESIGNS  # noqa: F401  (public here too)
 def check_local_design(value: str) -> str:
     """``value`` if it is one of :data:`LOCAL_DESIGNS`, else :class:`~chassiskit.errors.InputError`
     (the earlier name ``"paper"`` is refused with the new one)."""
-    if value in LOCAL_DESIGNS:
-        return value
-    if value == "paper":
-        raise InputError("'paper' is now called 'static_mass_share' (each corner on its static mass share)",
-                         where="local_design")
-    raise InputError(f"must be one of {', '.join(LOCAL_DESIGNS)}, got {value!r}", where="local_design")
+    from .options import HierarchicalOptions, check_value
+
+    return check_value(HierarchicalOptions, "local_design", value, where="local_design")
+
 
 #: Body masses [kg] over which a robust local design must be stable (plus a fixed body).
 ROBUST_MASS_RANGE_KG = (15.0, 5000.0)

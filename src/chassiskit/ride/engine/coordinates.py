@@ -51,28 +51,6 @@ def _blocks(M: np.ndarray) -> list:
     return [np.flatnonzero(label == c) for c in range(int(label.max()) + 1)] if label.size else []
 
 
-def component_labels(link: np.ndarray) -> np.ndarray:
-    """Labels of the connected components of a graph given by its symmetric boolean adjacency matrix,
-    numbered in the order of their lowest node (as ``scipy.sparse.csgraph.connected_components``
-    numbers them). A breadth-first search on the dense pattern: the graphs here have tens of nodes,
-    and scipy.sparse cost 0.1 s to import in every command and worker that simulates."""
-    n = link.shape[0]
-    label = np.full(n, -1, dtype=np.int64)
-    k = 0
-    for start in range(n):
-        if label[start] >= 0:
-            continue
-        members = np.zeros(n, dtype=bool)
-        members[start] = True
-        front = members.copy()
-        while front.any():
-            front = link[front].any(axis=0) & ~members
-            members |= front
-        label[members] = k
-        k += 1
-    return label
-
-
 def _modal_block(A: np.ndarray):
     """Real modal form of one block: ``(T, V)`` with ``T = V^-1 A V`` tridiagonal, or None."""
     from scipy.linalg import cdf2rdf

@@ -87,7 +87,7 @@ def twin(compiled, **jit_options):
 
 
 def source_digest() -> str:
-    """sha256 of this file: code generated against the kernels' helpers (:mod:`chassiskit.ride.timing.lawgen`)
+    """sha256 of this file: code generated against the kernels' helpers (:mod:`chassiskit.ride.codegen.lawgen`)
     names it, so a change here is a new generated file."""
     return hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
 
