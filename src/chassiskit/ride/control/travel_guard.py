@@ -35,7 +35,7 @@ from __future__ import annotations
 
 from ..law import TravelGuard, guard_arrays
 
-__all__ = ["TravelGuard", "default_guard", "guard_arrays"]
+__all__ = ["default_guard"]  # TravelGuard and guard_arrays are chassiskit.ride.law's, imported here for convenience
 
 
 def default_guard() -> TravelGuard:
