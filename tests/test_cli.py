@@ -338,3 +338,20 @@ def test_installed_script_and_module_return_the_status(tmp_path):
         bad = subprocess.run(cmd + ["road", "generate", "--out", str(tmp_path / "r.csv"), "--class", "Z"],
                              capture_output=True, text=True)
         assert bad.returncode == 2 and bad.stderr.count("\n") == 1 and "road class" in bad.stderr, (cmd, bad.stderr)
+
+
+def test_compare_gives_each_scheme_its_own_ecu_cycle_time(capsys):
+    """paper A's mechanism: each scheme at the period its own computation takes (rounded up to whole steps)."""
+    code, out, err = run(capsys, "ride", "compare", "--duration-s", "0.3", "--ecu-cycle-s", "hinf=0.0035,hierarchical=0.0012",
+                         "--json")
+    assert code == 0, err
+    periods = {k: v["control_period_s"] for k, v in json.loads(out)["schemes"].items()}
+    assert periods["hinf"] == pytest.approx(0.004, rel=1e-12) and periods["hierarchical"] == pytest.approx(0.002, rel=1e-12)
+    assert periods["passive"] is None
+
+
+@pytest.mark.parametrize("value, match", [("0.004", "SCHEME=SECONDS"), ("hinf=-1", "SCHEME=SECONDS"),
+                                          ("hinf=0.004,hinf=0.002", "given twice"), ("lqr=0.004", "no active scheme")])
+def test_compare_ecu_cycle_bad_values_exit_2_with_one_line(capsys, value, match):
+    code, out, err = run(capsys, "ride", "compare", "--duration-s", "0.3", "--ecu-cycle-s", value)
+    assert code == 2 and out == "" and err.count("\n") == 1 and "--ecu-cycle-s" in err and match in err

@@ -181,8 +181,10 @@ RIDE_PARTS = {
     "chassiskit.ride.control": "control",
     "chassiskit.ride.codegen": "codegen",
     "chassiskit.ride.timing": "timing",
-    "chassiskit.ride.warmup": "tools", "chassiskit.ride": "tools",  # the package's lazy exports; the install's warm-up
+    "chassiskit.ride.warmup": "tools", "chassiskit.ride": "tools",  # the install's warm-up; the package's lazy exports
 }
+#: Parts that name one module, not a prefix (else every new ride module would fall in "tools").
+RIDE_EXACT = {"chassiskit.ride", "chassiskit.ride.warmup"}
 #: What each part may import inside ride/ (the model < law < engine < simulate order; control builds laws from the
 #: law type and never runs the simulator; the engine runs any law, designs none and times nothing; code
 #: generation reads laws; timing, on request only, times generated code and the engine's cycle).
@@ -202,7 +204,8 @@ RIDE_MAY_IMPORT = {
 def _ride_part(module: str) -> str | None:
     best = None
     for prefix, part in RIDE_PARTS.items():
-        if (module == prefix or module.startswith(prefix + ".")) and (best is None or len(prefix) > len(best[0])):
+        under = module == prefix or (prefix not in RIDE_EXACT and module.startswith(prefix + "."))
+        if under and (best is None or len(prefix) > len(best[0])):
             best = (prefix, part)
     return None if best is None else best[1]
 
@@ -222,6 +225,7 @@ def _ride_violations(edges) -> list[str]:
 
 def test_every_ride_module_is_in_a_part():
     assert [m for m in MODULES if m.startswith("chassiskit.ride") and _ride_part(m) is None] == []
+    assert _ride_part("chassiskit.ride.newthing") is None and _ride_part("chassiskit.ride.engine.newthing") == "engine"
 
 
 def test_ride_parts_import_in_pipeline_order():
@@ -275,27 +279,58 @@ def _own_names() -> set[str]:
 
 def _third_party_private(source: str, own: set[str], filename: str = "<src>") -> list[str]:
     """Private modules, names or attributes of other packages used in ``source``: ``import x._y``,
-    ``from x._y import z``, ``from x import _y`` (x not chassiskit), and ``obj._name`` where
-    ``_name`` is no name chassiskit defines (so it belongs to another package's object)."""
+    ``from x._y import z``, ``from x import _y``, ``import_module("x._y")`` (x not chassiskit);
+    ``obj._name`` and ``getattr(obj, "_name")`` (also set/has/delattr) where ``obj`` is another
+    package's module, or where ``_name`` is no name chassiskit defines (``self``/``cls`` aside)."""
+    tree = ast.parse(source, filename=filename)
+    foreign = set()  # names bound to another package's modules or objects in this file
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            foreign |= {(a.asname or a.name.split(".")[0]) for a in node.names if not a.name.startswith("chassiskit")}
+        elif isinstance(node, ast.ImportFrom) and not node.level and node.module and not node.module.startswith("chassiskit"):
+            foreign |= {(a.asname or a.name) for a in node.names}
+
+    def root(expr):
+        while isinstance(expr, (ast.Attribute, ast.Call, ast.Subscript)):
+            expr = expr.func if isinstance(expr, ast.Call) else expr.value
+        return expr.id if isinstance(expr, ast.Name) else None
+
+    def bad_attr(obj, name: str) -> bool:
+        r = root(obj)
+        if not _private(name) or r in ("self", "cls"):
+            return False
+        return r in foreign or name not in own
+
     found = []
-    for node in ast.walk(ast.parse(source, filename=filename)):
+    for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             found += [f"{filename}:{node.lineno} import {a.name}" for a in node.names
                       if not a.name.startswith("chassiskit") and any(_private(p) for p in a.name.split("."))]
         elif isinstance(node, ast.ImportFrom) and not node.level and node.module and not node.module.startswith("chassiskit"):
             if any(_private(p) for p in node.module.split(".")) or any(_private(a.name) for a in node.names):
                 found.append(f"{filename}:{node.lineno} from {node.module} import {', '.join(a.name for a in node.names)}")
-        elif isinstance(node, ast.Attribute) and _private(node.attr) and node.attr not in own:
+        elif isinstance(node, ast.Attribute) and bad_attr(node.value, node.attr):
             found.append(f"{filename}:{node.lineno} .{node.attr}")
+        elif isinstance(node, ast.Call) and node.args:
+            fn = node.func.attr if isinstance(node.func, ast.Attribute) else getattr(node.func, "id", None)
+            text = lambda i: node.args[i].value if len(node.args) > i and isinstance(node.args[i], ast.Constant) and isinstance(node.args[i].value, str) else None
+            if fn in ("getattr", "setattr", "hasattr", "delattr") and text(1) is not None and bad_attr(node.args[0], text(1)):
+                found.append(f"{filename}:{node.lineno} {fn}(..., {text(1)!r})")
+            elif fn in ("import_module", "__import__") and text(0) is not None and not text(0).startswith("chassiskit") \
+                    and any(_private(p) for p in text(0).split(".")):
+                found.append(f"{filename}:{node.lineno} {fn}({text(0)!r})")
     return found
 
 
 def test_third_party_private_names_are_found():
     src = ("import typer._click\nfrom numba.core import _caching\nfrom distributed.utils import _forkserver_preload_set\n"
-           "import numpy as np\nx = dispatcher._cache\ny = self._mine\nz = np.linalg.norm\n")
-    got = [g.split(":", 1)[1] for g in _third_party_private(src, {"_mine"})]
+           "import numpy as np\nimport importlib\nx = dispatcher._cache\ny = self._mine\nz = np.linalg.norm\n"
+           "c = getattr(dispatcher, '_cache', None)\nm = importlib.import_module('typer._click')\n"
+           "q = np._core\nok = getattr(self, '_mine')\nmine = thing._mine\n")
+    got = [g.split(":", 1)[1] for g in _third_party_private(src, {"_mine", "_core"})]
     assert got == ["1 import typer._click", "2 from numba.core import _caching",
-                   "3 from distributed.utils import _forkserver_preload_set", "5 ._cache"]
+                   "3 from distributed.utils import _forkserver_preload_set", "6 ._cache",
+                   "9 getattr(..., '_cache')", "10 import_module('typer._click')", "11 ._core"]
 
 
 def test_no_private_part_of_another_package_in_src():
@@ -305,3 +340,13 @@ def test_no_private_part_of_another_package_in_src():
     found = [f for module, path in MODULES.items()
              for f in _third_party_private(path.read_text(encoding="utf-8"), own, str(path.relative_to(ROOT.parent)))]
     assert not found, "private parts of other packages:\n" + "\n".join(f"  {f}" for f in found)
+
+
+def test_every_source_folder_is_an_installed_package():
+    """A wheel holds the packages setuptools finds (pyproject's ``packages.find``): a folder of modules
+    without ``__init__.py`` would be missing from every non-editable install."""
+    import setuptools
+
+    found = set(setuptools.find_packages(str(ROOT.parent)))
+    folders = {".".join(p.parent.relative_to(ROOT.parent).parts) for p in ROOT.rglob("*.py")}
+    assert folders - found == set()

@@ -180,3 +180,14 @@ def test_unknown_option(car):
     w = road.generate(road.RoadSpec(duration_s=0.2, seed=1), car.wheelbase)
     with pytest.raises(InputError, match="unknown option 'c_skyy'.*did you mean 'c_sky_y'"):
         run_case(Case(car, "skyhook", wheel_input=w, controller_options={"c_skyy": 1.0}))
+
+
+def test_an_unlimited_force_times_the_generated_law(car):
+    """The C export writes a finite clip only: with no force limit the generated law is timed (on any host)."""
+    from chassiskit.ride import fullcar, timing
+    from chassiskit.ride.control import semiactive
+
+    ns, source = timing.cycle_ns(semiactive.skyhook(0.001), fullcar.state_space(car), float("inf"))
+    assert source == "generated law" and 0 < ns < 1e6
+    with pytest.raises(InputError, match="cycle source"):
+        timing.cycle_ns(semiactive.skyhook(0.001), fullcar.state_space(car), float("inf"), "C step")

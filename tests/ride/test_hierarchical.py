@@ -301,3 +301,16 @@ def test_centralized_design_reduced_by_the_same_rule(car):
     G = centralized.centralized_plant(car)
     r = hinf_norm_report(closed_loop(G, d.controller, 16, 8))
     assert r.peak == pytest.approx(d.gamma_verified, rel=1e-6)
+
+
+def test_a_law_with_the_printed_upper_level_pickles(car):
+    """Sweeps and Dask send laws between processes: its road feedforward's functions travel by name."""
+    import pickle
+
+    law = hierarchical.law(car, 0.001, strategy="passive", upper_level="printed_equations")
+    back = pickle.loads(pickle.dumps(law))
+    R = np.random.default_rng(0).normal(size=(5, 8)) * 0.01
+    np.testing.assert_array_equal(back.feedforward.forces(R), law.feedforward.forces(R))
+    np.testing.assert_allclose(back.feedforward.forces(R, compiled=False), law.feedforward.forces(R), rtol=1e-12, atol=1e-9)
+    with pytest.raises(InputError, match="prediction_time_s"):
+        hierarchical.law(car, 0.001, strategy="passive", upper_level="printed_equations", prediction_time_s=0.0)

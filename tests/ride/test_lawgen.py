@@ -62,3 +62,14 @@ def test_generated_module_is_cached_by_its_text(car, tmp_path, monkeypatch):
     files = list((tmp_path / "chassiskit" / "laws").glob("law_*.py"))
     assert len(files) == 1 and files[0].read_text() == lawgen.law_source(law)
     assert lawgen.law_module(law)[0] is mod  # loaded once per process
+
+
+def test_a_generated_law_names_the_sources_it_calls_into(car):
+    """numba's cache of the generated file checks no other file: the text names the digests of the kernels'
+    file and of the feedforward's, so an edit of either makes a new generated file."""
+    from chassiskit.ride.control import printed_upper_level
+
+    law = hierarchical.law(car, 0.001, strategy="passive", upper_level="printed_equations")
+    text = lawgen.law_source(law)
+    assert lawgen.kernel_digest() in text and lawgen.source_digest(printed_upper_level.upper_level) in text
+    assert lawgen.source_digest(printed_upper_level.upper_level) not in lawgen.law_source(semiactive.skyhook(0.001))

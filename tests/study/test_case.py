@@ -97,3 +97,11 @@ def test_the_case_is_frozen_and_owns_its_options(car):
     with pytest.raises(AttributeError):
         case.latency_s = 1.0  # type: ignore[misc]
     assert case.law_options(0.004) == {"c_sky": 1000.0, "control_period_s": 0.004, "latency_s": 0.0}
+
+
+def test_a_law_options_object_of_another_controller_is_refused(car):
+    from chassiskit.ride.control.options import LqrOptions
+
+    with pytest.raises(InputError, match="not the options of controller 'hinf'"):
+        Case(car, "hinf", controller_options=LqrOptions(acc_weight=10))
+    assert Case(car, "lqr", controller_options=LqrOptions(acc_weight=10)).controller_options == {"acc_weight": 10.0}

@@ -1,7 +1,7 @@
 """The ``chassiskit`` command line: parses, calls the layers below, writes files. No physics here.
 
 Exit status: 0 success; 2 bad input or usage (one line on stderr naming the file, row,
-column or field); 1 internal error.
+column or field); 1 internal error; 130 stopped by Ctrl-C.
 """
 
 from __future__ import annotations
@@ -101,6 +101,9 @@ def main(argv: list[str] | None = None) -> int:
     except typer.Abort:
         _say("chassiskit: aborted")
         return 1
+    except KeyboardInterrupt:  # where typer does not turn it into Exit(130) itself
+        _say("chassiskit: interrupted")
+        return INTERRUPTED
     except InputError as exc:
         if debug:
             raise

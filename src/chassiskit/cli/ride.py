@@ -24,9 +24,10 @@ _ECU_CYCLE = typer.Option(None, "--ecu-cycle-s", help="The ECU's compute time pe
 #: The flag ``--ecu-cycle-s`` replaced: still parsed, so that it is refused with the new one's name.
 _ECU_SLOWDOWN = typer.Option(None, "--ecu-slowdown", hidden=True)
 _TIME_CYCLE = typer.Option(False, "--time-cycle",
-                           help="Time one control cycle of the law on this host (it is generated as code and compiled): "
-                                "adds control_cycle_ns, plant_step_ns and control_cycle_source (what was timed) to the "
-                                "output; without it nothing is compiled or timed and they are null.")
+                           help="Time one control cycle of the law on this host, as an ECU runs it: exported to C and "
+                                "compiled where a C compiler exists, else generated as numba code. Adds control_cycle_ns, "
+                                "plant_step_ns and control_cycle_source (\"C step\" or \"generated law\") to the output; "
+                                "without it nothing is compiled or timed and they are null.")
 #: The case flags hold no defaults: a flag not given leaves the case model's (chassiskit.study.case.Case,
 #: chassiskit.ride.road.RoadSpec), written there once.
 
@@ -260,6 +261,27 @@ def design(
         Console().print(t)
 
 
+def _scheme_values(text: str | None, flag: str) -> dict:
+    """``"hinf=0.04,hierarchical=0.012"`` -> ``{"hinf": 0.04, "hierarchical": 0.012}`` (None -> {})."""
+    if text is None:
+        return {}
+    out = {}
+    for item in text.split(","):
+        name, sep, value = item.partition("=")
+        name = name.strip()
+        try:
+            number = float(value)
+        except ValueError:
+            number = None
+        if not sep or not name or number is None or not (number > 0 and number != float("inf")):
+            raise InputError(f"expected SCHEME=SECONDS pairs (a time > 0), as hinf=0.03952,hierarchical=0.01163; "
+                             f"got {item.strip()!r}", where=flag)
+        if name in out:
+            raise InputError(f"{name} given twice", where=flag)
+        out[name] = number
+    return out
+
+
 @app.command("compare")
 @field_flags
 def compare_cmd(
@@ -273,7 +295,10 @@ def compare_cmd(
     dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step \\[s]" + model_default("dt_s")),
     control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period \\[s]."),
     latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency \\[s]" + model_default("latency_s")),
-    ecu_cycle_s: Optional[float] = _ECU_CYCLE,
+    ecu_cycle_s: Optional[str] = typer.Option(None, "--ecu-cycle-s", help="Each scheme's ECU compute time per control cycle "
+                                              "\\[s], as hinf=S,hierarchical=S: each runs at the period its own "
+                                              "computation takes, rounded up to whole time steps (paper A: "
+                                              "hinf=0.03952,hierarchical=0.01163)."),
     ecu_slowdown: Optional[float] = _ECU_SLOWDOWN,
     time_cycle: bool = _TIME_CYCLE,
     json_: bool = typer.Option(False, "--json", help="Print the comparison as JSON."),
@@ -287,8 +312,12 @@ def compare_cmd(
     car = resolve_vehicle(vehicle, vehicle_file)
     spec = _road.RoadSpec(**given(road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh,
                                   duration_s=duration_s, dt_s=dt_s, seed=seed))
+    cycles = _scheme_values(ecu_cycle_s, "--ecu-cycle-s")
+    if cycles and control_period_s is not None:
+        raise InputError("give one of them: the ECU's cycle time sets the control period",
+                         where="--ecu-cycle-s with --control-period-s")
     out = compare(Case(car, road=spec, designs=design_cache(), time_cycle=time_cycle,
-                       **given(control_period_s=control_period_s, latency_s=latency_s, ecu_cycle_s=ecu_cycle_s)))
+                       **given(control_period_s=control_period_s, latency_s=latency_s)), ecu_cycle_s=cycles)
     body = {"road": out["road"], "table2": out["table2"], "paper_cycle_ms": out["paper_cycle_ms"],
             "schemes": {k: {kk: v[kk] for kk in ("iso2631", "limits", "control_cycle_ns", "control_cycle_source", "control_period_s",
                                               "synthesis_s")}

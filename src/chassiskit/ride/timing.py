@@ -223,20 +223,34 @@ def cycle_ns(law: DiscreteLaw, model, force_limit: float = DEFAULT_FORCE_LIMIT_N
     """One control cycle of ``law`` as an ECU would run it [ns], and what was timed.
 
     ``source="auto"``: the C step (:func:`c_step_ns`: the law exported to C99, compiled with
-    ``cc -O2``) where a C compiler exists and the law can be exported (a law with a road
-    feedforward cannot), otherwise the law generated as numba code (:func:`control_cycle_ns`).
-    ``GENERATED_LAW`` times the generated law in any case (several laws compared on one footing).
-    Returns ``(ns, C_STEP)`` or ``(ns, GENERATED_LAW)``.
+    ``cc -O2``) where a C compiler exists and the law can be exported (not a law with a road
+    feedforward, nor an unlimited force), otherwise the law generated as numba code
+    (:func:`control_cycle_ns`). ``C_STEP`` times the C step or raises; ``GENERATED_LAW`` times the
+    generated law in any case (several laws compared on one footing). Returns ``(ns, C_STEP)`` or
+    ``(ns, GENERATED_LAW)``.
+
+    Raises
+    ------
+    InputError
+        An unknown ``source``, or ``C_STEP`` for a law the C export does not write.
+    CompilerError
+        ``C_STEP`` and no C compiler, or it failed.
     """
+    import math
+
+    from ..errors import InputError
     from .codegen.compiler import find_compiler
 
     if source not in CYCLE_SOURCES:
-        from ..errors import InputError
-
         raise InputError(f"must be one of {', '.join(CYCLE_SOURCES)}, got {source!r}", where="cycle source")
-    if source != GENERATED_LAW and law.feedforward is None and find_compiler() is not None:
+    exportable = law.feedforward is None and math.isfinite(force_limit)
+    if source == C_STEP:
+        if not exportable:
+            raise InputError("the C export writes no road feedforward and no unlimited force", where="cycle source")
+        return c_step_ns(law, model, force_limit=force_limit), C_STEP
+    if source == "auto" and exportable and find_compiler() is not None:
         try:
             return c_step_ns(law, model, force_limit=force_limit), C_STEP
-        except CompilerError:
-            pass  # a compiler that fails: the generated law is timed instead
+        except (CompilerError, OSError):
+            pass  # a compiler or a driver that fails: the generated law is timed instead
     return control_cycle_ns(law, model, force_limit), GENERATED_LAW

@@ -20,7 +20,7 @@ from .. import defaults
 from ..errors import InputError, closest_hint
 from ..ride import road as _road
 from ..ride.control.options import LawOptions
-from ..ride.control.registry import BUILDERS, check_options
+from ..ride.control.registry import BUILDERS, check_options, law_options
 from ..ride.metrics import DEFAULT_FORCE_LIMIT_N
 from ..ride.simulation import SimulationResult, simulate
 from ..vehicle import FullCar
@@ -121,7 +121,10 @@ class Case:
         if self.road is not None and not isinstance(self.road, _road.RoadSpec):
             raise InputError(f"must be a RoadSpec, got {type(self.road).__name__}", where="road")
         opts = self.controller_options
-        opts = opts.changed() if isinstance(opts, LawOptions) else dict(opts or {})  # the case's own copy
+        if isinstance(opts, LawOptions):  # of this controller (refused otherwise), as the changed fields
+            opts = law_options(self.controller, opts).changed()
+        else:
+            opts = dict(opts or {})  # the case's own copy
         object.__setattr__(self, "controller_options", opts)
         check_options(self.controller, self.controller_options)
         if not _number(self.force_limit) or math.isnan(self.force_limit) or self.force_limit < 0:
@@ -212,11 +215,13 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
     if law is not None:
         from ..ride.control.laws import spectral_radius
         from ..ride.law import multiply_adds
-        from ..ride.timing import cycle_ns, plant_step_ns
 
-        if case.time_cycle:
+        body["plant_step_ns"] = None
+        if case.time_cycle:  # nothing is compiled or timed unless asked
+            from ..ride.timing import cycle_ns, plant_step_ns
+
             body["control_cycle_ns"], body["control_cycle_source"] = cycle_ns(law, model, case.force_limit, case.cycle_source)
-        body["plant_step_ns"] = plant_step_ns(law, model) if case.time_cycle else None
+            body["plant_step_ns"] = plant_step_ns(law, model)
         body["multiply_adds"] = multiply_adds(law)
         body["closed_loop_spectral_radius"] = spectral_radius(law, model, case.latency_s)
         if "gamma" in law.info:

@@ -24,18 +24,27 @@ PAPER_CYCLE_MS = {"hinf": 39.52, "hierarchical": 11.63}
 SCHEMES = ("passive", "hinf", "hierarchical")
 
 
-def compare(case: Case, *, schemes=SCHEMES, options: dict | None = None, progress=None) -> dict:
+def compare(case: Case, *, schemes=SCHEMES, options: dict | None = None, progress=None,
+            ecu_cycle_s: dict | None = None) -> dict:
     """Run every scheme on ``case``'s road (same seed) and lay the results out as paper A's Table 2.
 
     ``case`` (a :class:`~chassiskit.study.case.Case` with a generated ``road``) gives the car, the
     road, the limits and the timing; its controller is replaced by each scheme in turn, with
     ``options[scheme]`` as its options; the passive car runs without a control period or ECU cycle time.
+    ``ecu_cycle_s`` maps a scheme to its ECU's compute time per cycle [s] (paper A's mechanism: each
+    scheme acts on the period its own computation takes, e.g. ``{"hinf": 0.03952, "hierarchical":
+    0.01163}``, the paper's); a scheme it names runs at that period instead of the case's.
 
     Returns ``{"schemes": {name: ride-simulate body}, "table2": [rows], "results": {name: SimulationResult}}``;
     each row: ``channel, label, paper_full, paper_hier, paper_reduction_pct, ours_passive, ours_hinf,
     ours_hierarchical, ours_reduction_pct`` (hierarchical against hinf, as the paper's column).
     """
     options = options or {}
+    ecu_cycle_s = dict(ecu_cycle_s or {})
+    unknown = sorted(set(ecu_cycle_s) - (set(schemes) - {"passive"}))
+    if unknown:
+        raise InputError(f"names no active scheme compared ({', '.join(s for s in schemes if s != 'passive')}): "
+                         f"{', '.join(unknown)}", where="ecu_cycle_s")
     spec = case.road
     if spec is None:
         raise InputError("compare needs a generated road (a RoadSpec)", where="road")
@@ -45,9 +54,10 @@ def compare(case: Case, *, schemes=SCHEMES, options: dict | None = None, progres
         if progress is not None:
             progress(name)
         active = name != "passive"
+        own = ecu_cycle_s.get(name)
         one = replace(case, controller=name, road=None, wheel_input=w, controller_options=dict(options.get(name, {})),
-                      control_period_s=case.control_period_s if active else None,
-                      ecu_cycle_s=case.ecu_cycle_s if active else None)
+                      control_period_s=case.control_period_s if active and own is None else None,
+                      ecu_cycle_s=(own if own is not None else case.ecu_cycle_s) if active else None)
         res, body = run_case(one)
         bodies[name], results[name] = body, res
     rows = []

@@ -113,6 +113,7 @@ def law_source(law) -> str:
         # numba's cache of this file does not see edits of the compiled code it calls from the kernel's
         # files: their digest is part of the text, so a new digest is a new file (and a fresh compile)
         f"# compiled against the kernel sources {kernel_digest()}",
+        *([f"# and the feedforward's sources {source_digest(g.feedforward.cycle)}"] if ff else []),
         "import numba", "import numpy as np",
         "from chassiskit.ride.engine.kernels import clip, dissipative, shortfall",
         *(["from chassiskit.ride.engine.kernels import travel_guard"] if guarded else []),
@@ -129,6 +130,15 @@ def law_source(law) -> str:
         "    for _ in range(n):", *indent(8), "    return s", ""]
     lines.append(f"DIMS = np.array({dims + [0]!r}, dtype=np.int64)  # pass as the dims argument")
     return "\n".join(lines)
+
+
+def source_digest(fn) -> str:
+    """Digest of the source file of ``fn`` (a numba dispatcher or a function): a generated law that
+    calls it names it, so an edit of that file is a new generated file (numba's cache of the
+    generated file does not check the files it calls into)."""
+    import inspect
+
+    return hashlib.sha256(Path(inspect.getfile(getattr(fn, "py_func", fn))).read_bytes()).hexdigest()[:20]
 
 
 def kernel_digest() -> str:

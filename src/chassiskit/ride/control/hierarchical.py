@@ -339,7 +339,8 @@ def law(car: FullCar, period_s: float, strategy="hinf", designs=None, **options)
         laws.append(lw)
         made.append((qc, s, d))
     if upper == "printed_equations":
-        ff = printed_feedforward(car, _opt(options, "prediction_time_s"), _opt(options, "feedforward_gain"))
+        t_s = check_value(HierarchicalOptions, "prediction_time_s", _opt(options, "prediction_time_s"), where="prediction_time_s")
+        ff = printed_feedforward(car, t_s, _opt(options, "feedforward_gain"))
         out = block_diagonal("hierarchical", laws, feedforward=ff, carry_error=True)
     else:
         out = block_diagonal("hierarchical", laws, carry_error=True)

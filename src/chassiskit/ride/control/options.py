@@ -419,7 +419,7 @@ class HierarchicalOptions(LawOptions):
     reference_damping_ratio: float = option(0.7, "-", "damping ratio of the reference model", above=0.0)
     reference_frequency_hz: object = option(None, "Hz", "natural frequency of the reference model (none: the car's)",
                                             _OPTIONAL_FLOAT, above=0.0)
-    prediction_time_s: float = option(0.5, "s", "preview time of paper A's upper level", minimum=0.0)
+    prediction_time_s: float = option(0.5, "s", "preview time of paper A's upper level", above=0.0)
     feedforward_gain: float = option(1.0, "-", "gain of paper A's feedforward")
     body_acc_weight: float = option(0.6, "s^2/m", "body acceleration weight of the local designs", above=0.0)
     comfort_scale: float = option(1.0, "-", "scale of the local designs' comfort weight", above=0.0)

@@ -209,7 +209,9 @@ def _interpreted(fn, names):
     """The plain-Python twin of a compiled function whose callees are also interpreted."""
     g = dict(fn.py_func.__globals__)
     g.update({n: globals()[n].py_func for n in names})
-    return types.FunctionType(fn.py_func.__code__, g, fn.py_func.__name__ + "_py")
+    twin = types.FunctionType(fn.py_func.__code__, g, fn.py_func.__name__ + "_py")
+    twin.__qualname__ = twin.__name__  # found by that name: a law carrying it pickles (sweeps, Dask)
+    return twin
 
 
 #: The NumPy twin of :func:`upper_level` (used by the kernel's twin): no compiled code inside.
