@@ -3,10 +3,9 @@
 OpenBLAS (numpy's and scipy's BLAS) starts one thread per core for every product, solve and
 eigenvalue problem, however small. On matrices of a few dozen rows the threads' start-up and
 synchronisation cost more than the arithmetic, and on a machine whose cores are busy (a Dask
-sweep's workers, a second job) they wait for each other. Measured on the 2-core reference machine
-(OpenBLAS 0.3.31, other processes keeping the load near 8): one verified centralized design for
-5 ms / 5 ms took 282 s with OpenBLAS's default threads and 16 s with one; the norm of its 62-state
-closed loop 9.9 s against 0.6 s.
+sweep's workers, a second job) they wait for each other. On a 2-core VM (OpenBLAS 0.3.31, other
+processes keeping the load near 8), one verified centralized design for 5 ms / 5 ms takes 282 s with
+OpenBLAS's default threads and 16 s with one; the norm of its 62-state closed loop 9.9 s against 0.6 s.
 
 :func:`limit_blas_threads` sets one thread for this process (``threadpoolctl``) and for the
 processes it starts (``OPENBLAS_NUM_THREADS``, ``MKL_NUM_THREADS``), unless the user set them

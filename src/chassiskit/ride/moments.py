@@ -153,9 +153,9 @@ def moments(y, cols_a, limit_a, cols_b, limit_b):  # pragma: no cover - compiled
     The loop order follows the memory order, the sums' order does not: with rows contiguous (the
     batch's C-ordered rows) each row updates every column's sums; with columns contiguous (a single
     run's column-major outputs) four columns are summed side by side. Either way no sum waits on the
-    one before it, as a column at a time did (each addition waited for the last). 22 outputs of a
-    10 s run at 1 ms: 0.9 -> 0.37 ms row-major, 0.7 -> 0.35 ms column-major (the limit counts included;
-    the AMD EPYC VM of 2026-12-22)."""
+    one before it, as it does a column at a time (each addition waits for the last): 22 outputs of a
+    10 s run at 1 ms take 0.37 ms row-major and 0.35 ms column-major, against 0.9 and 0.7 ms a column
+    at a time (the limit counts included; on a 2-vCPU AMD EPYC VM)."""
     if y.strides[0] >= y.strides[1]:  # rows contiguous (or one column)
         s, ss, mx, nan, d = _row_major_sums(y)
     else:

@@ -4,9 +4,10 @@ Numba compiles a function the first time it meets a new kind of argument (type, 
 the machine code on disk, so only the first run of each kind pays: about 13 s for the single-run kernel,
 7.5 s for the batched one that sweeps use, about a second for each of the rest (measured on a 2-core VM
 with an empty cache). The install step (``make``) runs this module, so no command pays it later: the
-single-run kernel without and with a law, the batched kernel, the metrics' pass for each layout the
-results come in (column-major single runs, C-ordered batch rows, either sliced by ``drop_s``), and the
-road's interpolation (into a column, and by :meth:`Profile.at`).
+single-run kernel without and with a law, the batched kernel (both :mod:`chassiskit.ride.engine.kernels`),
+the metrics' pass (:mod:`chassiskit.ride.moments`) for each layout the results come in (column-major
+single runs, C-ordered batch rows, either sliced by ``drop_s``), and the road's interpolation (into a
+column, and by :meth:`Profile.at`).
 """
 
 from __future__ import annotations

@@ -9,9 +9,9 @@ Without a C compiler the result is ``None`` with the reason, and the report says
 
 :func:`law_cycle_times` times the same laws generated as code and compiled by numba (what
 ``control_cycle_ns`` reports per run) the same way, side by side, once the report's designs are made:
-each run's own figure is one measurement taken while the background designs still ran (on the AMD
-EPYC VM of 2026-12-22: 324 ns centralized, 339 ns hierarchical, a ratio of 1.05, where measured side by
-side the laws take 317 and 172 ns, 0.54).
+each run's own figure is one measurement taken while the background designs still run (on a 2-vCPU
+AMD EPYC VM: 324 ns centralized, 339 ns hierarchical, a ratio of 1.05, where measured side by side
+the laws take 317 and 172 ns, 0.54).
 """
 
 from __future__ import annotations

@@ -539,9 +539,9 @@ def reduce_verified(design: "HinfDesign", plant: control.StateSpace, n_meas: int
     (:func:`chassiskit.ride.control.norms.below_level`: proven below, or proven not); only the order
     chosen is measured in full, and kept only if that measurement proves it within the limit too
     (else the bisection runs again measuring every order in full). The same orders pass, unless a
-    norm lies within the full measurement's certified bracket (2e-6 relative) of the limit; the
-    centralized wu2014 design took 1.52 s, of which 1.04 s were five full measurements (the AMD
-    EPYC VM of 2026-12-22).
+    norm lies within the full measurement's certified bracket (2e-6 relative) of the limit. On a
+    2-vCPU AMD EPYC VM the centralized wu2014 design, its reduction included, takes 0.83 s this way
+    and 1.52 s measuring every order in full (of which 1.04 s are the five full measurements).
     A controller's cost per cycle grows with the square of its order, and H-infinity designs carry
     the weights' states, of which a few often matter: on wu2014 the robust vertical quarter-car
     design goes from 9 states to 5, the centralized full-car design from 34 to 28, each norm

@@ -1,6 +1,8 @@
-"""A resolved case of a sweep, what a worker receives and runs: apart from the spec's parsing
-(:mod:`.spec`, pydantic), which the workers do not need (pydantic and the spec models cost 0.08 s of
-the fork server's load, the critical path of a sweep's start; the 2-core reference machine).
+"""A resolved case of a sweep, what a worker receives and runs (:class:`CaseSpec`), and the spec keys
+it is built from (:data:`CASE_KEYS`, :data:`ROAD_KEYS`).
+
+Apart from the spec's parsing (:mod:`.spec`, pydantic), which the workers do not need: a worker imports
+this module to unpickle its cases, and so loads neither pydantic nor the spec models before its first case.
 """
 
 from __future__ import annotations
