@@ -17,6 +17,7 @@ import scipy.signal
 
 from chassiskit.ride import fullcar, road
 from chassiskit.ride.simulation import simulate
+from chassiskit.ride.timing import control_cycle_ns
 from chassiskit.study.case import Case
 from chassiskit.vehicle import preset
 
@@ -49,10 +50,11 @@ def main() -> None:
     rows = []
     for name in ("skyhook", "lqr", "hinf", "hierarchical"):
         opts = {}  # the default hierarchical law (H-inf x8, robust designs) is stable without the force limit
-        case = Case(car, name, wheel_input=w, force_limit=np.inf, controller_options=opts, time_cycle=True)
+        case = Case(car, name, wheel_input=w, force_limit=np.inf, controller_options=opts)
         t0 = time.perf_counter()
-        law, cycle, _ = case.law(model, w.dt)
+        law, _ = case.law(model, w.dt)
         synth = law.info.get("synthesis_s", time.perf_counter() - t0)
+        cycle = control_cycle_ns(law, model, np.inf)  # the generated law (the C export writes no unlimited force)
         simulate(model, w, law, force_limit=np.inf, start="rest")  # compiled
         t0 = time.perf_counter()
         res = simulate(model, w, law, force_limit=np.inf, start="rest")  # lsim starts at rest too

@@ -101,7 +101,10 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     U = np.zeros((R, n, nu))                 # one array per run here), each run's result a view of its rows
     SAT = np.zeros((R, n), dtype=np.uint8)
     failed_at = np.full(R, -1, dtype=np.int64)
-    FF = np.stack([prep.feedforward_forces(np.concatenate((ZR[r], YR[r]), axis=1), kernel) for r in range(R)])
+    if prep.feedforward is None:  # no road feedforward: no (R, 0, nu) stack of per-run copies either
+        FF = np.zeros((R, 0, nu))
+    else:
+        FF = np.stack([prep.feedforward_forces(np.concatenate((ZR[r], YR[r]), axis=1), kernel) for r in range(R)])
     from .engine.kernels import BATCH_KERNELS
 
     with np.errstate(over="ignore", invalid="ignore"):  # a diverging run overflows on its way to the check that reports it
