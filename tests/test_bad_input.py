@@ -158,7 +158,7 @@ OPTIONS = [
     ("ecu-and-period", ["ride", "simulate", "--road-class", "D", "--duration-s", "0.5", "--controller", "lqr",
                         "--ecu-cycle-s", "0.002", "--control-period-s", "0.01", "--json-out", "{tmp}/m.json"],
      ["--ecu-cycle-s", "--control-period-s"]),
-    ("compare-ecu-and-period", ["ride", "compare", "--ecu-cycle-s", "0.002", "--control-period-s", "0.01"],
+    ("compare-ecu-and-period", ["ride", "compare", "--ecu-cycle-s", "hinf=0.002,hierarchical=0.002", "--control-period-s", "0.01"],
      ["--ecu-cycle-s", "--control-period-s"]),
     ("ecu-slowdown-retired", ["ride", "simulate", "--road-class", "D", "--ecu-slowdown", "2", "--json-out", "{tmp}/m.json"],
      ["--ecu-slowdown", "--ecu-cycle-s"]),

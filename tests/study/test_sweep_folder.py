@@ -161,3 +161,80 @@ def test_summarize_plot_checked_before_any_work(capsys, study, plot, names):
 def test_summarize_plot_format_follows_the_extension(capsys, study):
     assert main(["sweep", "summarize", str(study / "out"), "--plot", str(study / "f.pdf"), "--x", "seed", "--json"]) == 0
     assert (study / "f.pdf").read_bytes().startswith(b"%PDF")
+
+
+# --- what --resume continues: the same study, and nothing else -------------------------------------
+
+def test_resume_after_the_vehicle_file_changed_is_refused(capsys, tmp_path):
+    """The spec's text is the same but the car it names is not (730 -> 1460 kg): the stored rows are
+    another car's. Same parameters, another case id: refused, the folder untouched."""
+    from importlib.resources import files
+
+    car = files("chassiskit").joinpath("data/wu2014.toml").read_text()
+    (tmp_path / "car.toml").write_text(car)
+    (tmp_path / "a.toml").write_text('vehicle_file = "car.toml"\n' + SPEC)
+    args = ["sweep", str(tmp_path / "a.toml"), "--out", str(tmp_path / "out"), "--workers", "1", "--no-progress"]
+    assert main(args) == 0
+    capsys.readouterr()
+    (tmp_path / "car.toml").write_text(car.replace("sprung_mass = 730.0", "sprung_mass = 1460.0"))
+    refused(capsys, tmp_path / "out", [*args, "--resume"], "--resume", "what a case runs changed", "seed=1")
+
+
+def test_resume_whose_grid_changes_a_value_type_is_refused(capsys, tmp_path):
+    """``c_sky = [1000, 2000]`` then ``[1000, "3000"]``: a text value in a number column; refused before
+    anything is written (the spec copy too), so the folder still resumes and summarizes."""
+    (tmp_path / "a.toml").write_text('controller = "skyhook"\nduration_s = 1\ndt_s = 0.01\n[grid]\n'
+                                     '"controller_options.c_sky" = [1000, 2000]\n')
+    args = ["sweep", str(tmp_path / "a.toml"), "--out", str(tmp_path / "out"), "--workers", "1", "--no-progress"]
+    assert main(args) == 0
+    capsys.readouterr()
+    (tmp_path / "a.toml").write_text('controller = "skyhook"\nduration_s = 1\ndt_s = 0.01\n[grid]\n'
+                                     '"controller_options.c_sky" = [1000, "3000"]\n')
+    err = refused(capsys, tmp_path / "out", [*args, "--resume"], "controller_options.c_sky", "another study")
+    assert "internal error" not in err
+    assert main(["sweep", "summarize", str(tmp_path / "out"), "--json"]) == 0
+
+
+def test_a_part_without_case_ids_is_named(capsys, study):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    part = study / "out" / "parts" / "part-00000000000000000001-deadbeef.parquet"
+    pq.write_table(pa.table({"status": ["ok"], "aw_seat_z": [0.1]}), part)
+    for args in (["sweep", study / "a.toml", "--out", study / "out", "--resume", "--workers", "1", "--no-progress"],
+                 ["sweep", "summarize", study / "out"]):
+        err = refused(capsys, study, args, part.name, "case_id")
+        assert "internal error" not in err
+
+
+def test_a_sweep_started_on_a_running_sweeps_folder_changes_nothing(tmp_path):
+    """B started on A's folder while A runs (three offsets): B exits 2 with one line; A finishes with every
+    row, its spec copy and its lock as A left them."""
+    import random
+    import subprocess
+    import sys
+
+    import pyarrow.parquet as pq
+
+    spec = 'duration_s = 2\ndt_s = 0.005\n[grid]\nseed = { start = 1, stop = 121 }\n'
+    rng = random.Random(3)
+    for k in range(3):
+        root = tmp_path / f"r{k}"
+        root.mkdir()
+        (root / "a.toml").write_text(spec)
+        (root / "b.toml").write_text(spec.replace("duration_s = 2", "duration_s = 1"))
+        a = subprocess.Popen([sys.executable, "-m", "chassiskit", "sweep", str(root / "a.toml"), "--out", str(root / "out"),
+                              "--workers", "1", "--batch-size", "8", "--no-progress"],
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        t0 = time.perf_counter()
+        while not (root / "out" / ".lock").exists() and time.perf_counter() - t0 < 60:
+            time.sleep(0.02)
+        time.sleep(rng.uniform(0.0, 1.5))
+        b = subprocess.run([sys.executable, "-m", "chassiskit", "sweep", str(root / "b.toml"), "--out", str(root / "out"),
+                            "--workers", "1", "--no-progress"], capture_output=True, text=True, timeout=120)
+        out, err = a.communicate(timeout=300)
+        assert b.returncode == 2 and len(b.stderr.splitlines()) == 1, b.stderr
+        assert a.returncode == 0, err
+        table = pq.read_table(root / "out" / "results.parquet")
+        assert table.num_rows == 120 and set(table.column("status").to_pylist()) == {"ok"}
+        assert (root / "out" / "spec.toml").read_text() == spec and (root / "out" / ".lock").is_file()

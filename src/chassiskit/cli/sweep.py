@@ -45,15 +45,14 @@ def run(
     json_: bool = typer.Option(False, "--json", help="Print the run's summary as JSON."),
 ) -> None:
     """Run every case of SPEC and write DIR/results.parquet (one row per case)."""
-    from ..study.sweep import check_start, load_spec, run_sweep, undo_failed_start
+    from ..study.sweep import check_start, load_spec, run_sweep
 
     if check_start(workers, dashboard):
         typer.echo(f"chassiskit: warning: the dashboard at {dashboard} is reachable from other machines, without a "
                    "password; 127.0.0.1:PORT keeps it on this one", err=True)
     sweep_spec = load_spec(spec)
-    with undo_failed_start(out):
-        report = run_sweep(sweep_spec, out, scheduler=scheduler, workers=workers, resume=resume, batch_size=batch_size,
-                           progress=progress, dashboard_address=dashboard)
+    report = run_sweep(sweep_spec, out, scheduler=scheduler, workers=workers, resume=resume, batch_size=batch_size,
+                       progress=progress, dashboard_address=dashboard)
     body = {"cases": report.n_cases, "skipped": report.n_skipped, "run": report.n_run, "ok": report.n_ok,
             "error": report.n_error, "results": str(report.results) if report.results else None,
             "wall_s": report.wall_s, "scheduler": report.scheduler}

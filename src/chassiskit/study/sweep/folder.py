@@ -53,32 +53,53 @@ def check_no_links(out: Path) -> None:
 
 
 def open_lock(out: Path):
-    """The folder's lock file, opened without following a link and without truncating anything."""
+    """The folder's lock file, opened without following a link and without truncating anything;
+    returns the file and whether this call created it."""
     flags = os.O_WRONLY | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
     try:
-        fd = os.open(out / ".lock", flags, 0o644)
+        try:
+            return os.fdopen(os.open(out / ".lock", flags | os.O_EXCL, 0o644), "w"), True
+        except FileExistsError:
+            return os.fdopen(os.open(out / ".lock", flags, 0o644), "w"), False
     except OSError as exc:
         raise InputError(f"cannot open the lock file: {exc.strerror}", where=f"--out {out / '.lock'}") from None
-    return os.fdopen(fd, "w")
 
 
 @contextlib.contextmanager
 def folder_lock(out: Path):
-    """One sweep at a time per folder (released by the OS if the process dies)."""
+    """One sweep at a time per folder (released by the OS if the process dies). Yields whether this
+    process created the lock file. A sweep that does not get the lock changes nothing in the folder."""
     try:
         import fcntl
     except ImportError:  # pragma: no cover (Windows: no lock)
-        yield
+        yield False
         return
-    fh = open_lock(out)
+    fh, created = open_lock(out)
     try:
         try:
             fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError:
             raise InputError("another sweep is writing to this folder", where=str(out)) from None
-        yield
+        yield created
     finally:
         fh.close()
+
+
+def make_folder(out: Path) -> set[str]:
+    """Create the results folder and its ``parts/`` where missing; returns what this call created
+    (``"."``, ``"parts"``), so that a start that fails removes that and nothing else."""
+    created = set()
+    try:
+        out.mkdir(parents=True)
+        created.add(".")
+    except FileExistsError:
+        pass
+    try:
+        (out / "parts").mkdir()
+        created.add("parts")
+    except FileExistsError:
+        pass
+    return created
 
 
 def stale_temporaries(out: Path) -> list[Path]:
@@ -124,31 +145,34 @@ def check_same_study(out: Path, spec_text: str | None) -> None:
 
 
 @contextlib.contextmanager
-def undo_failed_start(out: Path):
-    """Remove what a sweep that failed before writing any result created in ``out`` (the folder,
-    ``parts/``, ``.lock``, ``spec.toml``; an earlier ``spec.toml`` is put back)."""
+def undo_failed_start(out: Path, created: set[str]):
+    """Under the folder's lock: when what follows fails before this sweep wrote any result, remove
+    what it created (``created``: of ``"."``, ``"parts"``, ``".lock"``, ``"spec.toml"``) and put back
+    the ``spec.toml`` the folder had. Nothing another process made is touched: a sweep that did not
+    get the lock never comes here."""
     out = Path(out)
-    existed = {name: (out / name).exists() or (out / name).is_symlink() for name in (".", *FOLDER_ENTRIES)}
     spec = out / "spec.toml"
-    old_spec = spec.read_bytes() if existed["spec.toml"] and spec.is_file() and not spec.is_symlink() else None
+    old_spec = spec.read_bytes() if spec.is_file() and not spec.is_symlink() else None
+    had_results = (out / "results.parquet").exists()
     try:
         yield
     except BaseException:
         parts = out / "parts"
-        wrote = (out / "results.parquet").exists() != existed["results.parquet"] or (
+        wrote = (out / "results.parquet").exists() != had_results or (
             parts.is_dir() and not parts.is_symlink() and any(parts.glob("part-*.parquet")))
         if not wrote:
             with contextlib.suppress(OSError):
                 if old_spec is not None:
-                    spec.write_bytes(old_spec)
-                elif not existed["spec.toml"]:
+                    if spec.read_bytes() != old_spec:
+                        write_spec_copy(out, old_spec.decode("utf-8"))
+                else:  # no spec before this start: the one there now is this run's
                     spec.unlink(missing_ok=True)
-                if not existed[".lock"]:
-                    (out / ".lock").unlink(missing_ok=True)
-                if not existed["parts"]:
+                if "parts" in created:
                     for tmp in parts.glob(".part-*"):
                         tmp.unlink()
                     parts.rmdir()
-                if not existed["."]:
+                if ".lock" in created:
+                    (out / ".lock").unlink(missing_ok=True)
+                if "." in created:
                     out.rmdir()
         raise

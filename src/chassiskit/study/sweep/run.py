@@ -16,10 +16,11 @@ from typing import Callable, Optional, Sequence
 from ...errors import InputError
 from .cluster import connected, require_study_extra
 from .execute import error_text, plan_batches, result_row, run_task
-from .folder import check_no_links, check_same_study, folder_lock, stale_temporaries, write_spec_copy
+from .folder import (check_no_links, check_same_study, folder_lock, make_folder, stale_temporaries, undo_failed_start,
+                     write_spec_copy)
 from .spec import SweepSpec, check_cases, load_spec
-from .storage import (PARTS_DIR, RESULTS_FILE, column_types, consolidate, merged_table, part_files, results_schema,
-                      rows_table, write_table)
+from .storage import (PARTS_DIR, RESULTS_FILE, check_resumable, column_types, consolidate, merged_table, part_files,
+                      results_schema, rows_table, write_table)
 
 
 @dataclass
@@ -121,36 +122,41 @@ def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike, *, sc
     if out.exists() and not out.is_dir():
         raise InputError("exists and is not a folder", where=f"--out {out}")
     check_no_links(out)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / PARTS_DIR).mkdir(exist_ok=True)
+    created = make_folder(out)
     order = [cs.case_id for cs in cases]
     report = SweepReport(n_cases=len(cases), n_skipped=0)
-    with folder_lock(out):
-        for stale in stale_temporaries(out):  # half-written by a killed sweep: never renamed, never read
-            stale.unlink(missing_ok=True)
-        existing = (out / RESULTS_FILE).exists() or bool(part_files(out))
-        done: set[str] = set()
-        if existing:
-            if not resume:
-                raise InputError("already holds sweep results; pass --resume to finish them, or choose another --out",
-                                 where=str(out))
-            check_same_study(out, spec.text)
-            consolidate(out, order)
-            table, _ = merged_table(out, order)
-            done = {cid for cid, st in zip(table.column("case_id").to_pylist(), table.column("status").to_pylist())
-                    if st == "ok"}
-        if spec.text is not None:
-            write_spec_copy(out, spec.text)
-        todo = [cs for cs in cases if cs.case_id not in done]
-        report.n_skipped = len(cases) - len(todo)
-        plan = column_types(cases)
-        schema = results_schema(plan)
-        if todo:
-            tasks = plan_batches(todo, batch_size)
-            with connected(scheduler, workers, processes, dashboard_address) as client:
-                report.scheduler = client.scheduler.address
-                _execute(client, tasks, out, plan, schema, report, progress, on_progress, order)
-        report.results = consolidate(out, order)
+    plan = column_types(cases)
+    schema = results_schema(plan)
+    # A sweep that does not get the lock (another one is writing here) changes nothing in the folder.
+    with folder_lock(out) as lock_created:
+        with undo_failed_start(out, created | ({".lock"} if lock_created else set())):
+            for stale in stale_temporaries(out):  # half-written by a killed sweep: never renamed, never read
+                stale.unlink(missing_ok=True)
+            existing = (out / RESULTS_FILE).exists() or bool(part_files(out))
+            done: set[str] = set()
+            if existing:
+                if not resume:
+                    raise InputError("already holds sweep results; pass --resume to finish them, or choose another --out",
+                                     where=str(out))
+                check_same_study(out, spec.text)
+                table, _ = merged_table(out, order)  # read, checked, and only then merged on disk
+                check_resumable(table, cases, plan, where=f"--out {out}")
+                done = {cid for cid, st in zip(table.column("case_id").to_pylist(), table.column("status").to_pylist())
+                        if st == "ok"}
+            todo = [cs for cs in cases if cs.case_id not in done]
+            report.n_skipped = len(cases) - len(todo)
+            if todo:
+                tasks = plan_batches(todo, batch_size)
+                with connected(scheduler, workers, processes, dashboard_address) as client:
+                    report.scheduler = client.scheduler.address
+                    if existing:
+                        consolidate(out, order)
+                    if spec.text is not None:  # the start has succeeded: the folder is this spec's
+                        write_spec_copy(out, spec.text)
+                    _execute(client, tasks, out, plan, schema, report, progress, on_progress, order)
+            elif spec.text is not None:
+                write_spec_copy(out, spec.text)
+            report.results = consolidate(out, order)
     report.wall_s = time.perf_counter() - t_start
     return report
 

@@ -337,14 +337,19 @@ _VEHICLE_CACHE: dict[tuple, dict] = {}
 
 
 def _base_vehicle(vehicle: str | None, vehicle_file: str | None, root: Path, where: str) -> dict:
-    """The parameters (full names, floats) of a preset or a vehicle file; read once per process."""
+    """The parameters (full names, floats) of a preset or a vehicle file; a file parsed once per
+    process and content (an edited file is read again: the cache is keyed by its bytes' digest)."""
     from ...vehicle import load_toml, preset
 
     if vehicle_file is not None:
         path = Path(vehicle_file)
         path = path if path.is_absolute() else root / path
-        key = ("file", str(path.resolve()))
-        if key not in _VEHICLE_CACHE:
+        try:
+            digest = hashlib.sha256(path.read_bytes()).hexdigest()
+        except OSError:
+            digest = None  # load_toml names the problem
+        key = ("file", str(path.resolve()), digest)
+        if digest is None or key not in _VEHICLE_CACHE:
             try:
                 _VEHICLE_CACHE[key] = load_toml(path).to_dict()
             except InputError as exc:

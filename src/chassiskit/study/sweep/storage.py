@@ -19,6 +19,8 @@ from .cases import CaseSpec
 RESULTS_FILE = "results.parquet"
 PARTS_DIR = "parts"
 SPEC_COPY = "spec.toml"
+#: Columns every results file of a sweep has.
+REQUIRED_COLUMNS = ("case_id", "status")
 
 
 def column_types(cases: Sequence[CaseSpec]):
@@ -129,7 +131,17 @@ def merged_table(out: Path, order: Sequence[str] | None = None):
     if not sources:
         return None, []
     tables = [read_table(p) for p in sources]
-    merged = pa.concat_tables(tables, promote_options="permissive")
+    for path, t in zip(sources, tables):  # a Parquet file of another kind (or version) is named, not a KeyError
+        missing = [c for c in REQUIRED_COLUMNS if c not in t.column_names]
+        if missing:
+            raise InputError(f"is not a sweep results file: no {', '.join(missing)} column; move it away to start over",
+                             where=str(path))
+    try:
+        merged = pa.concat_tables(tables, promote_options="permissive")
+    except pa.ArrowException as exc:  # parts of different column types: written by different specs
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InputError(f"its results files do not fit together ({first}); move the folder away to start over",
+                         where=str(out)) from None
     ids = merged.column("case_id").to_pylist()
     ok = [s == "ok" for s in merged.column("status").to_pylist()]
     best: dict[str, int] = {}
@@ -161,6 +173,40 @@ def consolidate(out: str | os.PathLike, order: Sequence[str] | None = None) -> P
             with contextlib.suppress(FileNotFoundError):
                 p.unlink()
     return path
+
+
+def check_resumable(table, cases: Sequence[CaseSpec], plan, where: str) -> None:
+    """Refuse to continue ``table`` (a folder's merged results) with ``cases``: a parameter column
+    whose type differs from the one the new cases take (a value written as text where it was a
+    number), or a case whose parameters equal a stored row's but whose id differs (what the
+    parameters do not show changed: the content of a file the spec names, say).
+
+    Raises
+    ------
+    InputError
+        Naming the column or the case, ``where`` the folder.
+    """
+    import pyarrow as pa
+
+    names = [k for k in plan if k in table.column_names]
+    for k in names:
+        old = table.schema.field(k).type
+        if old != plan[k][0] and not pa.types.is_null(old) and table.column(k).null_count < table.num_rows:
+            raise InputError(f"its column {k} holds {old} values, the spec now gives {plan[k][0]}: another study; "
+                             "choose another --out", where=where)
+    stored = {}
+    columns = {k: table.column(k).to_pylist() for k in names}
+    for i, cid in enumerate(table.column("case_id").to_pylist()):
+        stored.setdefault(tuple(columns[k][i] for k in names), cid)
+    swept = [i for i, k in enumerate(names) if len({repr(cs.params.get(k)) for cs in cases}) > 1]
+    for cs in cases:
+        key = tuple(None if cs.params.get(k) is None else plan[k][1](cs.params[k]) for k in names)
+        cid = stored.get(key)
+        if cid is not None and cid != cs.case_id:
+            shown = ", ".join(f"{names[i]}={key[i]}" for i in swept) or "the base case"
+            raise InputError(f"what a case runs changed (a vehicle file the spec names, say): {shown} was run as {cid}, "
+                             f"the spec now makes it {cs.case_id}; --resume continues the same study, choose another --out",
+                             where=where)
 
 
 def read_results(out: str | os.PathLike):
