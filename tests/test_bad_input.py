@@ -86,6 +86,10 @@ ROAD_FILES = [
     ("inf", lambda t: _mutate(t, 3, 4, "inf").encode(), ["line 3, column zr_4", "not finite"]),
     ("nan", lambda t: _mutate(t, 3, 4, "nan").encode(), ["line 3, column zr_4"]),
     ("text", lambda t: _mutate(t, 9, 1, "abc").encode(), ["line 9, column zr_1"]),
+    # float() takes digit separators and other scripts' digits: 0_0_1 would be 1.0 m, 1_5 15.0 m
+    ("digit-separators", lambda t: _mutate(t, 7, 2, "0_0_1").encode(), ["line 7, column zr_2", "'0_0_1'", "plain decimal"]),
+    ("digit-separator", lambda t: _mutate(t, 8, 3, "1_5").encode(), ["line 8, column zr_3", "'1_5'"]),
+    ("arabic-indic-digits", lambda t: _mutate(t, 5, 1, "\u0661\u0662").encode(), ["line 5, column zr_1", "plain decimal"]),
     ("tiny-step", lambda t: road_text(rows=50, dt=1e-9).encode(), ["column t_s", "below"]),
     ("newline-in-header", lambda t: t.replace("t_s", '"t_s\nX\x1b[31m"', 1).encode(), ["unknown column", "line 1"]),
     ("semicolons", lambda t: t.replace(",", ";").encode(), ["delimiter", "line 1"]),
@@ -382,3 +386,43 @@ def test_a_link_into_a_folder_named_fd_is_a_file(tmp_path):
     (tmp_path / "fd" / "t.json").write_text("x")
     (tmp_path / "l.json").symlink_to(tmp_path / "fd" / "t.json")
     assert not is_stream(tmp_path / "l.json")
+
+
+@pytest.mark.parametrize("kind", ["spec", "vehicle"])
+def test_toml_nested_thousands_deep_is_one_line(capsys, tmp_path, kind):
+    """A RecursionError in the TOML parser was an internal error; nesting beyond 32 levels is refused, naming the file."""
+    p = tmp_path / f"{kind}.toml"
+    p.write_text("x = " + "[" * 3000 + "]" * 3000 + "\n")
+    args = (["sweep", p, "--out", tmp_path / "out"] if kind == "spec" else
+            ["ride", "simulate", "--vehicle-file", p, "--road-class", "D", "--duration-s", "0.1", "--json-out", tmp_path / "m.json"])
+    assert_refused(capsys, tmp_path, args, str(p), "nested deeper than 32")
+
+
+def test_a_spec_that_is_a_fifo_is_refused_not_waited_for(capsys, tmp_path):
+    import os
+    import signal
+
+    fifo = tmp_path / "spec.toml"
+    os.mkfifo(fifo)
+    signal.signal(signal.SIGALRM, lambda *a: (_ for _ in ()).throw(TimeoutError("the command waited on the FIFO")))
+    signal.alarm(10)
+    try:
+        assert_refused(capsys, tmp_path, ["sweep", fifo, "--out", tmp_path / "out"], str(fifo), "not a file")
+    finally:
+        signal.alarm(0)
+
+
+def test_a_spec_with_a_byte_order_mark_is_read_as_the_csvs_are(capsys, tmp_path):
+    from chassiskit.study.sweep import load_spec
+
+    p = tmp_path / "spec.toml"
+    p.write_bytes("\ufeffduration_s = 1\n[grid]\nseed = [1, 2]\n".encode("utf-8"))
+    spec = load_spec(p)
+    assert len(spec.cases()) == 2 and not spec.text.startswith("\ufeff")
+
+
+@pytest.mark.parametrize("flag, value", [("--dt-s", "0.0005"), ("--duration-s", "5"), ("--speed-kmh", "90"), ("--seed", "3"),
+                                         ("--lateral-class", "B"), ("--road-sample-s", "0.02")])
+def test_generated_road_flags_with_a_road_file_are_refused_not_ignored(capsys, tmp_path, road, flag, value):
+    assert_refused(capsys, tmp_path, ["ride", "simulate", "--road", road, flag, value, "--json-out", tmp_path / "m.json"],
+                   f"{flag} with --road", "generated road")

@@ -355,3 +355,23 @@ def test_compare_gives_each_scheme_its_own_ecu_cycle_time(capsys):
 def test_compare_ecu_cycle_bad_values_exit_2_with_one_line(capsys, value, match):
     code, out, err = run(capsys, "ride", "compare", "--duration-s", "0.3", "--ecu-cycle-s", value)
     assert code == 2 and out == "" and err.count("\n") == 1 and "--ecu-cycle-s" in err and match in err
+
+
+@pytest.mark.parametrize("sig, code, word", [("SIGINT", 130, "interrupted"), ("SIGTERM", 143, "terminated")])
+def test_a_signal_stops_a_command_with_one_line_and_nothing_written(tmp_path, sig, code, word):
+    """SIGINT (Ctrl-C) and SIGTERM: exit 130 / 143, one line, no traceback, no output and no temporary left."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    cmd = [sys.executable, "-m", "chassiskit", "ride", "simulate", "--road-class", "D", "--duration-s", "3000",
+           "--out", str(tmp_path / "ts.csv"), "--json-out", str(tmp_path / "m.json")]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    time.sleep(2.0)
+    p.send_signal(getattr(signal, sig))
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == code, err
+    assert err == f"chassiskit: {word}\n" and out == ""
+    assert os.listdir(tmp_path) == []

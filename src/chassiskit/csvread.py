@@ -9,6 +9,7 @@ file and line. The readers (road wheel inputs, steering tests) check their own c
 from __future__ import annotations
 
 import csv
+import re
 from pathlib import Path
 from typing import Iterable, Iterator
 
@@ -16,6 +17,19 @@ from .errors import InputError
 
 #: Largest field accepted [characters]: a number never needs more; Python's csv default is 131072.
 FIELD_LIMIT = 1000
+
+#: A number field: a plain decimal or scientific literal in ASCII (``-1.5``, ``.5``, ``2e-3``), or
+#: ``inf`` / ``nan`` (refused later as not finite, with that message). Python's ``float`` also takes
+#: digit separators (``1_5`` is 15.0) and other scripts' digits, which no export means as numbers.
+NUMBER = re.compile(r"\s*[+-]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|inf|infinity|nan)\s*",
+                    re.ASCII | re.IGNORECASE)
+#: What :data:`NUMBER` takes, for messages.
+NUMBER_FORM = "a plain decimal or scientific number (digits 0-9, '.', 'e')"
+
+
+def number(cell: str) -> float | None:
+    """``cell`` as a float when it is a plain number literal (:data:`NUMBER`), else None."""
+    return float(cell) if NUMBER.fullmatch(cell) else None
 
 
 def read_text(path) -> str:

@@ -217,10 +217,13 @@ def loads_toml(text: str, where: str) -> dict:
     ------
     InputError
         Not valid TOML: the message gives the parser's reason and column, ``where`` the line
-        (the last line when the document ends early); an integer of over 4300 digits.
+        (the last line when the document ends early); an integer of over 4300 digits; tables or
+        arrays nested deeper than :data:`MAX_TOML_DEPTH`.
     """
     try:
-        return tomllib.loads(text)
+        data = tomllib.loads(text)
+    except RecursionError:  # arrays or inline tables nested thousands deep
+        raise InputError(f"not valid TOML here: nested deeper than {MAX_TOML_DEPTH} levels", where=where) from None
     except tomllib.TOMLDecodeError as exc:
         msg = str(exc)
         m = re.search(r"\(at line (\d+), column (\d+)\)", msg)
@@ -232,6 +235,21 @@ def loads_toml(text: str, where: str) -> dict:
         raise InputError(f"not valid TOML: {msg}", where=where) from None
     except ValueError as exc:  # tomllib on an integer of over 4300 digits
         raise InputError(f"not valid TOML: {exc}", where=where) from None
+    if _depth(data) > MAX_TOML_DEPTH:
+        raise InputError(f"not valid TOML here: nested deeper than {MAX_TOML_DEPTH} levels", where=where)
+    return data
+
+
+#: Deepest nesting of tables and arrays a TOML input may have (chassiskit's own need two or three).
+MAX_TOML_DEPTH = 32
+
+
+def _depth(value, level: int = 0) -> int:
+    """Nesting depth of dicts and lists in ``value`` (stops counting past :data:`MAX_TOML_DEPTH`)."""
+    if level > MAX_TOML_DEPTH or not isinstance(value, (dict, list)):
+        return level
+    items = value.values() if isinstance(value, dict) else value
+    return max((_depth(v, level + 1) for v in items), default=level + 1)
 
 
 def read_toml(path: str | os.PathLike) -> dict:

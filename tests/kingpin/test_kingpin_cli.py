@@ -303,3 +303,19 @@ def test_right_wheel_hardpoints(tmp_path, capsys):
     left = AxisGeometry.from_hardpoints([10, 700, 120], [-25, 620, 480], [0, 760, 300], 300.0).parameters()
     for k in RESULT_KEYS:
         np.testing.assert_allclose(right[k], left[k], atol=1e-8, err_msg=k)
+
+
+def test_a_number_with_digit_separators_is_refused(capsys, tmp_path):
+    """``float("1_5")`` is 15.0: a steering-test cell must be a plain decimal or scientific number."""
+    p = tmp_path / "s.csv"
+    assert main(["kingpin", "synth", "--out", str(p)]) == 0
+    lines = p.read_text().splitlines()
+    k = next(i for i, line in enumerate(lines) if line and line[0] in "-0123456789")  # the first data line
+    cells = lines[k].split(",")
+    cells[1] = "1_5"
+    lines[k] = ",".join(cells)
+    p.write_text("\n".join(lines) + "\n")
+    capsys.readouterr()
+    assert main(["kingpin", "solve", str(p), "--json"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "'1_5'" in err and "plain decimal" in err and f"line {k + 1}" in err

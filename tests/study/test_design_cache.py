@@ -79,3 +79,34 @@ def test_design_cache_as_the_case_provider_stores_then_loads_the_same_law(car, t
     assert _ids() == ids
     # the provider is not part of what the case is
     assert Case(car, "hierarchical", designs=first) == Case(car, "hierarchical")
+
+
+def test_entries_planted_as_links_or_fifos_are_replaced_never_followed(tmp_path):
+    """A cache entry linked to a file (or to /dev/stdout) is not written through, and a FIFO at an entry's
+    name is neither waited on when read nor when written: both are replaced by the new entry."""
+    import os
+    import signal
+
+    import numpy as np
+
+    from chassiskit.study.design_cache import DesignCache
+
+    cache = DesignCache(tmp_path / "cache")
+    (tmp_path / "cache").mkdir()
+    victim = tmp_path / "victim.txt"
+    victim.write_text("precious\n")
+    os.symlink(victim, cache.path("linked"))
+    os.mkfifo(cache.path("fifo"))
+    signal.signal(signal.SIGALRM, lambda *a: (_ for _ in ()).throw(TimeoutError("waited on a FIFO")))
+    signal.alarm(10)
+    try:
+        ok = lambda z, meta: float(z["A"][0])  # noqa: E731  (a 'verification' that accepts what it reads)
+        for key in ("linked", "fifo"):
+            assert not cache.has(key) and cache._load(key, ok) is None
+            cache._write(key, {"A": np.array([1.5]), "meta": np.array('{"synthesis_s": 0.25}')})
+            p = cache.path(key)
+            assert p.is_file() and not p.is_symlink() and cache.has(key)
+            assert cache._load(key, ok) == (1.5, 0.25)
+    finally:
+        signal.alarm(0)
+    assert victim.read_text() == "precious\n"

@@ -1,7 +1,7 @@
 """The ``chassiskit`` command line: parses, calls the layers below, writes files. No physics here.
 
 Exit status: 0 success; 2 bad input or usage (one line on stderr naming the file, row,
-column or field); 1 internal error; 130 stopped by Ctrl-C.
+column or field); 1 internal error; 130 stopped by Ctrl-C; 143 stopped by SIGTERM.
 """
 
 from __future__ import annotations
@@ -26,6 +26,16 @@ _REGISTERED = False
 
 #: Exit status of a command stopped by Ctrl-C (128 + SIGINT, as a shell reports it).
 INTERRUPTED = 130
+#: Exit status of a command stopped by SIGTERM (128 + 15).
+TERMINATED = 143
+
+
+class Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that every ``finally`` runs (temporaries removed)."""
+
+
+def _on_sigterm(signum, frame):
+    raise Terminated
 
 #: Longest error line [characters]; longer ones keep their start (where) and end.
 MAX_LINE = 400
@@ -78,13 +88,30 @@ def main(argv: list[str] | None = None) -> int:
     -------
     int
         The exit status: 0 success, 1 failure or internal error, 2 bad input or usage,
-        130 stopped by Ctrl-C.
+        130 stopped by Ctrl-C, 143 stopped by SIGTERM.
     """
+    import signal
+    import threading
+
     from ..threads import limit_blas_threads
 
     limit_blas_threads()  # one BLAS thread here and in the workers started: see chassiskit.threads
     _register()
     debug = bool(os.environ.get("CHASSISKIT_DEBUG"))
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _on_sigterm) if main_thread else None
+    try:
+        return _run(argv, debug)
+    except Terminated:
+        _say("chassiskit: terminated")
+        return TERMINATED
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _run(argv, debug: bool) -> int:
+    """``main`` without the signal set-up: the command, its errors as one line and exit status."""
     try:
         # Outside standalone mode typer returns the status of --help and of typer.Exit (130 for a
         # KeyboardInterrupt), else the command's own return value (None here).

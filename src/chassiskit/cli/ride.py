@@ -151,8 +151,12 @@ def simulate(
     car = resolve_vehicle(vehicle, vehicle_file)
     if (road_file is None) == (road_class is None):
         raise InputError("give exactly one of --road FILE or --road-class A-H", where="--road")
-    if road_sample_s is not None and road_file is not None:
-        raise InputError("--road-sample-s applies to a generated road (--road-class)", where="--road-sample-s")
+    if road_file is not None:  # flags of a generated road do nothing with a road file: refused, not ignored
+        for flag, value in (("--lateral-class", lateral_class), ("--speed-kmh", speed_kmh), ("--duration-s", duration_s),
+                            ("--seed", seed), ("--dt-s", dt_s), ("--road-sample-s", road_sample_s)):
+            if value is not None:
+                raise InputError(f"applies to a generated road (--road-class); a road file gives its own time steps, "
+                                 "duration and speed", where=f"{flag} with --road")
     options = {k: v for k, v in (("strategy", strategy), ("upper_level", upper_level), ("local_design", local_design),
                                  ("travel_guard", travel_guard), ("design", design)) if v is not None}
     options = parse_law_options(controller, law_option, options)

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..csvread import read_text
+from ..csvread import NUMBER, NUMBER_FORM, number, read_text
 from ..csvread import records as csv_records
 from ..errors import InputError, closest_hint
 from ..files import read_toml
@@ -251,14 +251,12 @@ def parse_steer_test(text: str, source: str = "<text>", columns: ColumnMap | Non
             vals = np.array(raw, dtype=float)
         except ValueError:
             vals = None
-        if vals is None or not np.all(np.isfinite(vals)):
+        if vals is None or not np.all(np.isfinite(vals)) or not all(NUMBER.fullmatch(cell) for cell in raw):
             for i, cell in enumerate(raw):
-                try:
-                    v = float(cell)
-                except ValueError:
-                    v = None
+                v = number(cell)
                 if v is None or not np.isfinite(v):
-                    what = "empty cell" if not cell.strip() else f"not a finite number: {cell.strip()!r}"
+                    what = ("empty cell" if not cell.strip() else f"not a finite number: {cell.strip()!r}"
+                            + ("" if v is not None else f" (give {NUMBER_FORM})"))
                     col = c if spec.name == c else f"{spec.name!r} (-> {c})"
                     raise InputError(what, where=f"{source}, row {i + 1} (line {line_no[i]}), column {col}")
         out[c] = vals * spec.factor

@@ -22,7 +22,7 @@ import numpy as np
 
 from .. import defaults
 from ..conventions import CORNER_IS_REAR, CORNER_TRACK
-from ..csvread import read_text
+from ..csvread import NUMBER_FORM, number, read_text
 from ..csvread import records as csv_records
 from ..errors import InputError, closest_hint
 
@@ -476,10 +476,10 @@ def read_wheel_input(path) -> WheelInput:
             raise InputError(f"expected {len(header)} fields, got {len(row)}", where=f"{where}, line {lineno}")
         vals = []
         for col, cell in zip(header, row):
-            try:
-                v = float(cell)
-            except ValueError:
-                raise InputError(f"not a number: {cell.strip()!r}", where=f"{where}, line {lineno}, column {col}") from None
+            v = number(cell)
+            if v is None:
+                raise InputError(f"not a number: {cell.strip()!r} (give {NUMBER_FORM})",
+                                 where=f"{where}, line {lineno}, column {col}")
             if not math.isfinite(v):
                 raise InputError(f"not finite: {cell.strip()!r}", where=f"{where}, line {lineno}, column {col}")
             limit = MAX_ABS_TIME_S if col == "t_s" else MAX_ABS_INPUT_M

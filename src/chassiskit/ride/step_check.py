@@ -52,8 +52,9 @@ def check_step(A: np.ndarray, dt: float, road_hz: float | None = None) -> list[s
     nyquist = 0.5 / dt
     if f > nyquist:
         raise SimulationError(f"the time step {dt:g} s cannot represent the model: its fastest mode is at {f:.4g} Hz, above "
-                              f"the step's Nyquist frequency {nyquist:.4g} Hz; use --dt-s {1.0 / (2 * STEPS_PER_PERIOD * f):.2g} "
-                              "or less, or check the masses and stiffnesses")
+                              f"the step's Nyquist frequency {nyquist:.4g} Hz; use a step of {1.0 / (2 * STEPS_PER_PERIOD * f):.2g} s "
+                              "or less (--dt-s for a generated road, a road file sampled that finely), or check the "
+                              "masses and stiffnesses")
     out = []
     if f * dt > 1.0 / STEPS_PER_PERIOD:
         out.append(f"fastest mode {f:.4g} Hz has {1.0 / (f * dt):.3g} steps per period (fewer than {STEPS_PER_PERIOD}): "

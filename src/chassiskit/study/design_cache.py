@@ -157,8 +157,9 @@ class DesignCache:
         return self.directory / f"{key}.npz"
 
     def has(self, key: str) -> bool:
-        """Whether a file exists for ``key`` (not yet verified)."""
-        return self.path(key).is_file()
+        """Whether a regular file (not a link) exists for ``key`` (not yet verified)."""
+        p = self.path(key)
+        return p.is_file() and not p.is_symlink()
 
     # -- store / load -------------------------------------------------------------------------
     def store(self, key: str, design, synthesis_s: float) -> None:
@@ -184,11 +185,12 @@ class DesignCache:
         """``(verify(npz, meta), synthesis seconds)`` for the file of ``key``, or ``None`` when there
         is none or it fails (then deleted); ``verify`` returns the design or ``None``."""
         p = self.path(key)
-        if not p.is_file():
+        fh = _open_entry(p)
+        if fh is None:
             return None
         t0 = time.perf_counter()
         try:
-            with np.load(p, allow_pickle=False) as z:
+            with fh, np.load(fh, allow_pickle=False) as z:
                 meta = json.loads(str(z["meta"]))
                 out = verify(z, meta)
         except Exception:  # unreadable, truncated, from another layout, or failing a check: treat as absent
@@ -213,14 +215,23 @@ class DesignCache:
                               D=np.asarray(K.D, float), meta=np.array(json.dumps(meta, allow_nan=True))))
 
     def _write(self, key: str, arrays: dict) -> None:
-        from ..errors import InputError
-        from ..files import atomic_path
+        """Write the entry whole, by rename over its name: whatever was planted there (a link, a FIFO)
+        is replaced, never written through or waited on. A cache that cannot be written only makes
+        the next run slower: the design stays in memory."""
+        import tempfile
 
-        # atomic_path refuses a folder it cannot write with an InputError; either way the design
-        # stays in memory and only the next run is slower
-        with contextlib.suppress(OSError, InputError):
-            with atomic_path(self.path(key)) as tmp, open(tmp, "wb") as fh:
-                np.savez(fh, **arrays)
+        path = self.path(key)
+        with contextlib.suppress(OSError):
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+            try:
+                with os.fdopen(fd, "wb") as fh:
+                    np.savez(fh, **arrays)
+                os.replace(tmp, path)
+            except BaseException:
+                with contextlib.suppress(OSError):
+                    os.unlink(tmp)
+                raise
 
     def load_sampled(self, key: str, plant, n_meas: int, n_con: int, period_s: float, latency_s: float, accept=None):
         """The sampled design under ``key``, re-verified in discrete time against ``plant`` (the
@@ -413,6 +424,22 @@ class Background:
         if self.process.is_alive():
             self.process.terminate()
             self.process.join(10)
+
+
+def _open_entry(path: Path):
+    """A cache entry opened for reading, or None: only a regular file, never through a link, and
+    without waiting on a FIFO planted at its name (``O_NOFOLLOW``, ``O_NONBLOCK``, a file-type check)."""
+    import stat
+
+    flags = os.O_RDONLY | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0)
+    try:
+        fd = os.open(path, flags)
+    except OSError:  # absent, a link (ELOOP), unreadable
+        return None
+    if not stat.S_ISREG(os.fstat(fd).st_mode):
+        os.close(fd)
+        return None
+    return os.fdopen(fd, "rb")
 
 
 def _bound(fn, args, kwargs) -> dict:

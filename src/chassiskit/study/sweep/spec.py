@@ -316,17 +316,10 @@ def load_spec(path: str | os.PathLike) -> SweepSpec:
         Missing file, TOML syntax error (the message names the file and line), or any
         error of :func:`parse_spec`.
     """
+    from ...csvread import read_text
+
     p = Path(path)
-    try:
-        raw = p.read_bytes()
-    except FileNotFoundError:
-        raise InputError("no such file", where=str(p)) from None
-    except OSError as exc:
-        raise InputError(f"cannot read: {exc.strerror}", where=str(p)) from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError:
-        raise InputError("not UTF-8 text", where=str(p)) from None
+    text = read_text(p)  # the one text reader: no such file, not a regular file (a FIFO), not UTF-8, a BOM dropped
     data = loads_toml(text, str(p))  # the one TOML parser: its errors name the file and line
     return parse_spec(data, source=str(p), root=p.parent, text=text)
 
