@@ -426,3 +426,52 @@ def test_a_spec_with_a_byte_order_mark_is_read_as_the_csvs_are(capsys, tmp_path)
 def test_generated_road_flags_with_a_road_file_are_refused_not_ignored(capsys, tmp_path, road, flag, value):
     assert_refused(capsys, tmp_path, ["ride", "simulate", "--road", road, flag, value, "--json-out", tmp_path / "m.json"],
                    f"{flag} with --road", "generated road")
+
+
+def test_an_output_that_becomes_a_folder_mid_run_leaves_no_other_output(capsys, tmp_path, monkeypatch):
+    """``--out`` turned into a folder while the run went on: exit 2 naming it, and neither the JSON nor the
+    plot (written to temporaries meanwhile) is left: all outputs or none."""
+    from chassiskit.study import case as case_module
+
+    real = case_module.run_case
+
+    def run_then_plant_a_folder(case):
+        out = real(case)
+        (tmp_path / "ts.csv").mkdir()
+        return out
+
+    monkeypatch.setattr(case_module, "run_case", run_then_plant_a_folder)
+    (tmp_path / "elsewhere").mkdir()  # the snapshot's folder: the outputs' own changes by the planted folder
+    line = assert_refused(capsys, tmp_path / "elsewhere", ["ride", "simulate", "--road-class", "D", "--duration-s", "0.2",
+                                             "--out", tmp_path / "ts.csv", "--json-out", tmp_path / "m.json",
+                                             "--plot", tmp_path / "p.png"], "ts.csv", "is a folder")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["elsewhere", "ts.csv"] and not any((tmp_path / "ts.csv").iterdir())
+    assert "nothing was written" in line
+
+
+def test_a_full_disk_is_named_with_the_output_and_nothing_is_left(capsys, tmp_path, monkeypatch):
+    import errno
+
+    import pandas as pd
+
+    def full(self, *args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(pd.DataFrame, "to_csv", full)
+    assert_refused(capsys, tmp_path, ["ride", "simulate", "--road-class", "D", "--duration-s", "0.2",
+                                      "--out", tmp_path / "ts.csv", "--json-out", tmp_path / "m.json"],
+                   "ts.csv", "No space left on device")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("entry", ["summary.json", "report.html", "figures"])
+def test_reproduce_into_a_folder_that_cannot_take_its_outputs_is_refused_before_any_work(capsys, tmp_path, entry):
+    import time
+
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "report.html").write_text("an old report\n") if entry != "report.html" else None
+    (out / entry).mkdir() if entry != "figures" else (out / entry).write_text("not a folder\n")
+    t0 = time.perf_counter()
+    assert_refused(capsys, tmp_path, ["reproduce", "--quick", "--out", out], entry)
+    assert time.perf_counter() - t0 < 5.0

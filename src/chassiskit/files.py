@@ -11,6 +11,7 @@ file permissions. Every TOML input (vehicles, column maps, sweep specs) is read 
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import math
 import os
@@ -40,6 +41,22 @@ def usual_permissions(path: str | os.PathLike) -> None:
     umask = os.umask(0)
     os.umask(umask)
     os.chmod(path, 0o666 & ~umask)
+
+
+#: errno values that are the environment's, not chassiskit's: named with the output, exit 2.
+_ENVIRONMENT_ERRNO = {errno.ENOSPC, errno.EROFS, errno.EACCES, errno.EPERM, errno.EDQUOT, errno.EISDIR, errno.ENOTDIR,
+                      errno.ENOENT, errno.EEXIST, errno.ENOTEMPTY, errno.EFBIG}
+
+
+def _about(exc: OSError, staged) -> bool:
+    """Whether ``exc`` is the environment refusing one of these outputs (``staged``: (final,
+    temporary) pairs): an errno of :data:`_ENVIRONMENT_ERRNO`, about no file or one of theirs."""
+    if exc.errno not in _ENVIRONMENT_ERRNO:
+        return False
+    if exc.filename is None:
+        return True
+    name = Path(os.fsdecode(exc.filename))
+    return any(name in (f, t) or name.parent == f.parent for f, t in staged)
 
 
 @contextlib.contextmanager
@@ -81,11 +98,16 @@ def atomic_path(path: str | os.PathLike, *, durable: bool = False) -> Iterator[P
     tmp_path = Path(tmp)
     usual_permissions(tmp_path)
     try:
-        yield tmp_path
-        if durable:
-            with open(tmp_path, "rb") as fh:
-                os.fsync(fh.fileno())
-        os.replace(tmp_path, final)
+        try:
+            yield tmp_path
+            if durable:
+                with open(tmp_path, "rb") as fh:
+                    os.fsync(fh.fileno())
+            os.replace(tmp_path, final)
+        except OSError as exc:  # a full disk, a read-only folder, a name that became a folder: named
+            if not _about(exc, [(final, tmp_path)]):
+                raise
+            raise InputError(f"cannot write: {exc.strerror}", where=str(final)) from None
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             tmp_path.unlink()
@@ -173,10 +195,73 @@ def _alive(pid: int) -> bool:
 
 @contextlib.contextmanager
 def atomic_outputs(*paths) -> Iterator[list]:
-    """Like :func:`atomic_path` for several outputs at once: all are renamed into place only if the
-    body succeeds, none otherwise. ``None`` entries are passed through as ``None``."""
-    with contextlib.ExitStack() as stack:
-        yield [None if p is None else stack.enter_context(atomic_path(p)) for p in paths]
+    """Like :func:`atomic_path` for several outputs at once, all or nothing: every output is written
+    to a temporary first, and only when the body has succeeded and every final name can still be
+    replaced (none became a folder meanwhile) are they renamed into place; if a rename fails, the
+    outputs already renamed by this call are removed again. ``None`` entries are passed through as
+    ``None``; a stream (``/dev/stdout``) gets its output once the files are in place.
+
+    Raises
+    ------
+    InputError
+        An output that cannot be written (a full disk, a read-only folder, a name that became a
+        folder), naming it.
+    """
+    staged: list = []  # (final, temporary) of the files
+    with contextlib.ExitStack() as streams:
+        temps = []
+        try:
+            for p in paths:
+                if p is None:
+                    temps.append(None)
+                elif is_stream(p):
+                    temps.append(streams.enter_context(atomic_path(p)))
+                else:
+                    staged.append(_stage(Path(p)))
+                    temps.append(staged[-1][1])
+            try:
+                yield temps
+            except OSError as exc:
+                if not _about(exc, staged):
+                    raise
+                final = next((f for f, t in staged if exc.filename and str(t) == str(exc.filename)), None)
+                names = str(final) if final is not None else ", ".join(str(f) for f, _ in staged) or "the output"
+                raise InputError(f"cannot write: {exc.strerror}", where=names) from None
+            for final, _ in staged:  # every name still takes a file: else nothing is renamed
+                if final.is_dir() and not final.is_symlink():
+                    raise InputError("is a folder: nothing was written", where=str(final))
+            done = []
+            try:
+                for final, tmp in staged:
+                    os.replace(tmp, final)
+                    done.append(final)
+            except OSError as exc:
+                for f in done:
+                    with contextlib.suppress(OSError):
+                        os.unlink(f)
+                bad = staged[len(done)][0]
+                raise InputError(f"cannot write: {exc.strerror}; nothing was written", where=str(bad)) from None
+        finally:
+            for _, tmp in staged:
+                with contextlib.suppress(FileNotFoundError, OSError):
+                    tmp.unlink()
+
+
+def _stage(final: Path) -> tuple[Path, Path]:
+    """``(final, temporary)`` for one output file of :func:`atomic_outputs` (the temporary named as
+    :func:`atomic_path` names it; a link is written through to the file it names, and kept)."""
+    if final.is_symlink():
+        final = Path(os.path.realpath(final))
+    suffix = final.suffix or ".tmp"
+    try:
+        final.parent.mkdir(parents=True, exist_ok=True)
+        remove_stale_temporaries(final, suffix)
+        fd, tmp = tempfile.mkstemp(prefix=f".{final.name}.{os.getpid()}.", suffix=suffix, dir=final.parent)
+    except OSError as exc:
+        raise InputError(f"cannot write: {exc.strerror}", where=str(final)) from None
+    os.close(fd)
+    usual_permissions(Path(tmp))
+    return final, Path(tmp)
 
 
 def _jsonable(obj):

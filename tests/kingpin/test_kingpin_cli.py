@@ -319,3 +319,25 @@ def test_a_number_with_digit_separators_is_refused(capsys, tmp_path):
     assert main(["kingpin", "solve", str(p), "--json"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "'1_5'" in err and "plain decimal" in err and f"line {k + 1}" in err
+
+
+def test_solve_writes_its_plot_and_json_together_or_neither(capsys, tmp_path, monkeypatch):
+    """A full disk while writing the JSON: exit 2 naming it, and no plot left beside it."""
+    import errno
+
+    from chassiskit import files
+
+    s = tmp_path / "s.csv"
+    assert main(["kingpin", "synth", "--out", str(s)]) == 0
+    real = files.dumps
+
+    def full(obj):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr("chassiskit.cli.kingpin.dumps", full)
+    capsys.readouterr()
+    code = main(["kingpin", "solve", str(s), "--plot", str(tmp_path / "p.png"), "--json-out", str(tmp_path / "r.json")])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and "No space left on device" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv"]
+    assert real is files.dumps

@@ -11,7 +11,7 @@ from typing import List, Optional
 import typer
 
 from ..errors import InputError
-from .common import atomic_path, check_outputs, print_json, write_json
+from .common import atomic_outputs, atomic_path, check_outputs, dumps, print_json
 
 NAME = "kingpin"
 app = typer.Typer(
@@ -67,13 +67,12 @@ def solve(
     check_outputs({"--json-out": json_out, "--plot": plot}, {"FILE": file, "--columns": columns})
     test = read_steer_test(file, columns)
     result = solve_(test, method=method, side=side, n_boot=bootstrap, seed=seed, window_deg=window_deg, force=force)
-    if plot:
-        data = test.mirrored() if side == "right" else test
-        with atomic_path(plot) as tmp:
-            result.plot(tmp, data=data)
     d = result.to_dict()
-    if json_out:
-        write_json(d, json_out)
+    with atomic_outputs(plot, json_out) as (tmp_plot, tmp_json):  # both or neither
+        if tmp_plot is not None:
+            result.plot(tmp_plot, data=test.mirrored() if side == "right" else test)
+        if tmp_json is not None:
+            tmp_json.write_text(dumps(d) + "\n")
     if json_:
         print_json(d)
     else:

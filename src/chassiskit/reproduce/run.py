@@ -66,8 +66,7 @@ def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool =
     from ..study import design_cache as dc
 
     out_dir = Path(out_dir)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise InputError("exists and is not a folder", where=f"--out {out_dir}")
+    check_out(out_dir)  # before any work: a report, summary or figures/ that cannot be written is refused now
     s = Settings.for_mode(quick)
     t_start = time.perf_counter()
     timings: dict[str, float] = {}
@@ -132,8 +131,31 @@ def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool =
     return summ
 
 
+def check_out(out_dir: Path, figures=()) -> None:
+    """Refuse an output folder whose report, summary or figure names cannot take a file (a folder
+    there, a file where ``figures/`` goes), before any work and again before anything is moved.
+
+    Raises
+    ------
+    InputError
+        Naming the entry.
+    """
+    if out_dir.exists() and not out_dir.is_dir():
+        raise InputError("exists and is not a folder", where=f"--out {out_dir}")
+    for name in ("summary.json", "report.html"):
+        if (out_dir / name).is_dir():
+            raise InputError("is a folder: nothing was written", where=f"--out {out_dir / name}")
+    if (out_dir / "figures").exists() and not (out_dir / "figures").is_dir():
+        raise InputError("is not a folder: nothing was written", where=f"--out {out_dir / 'figures'}")
+    for name in figures:
+        if (out_dir / "figures" / name).is_dir():
+            raise InputError("is a folder: nothing was written", where=f"--out {out_dir / 'figures' / name}")
+
+
 def _move_into(tmp: Path, out_dir: Path) -> None:
-    """Move the finished files from ``tmp`` into ``out_dir``: figures first, the page last."""
+    """Move the finished files from ``tmp`` into ``out_dir``: figures first, the page last; every
+    name checked first (:func:`check_out`), so that a folder planted meanwhile stops it before anything moves."""
+    check_out(out_dir, [f.name for f in (tmp / "figures").iterdir()])
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "figures").mkdir(exist_ok=True)
     for f in sorted((tmp / "figures").iterdir()):
