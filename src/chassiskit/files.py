@@ -85,18 +85,7 @@ def atomic_path(path: str | os.PathLike, *, durable: bool = False) -> Iterator[P
     if is_stream(final):
         yield from _via_stream(final)
         return
-    if final.is_symlink():  # write the file it names and keep the link (renaming onto the link would replace it)
-        final = Path(os.path.realpath(final))
-    suffix = final.suffix or ".tmp"
-    try:
-        final.parent.mkdir(parents=True, exist_ok=True)
-        remove_stale_temporaries(final, suffix)
-        fd, tmp = tempfile.mkstemp(prefix=f".{final.name}.{os.getpid()}.", suffix=suffix, dir=final.parent)
-    except OSError as exc:
-        raise InputError(f"cannot write: {exc.strerror}", where=str(final)) from None
-    os.close(fd)
-    tmp_path = Path(tmp)
-    usual_permissions(tmp_path)
+    final, tmp_path = _stage(final)
     try:
         try:
             yield tmp_path
@@ -248,8 +237,9 @@ def atomic_outputs(*paths) -> Iterator[list]:
 
 
 def _stage(final: Path) -> tuple[Path, Path]:
-    """``(final, temporary)`` for one output file of :func:`atomic_outputs` (the temporary named as
-    :func:`atomic_path` names it; a link is written through to the file it names, and kept)."""
+    """``(final, temporary)`` for one output file (:func:`atomic_path`, :func:`atomic_outputs`): the
+    temporary ``.NAME.PID.XXXXXXXX.SUFFIX`` beside it, those of processes that are gone removed first;
+    a link is written through to the file it names, and kept (renaming onto the link would replace it)."""
     if final.is_symlink():
         final = Path(os.path.realpath(final))
     suffix = final.suffix or ".tmp"
