@@ -100,8 +100,9 @@ def part_lsim(tmp: Path, a) -> float:
         print(f"  round {i + 1}: sweep {t_sweep:6.2f} s, lsim {t_lsim:7.2f} s ({t_lsim / n * 1e3:.1f} ms per case): "
               f"{ratios[-1]:.2f}x  (load {os.getloadavg()[0]:.1f})", flush=True)
     ratio = statistics.median(ratios)
-    print(f"RATIO lsim / sweep: median {ratio:.2f}x of {a.rounds} rounds "
-          f"({'meets' if ratio >= MIN_LSIM_RATIO else 'misses'} >= {MIN_LSIM_RATIO:g}x)")
+    verdict = ("a short check: the target applies at 2,000 cases" if a.quick else
+               f"{'meets' if ratio >= MIN_LSIM_RATIO else 'misses'} >= {MIN_LSIM_RATIO:g}x")
+    print(f"RATIO lsim / sweep: median {ratio:.2f}x of {a.rounds} rounds ({verdict})")
     return ratio
 
 
@@ -121,8 +122,9 @@ def part_lqr(tmp: Path, a) -> float:
         print(f"  round {i + 1}: LQR {t['lqr']:6.2f} s, passive {t['passive']:6.2f} s: {ratios[-1]:.2f}x  "
               f"(load {os.getloadavg()[0]:.1f})", flush=True)
     ratio = statistics.median(ratios)
-    print(f"RATIO LQR / passive: median {ratio:.2f}x of {a.rounds} rounds "
-          f"({'meets' if ratio <= MAX_LQR_RATIO else 'misses'} <= {MAX_LQR_RATIO:g}x)")
+    verdict = ("a short check: the target applies at 200 cases" if a.quick else
+               f"{'meets' if ratio <= MAX_LQR_RATIO else 'misses'} <= {MAX_LQR_RATIO:g}x")
+    print(f"RATIO LQR / passive: median {ratio:.2f}x of {a.rounds} rounds ({verdict})")
     return ratio
 
 

@@ -25,7 +25,7 @@ TYPES = {
 @pytest.mark.parametrize("name", sorted(TYPES))
 @settings(max_examples=300, deadline=None)
 @given(data=st.data())
-def test_arrow_array_is_pa_array(name, data):
+def test_values_of_the_columns_kind_are_taken_as_pa_array_takes_them(name, data):
     type_, values = TYPES[name]
     vals = data.draw(st.lists(st.one_of(st.none(), values), max_size=40))
     got, want = arrow_array(vals, type_), pa.array(vals, type=type_)
