@@ -86,7 +86,7 @@ def run_paper_a(s: Settings, step=lambda i: None, background=(), designs=None) -
     c_times = ccode.c_cycle_times({k: cmp["results"][k].info["law"] for k in ("hinf", "hierarchical")},
                                   cmp["results"]["hinf"].force_limit)
     cycles = ccode.law_cycle_times({k: results[k].info["law"] for k in ("hinf", "hierarchical", "hierarchical_variant")},
-                                     model, cmp["results"]["hinf"].force_limit)
+                                   model, cmp["results"]["hinf"].force_limit)
     return {"car": car, "spec": spec, "compare": cmp, "experiment": exp, "periods": period_rows, "pareto": pareto_rows,
             "ccode": c_times, "cycles": cycles, "variant": {"body": var["schemes"]["hierarchical"]},
             "results": results, "diagnosis": diag, "modes": fullcar.modes(car),
