@@ -475,3 +475,18 @@ def test_reproduce_into_a_folder_that_cannot_take_its_outputs_is_refused_before_
     t0 = time.perf_counter()
     assert_refused(capsys, tmp_path, ["reproduce", "--quick", "--out", out], entry)
     assert time.perf_counter() - t0 < 5.0
+
+
+def test_a_design_that_slicot_cannot_make_is_one_line_naming_the_law_and_period(capsys, tmp_path):
+    """``lqr --control-period-s 5``: SLICOT's multi-line SlycotArithmeticError was an internal error."""
+    assert_refused(capsys, tmp_path, ["ride", "simulate", "--controller", "lqr", "--control-period-s", "5",
+                                      "--road-class", "D", "--duration-s", "10", "--json-out", tmp_path / "m.json"],
+                   "sampled LQR (5000 ms", "Riccati", code=1)
+
+
+@pytest.mark.parametrize("latency", ["0.00037", "0.0015"])
+def test_a_latency_that_is_not_whole_steps_is_refused_not_rounded(capsys, tmp_path, latency):
+    """0.00037 s ran as 0 and 0.0015 s as 0.002 s at a 1 ms step, without a word."""
+    assert_refused(capsys, tmp_path, ["ride", "simulate", "--controller", "skyhook", "--road-class", "D", "--duration-s", "0.2",
+                                      "--latency-s", latency, "--json-out", tmp_path / "m.json"],
+                   "--latency-s", "whole number of time steps")

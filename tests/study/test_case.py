@@ -105,3 +105,21 @@ def test_a_law_options_object_of_another_controller_is_refused(car):
     with pytest.raises(InputError, match="not the options of controller 'hinf'"):
         Case(car, "hinf", controller_options=LqrOptions(acc_weight=10))
     assert Case(car, "lqr", controller_options=LqrOptions(acc_weight=10)).controller_options == {"acc_weight": 10.0}
+
+
+def test_a_run_whose_metrics_are_doubtful_says_why(car):
+    """A 3-row road (std of 3 samples), a period longer than the run, a latency longer than the run:
+    the run goes on, with one warning each in the body."""
+    import numpy as np
+
+    from chassiskit.ride.road import WheelInput
+
+    t = np.array([0.0, 0.001, 0.002])
+    w = WheelInput(t, np.zeros((3, 4)), np.zeros((3, 4)))
+    body = run_case(Case(car, "skyhook", wheel_input=w, control_period_s=0.002, latency_s=0.01))[1]
+    text = " | ".join(body["warnings"])
+    assert "3 samples" in text and "the law acts once" not in text and "no command is ever applied" in text
+    w = WheelInput(np.arange(200) * 0.001, np.zeros((200, 4)), np.zeros((200, 4)))
+    body = run_case(Case(car, "skyhook", wheel_input=w, control_period_s=0.5))[1]
+    assert body["warnings"] == ["the control period 0.5 s is longer than the run (0.199 s): the law acts once"]
+    assert "warnings" not in run_case(Case(car, "skyhook", wheel_input=w))[1]

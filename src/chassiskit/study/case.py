@@ -182,6 +182,24 @@ class Case:
         return law, time.perf_counter() - t0
 
 
+#: Fewest samples a record should have for its standard deviations and RMS to mean something.
+MIN_SAMPLES = 100
+
+
+def _record_warnings(n_samples: int, duration_s: float, period_s: float | None, latency_s: float) -> list[str]:
+    """What makes a run's metrics doubtful though it ran: too few samples, a law that acts at most
+    once (its period longer than the run) or never (its latency longer than the run)."""
+    out = []
+    if n_samples < MIN_SAMPLES:
+        out.append(f"the record has {n_samples} samples, too few for meaningful standard deviations "
+                   f"(at least {MIN_SAMPLES})")
+    if period_s is not None and period_s > duration_s:
+        out.append(f"the control period {period_s:g} s is longer than the run ({duration_s:g} s): the law acts once")
+    if latency_s > duration_s:
+        out.append(f"the latency {latency_s:g} s is longer than the run ({duration_s:g} s): no command is ever applied")
+    return out
+
+
 def run_case(case: Case) -> tuple[SimulationResult, dict]:
     """Simulate ``case``; returns the result and its metrics (the ``ride simulate --json`` body).
 
@@ -202,10 +220,13 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
     model = fullcar.state_space(case.car)
     road_hz = case.road.speed_ms * case.road.band[1] if case.road is not None else None
     warnings = check_step(model.A, w.dt, road_hz)  # before any design: a step that cannot represent the car is refused
+    from ..ride.engine.prepare import latency_steps
+
+    latency_steps(case.latency_s, w.dt)  # before any design too: a latency of no whole number of steps is refused
     law, build_s = case.law(model, w.dt)
     res = simulate(model, w, law, force_limit=case.force_limit, latency_s=case.latency_s, kernel=case.kernel)
     res.controller = case.controller
-    dt_s, duration_s = w.dt, float(w.t[-1] - w.t[0])
+    dt_s, duration_s, n_samples = w.dt, float(w.t[-1] - w.t[0]), int(w.t.size)
     del w  # a generated road is not needed for the metrics: its memory is free for theirs (a lower peak)
     m = res.metrics().to_dict()
     body = {"controller": case.controller, "dt_s": dt_s, "duration_s": duration_s, **m,
@@ -226,6 +247,7 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
         body["closed_loop_spectral_radius"] = spectral_radius(law, model, case.latency_s)
         if "gamma" in law.info:
             body["gamma"] = law.info["gamma"]
+    warnings = warnings + _record_warnings(n_samples, duration_s, None if law is None else law.period_s, case.latency_s)
     if warnings:
         body["warnings"] = warnings
     res.info["law"] = law

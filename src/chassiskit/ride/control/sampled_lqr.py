@@ -156,7 +156,12 @@ def design(A, B, Q, R, N, period_s: float, latency_s: float = 0.0) -> SampledLQR
     A2, B2 = Ad * t[None, :] / t[:, None], Bd * s / t[:, None]
     Q2, N2, R2 = Qd * np.outer(t, t), Nd * t[:, None] * s, Rd * s * s
     c = float(np.max(np.linalg.eigvalsh(np.block([[Q2, N2], [N2.T, R2]]))))
-    K2, X2, _ = control.dlqr(A2, B2, Q2 / c, R2 / c, N2 / c)
+    try:
+        K2, X2, _ = control.dlqr(A2, B2, Q2 / c, R2 / c, N2 / c)
+    except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:  # SLICOT's SlycotArithmeticError among them
+        reason = next((line.strip().rstrip(",;: ") for line in str(exc).splitlines() if line.strip()), type(exc).__name__)
+        raise SynthesisError(f"sampled LQR ({period_s * 1e3:g} ms, latency {latency_s * 1e3:g} ms): the Riccati "
+                             f"equation has no solution at this period ({reason}); try a shorter control period") from None
     K = s * np.asarray(K2) / t[None, :]
     r = _dare_residual(A2, B2, Q2 / c, R2 / c, N2 / c, np.asarray(X2))
     if not r < 1e-8:

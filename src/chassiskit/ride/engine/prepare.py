@@ -92,6 +92,23 @@ def control_steps(law: DiscreteLaw, dt: float) -> int:
     return ctrl_every
 
 
+def latency_steps(latency_s: float, dt: float) -> int:
+    """The latency [s] in time steps of ``dt`` [s].
+
+    Raises
+    ------
+    InputError
+        The latency is not a whole number of steps (it would be rounded without a word).
+    """
+    ratio = latency_s / dt
+    k = int(round(ratio))
+    if abs(ratio - k) > 1e-6 * max(1.0, ratio):
+        lo, hi = math.floor(ratio) * dt, math.ceil(ratio) * dt
+        raise InputError(f"must be a whole number of time steps of {dt:g} s, got {latency_s:g} s ({lo:g} s or {hi:g} s?)",
+                         where="latency_s")
+    return k
+
+
 def diverged(name: str, t: np.ndarray, k: int) -> SimulationError:
     """The error for a run whose state went non-finite at step ``k`` (time ``t[k]``) under law ``name``."""
     return SimulationError(f"controller '{name}': the state diverged (non-finite) at t = {t[k]:.4f} s (step {k}); "
@@ -165,5 +182,5 @@ def prepare(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: float, 
     kernel_law = Law(**{name: la[name] for name in Law._fields})
     has_ctrl = nu > 0 and (la["CmT"].shape[1] > 0 or la["LxT"].shape[0] > 0)
     return Prepared(Plant(c(T.T), ad_lower, ad_upper, c(Bu_s.T), c(Bw_s.T)), kernel_law,
-                    Actuators(np.full(nu, float(force_limit)), int(round(latency_s / dt))),
+                    Actuators(np.full(nu, float(force_limit)), latency_steps(latency_s, dt)),
                     Vinv, Bw1, C_s, model.D[:, :nu], Dw, has_ctrl, None if law is None else law.feedforward)
