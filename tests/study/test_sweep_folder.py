@@ -238,3 +238,43 @@ def test_a_sweep_started_on_a_running_sweeps_folder_changes_nothing(tmp_path):
         table = pq.read_table(root / "out" / "results.parquet")
         assert table.num_rows == 120 and set(table.column("status").to_pylist()) == {"ok"}
         assert (root / "out" / "spec.toml").read_text() == spec and (root / "out" / ".lock").is_file()
+
+
+def test_a_scheduler_that_never_answers_is_given_up_within_the_deadline(capsys, tmp_path, monkeypatch):
+    """A listener that accepts and never speaks kept the client waiting (over 110 s); now the handshake
+    has a deadline (20 s; 1 s here), and the sweep exits 2 naming the address, the folder as it was."""
+    import socket
+    import threading
+
+    from chassiskit.study.sweep import cluster
+
+    monkeypatch.setattr(cluster, "CONNECT_TIMEOUT_S", 1.0)
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(5)
+    accepted = []
+    stop = threading.Event()
+
+    def accept():
+        srv.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                accepted.append(srv.accept()[0])
+            except OSError:
+                pass
+
+    th = threading.Thread(target=accept, daemon=True)
+    th.start()
+    try:
+        (tmp_path / "a.toml").write_text(SPEC)
+        address = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+        t0 = time.perf_counter()
+        refused(capsys, tmp_path, ["sweep", tmp_path / "a.toml", "--out", tmp_path / "out", "--scheduler", address,
+                                   "--no-progress"], address, "no answer")
+        assert time.perf_counter() - t0 < 10 and not (tmp_path / "out").exists()
+    finally:
+        stop.set()
+        th.join(5)
+        srv.close()
+        for c in accepted:
+            c.close()

@@ -56,6 +56,31 @@ def require_study_extra() -> None:
         raise InputError(f"sweeps need {' and '.join(missing)}: pip install 'chassiskit[study]'", where="chassiskit sweep")
 
 
+def _probe(address: str, timeout_s: float) -> None:
+    """Connect to ``address`` and complete Dask's handshake within ``timeout_s``, or raise an
+    InputError naming the address: a listener that accepts and never answers would otherwise keep
+    ``Client`` waiting however short its own timeout (its handshake wait is not bounded)."""
+    import asyncio
+
+    from distributed.comm import connect
+
+    async def handshake():
+        comm = await asyncio.wait_for(connect(address, timeout=timeout_s), timeout_s)
+        await comm.close()
+
+    try:
+        asyncio.run(handshake())
+    except (asyncio.TimeoutError, TimeoutError):
+        raise InputError(f"no answer from a Dask scheduler within {timeout_s:g} s (is a Dask scheduler listening there?)",
+                         where=f"--scheduler {address}") from None
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot reach the Dask scheduler: {exc}", where=f"--scheduler {address}") from None
+
+
+#: Deadline to connect to a --scheduler and complete the handshake [s] (a closed port fails at once).
+CONNECT_TIMEOUT_S = 20.0
+
+
 @contextmanager
 def connected(scheduler: str | None, workers: int | None, processes: bool, dashboard_address: str | None):
     """The client of a running ``scheduler``, or of a loopback LocalCluster started here; both closed on exit.
@@ -68,8 +93,9 @@ def connected(scheduler: str | None, workers: int | None, processes: bool, dashb
     from distributed import Client
 
     if scheduler is not None:
+        _probe(scheduler, CONNECT_TIMEOUT_S)
         try:
-            client = Client(scheduler, timeout="20s")
+            client = Client(scheduler, timeout=f"{CONNECT_TIMEOUT_S}s")
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(f"cannot reach the Dask scheduler: {exc}", where=f"--scheduler {scheduler}") from None
         with client:
