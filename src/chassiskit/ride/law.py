@@ -74,10 +74,6 @@ class TravelGuard:
         e = np.maximum(np.abs(p) - self.threshold_m, 0.0)
         return -np.sign(p) * self.stiffness_n_per_m * e
 
-    def arrays(self, measurements, n_actuators: int = N_ACTUATORS) -> tuple[np.ndarray, np.ndarray]:
-        """The guard as the engine takes it (see :func:`guard_arrays`)."""
-        return guard_arrays(self, measurements, n_actuators)
-
 
 def guard_arrays(guard: TravelGuard | None, measurements, n_actuators: int = N_ACTUATORS) -> tuple[np.ndarray, np.ndarray]:
     """``index`` (n_actuators, 2) int, the travel and velocity positions among ``measurements``;

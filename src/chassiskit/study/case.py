@@ -140,8 +140,12 @@ class Case:
         if self.ecu_cycle_s is not None and not (_number(self.ecu_cycle_s) and math.isfinite(self.ecu_cycle_s)
                                                  and self.ecu_cycle_s > 0):
             raise InputError(f"must be > 0 [s], got {self.ecu_cycle_s}", where="ecu_cycle_s")
-        if self.cycle_source not in ("auto", "C step", "generated law"):
-            raise InputError(f"must be 'auto', 'C step' or 'generated law', got {self.cycle_source!r}", where="cycle_source")
+        if self.cycle_source != "auto":
+            from ..ride.timing import CYCLE_SOURCES
+
+            if self.cycle_source not in CYCLE_SOURCES:
+                raise InputError(f"must be one of {', '.join(map(repr, CYCLE_SOURCES))}, got {self.cycle_source!r}",
+                                 where="cycle_source")
         if not isinstance(self.time_cycle, bool):
             raise InputError(f"must be true or false, got {self.time_cycle!r}", where="time_cycle")
 

@@ -65,7 +65,7 @@ from .design_source import provider
 from .hinf import HinfDesign, discretize_controller, synthesize_hinf
 from .laws import block_diagonal, lti_law, static_law
 from .printed_upper_level import feedforward as printed_feedforward
-from .travel_guard import TravelGuard
+from ..law import TravelGuard
 from .lqr import quarter_car_gain, quarter_car_sampled, sampled_law
 from .options import STRATEGIES, UPPER_LEVELS, HierarchicalOptions, check_value, strategies  # noqa: F401  (STRATEGIES: public here)
 from .reference import with_reference

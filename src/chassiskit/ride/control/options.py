@@ -129,7 +129,7 @@ def _checked(name: str, value, meta: dict):
             raise InputError(getattr(e, "detail", str(e)), where=where) from None
         return value if isinstance(value, str) else tuple(value)  # a tuple: the options stay hashable
     if kind == _GUARD:
-        from .travel_guard import TravelGuard
+        from ..law import TravelGuard
 
         if value in ("auto", "off") or isinstance(value, (dict, TravelGuard)):
             return value

@@ -26,18 +26,13 @@ default 2000 N force limit at 0.02 m beyond the threshold), lead 0.02 s. On wu20
 30-120 km/h, five seeds) it is active 0-0.16 % of the time and removes every excursion beyond
 0.1 m.
 
-The guard is a feature of the law type (:class:`chassiskit.ride.law.TravelGuard`), which every
-simulator and code generator runs; this module holds the reasons for its defaults and gives the
-hierarchical law its guard (:func:`default_guard`).
+The guard is a feature of the law type (:class:`chassiskit.ride.law.TravelGuard`, with
+:func:`chassiskit.ride.law.guard_arrays`), which every simulator and code generator runs; this
+module holds the reasons for its defaults.
 """
 
 from __future__ import annotations
 
-from ..law import TravelGuard, guard_arrays
+from ..law import TravelGuard, guard_arrays  # noqa: F401  (importable from here too)
 
-__all__ = ["default_guard"]  # TravelGuard and guard_arrays are chassiskit.ride.law's, imported here for convenience
-
-
-def default_guard() -> TravelGuard:
-    """The guard the hierarchical law's robust H-infinity corners carry (the defaults above)."""
-    return TravelGuard()
+__all__: list[str] = []  # the names are chassiskit.ride.law's, documented there
