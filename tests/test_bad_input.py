@@ -490,3 +490,12 @@ def test_a_latency_that_is_not_whole_steps_is_refused_not_rounded(capsys, tmp_pa
     assert_refused(capsys, tmp_path, ["ride", "simulate", "--controller", "skyhook", "--road-class", "D", "--duration-s", "0.2",
                                       "--latency-s", latency, "--json-out", tmp_path / "m.json"],
                    "--latency-s", "whole number of time steps")
+
+
+def test_a_speed_beyond_any_road_vehicle_is_refused_at_once(tmp_path, capsys, monkeypatch):
+    # --speed-kmh 1e12 asked for a road 3e11 km long: "internal error: MemoryError ... 5.72 TiB"
+    monkeypatch.chdir(tmp_path)
+    line = assert_refused(capsys, tmp_path, ["ride", "simulate", "--road-class", "C", "--speed-kmh", "1e12",
+                                             "--out", tmp_path / "s.csv"], "--speed-kmh", "600 km/h")
+    assert "1e+12 km/h" in line
+    assert main(["ride", "simulate", "--road-class", "C", "--speed-kmh", "250", "--duration-s", "0.5", "--json"]) == 0

@@ -341,3 +341,49 @@ def test_solve_writes_its_plot_and_json_together_or_neither(capsys, tmp_path, mo
     assert code == 2 and err.count("\n") == 1 and "No space left on device" in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv"]
     assert real is files.dumps
+
+
+# Units and sizes no rig produces: refused (or warned) naming the likely unit, before any work.
+
+def test_steer_beyond_60_deg_is_refused_naming_the_unit(tmp_path, capsys):
+    # the same test with its steer given in another unit: x 1.5 puts the +-20 deg sweep at +-30 "deg" (accepted),
+    # x 3.5 at +-70 "deg", beyond the +-60 deg any rig sweeps (K&C rigs +-20-40 deg; paper B +-25 deg)
+    p = tmp_path / "wide.csv"
+    write_steer_test(synthesize(AxisGeometry.from_parameters(**GOOD), np.linspace(-70, 70, 29)), p)
+    code, out, err = _run(capsys, "solve", p, "--bootstrap", 0)
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert "steer_deg" in err and "-70 deg" in err and "units deg" in err and "--columns" in err, err
+
+
+def test_a_radius_in_metres_is_refused_naming_the_unit(tmp_path, capsys, good_csv):
+    lines = good_csv.read_text().splitlines()
+    col = lines[0].split(",").index("loaded_radius_mm")
+    bad = [lines[0]] + [",".join(f if i != col else f"{float(f) / 1000:g}" for i, f in enumerate(x.split(",")))
+                        for x in lines[1:]]
+    p = tmp_path / "metres.csv"
+    p.write_text("\n".join(bad) + "\n")
+    code, out, err = _run(capsys, "solve", p, "--bootstrap", 0)
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert "loaded_radius_mm" in err and "of 0.3" in err and "in m rather than mm" in err, err
+
+
+def test_a_sweep_given_in_radians_is_warned_about(tmp_path, capsys):
+    # +-45 deg written in radians: +-0.785 "deg", a sweep that passes every check and gave a scrub radius of
+    # metres; the solve now carries a warning naming the unit
+    p = tmp_path / "radians.csv"
+    write_steer_test(synthesize(AxisGeometry.from_parameters(**GOOD), np.linspace(-45, 45, 19)), p)
+    lines = p.read_text().splitlines()
+    bad = [lines[0]] + [",".join([f"{np.radians(float(x.split(',')[0])):.9g}"] + x.split(",")[1:]) for x in lines[1:]]
+    p.write_text("\n".join(bad) + "\n")
+    code, out, err = _run(capsys, "solve", p, "--bootstrap", 0, "--json", "--force")
+    assert code == 0, err
+    warnings = json.loads(out)["warnings"]
+    assert any("radians" in w and "1.57 deg" in w for w in warnings), warnings
+
+
+def test_a_bootstrap_of_1e8_replicates_is_refused_at_once(capsys, good_csv):
+    # 1e8 replicates of 21 rows took 5.7 TiB of indices (a MemoryError); refused naming the option and the cap
+    code, out, err = _run(capsys, "solve", good_csv, "--bootstrap", 100_000_000)
+    assert code == 2 and len(err.splitlines()) == 1, err
+    assert "--bootstrap" in err and "at most 100000" in err, err
+    assert _run(capsys, "solve", good_csv, "--bootstrap", 2000)[0] == 0

@@ -11,7 +11,7 @@ from typing import List, Optional
 import typer
 
 from ..errors import InputError
-from .common import atomic_outputs, atomic_path, check_outputs, dumps, print_json
+from .common import atomic_outputs, atomic_path, check_outputs, dumps, field_flags, print_json
 
 NAME = "kingpin"
 app = typer.Typer(
@@ -47,6 +47,7 @@ def _rates(items: List[str]):
 
 
 @app.command()
+@field_flags(flags={"n_boot": "--bootstrap", "window_deg": "--window-deg", "side": "--side", "method": "--method"})
 def solve(
     file: str = typer.Argument(..., help="Steering-test CSV (canonical columns, or any export with --columns)."),
     side: str = typer.Option("left", "--side", help="Wheel: left or right (a right wheel's file is mirrored)."),

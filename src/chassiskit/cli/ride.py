@@ -168,7 +168,7 @@ def simulate(
                         ecu_cycle_s=ecu_cycle_s))
     if road_file is not None:
         case = replace(case, wheel_input=_road.read_wheel_input(road_file))
-    res, body = run_case(case)
+    res, body = run_case(case, time_series=out is not None)
     with atomic_outputs(out, json_out, plot) as (tmp_csv, tmp_json, tmp_png):
         if tmp_csv is not None:
             res.to_pandas().to_csv(tmp_csv, float_format="%.9g")

@@ -34,6 +34,24 @@ MIN_SPAN_DEG = 1.0
 MIN_SIDE_DEG = 0.5
 #: Fewest rows a solve accepts.
 MIN_ROWS = 3
+#: Largest steer a steering test reaches [deg]: K&C rigs sweep +-20-40 deg (paper B: +-25); a wheel's
+#: lock is under 50. Beyond it the column is in another unit or not steer.
+MAX_STEER_DEG = 60.0
+#: Smallest loaded radius of a road wheel [mm] (a 10-inch wheel's tyre is over 200 mm); below it the
+#: column is in m or cm.
+MIN_RADIUS_MM = 100.0
+#: A steering test spanning less steer than this [deg] is warned about: rigs sweep +-20 deg or more, and a
+#: +-45 deg sweep given in radians spans 1.6 "deg".
+NARROW_SPAN_DEG = 5.0
+
+
+def unit_warnings(test: "SteerTest") -> list[str]:
+    """Doubts about the units of a valid test: a steer span narrower than :data:`NARROW_SPAN_DEG`."""
+    span = float(np.max(test.steer_deg) - np.min(test.steer_deg))
+    if span < NARROW_SPAN_DEG:
+        return [f"the steer spans only {span:.3g} deg, where rigs sweep +-20 deg or more; if the angles are in "
+                f"radians, declare the unit in the column map (see --columns)"]
+    return []
 
 
 @dataclass(frozen=True)
@@ -231,12 +249,17 @@ def validate(test: SteerTest, *, two_sided: bool = True) -> SteerTest:
     bad = np.flatnonzero(r <= 0)
     if bad.size:
         raise InputError(f"loaded radius must be > 0 mm, got {r[bad[0]]:g}", where=test.where(bad[0], "loaded_radius_mm"))
-    for c, lim in (("steer_deg", 80.0), ("camber_deg", 45.0), ("spin_deg", 45.0)):
+    bad = np.flatnonzero(r < MIN_RADIUS_MM)
+    if bad.size:
+        raise InputError(f"a loaded radius of {r[bad[0]]:g} mm is below any road wheel's ({MIN_RADIUS_MM:g} mm); "
+                         "is the column in m rather than mm (see --columns)?", where=test.where(bad[0], "loaded_radius_mm"))
+    for c, lim in (("steer_deg", MAX_STEER_DEG), ("camber_deg", 45.0), ("spin_deg", 45.0)):
         a = getattr(test, c)
-        bad = np.flatnonzero(np.abs(a) >= lim)
+        bad = np.flatnonzero(np.abs(a) > lim if c == "steer_deg" else np.abs(a) >= lim)
         if bad.size:
             raise InputError(
-                f"{a[bad[0]]:g} deg is outside (-{lim:g}, {lim:g}); are the units deg (see --columns)?",
+                f"{a[bad[0]]:g} deg is outside [-{lim:g}, {lim:g}]" + (" (beyond any rig's steering test)" if c == "steer_deg" else "")
+                + "; are the units deg (see --columns)?",
                 where=test.where(bad[0], c),
             )
     s = test.steer_deg

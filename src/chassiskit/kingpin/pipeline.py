@@ -6,13 +6,13 @@ import numpy as np
 
 from ..errors import FitError, InputError
 from .axis import fit_screw_axis
-from .data import MIN_SIDE_DEG, SteerTest, validate
+from .data import MIN_SIDE_DEG, SteerTest, unit_warnings, validate
 from .geometry import RESULT_KEYS
 from .ground import ground_height_fit
 from .paper import paper_method
 from .paper_intervals import radius0_variance, slope_intervals
 from .results import KingpinResult
-from .uncertainty import DEFAULT_BOOTSTRAP, SCREW_FIT_K, axis_estimator, percentile_intervals, run_bootstrap
+from .uncertainty import DEFAULT_BOOTSTRAP, MAX_BOOTSTRAP, MAX_RESAMPLE_ROWS, SCREW_FIT_K, axis_estimator, percentile_intervals, run_bootstrap
 from .virtual import DEFAULT_WINDOW_DEG, virtual_axis
 
 #: The methods :func:`solve` knows.
@@ -88,6 +88,10 @@ def solve(
         raise InputError(f"unknown side {side!r}; use 'left' or 'right'", where="side")
     if int(n_boot) < 0:
         raise InputError(f"must be >= 0, got {n_boot!r}", where="n_boot")
+    if int(n_boot) > MAX_BOOTSTRAP:
+        raise InputError(f"at most {MAX_BOOTSTRAP} replicates (95 % percentiles settle within a few thousand; "
+                         f"{int(n_boot):.3g} would take {int(n_boot) * MAX_RESAMPLE_ROWS * 8 / 2**30:.3g} GiB of indices)",
+                         where="n_boot")
     data = test.mirrored() if side == "right" else test
     validate(data)
     not_rigid = check_rigid(data)
@@ -96,6 +100,7 @@ def solve(
     result = _SOLVERS[method](data, int(n_boot), seed, window_deg)
     if not_rigid:
         result.warnings.append(f"{not_rigid}; solved anyway (force)")
+    result.warnings.extend(unit_warnings(data))
     result.side = side
     missing = [k for k, v in result.ci95.items() if not np.all(np.isfinite(v))]
     if missing:

@@ -34,6 +34,8 @@ from .geometry import RESULT_KEYS
 
 #: Default number of bootstrap replicates.
 DEFAULT_BOOTSTRAP = 400
+#: Most replicates a solve accepts: their row indices take MAX_RESAMPLE_ROWS x 8 bytes each (400 MB here).
+MAX_BOOTSTRAP = 100_000
 #: Rows drawn per replicate at most (m-out-of-n above this).
 MAX_RESAMPLE_ROWS = 500
 #: Intervals need at least this fraction of finite replicates.

@@ -354,13 +354,19 @@ def _sampled_response_of(name: str, par: WeightingParameters, n_fft: int, fs: fl
     return h
 
 
+def padding_s(name: str) -> float:
+    """Time a record is padded by before its FFT weighting [s]: the slowest pole of the weighting
+    decays by ``_PAD_DECAY_NEPERS`` nepers in it, so the filter's response wraps around negligibly."""
+    zpk = weighting_zpk(name)
+    slowest = float(np.min(-zpk[1].real))  # decay rate of the slowest pole [1/s]
+    return _PAD_DECAY_NEPERS / slowest
+
+
 def _weight(a: np.ndarray, fs: float, axis: int, name: str) -> np.ndarray:
     import scipy.fft
 
-    zpk = weighting_zpk(name)
     n = a.shape[axis]
-    slowest = float(np.min(-zpk[1].real))  # decay rate of the slowest pole [1/s]
-    n_pad = int(math.ceil(_PAD_DECAY_NEPERS / slowest * fs))
+    n_pad = int(math.ceil(padding_s(name) * fs))
     n_fft = scipy.fft.next_fast_len(n + n_pad, real=True)
     h = _sampled_response(name, n_fft, fs)
     shape = [1] * a.ndim

@@ -28,6 +28,9 @@ from ..errors import InputError, closest_hint
 
 N0 = 0.1  #: ISO 8608 reference spatial frequency [cycles/m]
 CLASSES = "ABCDEFGH"
+#: Fastest speed of a generated road [km/h]: beyond the fastest production cars (~490 km/h). A road's
+#: length, and its memory, grows with the speed: 1e12 km/h asked for terabytes.
+MAX_SPEED_KMH = 600.0
 DEFAULT_BAND = (0.011, 2.83)  #: default spatial band [cycles/m] (ISO 8608 Table 1 range)
 WAVINESS = 2.0
 
@@ -105,10 +108,12 @@ def _periodic_interp_compiled():
 
 #: Waves of the longest wavelength a synthesized period holds (its lowest harmonic is the 20th).
 WAVES_PER_PERIOD = 20
+#: Grid points of a generated profile per shortest wavelength.
+SAMPLES_PER_WAVELENGTH = 32
 
 
 def synthesize_profile(length_m: float, gd0: float, rng: np.random.Generator, *, band=DEFAULT_BAND,
-                       waviness: float = WAVINESS, samples_per_wavelength: int = 32) -> Profile:
+                       waviness: float = WAVINESS, samples_per_wavelength: int = SAMPLES_PER_WAVELENGTH) -> Profile:
     """A random ISO 8608 profile at least ``length_m`` long [m].
 
     The harmonics of a period ``P_long >= 20 / n_lo`` (20 of the longest waves; ``length_m`` if longer)
@@ -270,6 +275,9 @@ class RoadSpec:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise InputError(f"must be a positive number, got {v!r}", where=name)
+        if self.speed_kmh > MAX_SPEED_KMH:
+            raise InputError(f"{self.speed_kmh:g} km/h is beyond any road vehicle (at most {MAX_SPEED_KMH:g} km/h); "
+                             "the speed is in km/h", where="speed_kmh")
         if self.sample_s is not None and not (isinstance(self.sample_s, (int, float)) and math.isfinite(self.sample_s)
                                               and self.dt_s <= self.sample_s <= self.duration_s):
             raise InputError(f"must be between the time step {self.dt_s:g} s and the duration {self.duration_s:g} s, "
@@ -402,6 +410,20 @@ def generate(spec: RoadSpec, wheelbase_m: float) -> WheelInput:
             pr[f"y_{side}"].at(s, out=yr[:, i])
     w = WheelInput(t, zr, yr)
     return w if spec.sample_s is None else sampled(w, spec.sample_s)
+
+
+def generation_bytes(spec: RoadSpec, wheelbase_m: float) -> float:
+    """Peak memory of :func:`generate` [bytes], from the sizes alone: the wheel inputs (``n x 8``,
+    twice with ``sample_s``), the spatial profiles kept (two or four tracks on the grid of
+    :func:`synthesize_profile`) and one profile's synthesis (its harmonics and FFT: about 7 values a
+    grid point); checked against measured peaks in ``tests/ride/test_footprint.py``."""
+    n = spec.duration_s / spec.dt_s + 1
+    length = wheelbase_m + spec.speed_ms * spec.duration_s + 1.0
+    dx = 1.0 / (SAMPLES_PER_WAVELENGTH * spec.band[1])  # synthesize_profile's grid
+    points = max(length, WAVES_PER_PERIOD / spec.band[0]) / dx
+    n_tracks = 4 if spec.lateral else 2
+    wheels = n * 8 * 8 * (2 if spec.sample_s is not None else 1)
+    return wheels + points * 8 * (n_tracks + 7)
 
 
 def sampled(w: WheelInput, sample_s: float) -> WheelInput:

@@ -204,7 +204,46 @@ def _record_warnings(n_samples: int, duration_s: float, period_s: float | None, 
     return out
 
 
-def run_case(case: Case) -> tuple[SimulationResult, dict]:
+def memory_bytes(case: Case, model, time_series: bool = False) -> float:
+    """Estimated peak memory of running ``case`` on ``model`` (its state space) [bytes]
+    (:func:`chassiskit.ride.footprint.run_bytes`)."""
+    import numpy as np
+
+    from ..ride import iso2631
+    from ..ride.footprint import run_bytes
+
+    if case.wheel_input is not None:
+        n, dt, road = case.wheel_input.t.size, case.wheel_input.dt, 0.0
+    else:
+        n, dt = case.road.duration_s / case.road.dt_s + 1, case.road.dt_s
+        road = _road.generation_bytes(case.road, case.car.wheelbase)
+    if case.controller == "passive":  # the channels the kernel writes: those of the state or the road
+        road_cols = model.D[:, model.n_actuators:]
+        n_out, n_act = int(np.count_nonzero(np.any(model.C != 0, axis=1) | np.any(road_cols != 0, axis=1))), 0
+    else:
+        n_out, n_act = model.C.shape[0], model.n_actuators
+    pad = max(iso2631.padding_s(w) for w in ("Wk", "Wd"))
+    return run_bytes(n, n_out, n_act, 1.0 / dt, pad, road_bytes=road, road_in_memory=case.wheel_input is not None,
+                     time_series=time_series)
+
+
+def check_memory(case: Case, model, time_series: bool = False) -> None:
+    """Refuse ``case`` when its :func:`memory_bytes` exceeds what this process may still take."""
+    from ..memory import check_fits
+
+    if case.wheel_input is not None:
+        w = case.wheel_input
+        what, where = f"a {float(w.t[-1] - w.t[0]):g} s road file at {w.dt:g} s steps", "road"
+        advice = "use a shorter record or a longer time step"
+    else:
+        what = f"a {case.road.duration_s:g} s run at {case.road.dt_s:g} s steps"
+        where, advice = "duration_s", "shorten the run (--duration-s) or lengthen the step (--dt-s)"
+    if time_series:
+        advice += ", or leave out --out"
+    check_fits(memory_bytes(case, model, time_series), what, where, advice)
+
+
+def run_case(case: Case, time_series: bool = False) -> tuple[SimulationResult, dict]:
     """Simulate ``case``; returns the result and its metrics (the ``ride simulate --json`` body).
 
     The body adds ``control_cycle_ns`` (with ``case.time_cycle``: the median time of one cycle of
@@ -215,13 +254,21 @@ def run_case(case: Case) -> tuple[SimulationResult, dict]:
     cycle) and ``closed_loop_spectral_radius``; ``warnings`` (a list of text) when the step is
     doubtful for the model or the road (:func:`chassiskit.ride.step_check.check_step`, which
     refuses, with a SimulationError, a step that cannot represent the model at all).
+
+    A run whose memory estimate (:func:`memory_bytes`; with ``time_series``, what writing every channel
+    takes too) exceeds what the process may take is refused (:func:`chassiskit.memory.check_fits`)
+    before any work.
     """
     from ..ride import fullcar
 
     from ..ride.step_check import check_step
 
-    w = case.wheel_inputs()
     model = fullcar.state_space(case.car)
+    if case.wheel_input is None:  # before the road is made: a run that cannot fit is refused at once
+        check_memory(case, model, time_series)
+    w = case.wheel_inputs()
+    if case.wheel_input is not None:
+        check_memory(case, model, time_series)
     road_hz = case.road.speed_ms * case.road.band[1] if case.road is not None else None
     warnings = check_step(model.A, w.dt, road_hz)  # before any design: a step that cannot represent the car is refused
     from ..ride.engine.prepare import latency_steps
