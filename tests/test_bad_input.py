@@ -435,8 +435,8 @@ def test_an_output_that_becomes_a_folder_mid_run_leaves_no_other_output(capsys, 
 
     real = case_module.run_case
 
-    def run_then_plant_a_folder(case):
-        out = real(case)
+    def run_then_plant_a_folder(case, **kwargs):
+        out = real(case, **kwargs)
         (tmp_path / "ts.csv").mkdir()
         return out
 
