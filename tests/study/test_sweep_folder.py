@@ -208,8 +208,8 @@ def test_a_part_without_case_ids_is_named(capsys, study):
 
 
 def test_a_sweep_started_on_a_running_sweeps_folder_changes_nothing(tmp_path):
-    """B started on A's folder while A runs (three offsets): B exits 2 with one line; A finishes with every
-    row, its spec copy and its lock as A left them."""
+    """B started on A's folder while A runs (ten repetitions, random offsets): B exits 2 with one line; A
+    finishes with every row, its spec copy and its lock (the same file) as A left them."""
     import random
     import subprocess
     import sys
@@ -218,7 +218,7 @@ def test_a_sweep_started_on_a_running_sweeps_folder_changes_nothing(tmp_path):
 
     spec = 'duration_s = 2\ndt_s = 0.005\n[grid]\nseed = { start = 1, stop = 121 }\n'
     rng = random.Random(3)
-    for k in range(3):
+    for k in range(10):
         root = tmp_path / f"r{k}"
         root.mkdir()
         (root / "a.toml").write_text(spec)
@@ -229,6 +229,7 @@ def test_a_sweep_started_on_a_running_sweeps_folder_changes_nothing(tmp_path):
         t0 = time.perf_counter()
         while not (root / "out" / ".lock").exists() and time.perf_counter() - t0 < 60:
             time.sleep(0.02)
+        lock = (root / "out" / ".lock").stat()
         time.sleep(rng.uniform(0.0, 1.5))
         b = subprocess.run([sys.executable, "-m", "chassiskit", "sweep", str(root / "b.toml"), "--out", str(root / "out"),
                             "--workers", "1", "--no-progress"], capture_output=True, text=True, timeout=120)
@@ -237,7 +238,9 @@ def test_a_sweep_started_on_a_running_sweeps_folder_changes_nothing(tmp_path):
         assert a.returncode == 0, err
         table = pq.read_table(root / "out" / "results.parquet")
         assert table.num_rows == 120 and set(table.column("status").to_pylist()) == {"ok"}
-        assert (root / "out" / "spec.toml").read_text() == spec and (root / "out" / ".lock").is_file()
+        assert (root / "out" / "spec.toml").read_text() == spec
+        after = (root / "out" / ".lock").stat()
+        assert (after.st_ino, after.st_dev) == (lock.st_ino, lock.st_dev), "the lock was removed or replaced"
 
 
 def test_a_scheduler_that_never_answers_is_given_up_within_the_deadline(capsys, tmp_path, monkeypatch):

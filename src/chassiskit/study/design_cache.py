@@ -37,6 +37,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .children import interrupts_to_this_process
+
 #: Relative tolerance between the stored and the re-measured closed-loop H-infinity norm [-].
 GAMMA_RTOL = 1e-3
 #: Closed-loop poles must have real part below ``-STABILITY_MARGIN`` [rad/s] (as in synthesis).
@@ -409,7 +411,8 @@ class Background:
 
         ctx = multiprocessing.get_context("spawn")
         self.process = ctx.Process(target=target, args=args, name="chassiskit-hinf-synthesis", daemon=True)
-        self.process.start()
+        with interrupts_to_this_process():  # Ctrl-C reaches the command, which stops this worker
+            self.process.start()
 
     def result(self, timeout: float | None = None) -> None:
         """Wait for the worker [s]; raises :class:`SynthesisError` if it failed or is still running."""

@@ -8,9 +8,12 @@ import os
 from contextlib import contextmanager
 
 from ...errors import InputError
+from ..children import interrupts_to_this_process
 
 #: Dask's own default of ``MALLOC_TRIM_THRESHOLD_`` for the worker processes it spawns [bytes].
 DASK_DEFAULT_TRIM = 65536
+#: Longest wait for the workers to silence their logs when a sweep is interrupted [s].
+SILENCE_TIMEOUT_S = 2.0
 #: Dask's configuration key of the environment its nannies give the workers they start.
 ENVIRON_KEY = "distributed.nanny.pre-spawn-environ"
 
@@ -105,13 +108,46 @@ def connected(scheduler: str | None, workers: int | None, processes: bool, dashb
     if n < 1:
         raise InputError(f"must be >= 1, got {n}", where="--workers")
     with dask.config.set({ENVIRON_KEY: worker_environ()}):
-        cluster = _local_cluster(n, processes, dashboard_address)
+        with interrupts_to_this_process():  # Ctrl-C reaches this process, which stops the workers
+            cluster = _local_cluster(n, processes, dashboard_address)
         client = None
         try:
             client = Client(cluster)
             yield client
+        except KeyboardInterrupt:
+            _silence_close(client)
+            raise
         finally:
             _close(client, cluster)
+
+
+def silence_logs() -> None:
+    """Dask's loggers in this process at CRITICAL: a cluster stopped mid-task, on purpose, logs every
+    task it cancels ("Async instruction ... ended with CancelledError") and every heartbeat it misses."""
+    import logging
+
+    for name in ("distributed", "tornado", "asyncio"):
+        logging.getLogger(name).setLevel(logging.CRITICAL)
+
+
+def _silence_close(client) -> None:
+    """Before an interrupted sweep closes its local cluster: the workers' and this process's Dask logs
+    silenced (:func:`silence_logs`), so that the stop prints one line. The workers are asked through
+    their event loops (which answer while a task runs), for at most :data:`SILENCE_TIMEOUT_S`."""
+    silence_logs()
+    if client is None:
+        return
+    import threading
+
+    def ask():
+        try:
+            client.run(silence_logs, on_error="ignore")
+        except Exception:  # noqa: BLE001 - a worker that cannot be reached logs nothing more anyway
+            pass
+
+    t = threading.Thread(target=ask, daemon=True)
+    t.start()
+    t.join(SILENCE_TIMEOUT_S)
 
 
 def _close(client, cluster) -> None:
