@@ -26,7 +26,7 @@ def test_aliases_and_closest_name(car):
     ("sprung_mass", -1.0, "must be > 0"),
     ("roll_inertia", 0.0, "must be > 0"),
     ("susp_damping_z", float("nan"), "must be finite"),
-    ("seat_lateral_offset", -0.1, "must be >= 0"),
+    ("anti_roll_stiffness_front", -0.1, "must be >= 0"),
     ("tire_stiffness_z", "stiff", "must be a number"),
 ])
 def test_validation_names_the_field(car, field, value, msg):

@@ -27,6 +27,21 @@ An actuator force ``fz_i`` (``fy_i``) acts between body and wheel i, pushing the
 (positive: extension); tyre deflection = wheel minus road (positive: tyre extended, the
 tyre spring force on the wheel is ``-k_t * tire_defl``).
 
+Anti-roll bars
+--------------
+An axle's anti-roll bar (stiffness ``K`` [N m/rad], ``anti_roll_stiffness_front`` / ``_rear``)
+stores the potential energy ``1/2 K theta^2`` with ``theta = (d_left - d_right) / t``: ``d`` the
+suspension deflections (body point minus wheel, as the travel above) of the axle's left and right
+corners and ``t`` the axle's track (its left plus right distance from the CG). With the wheels
+held, the body's roll stiffness grows by exactly ``K`` (``d_left - d_right = t * phi``); equal
+deflections left and right (heave, pitch) do not twist it.
+
+Per-corner and per-axle values
+------------------------------
+A per-corner vehicle field (:data:`PER_CORNER`) is one number for the four corners, a pair
+``{front, rear}`` or four numbers in corner order; a per-axle field (:data:`PER_AXLE`) one number
+or ``{front, rear}``.
+
 Kingpin side: ISO 8855 for a LEFT wheel, origin at the straight-ahead contact-patch
 centre; right-wheel files are mirrored before solving (see ``chassiskit.kingpin``).
 
@@ -76,10 +91,49 @@ VEHICLE_PARAMETERS: dict[str, Entry] = {name: Entry(*e) for name, e in {
     "cg_to_rear_axle": ("l_r", "m", "CG to rear axle, longitudinal"),
     "cg_to_left_track": ("l_1", "m", "CG to left wheel line, lateral"),
     "cg_to_right_track": ("l_2", "m", "CG to right wheel line, lateral"),
-    "seat_lateral_offset": ("l_3", "m", "seat point lateral offset to the RIGHT of the CG (seat at y = -l_3)"),
-    "seat_longitudinal_offset": ("l_4", "m", "seat point longitudinal offset ahead of the CG (seat at x = +l_4)"),
+    "seat_lateral_offset": ("l_3", "m", "seat point lateral offset to the RIGHT of the CG (seat at y = -l_3; "
+                            "negative: left of the CG)"),
+    "seat_longitudinal_offset": ("l_4", "m", "seat point longitudinal offset ahead of the CG (seat at x = +l_4; "
+                                 "negative: behind the CG)"),
     "lateral_attachment_height": ("h", "m", "height of the lateral suspension attachments above the CG (0 reproduces paper A Eq. 15-19)"),
+    "anti_roll_stiffness_front": ("K_af", "N m/rad", "front anti-roll bar stiffness (energy 1/2 K theta^2, "
+                                  "theta = (d_left - d_right) / track)"),
+    "anti_roll_stiffness_rear": ("K_ar", "N m/rad", "rear anti-roll bar stiffness (energy 1/2 K theta^2, "
+                                 "theta = (d_left - d_right) / track)"),
 }.items()}
+
+#: Vehicle fields that take a value per corner (a number, ``{front, rear}`` or four numbers).
+PER_CORNER = ("unsprung_mass", "susp_stiffness_z", "susp_damping_z", "susp_stiffness_y", "susp_damping_y",
+              "tire_stiffness_z", "tire_stiffness_y")
+#: Vehicle fields that take a value per axle (a number or ``{front, rear}``).
+PER_AXLE = ("cg_to_left_track", "cg_to_right_track")
+
+#: Keys a vehicle file or mapping may give in place of fields (an engineer's description of the car);
+#: they are turned into fields on reading and are not stored.
+VEHICLE_INPUTS: dict[str, Entry] = {name: Entry(*e) for name, e in {
+    "wheelbase": ("L", "m", "front to rear axle; with front_axle_load_frac, in place of cg_to_front_axle and "
+                  "cg_to_rear_axle"),
+    "front_axle_load_frac": ("", "-", "static share of the sprung weight on the front axle, "
+                             "cg_to_rear_axle / wheelbase"),
+    "track_front": ("t_f", "m", "front track width, the wheel lines symmetric about the CG (in place of "
+                    "cg_to_left_track / cg_to_right_track)"),
+    "track_rear": ("t_r", "m", "rear track width, the wheel lines symmetric about the CG"),
+    "description": ("", "text", "free text about the car (not used)"),
+}.items()}
+
+#: Typical values for a passenger car, by vehicle field or input key (for the field reference).
+TYPICAL: dict[str, str] = {
+    "sprung_mass": "900 - 2200", "roll_inertia": "300 - 900", "pitch_inertia": "1200 - 4000",
+    "yaw_inertia": "1500 - 4500", "unsprung_mass": "30 - 60", "susp_stiffness_z": "15e3 - 60e3",
+    "susp_damping_z": "1000 - 4000", "susp_stiffness_y": "1e4 - 1e6", "susp_damping_y": "100 - 5000",
+    "tire_stiffness_z": "150e3 - 300e3", "tire_stiffness_y": "100e3 - 250e3", "seat_mass": "60 - 120",
+    "seat_stiffness": "1e3 - 1e5", "seat_damping": "200 - 2000", "cg_to_front_axle": "1.0 - 1.6",
+    "cg_to_rear_axle": "1.2 - 1.8", "cg_to_left_track": "0.7 - 0.85", "cg_to_right_track": "0.7 - 0.85",
+    "seat_lateral_offset": "-0.45 - 0.45", "seat_longitudinal_offset": "-0.6 - 0.4",
+    "lateral_attachment_height": "-0.4 - 0.1", "anti_roll_stiffness_front": "0 - 60e3",
+    "anti_roll_stiffness_rear": "0 - 30e3", "wheelbase": "2.4 - 3.1", "front_axle_load_frac": "0.45 - 0.62",
+    "track_front": "1.4 - 1.7", "track_rear": "1.4 - 1.7", "description": "",
+}
 
 _CORNER = range(1, 5)
 
@@ -128,6 +182,7 @@ KINGPIN_RESULTS: dict[str, Entry] = {
 #: The sections of the glossary, by what they name.
 SECTIONS: dict[str, dict[str, Entry]] = {
     "vehicle parameter": VEHICLE_PARAMETERS,
+    "vehicle input": VEHICLE_INPUTS,
     "full-car degree of freedom": RIDE_DOFS,
     "full-car output": RIDE_OUTPUTS,
     "kingpin result": KINGPIN_RESULTS,
@@ -161,15 +216,15 @@ CORNER_TRACK = (0, 1, 0, 1)
 CORNER_IS_REAR = (False, False, True, True)
 
 
-def corner_positions(l_f: float, l_r: float, l_1: float, l_2: float) -> tuple[np.ndarray, np.ndarray]:
+def corner_positions(l_f: float, l_r: float, l_1, l_2) -> tuple[np.ndarray, np.ndarray]:
     """Longitudinal and lateral positions of the four corners relative to the CG.
 
     Parameters
     ----------
     l_f, l_r : float
         CG to front / rear axle [m].
-    l_1, l_2 : float
-        CG to left / right wheel track line [m].
+    l_1, l_2 : float or (float, float)
+        CG to left / right wheel track line [m]: one value for both axles or ``(front, rear)``.
 
     Returns
     -------
@@ -178,6 +233,21 @@ def corner_positions(l_f: float, l_r: float, l_1: float, l_2: float) -> tuple[np
     """
     import numpy as np
 
+    l1f, l1r = (l_1, l_1) if isinstance(l_1, (int, float)) else l_1
+    l2f, l2r = (l_2, l_2) if isinstance(l_2, (int, float)) else l_2
     x = np.array([l_f, l_f, -l_r, -l_r], dtype=float)
-    y = np.array([l_1, -l_2, l_1, -l_2], dtype=float)
+    y = np.array([l1f, -l2f, l1r, -l2r], dtype=float)
     return x, y
+
+
+def anti_roll_angle(d_left, d_right, track):
+    """Twist angle of an anti-roll bar [rad]: ``(d_left - d_right) / track``.
+
+    Parameters
+    ----------
+    d_left, d_right : float or ndarray
+        Suspension deflections (body point minus wheel) of the axle's left and right corners [m].
+    track : float
+        The axle's track, left plus right distance from the CG [m].
+    """
+    return (d_left - d_right) / track

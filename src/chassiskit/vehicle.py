@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import dataclasses
+import decimal
 import math
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, Mapping
 
-from .conventions import VEHICLE_PARAMETERS
-from .errors import InputError, closest_hint
+from .conventions import PER_AXLE, PER_CORNER, TYPICAL, VEHICLE_INPUTS, VEHICLE_PARAMETERS
+from .errors import InputError, closest_hint, closest_name
 from .files import read_toml
 
 #: Glossary of the vehicle parameters: field -> (paper symbol, unit, description); the entries
@@ -22,131 +23,433 @@ for _name, (_sym, _u, _d) in GLOSSARY.items():
     ALIASES[_sym] = _name
     ALIASES[_sym.replace("_", "")] = _name
 
-#: Fields that may be zero (geometry offsets); every other field must be strictly positive.
-_MAY_BE_ZERO = {"seat_lateral_offset", "seat_longitudinal_offset"}
-_MAY_BE_ANY_SIGN = {"lateral_attachment_height"}
+#: Words of an unknown key -> the field an engineer most likely meant (by meaning, not spelling):
+#: checked in order, the first word found in the key wins.
+MEANINGS: tuple[tuple[str, str], ...] = (
+    ("unsprung", "unsprung_mass"), ("wheel_mass", "unsprung_mass"), ("corner_mass", "unsprung_mass"),
+    ("arb", "anti_roll_stiffness_*"), ("anti_roll", "anti_roll_stiffness_*"), ("antiroll", "anti_roll_stiffness_*"),
+    ("sway", "anti_roll_stiffness_*"), ("stabili", "anti_roll_stiffness_*"),
+    ("tyre", "tire_stiffness_z"), ("tire", "tire_stiffness_z"),
+    ("spring", "susp_stiffness_z"), ("stiffness", "susp_stiffness_z"), ("rate", "susp_stiffness_z"),
+    ("damper", "susp_damping_z"), ("damping", "susp_damping_z"), ("shock", "susp_damping_z"),
+    ("wheelbase", "wheelbase"), ("wheel_base", "wheelbase"), ("weight_dist", "front_axle_load_frac"),
+    ("load", "front_axle_load_frac"), ("track", "track_front"),
+    ("ixx", "roll_inertia"), ("iyy", "pitch_inertia"), ("izz", "yaw_inertia"),
+    ("driver", "seat_mass"), ("mass", "sprung_mass"), ("weight", "sprung_mass"),
+    ("notes", "description"), ("comment", "description"), ("name", "description"),
+)
+
+#: Fields that may be zero; every other field must be strictly positive unless it takes any sign.
+_MAY_BE_ZERO = {"anti_roll_stiffness_front", "anti_roll_stiffness_rear"}
+_MAY_BE_ANY_SIGN = {"lateral_attachment_height", "seat_lateral_offset", "seat_longitudinal_offset"}
+#: Fields written by :meth:`FullCar.to_dict` and :func:`to_toml` only when not at their default,
+#: so that a car without them serializes (and hashes into case ids and design keys) as before they existed.
+_OMIT_AT_DEFAULT = ("anti_roll_stiffness_front", "anti_roll_stiffness_rear")
+_AXLES = ("front", "rear")
 
 #: Largest magnitude of a parameter, by unit: beyond any road vehicle by a wide margin (a 450 t mining
 #: truck, a rail wagon's suspension, a 20 m articulated bus all stay far inside). A value past it is a
 #: unit or typing mistake: a 1e300 kg body would simulate without complaint, its slow modes no
 #: step check could catch. Small values are left to the step check of a simulation
 #: (:mod:`chassiskit.ride.step_check`), which names the fastest mode they make.
-PLAUSIBLE_MAX: dict[str, float] = {"kg": 1e6, "kg m^2": 1e8, "N/m": 1e10, "N s/m": 1e9, "m": 100.0}
+PLAUSIBLE_MAX: dict[str, float] = {"kg": 1e6, "kg m^2": 1e8, "N/m": 1e10, "N s/m": 1e9, "m": 100.0,
+                                   "N m/rad": 1e10}
+
+_FORMS = {"corner": "a number, { front = ..., rear = ... } or four numbers in corner order "
+                    "(front-left, front-right, rear-left, rear-right)",
+          "axle": "a number or { front = ..., rear = ... }"}
+
+
+def _number(v: Any, name: str) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise InputError(f"must be a number, got {v!r}", where=f"field '{name}'")
+    try:
+        v = float(v)
+    except OverflowError:  # an integer of hundreds of digits
+        raise InputError("must be finite, got an integer beyond 1e308", where=f"field '{name}'") from None
+    if not math.isfinite(v):
+        raise InputError(f"must be finite, got {v}", where=f"field '{name}'")
+    unit = GLOSSARY[name][1]
+    if abs(v) > PLAUSIBLE_MAX[unit]:
+        raise InputError(f"{v:g} {unit} is beyond any physical range for a road vehicle (at most "
+                         f"{PLAUSIBLE_MAX[unit]:g} {unit}); check the unit", where=f"field '{name}'")
+    if name in _MAY_BE_ANY_SIGN:
+        return v
+    if name in _MAY_BE_ZERO:
+        if v < 0:
+            raise InputError(f"must be >= 0 [{unit}], got {v}", where=f"field '{name}'")
+    elif v <= 0:
+        raise InputError(f"must be > 0 [{unit}], got {v}", where=f"field '{name}'")
+    return v
+
+
+def _values(v: Any, name: str, n: int) -> tuple[float, ...]:
+    """``v`` (a number, ``{front, rear}``, or ``n`` numbers) as ``n`` validated floats (4 corners or 2 axles)."""
+    kind = "corner" if n == 4 else "axle"
+    if isinstance(v, Mapping):
+        keys = set(v)
+        if keys != set(_AXLES):
+            missing = [a for a in _AXLES if a not in keys]
+            extra = sorted(str(k) for k in keys - set(_AXLES))
+            what = (f"the table has no '{missing[0]}'" if missing else f"unknown key '{extra[0]}' in the table")
+            raise InputError(f"{what}; give {_FORMS[kind]}", where=f"field '{name}'")
+        f, r = _number(v["front"], name), _number(v["rear"], name)
+        return (f, f, r, r) if n == 4 else (f, r)
+    if isinstance(v, (list, tuple)):
+        if len(v) != n:
+            raise InputError(f"{len(v)} numbers; give {_FORMS[kind]}", where=f"field '{name}'")
+        return tuple(_number(x, name) for x in v)
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise InputError(f"must be {_FORMS[kind]}, got {v!r}", where=f"field '{name}'")
+    x = _number(v, name)
+    return (x,) * n
+
+
+def _stored(vals: tuple[float, ...]) -> float | tuple[float, ...]:
+    """One number when every corner (axle) has the same value: a uniform car is stored, compared,
+    printed and serialized as it was when the fields held one value."""
+    return vals[0] if all(x == vals[0] for x in vals) else vals
+
+
+def _decimal_sum(a: float, b: float) -> float:
+    """``a + b`` as the sum of their shortest decimal forms, rounded once: 1.2 + 1.65 is 2.85, not
+    the binary sum 2.8499999999999996."""
+    with decimal.localcontext() as ctx:
+        ctx.prec = 60
+        return float(decimal.Decimal(repr(a)) + decimal.Decimal(repr(b)))
 
 
 @dataclass(frozen=True)
 class FullCar:
     """Parameters of the 14-DOF full vehicle [SI units]; names and units in :data:`GLOSSARY`.
 
-    Per-corner quantities (unsprung mass, suspension and tyre stiffness and damping) are the
-    same at every corner, as in paper A. All values are validated on construction: masses,
-    inertias, stiffnesses, dampings and axle/track distances positive and finite; seat
-    offsets non-negative; attachment height finite.
+    The per-corner fields (:data:`chassiskit.conventions.PER_CORNER`: unsprung mass, suspension
+    and tyre stiffness and damping) take one number for all four corners (paper A), a mapping
+    ``{"front": ..., "rear": ...}`` or four numbers in corner order (front-left, front-right,
+    rear-left, rear-right); the tracks ``cg_to_left_track`` / ``cg_to_right_track`` one number or
+    ``{"front": ..., "rear": ...}``. A field is stored as a float when its corners (axles) are all
+    equal, else as a tuple of four (two) floats; :meth:`corner` and :meth:`axle` always give the
+    tuple. All values are validated on construction: masses, inertias, stiffnesses, dampings and
+    axle/track distances positive and finite; anti-roll stiffnesses non-negative; seat offsets and
+    attachment height finite, of either sign.
+
+    Examples
+    --------
+    >>> car = preset("wu2014").replace(unsprung_mass={"front": 45, "rear": 42})
+    >>> car.unsprung_mass, car.corner("unsprung_mass")
+    ((45.0, 45.0, 42.0, 42.0), (45.0, 45.0, 42.0, 42.0))
+    >>> preset("wu2014").replace(unsprung_mass=[40, 40, 40, 40]) == preset("wu2014")
+    True
     """
 
     sprung_mass: float
     roll_inertia: float
     pitch_inertia: float
     yaw_inertia: float
-    unsprung_mass: float
-    susp_stiffness_z: float
-    susp_damping_z: float
-    susp_stiffness_y: float
-    susp_damping_y: float
-    tire_stiffness_z: float
-    tire_stiffness_y: float
+    unsprung_mass: float | tuple[float, float, float, float]
+    susp_stiffness_z: float | tuple[float, float, float, float]
+    susp_damping_z: float | tuple[float, float, float, float]
+    susp_stiffness_y: float | tuple[float, float, float, float]
+    susp_damping_y: float | tuple[float, float, float, float]
+    tire_stiffness_z: float | tuple[float, float, float, float]
+    tire_stiffness_y: float | tuple[float, float, float, float]
     seat_mass: float
     seat_stiffness: float
     seat_damping: float
     cg_to_front_axle: float
     cg_to_rear_axle: float
-    cg_to_left_track: float
-    cg_to_right_track: float
+    cg_to_left_track: float | tuple[float, float]
+    cg_to_right_track: float | tuple[float, float]
     seat_lateral_offset: float = 0.0
     seat_longitudinal_offset: float = 0.0
     lateral_attachment_height: float = 0.0
+    anti_roll_stiffness_front: float = 0.0
+    anti_roll_stiffness_rear: float = 0.0
 
     def __post_init__(self) -> None:
         for f in fields(self):
             v = getattr(self, f.name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)):
-                raise InputError(f"must be a number, got {v!r}", where=f"field '{f.name}'")
-            try:
-                v = float(v)
-            except OverflowError:  # an integer of hundreds of digits
-                raise InputError(f"must be finite, got an integer beyond 1e308", where=f"field '{f.name}'") from None
+            if f.name in PER_CORNER:
+                v = _stored(_values(v, f.name, 4))
+            elif f.name in PER_AXLE:
+                v = _stored(_values(v, f.name, 2))
+            else:
+                v = _number(v, f.name)
             object.__setattr__(self, f.name, v)
-            if not math.isfinite(v):
-                raise InputError(f"must be finite, got {v}", where=f"field '{f.name}'")
-            unit = GLOSSARY[f.name][1]
-            if abs(v) > PLAUSIBLE_MAX[unit]:
-                raise InputError(f"{v:g} {unit} is beyond any physical range for a road vehicle (at most "
-                                 f"{PLAUSIBLE_MAX[unit]:g} {unit}); check the unit", where=f"field '{f.name}'")
-            if f.name in _MAY_BE_ANY_SIGN:
-                continue
-            if f.name in _MAY_BE_ZERO:
-                if v < 0:
-                    raise InputError(f"must be >= 0 [{GLOSSARY[f.name][1]}], got {v}", where=f"field '{f.name}'")
-            elif v <= 0:
-                raise InputError(f"must be > 0 [{GLOSSARY[f.name][1]}], got {v}", where=f"field '{f.name}'")
+
+    def corner(self, name: str) -> tuple[float, float, float, float]:
+        """The four corner values of a per-corner field (corners 1..4) [the field's unit]."""
+        if name not in PER_CORNER:
+            raise InputError(f"not a per-corner field; per-corner fields are {', '.join(PER_CORNER)}", where=name)
+        v = getattr(self, name)
+        return v if isinstance(v, tuple) else (v,) * 4
+
+    def axle(self, name: str) -> tuple[float, float]:
+        """``(front, rear)`` of a per-axle field (the tracks) or of a per-corner field whose left and
+        right corners are equal [the field's unit]."""
+        if name in PER_AXLE:
+            v = getattr(self, name)
+            return v if isinstance(v, tuple) else (v, v)
+        c = self.corner(name)
+        if c[0] != c[1] or c[2] != c[3]:
+            raise InputError(f"left and right corners differ ({list(c)}); use corner()", where=name)
+        return c[0], c[2]
+
+    @property
+    def is_per_corner(self) -> bool:
+        """Whether any per-corner or per-axle field differs between corners (axles)."""
+        return any(isinstance(getattr(self, n), tuple) for n in PER_CORNER + PER_AXLE)
+
+    def corner_positions(self):
+        """``(x, y)``, each shape (4,): the corners' positions relative to the CG [m]
+        (:func:`chassiskit.conventions.corner_positions`)."""
+        from .conventions import corner_positions
+
+        return corner_positions(self.cg_to_front_axle, self.cg_to_rear_axle, self.cg_to_left_track,
+                                self.cg_to_right_track)
 
     @property
     def wheelbase(self) -> float:
-        """Wheelbase l_f + l_r [m]."""
-        return self.cg_to_front_axle + self.cg_to_rear_axle
+        """Wheelbase l_f + l_r [m], the decimal sum of the two distances (1.2 + 1.65 is 2.85)."""
+        return _decimal_sum(self.cg_to_front_axle, self.cg_to_rear_axle)
+
+    @property
+    def track_front(self) -> float:
+        """Front track width, left plus right distance from the CG [m]."""
+        (l1, _), (l2, _) = self.axle("cg_to_left_track"), self.axle("cg_to_right_track")
+        return l1 + l2
+
+    @property
+    def track_rear(self) -> float:
+        """Rear track width [m]."""
+        (_, l1), (_, l2) = self.axle("cg_to_left_track"), self.axle("cg_to_right_track")
+        return l1 + l2
 
     @property
     def track(self) -> float:
-        """Track width l_1 + l_2 [m]."""
+        """Track width l_1 + l_2 [m] of a car whose axles have one track (else :attr:`track_front`,
+        :attr:`track_rear`)."""
+        if isinstance(self.cg_to_left_track, tuple) or isinstance(self.cg_to_right_track, tuple):
+            raise InputError("the track differs by axle; use track_front / track_rear", where="track")
         return self.cg_to_left_track + self.cg_to_right_track
 
-    def to_dict(self) -> dict[str, float]:
-        """All fields as a plain dict (full names)."""
-        return dataclasses.asdict(self)
+    def to_dict(self) -> dict[str, Any]:
+        """All fields as a plain dict (full names): a number, or a list of four corner values, or
+        ``{"front": ..., "rear": ...}`` for a track that differs by axle; anti-roll stiffnesses
+        only when not zero. :func:`from_mapping` reads it back."""
+        out: dict[str, Any] = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.name in _OMIT_AT_DEFAULT and v == f.default:
+                continue
+            if isinstance(v, tuple):
+                v = dict(zip(_AXLES, v)) if f.name in PER_AXLE else list(v)
+            out[f.name] = v
+        return out
 
     def replace(self, **changes: Any) -> "FullCar":
-        """A copy with some fields changed; accepts full names or paper symbols (``kz``, ``k_z``)."""
+        """A copy with some fields changed; accepts full names or paper symbols (``kz``, ``k_z``),
+        any form of a per-corner value, and ``<field>.front`` / ``<field>.rear`` for one axle of a
+        per-corner or per-axle field (``replace(**{"susp_stiffness_z.front": 30e3})``)."""
         return from_mapping({**self.to_dict(), **_canonical_keys(changes, where="override")})
 
 
+def _meaning(key: str) -> str | None:
+    k = key.lower().replace("-", "_")
+    for word, name in MEANINGS:
+        if word in k:
+            if name == "anti_roll_stiffness_*":
+                return "anti_roll_stiffness_rear" if "rear" in k else "anti_roll_stiffness_front"
+            if name == "track_front" and "rear" in k:
+                return "track_rear"
+            if name.endswith("_z") and any(t in k for t in ("lateral", "_y", "side")):
+                return name[:-1] + "y"
+            return name
+    return None
+
+
+def _suggestion(key: str) -> str:
+    """`` (did you mean 'x'?)`` for an unknown key: by meaning (:data:`MEANINGS`), else by spelling."""
+    names = {**{n: n for n in GLOSSARY}, **{n: n for n in VEHICLE_INPUTS}, **ALIASES}
+    close = _meaning(key) or closest_name(key, names, cutoff=0.5)
+    if close is None:
+        return ""
+    tail = ""
+    if close in PER_CORNER and any(a in key.lower() for a in _AXLES):
+        tail = f" (per axle: {close} = {{ front = ..., rear = ... }})"
+    return f"did you mean '{close}'?{tail}"
+
+
+def _split_axle_key(key: str) -> tuple[str, str | None]:
+    head, dot, tail = key.rpartition(".")
+    return (head, tail) if dot and tail in _AXLES else (key, None)
+
+
 def _canonical_keys(data: Mapping[str, Any], where: str) -> dict[str, Any]:
-    names = [f.name for f in fields(FullCar)]
     out: dict[str, Any] = {}
+    unknown: list[str] = []
     for key, value in data.items():
-        name = key if key in GLOSSARY else ALIASES.get(key)
+        base, axle = _split_axle_key(key)
+        name = base if (base in GLOSSARY or base in VEHICLE_INPUTS) else ALIASES.get(base)
+        if name is not None and axle is not None and name not in PER_CORNER + PER_AXLE:
+            raise InputError(f"'{name}' has one value for the car; '.{axle}' applies to {', '.join(PER_CORNER + PER_AXLE)}",
+                             where=where)
         if name is None:
-            hint = closest_hint(key, {**{n: n for n in names}, **ALIASES}, cutoff=0.5)
-            raise InputError(f"unknown vehicle parameter '{key}'{hint}", where=where)
-        if name in out:
-            raise InputError(f"parameter '{name}' given twice (as '{key}')", where=where)
-        out[name] = value
+            unknown.append(key)
+            continue
+        full = name if axle is None else f"{name}.{axle}"
+        if full in out:
+            raise InputError(f"parameter '{full}' given twice (as '{key}')", where=where)
+        out[full] = value
+    if unknown:
+        if len(unknown) == 1:
+            hint = _suggestion(unknown[0])
+            raise InputError(f"unknown vehicle parameter '{unknown[0]}'{'; ' + hint if hint else ''}", where=where)
+        parts = [f"'{k}'" + (f" ({_suggestion(k)})" if _suggestion(k) else "") for k in unknown]
+        raise InputError(f"unknown vehicle parameters {', '.join(parts)}", where=where)
     return out
+
+
+def _split_wheelbase(wheelbase: float, cg_to_rear: float) -> float:
+    """The other CG-to-axle distance, given one, such that ``FullCar.wheelbase`` gives ``wheelbase`` back exactly."""
+    with decimal.localcontext() as ctx:
+        ctx.prec = 60
+        front = float(decimal.Decimal(repr(wheelbase)) - decimal.Decimal(repr(cg_to_rear)))
+    for cand in (front, math.nextafter(front, math.inf), math.nextafter(front, -math.inf)):
+        if _decimal_sum(cand, cg_to_rear) == wheelbase:
+            return cand
+    return front  # not reached for wheelbases of a road vehicle; the sum is then within one ulp
+
+
+def _engineer_keys(canon: dict[str, Any], where: str) -> None:
+    """Turn ``wheelbase`` / ``front_axle_load_frac`` and ``track_front`` / ``track_rear`` into fields, in place."""
+    def num(name: str) -> float:
+        v = canon.pop(name)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+            raise InputError(f"must be a number > 0 [{VEHICLE_INPUTS[name].unit}], got {v!r}", where=f"{where}: field '{name}'")
+        return float(v)
+
+    desc = canon.pop("description", None)
+    if desc is not None and not isinstance(desc, str):
+        raise InputError(f"must be text, got {desc!r}", where=f"{where}: field 'description'")
+    if "wheelbase" in canon or "front_axle_load_frac" in canon:
+        given = [n for n in ("cg_to_front_axle", "cg_to_rear_axle") if n in canon]
+        if "wheelbase" not in canon:
+            raise InputError("front_axle_load_frac needs wheelbase", where=f"{where}: field 'front_axle_load_frac'")
+        if "front_axle_load_frac" in canon and given:
+            raise InputError(f"give wheelbase with front_axle_load_frac or with {given[0]}, not both",
+                             where=f"{where}: field '{given[0]}'")
+        if "front_axle_load_frac" not in canon and len(given) != 1:
+            raise InputError("give wheelbase with front_axle_load_frac (or with one of cg_to_front_axle, cg_to_rear_axle)",
+                             where=f"{where}: field 'wheelbase'")
+        L = num("wheelbase")
+        if "front_axle_load_frac" in canon:
+            frac = num("front_axle_load_frac")
+            if frac >= 1:
+                raise InputError(f"must be in (0, 1), got {frac!r}", where=f"{where}: field 'front_axle_load_frac'")
+            # the front axle carries l_r / L of the weight; the product of the decimal forms (0.57 of 2.85 is 1.6245)
+            with decimal.localcontext() as ctx:
+                ctx.prec = 60
+                known, name = float(decimal.Decimal(repr(frac)) * decimal.Decimal(repr(L))), "cg_to_rear_axle"
+        else:
+            name = given[0]
+            known = _number(canon[name], name)
+            if known >= L:
+                raise InputError(f"the CG must lie between the axles: {known!r} m of a {L!r} m wheelbase",
+                                 where=f"{where}: field '{name}'")
+        other = "cg_to_front_axle" if name == "cg_to_rear_axle" else "cg_to_rear_axle"
+        canon[name], canon[other] = known, _split_wheelbase(L, known)
+    if "track_front" in canon or "track_rear" in canon:
+        both = [n for n in ("track_front", "track_rear") if n in canon]
+        if len(both) != 2:
+            other = "track_rear" if both == ["track_front"] else "track_front"
+            raise InputError(f"give {other} with {both[0]} (one track per axle)", where=f"{where}: field '{both[0]}'")
+        for n in ("cg_to_left_track", "cg_to_right_track"):
+            if n in canon or any(k.startswith(n + ".") for k in canon):
+                raise InputError(f"give track_front / track_rear or {n}, not both", where=f"{where}: field '{n}'")
+        tf, tr = num("track_front"), num("track_rear")
+        half = {"front": tf / 2, "rear": tr / 2}
+        canon["cg_to_left_track"] = dict(half)
+        canon["cg_to_right_track"] = dict(half)
+
+
+def _apply_axle_keys(canon: dict[str, Any], where: str) -> None:
+    """Merge ``<field>.front`` / ``<field>.rear`` into their field (its other axle kept), in place."""
+    for key in [k for k in canon if "." in k]:
+        name, axle = key.split(".")
+        value = canon.pop(key)
+        if name not in canon:
+            raise InputError(f"'{key}' needs a value of '{name}' for the other axle", where=where)
+        try:
+            if name in PER_CORNER:
+                c = list(_values(canon[name], name, 4))
+                k = 0 if axle == "front" else 2
+                c[k] = c[k + 1] = value
+                canon[name] = c
+            else:
+                a = list(_values(canon[name], name, 2))
+                a[_AXLES.index(axle)] = value
+                canon[name] = {"front": a[0], "rear": a[1]}
+        except InputError as exc:
+            raise InputError(exc.detail, where=f"{where}: {exc.where}") from None
 
 
 def from_mapping(data: Mapping[str, Any], where: str = "vehicle") -> FullCar:
     """Build a validated :class:`FullCar` from a mapping of full names or paper symbols.
 
-    ``tire_stiffness_y`` defaults to ``tire_stiffness_z`` (paper A Eq. 51-52 assumption).
+    Besides the fields, ``wheelbase`` with ``front_axle_load_frac`` (or with one of the CG-to-axle
+    distances), ``track_front`` with ``track_rear`` (wheel lines symmetric about the CG),
+    ``description`` (any text, not stored) and ``<field>.front`` / ``<field>.rear`` (one axle of a
+    per-corner or per-axle field) are read. ``tire_stiffness_y`` defaults to ``tire_stiffness_z``
+    (paper A Eq. 51-52 assumption).
 
     Raises
     ------
     InputError
-        Unknown, missing or invalid field (the message names it and suggests the closest name).
+        Unknown keys (all in one message, each with the closest name by meaning or spelling),
+        a missing or invalid field (the message names it).
     """
     canon = _canonical_keys(data, where=where)
+    _engineer_keys(canon, where)
     if "tire_stiffness_y" not in canon and "tire_stiffness_z" in canon:
         canon["tire_stiffness_y"] = canon["tire_stiffness_z"]
     required = [f.name for f in fields(FullCar) if f.default is dataclasses.MISSING]
     missing = [n for n in required if n not in canon]
     if missing:
         raise InputError(f"missing vehicle parameter(s): {', '.join(missing)}", where=where)
-    for name, value in canon.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise InputError(f"must be a number, got {value!r}", where=f"{where}: field '{name}'")
+    _apply_axle_keys(canon, where)
     try:
         return FullCar(**canon)
     except InputError as exc:
         raise InputError(exc.detail, where=f"{where}: {exc.where}") from None
+
+
+def field_reference() -> str:
+    """The vehicle field reference (Markdown) from the glossary: every field and input key, its unit,
+    meaning, accepted forms, default and a typical range for a passenger car. ``docs/vehicle.md``
+    is this text."""
+    defaults = {f.name: f.default for f in fields(FullCar)}
+    rows = ["| name | symbol | unit | meaning | accepted forms | default | typical (passenger car) |",
+            "|---|---|---|---|---|---|---|"]
+
+    def form(name: str) -> str:
+        if name in PER_CORNER:
+            return "number; `{ front, rear }`; `[FL, FR, RL, RR]`"
+        if name in PER_AXLE:
+            return "number; `{ front, rear }`"
+        return "text" if name == "description" else "number"
+
+    for name, e in {**GLOSSARY, **VEHICLE_INPUTS}.items():
+        d = defaults.get(name, dataclasses.MISSING)
+        if name == "tire_stiffness_y":
+            dtext = "tire_stiffness_z"
+        elif name in defaults:
+            dtext = "required" if d is dataclasses.MISSING else f"{d:g}"
+        else:
+            dtext = "-"
+        desc = e.description.replace("|", "\\|")
+        rows.append(f"| `{name}` | {e.symbol or '-'} | {e.unit} | {desc} | {form(name)} | {dtext} | {TYPICAL.get(name) or '-'} |")
+    return "\n".join(rows) + "\n"
 
 
 PRESETS_DIR = Path(__file__).parent / "data"
@@ -158,7 +461,7 @@ def preset_names() -> list[str]:
 
 
 def load_toml(path: str | Path) -> FullCar:
-    """Read a vehicle TOML file (flat table of fields; full names or paper symbols).
+    """Read a vehicle TOML file (a table of fields, full names or paper symbols, as :func:`from_mapping` reads).
 
     Raises
     ------
@@ -168,7 +471,6 @@ def load_toml(path: str | Path) -> FullCar:
     """
     p = Path(path)
     data = read_toml(p)
-    data.pop("description", None)
     data.pop("source", None)
     return from_mapping(data, where=str(p))
 
@@ -182,10 +484,20 @@ def preset(name: str) -> FullCar:
     return load_toml(PRESETS_DIR / f"{name}.toml")
 
 
+def _toml_value(name: str, v: Any) -> str:
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{k} = {x!r}" for k, x in v.items()) + " }"
+    if isinstance(v, list):
+        if v[0] == v[1] and v[2] == v[3]:  # per axle: the form an engineer writes
+            return f"{{ front = {v[0]!r}, rear = {v[2]!r} }}"
+        return "[" + ", ".join(repr(x) for x in v) + "]"
+    return repr(v)
+
+
 def to_toml(car: FullCar) -> str:
     """TOML text of ``car`` (full names, SI units in comments) that :func:`load_toml` reads back."""
     lines = []
     for name, value in car.to_dict().items():
         sym, unit, desc = GLOSSARY[name]
-        lines.append(f"{name} = {value!r}  # {sym} [{unit}] {desc}")
+        lines.append(f"{name} = {_toml_value(name, value)}  # {sym} [{unit}] {desc}")
     return "\n".join(lines) + "\n"

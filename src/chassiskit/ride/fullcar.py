@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..conventions import GLOSSARY, corner_positions
+from ..conventions import GLOSSARY, anti_roll_angle
 from ..vehicle import FullCar
 
 DOF = (
@@ -64,9 +64,11 @@ def _row(**coefs: float) -> np.ndarray:
 
 
 def elements(car: FullCar) -> list[Element]:
-    """The 17 spring/damper elements of the full car with their deflection rows.
+    """The spring/damper elements of the full car with their deflection rows: 17, and one per
+    anti-roll bar of nonzero stiffness.
 
-    Deflections (positive = element extended):
+    Each corner's element takes that corner's own value (:meth:`chassiskit.vehicle.FullCar.corner`);
+    the tracks may differ by axle. Deflections (positive = element extended):
 
     * vertical suspension i: ``zc - x_i*pitch + y_i*roll - zu_i``. Replaces the printed corner
       displacements Eq. 25-28, whose rear corners print ``+l_f*theta`` where the rear arm is
@@ -81,36 +83,52 @@ def elements(car: FullCar) -> list[Element]:
       wheels 1-2 and a plus sign for wheels 3-4; one sign for all wheels follows from geometry.
     * seat: ``zp - (zc - l_4*pitch - l_3*roll)``, the seat point at ``x = +l_4, y = -l_3``.
       Replaces Eq. 29, which prints the seat point with all signs reversed.
+    * anti-roll bar of an axle (``arb_front``, ``arb_rear``; only when its stiffness is not zero,
+      so that a car without bars is assembled exactly as before they existed): the twist
+      ``(d_left - d_right) / t`` of :func:`chassiskit.conventions.anti_roll_angle`, ``d`` the
+      axle's vertical suspension deflections and ``t`` its track; stiffness ``K`` [N m/rad]
+      (energy ``1/2 K theta^2``), no damping.
     """
-    x, y = corner_positions(car.cg_to_front_axle, car.cg_to_rear_axle, car.cg_to_left_track, car.cg_to_right_track)
+    x, y = car.corner_positions()
     h = car.lateral_attachment_height
+    kz, cz = car.corner("susp_stiffness_z"), car.corner("susp_damping_z")
+    ky, cy = car.corner("susp_stiffness_y"), car.corner("susp_damping_y")
+    ktz, kty = car.corner("tire_stiffness_z"), car.corner("tire_stiffness_y")
     out: list[Element] = []
     zero_g = np.zeros(8)
     for i in range(4):
         c = i + 1
         out.append(Element(f"susp_z_{c}", _row(zc=1.0, pitch=-x[i], roll=y[i], **{f"zu_{c}": -1.0}), zero_g,
-                           car.susp_stiffness_z, car.susp_damping_z))
+                           kz[i], cz[i]))
     for i in range(4):
         c = i + 1
         out.append(Element(f"susp_y_{c}", _row(yc=1.0, yaw=x[i], roll=-h, **{f"yu_{c}": -1.0}), zero_g,
-                           car.susp_stiffness_y, car.susp_damping_y))
+                           ky[i], cy[i]))
     for i in range(4):
         g = np.zeros(8)
         g[i] = 1.0
-        out.append(Element(f"tire_z_{i + 1}", _row(**{f"zu_{i + 1}": 1.0}), g, car.tire_stiffness_z, 0.0))
+        out.append(Element(f"tire_z_{i + 1}", _row(**{f"zu_{i + 1}": 1.0}), g, ktz[i], 0.0))
     for i in range(4):
         g = np.zeros(8)
         g[4 + i] = 1.0
-        out.append(Element(f"tire_y_{i + 1}", _row(**{f"yu_{i + 1}": 1.0}), g, car.tire_stiffness_y, 0.0))
+        out.append(Element(f"tire_y_{i + 1}", _row(**{f"yu_{i + 1}": 1.0}), g, kty[i], 0.0))
     out.append(Element("seat", _row(zp=1.0, zc=-1.0, pitch=car.seat_longitudinal_offset, roll=car.seat_lateral_offset),
                        zero_g, car.seat_stiffness, car.seat_damping))
+    for axle, (left, right), stiffness in (("front", (0, 1), car.anti_roll_stiffness_front),
+                                           ("rear", (2, 3), car.anti_roll_stiffness_rear)):
+        if stiffness == 0.0:
+            continue
+        track = y[left] - y[right]
+        J = anti_roll_angle(out[left].J, out[right].J, track)
+        out.append(Element(f"arb_{axle}", J, zero_g, stiffness, 0.0))
     return out
 
 
 def mass_matrix(car: FullCar) -> np.ndarray:
     """Diagonal mass matrix [kg, kg m^2] in DOF order (body about its CG, principal axes)."""
+    mu = list(car.corner("unsprung_mass"))
     m = [car.sprung_mass, car.sprung_mass, car.pitch_inertia, car.roll_inertia, car.yaw_inertia]
-    m += [car.unsprung_mass] * 8 + [car.seat_mass]
+    m += mu + mu + [car.seat_mass]
     return np.diag(np.array(m, dtype=float))
 
 

@@ -72,18 +72,25 @@ def mass_shares(car: FullCar) -> np.ndarray:
 
     ``m_c1 = l_r l_2 m_c / (L W)``, ``m_c2 = l_r l_1 m_c / (L W)``, ``m_c3 = l_f l_2 m_c / (L W)``,
     ``m_c4 = l_f l_1 m_c / (L W)`` with wheelbase L and track W. They sum to ``m_c`` and put the
-    load's centre at the CG (front share ~ l_r, left share ~ l_2).
+    load's centre at the CG (front share ~ l_r, left share ~ l_2). With tracks that differ by
+    axle, each axle's load ``m_c l_r / L`` (``m_c l_f / L``) is shared between its left and right
+    corners by that axle's ``l_2 / W`` and ``l_1 / W`` (each axle balanced in roll on its own).
     """
-    lf, lr, l1, l2 = car.cg_to_front_axle, car.cg_to_rear_axle, car.cg_to_left_track, car.cg_to_right_track
-    LW = (lf + lr) * (l1 + l2)
-    return car.sprung_mass * np.array([lr * l2, lr * l1, lf * l2, lf * l1]) / LW
+    lf, lr = car.cg_to_front_axle, car.cg_to_rear_axle
+    (l1f, l1r), (l2f, l2r) = car.axle("cg_to_left_track"), car.axle("cg_to_right_track")
+    L = lf + lr
+    LW = np.array([L * (l1f + l2f)] * 2 + [L * (l1r + l2r)] * 2)
+    return car.sprung_mass * np.array([lr * l2f, lr * l1f, lf * l2r, lf * l1r]) / LW
 
 
 def split(car: FullCar) -> tuple[list[QuarterCar], list[QuarterCar]]:
-    """The full car as four vertical and four lateral quarter cars (corners 1..4)."""
+    """The full car as four vertical and four lateral quarter cars (corners 1..4), each on its
+    corner's own unsprung mass, springs, damper and tyre. The anti-roll bars couple the corners
+    of an axle and are not part of any quarter car."""
     shares = mass_shares(car)
-    vert = [QuarterCar(float(m), car.unsprung_mass, car.susp_stiffness_z, car.susp_damping_z, car.tire_stiffness_z, "z", i + 1)
-            for i, m in enumerate(shares)]
-    lat = [QuarterCar(float(m), car.unsprung_mass, car.susp_stiffness_y, car.susp_damping_y, car.tire_stiffness_y, "y", i + 1)
-           for i, m in enumerate(shares)]
+    mu = car.corner("unsprung_mass")
+    kz, cz, ktz = car.corner("susp_stiffness_z"), car.corner("susp_damping_z"), car.corner("tire_stiffness_z")
+    ky, cy, kty = car.corner("susp_stiffness_y"), car.corner("susp_damping_y"), car.corner("tire_stiffness_y")
+    vert = [QuarterCar(float(m), mu[i], kz[i], cz[i], ktz[i], "z", i + 1) for i, m in enumerate(shares)]
+    lat = [QuarterCar(float(m), mu[i], ky[i], cy[i], kty[i], "y", i + 1) for i, m in enumerate(shares)]
     return vert, lat

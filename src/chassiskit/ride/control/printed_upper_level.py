@@ -25,7 +25,18 @@ PARAMS = ("m_c", "I_y", "I_x", "I_z", "l_f", "l_r", "l_1", "l_2", "l_3", "l_4", 
 
 
 def parameter_vector(car: FullCar, prediction_time_s: float, feedforward_gain: float = 1.0) -> np.ndarray:
-    """``P`` for :func:`upper_level` (see :data:`PARAMS`)."""
+    """``P`` for :func:`upper_level` (see :data:`PARAMS`).
+
+    Raises
+    ------
+    InputError
+        Tracks that differ by axle: the printed equations (Eq. 20-24, 59-63) hold one track.
+    """
+    if isinstance(car.cg_to_left_track, tuple) or isinstance(car.cg_to_right_track, tuple):
+        from ...errors import InputError
+
+        raise InputError("paper A's printed upper level holds one track for both axles; this car's tracks "
+                         "differ by axle (use upper_level = body or reference)", where="upper_level")
     return np.array([car.sprung_mass, car.pitch_inertia, car.roll_inertia, car.yaw_inertia,
                      car.cg_to_front_axle, car.cg_to_rear_axle, car.cg_to_left_track, car.cg_to_right_track,
                      car.seat_lateral_offset, car.seat_longitudinal_offset, car.lateral_attachment_height,

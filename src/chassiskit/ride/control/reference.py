@@ -40,7 +40,6 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm
 
-from ...conventions import corner_positions
 from ...errors import InputError
 from ...vehicle import FullCar
 from ..quartercar import mass_shares
@@ -55,7 +54,7 @@ ROAD = tuple(f"zr_{i}" for i in range(1, 5)) + tuple(f"yr_{i}" for i in range(1,
 
 def corner_jacobians(car: FullCar) -> tuple[np.ndarray, np.ndarray]:
     """``(Jz, Jy)``, each (4, 5): body-point displacement at corner i per body DOF (:data:`BODY_DOF`)."""
-    x, y = corner_positions(car.cg_to_front_axle, car.cg_to_rear_axle, car.cg_to_left_track, car.cg_to_right_track)
+    x, y = car.corner_positions()
     h = car.lateral_attachment_height
     Jz = np.zeros((4, 5))
     Jy = np.zeros((4, 5))
@@ -82,9 +81,9 @@ def reference_body(car: FullCar, damping_ratio: float = 0.7, frequency_hz: float
     J = np.vstack([Jz, Jy])  # (8, 5)
     m = mass_shares(car)
     if frequency_hz is None:
-        kz = car.susp_stiffness_z * car.tire_stiffness_z / (car.susp_stiffness_z + car.tire_stiffness_z)
-        ky = car.susp_stiffness_y * car.tire_stiffness_y / (car.susp_stiffness_y + car.tire_stiffness_y)
-        k = np.r_[np.full(4, kz), np.full(4, ky)]
+        kz, ktz = np.array(car.corner("susp_stiffness_z")), np.array(car.corner("tire_stiffness_z"))
+        ky, kty = np.array(car.corner("susp_stiffness_y")), np.array(car.corner("tire_stiffness_y"))
+        k = np.r_[kz * ktz / (kz + ktz), ky * kty / (ky + kty)]
     else:
         k = np.r_[m, m] * (2 * np.pi * frequency_hz) ** 2
     c = 2.0 * damping_ratio * np.sqrt(k * np.r_[m, m])
