@@ -96,6 +96,14 @@ def model(
         Console().print(t)
 
 
+@app.command("fields")
+def fields_cmd() -> None:
+    """The vehicle file's fields: unit, meaning, accepted forms, default, typical passenger-car range (Markdown)."""
+    from ..vehicle import field_reference
+
+    typer.echo(field_reference(), nl=False)
+
+
 @app.command("simulate")
 @field_flags
 def simulate(

@@ -41,13 +41,30 @@ def finish(fig, path):
     return fig
 
 
-def plot_time_histories(results: dict, channels=None, ax=None, path=None, t_max: float | None = None):
+def _labelled(results) -> dict:
+    """``results`` as label -> result: a dict as given; a result or a list labelled by controller."""
+    from ..errors import InputError
+
+    if isinstance(results, dict):
+        return results
+    runs = [results] if hasattr(results, "channel") else list(results)
+    if not runs or not all(hasattr(r, "channel") for r in runs):
+        raise InputError("give a simulation result, a list of them or a dict label -> result", where="results")
+    names = [str(getattr(r, "controller", "run")) for r in runs]
+    out = {}
+    for k, (name, r) in enumerate(zip(names, runs)):
+        out[name if names.count(name) == 1 else f"{name} ({k + 1})"] = r
+    return out
+
+
+def plot_time_histories(results, channels=None, ax=None, path=None, t_max: float | None = None):
     """Overlay time histories of several runs, one panel per channel.
 
     Parameters
     ----------
-    results : dict of str -> SimulationResult
-        Runs to overlay, by label.
+    results : SimulationResult, list of SimulationResult, or dict of str -> SimulationResult
+        Runs to overlay: by label (a dict), or labelled by their controller (a list; repeated
+        names are numbered).
     channels : sequence of str, optional
         Channels (default: paper A Figs. 6-11 channels).
     ax : matplotlib Axes, optional
@@ -61,6 +78,7 @@ def plot_time_histories(results: dict, channels=None, ax=None, path=None, t_max:
     -------
     matplotlib.figure.Figure
     """
+    results = _labelled(results)
     channels = list(channels or PAPER_A_CHANNELS)
     if ax is not None:
         axes = [ax]

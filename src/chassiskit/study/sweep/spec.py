@@ -25,6 +25,7 @@ from ...errors import InputError
 from ...files import loads_toml
 from .folder import check_case_count, seed_range
 from ...ride import road as _road
+from ...conventions import PER_AXLE, PER_CORNER
 from ...vehicle import ALIASES, GLOSSARY
 from ..case import Case
 from .cases import CASE_KEYS, ROAD_KEYS, CaseSpec  # noqa: F401  (CaseSpec re-exported: the spec's resolved cases)
@@ -103,10 +104,31 @@ def _check_scalar(key: str, value: Any, where: str) -> Any:
 
 
 def _canonical_vehicle_key(name: str, where: str) -> str:
-    full = name if name in GLOSSARY else ALIASES.get(name)
+    """The full name of a vehicle override: a field (or its paper symbol), or ``FIELD.front`` /
+    ``FIELD.rear`` for one axle of a per-corner or per-axle field."""
+    base, dot, axle = name.rpartition(".")
+    if not dot or axle not in ("front", "rear"):
+        base, axle = name, None
+    full = base if base in GLOSSARY else ALIASES.get(base)
     if full is None:
-        raise InputError(f"unknown vehicle parameter '{name}'{closest_hint(name, list(GLOSSARY) + list(ALIASES))}", where=where)
-    return full
+        raise InputError(f"unknown vehicle parameter '{base}'{closest_hint(base, list(GLOSSARY) + list(ALIASES))}", where=where)
+    if axle is None:
+        return full
+    if full not in PER_CORNER + PER_AXLE:
+        raise InputError(f"'{full}' has one value for the car; '.{axle}' applies to {', '.join(PER_CORNER + PER_AXLE)}",
+                         where=where)
+    return f"{full}.{axle}"
+
+
+def _table_entries(table: str, value: dict):
+    """``(NAME, v)`` of a table; in ``vehicle_overrides`` a TOML dotted key ``FIELD.front = ...``
+    (a table ``{ front = ..., rear = ... }``) gives one entry per axle, ``FIELD.front`` and ``FIELD.rear``."""
+    for name, v in value.items():
+        if table == "vehicle_overrides" and isinstance(v, dict) and v and set(v) <= {"front", "rear"}:
+            for axle, x in v.items():
+                yield f"{name}.{axle}", x
+        else:
+            yield name, v
 
 
 def _check_override(name: str, value: Any, where: str) -> float:
@@ -144,8 +166,10 @@ def _flat_key(key: str, where: str) -> str:
         return key
     if head not in _TABLES:
         raise InputError(f"unknown table '{head}' in '{key}'{closest_hint(head, _TABLES)}", where=where)
-    if not tail or "." in tail:
-        raise InputError(f"'{key}' must be '{head}.NAME' (one level)", where=where)
+    axle_key = head == "vehicle_overrides" and tail.count(".") == 1 and tail.rpartition(".")[2] in ("front", "rear")
+    if not tail or ("." in tail and not axle_key):
+        raise InputError(f"'{key}' must be '{head}.NAME' (one level; '{head}.NAME.front' / '.rear' for one axle)"
+                         if head == "vehicle_overrides" else f"'{key}' must be '{head}.NAME' (one level)", where=where)
     return key
 
 
@@ -222,7 +246,7 @@ def parse_spec(data: Mapping[str, Any], source: str = "<spec>", root: str | os.P
         if key in _TABLES:
             if not isinstance(value, dict):
                 raise InputError(f"must be a table ([{key}])", where=f"{where}: {key}")
-            for name, v in value.items():
+            for name, v in _table_entries(key, value):
                 base[f"{key}.{name}"] = _check_key(f"{key}.{name}", v, f"{where}: [{key}] {name}")
         else:
             base[key] = _check_scalar(key, value, f"{where}: {key}")
@@ -252,7 +276,7 @@ def _flatten_grid(grid: dict, where: str):
     """``[grid]`` entries as (spec name, value); TOML dotted keys (``vehicle_overrides.kz = [...]``) arrive as tables."""
     for key, value in grid.items():
         if key in _TABLES and isinstance(value, dict):
-            for name, v in value.items():
+            for name, v in _table_entries(key, value):
                 yield f"{key}.{name}", v
         else:
             yield key, value
