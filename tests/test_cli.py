@@ -375,3 +375,30 @@ def test_a_signal_stops_a_command_with_one_line_and_nothing_written(tmp_path, si
     assert p.returncode == code, err
     assert err == f"chassiskit: {word}\n" and out == ""
     assert os.listdir(tmp_path) == []
+
+
+def test_own_car_fields_and_malformed_values(capsys, tmp_path):
+    """`ride fields` prints the generated reference; a malformed per-corner value or several unknown keys
+    are one line naming the field, exit 2."""
+    from chassiskit.vehicle import field_reference, preset, to_toml
+
+    code, out, _ = run(capsys, "ride", "fields")
+    assert code == 0 and out == field_reference()
+    base = to_toml(preset("wu2014"))
+    p = tmp_path / "car.toml"
+    for line, field in (("unsprung_mass = [45, 45, 42]", "unsprung_mass"),
+                        ("susp_stiffness_z = { front = 30e3 }", "susp_stiffness_z"),
+                        ('tire_stiffness_z = "stiff"', "tire_stiffness_z"),
+                        ("cg_to_left_track = [0.7, 0.7, 0.7, 0.7]", "cg_to_left_track")):
+        name = line.split(" =")[0]
+        text = "\n".join(ln for ln in base.splitlines() if not ln.startswith(name + " ")) + "\n" + line + "\n"
+        p.write_text(text)
+        code, _, err = run(capsys, "ride", "model", "--vehicle-file", str(p))
+        assert code == 2 and len(err.strip().splitlines()) == 1, err
+        assert "car.toml" in err and f"field '{field}'" in err, err
+    p.write_text(base + "spring_front = 3\ndamper = 1\narb = 2\n")
+    code, _, err = run(capsys, "ride", "model", "--vehicle-file", str(p))
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    for key, meant in (("spring_front", "susp_stiffness_z"), ("damper", "susp_damping_z"),
+                       ("arb", "anti_roll_stiffness_front")):
+        assert f"'{key}' (did you mean '{meant}'?" in err, err

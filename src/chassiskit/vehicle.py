@@ -276,7 +276,7 @@ def _suggestion(key: str) -> str:
         return ""
     tail = ""
     if close in PER_CORNER and any(a in key.lower() for a in _AXLES):
-        tail = f" (per axle: {close} = {{ front = ..., rear = ... }})"
+        tail = f" per axle: {close} = {{ front = ..., rear = ... }}"
     return f"did you mean '{close}'?{tail}"
 
 

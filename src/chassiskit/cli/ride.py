@@ -18,7 +18,7 @@ NAME = "ride"
 app = typer.Typer(help="Ride dynamics: the 14-DOF model, simulations, metrics.", no_args_is_help=True)
 
 _VEHICLE = typer.Option("wu2014", "--vehicle", help="Vehicle preset name.")
-_VEHICLE_FILE = typer.Option(None, "--vehicle-file", help="Vehicle TOML file (same fields as the dataclass).")
+_VEHICLE_FILE = typer.Option(None, "--vehicle-file", help="Vehicle TOML file (its fields: chassiskit ride fields, docs/vehicle.md).")
 _ECU_CYCLE = typer.Option(None, "--ecu-cycle-s", help="The ECU's compute time per control cycle \\[s]: the control period "
                                                       "follows it, rounded up to whole time steps (instead of --control-period-s).")
 #: The flag ``--ecu-cycle-s`` replaced: still parsed, so that it is refused with the new one's name.
