@@ -260,3 +260,44 @@ def test_printed_upper_level_refuses_tracks_that_differ_by_axle():
     with pytest.raises(InputError, match="one track for both axles"):
         parameter_vector(own_car(), 0.05)
     assert parameter_vector(own_car(cg_to_left_track=0.79, cg_to_right_track=0.79), 0.05).shape == (17,)
+
+
+@pytest.mark.skipif(__import__("chassiskit.ride.codegen.compiler", fromlist=["x"]).find_compiler() is None,
+                    reason="no C compiler (cc or $CC) on the host: the C export cannot be compiled here")
+@pytest.mark.parametrize("controller", ["lqr", "hierarchical"])
+def test_export_c_compiles_and_equals_the_python_law(controller):
+    """The C export of a law designed on this car, driven with the measurements its Python law saw:
+    the same commands to 1e-12 of the largest force (the bound of tests/ride/test_export_c.py)."""
+    from chassiskit.ride.codegen import c as export_c, compiler, replay
+    from chassiskit.study.case import build_law
+
+    car, dt, limit = own_car(), 0.001, 1000.0
+    model = fullcar.state_space(car)
+    w = road.generate(road.RoadSpec(road_class="D", lateral_class="A", duration_s=1.0, dt_s=dt, seed=3), car.wheelbase)
+    law = build_law(controller, model, car, dt, {"control_period_s": dt, "latency_s": 0.0})
+    res = simulate(model, w, law, force_limit=limit)
+    meas = replay.recorded_measurements(model, w, law, res.u)
+    p, _ = replay.python_commands(law, meas, limit)
+    code = export_c.c_code(law, precision="double", force_limit=limit)
+    assert compiler.compile_warnings(code) == ""
+    c, _ = compiler.run_c(code, meas)
+    assert replay.relative_difference(c, p) <= 1e-12
+
+
+def test_a_sweep_over_the_front_springs(tmp_path):
+    """``vehicle_overrides.susp_stiffness_z.front`` varies the front axle and keeps the rear as the file has it."""
+    from chassiskit.study.sweep import parse_spec, run_cases
+
+    (tmp_path / "car.toml").write_text(vehicle.to_toml(own_car()))
+    spec = parse_spec({"vehicle_file": "car.toml", "duration_s": 1, "dt_s": 0.005,
+                       "grid": {"vehicle_overrides": {"susp_stiffness_z": {"front": [26e3, 34e3]}}}}, root=tmp_path)
+    cases = spec.cases()
+    assert [c.to_case().car.corner("susp_stiffness_z") for c in cases] == [(26e3, 26e3, 28e3, 28e3), (34e3, 34e3, 28e3, 28e3)]
+    rows = run_cases(cases)
+    assert [r["status"] for r in rows] == ["ok", "ok"], [r.get("error") for r in rows]
+    assert [r["vehicle_overrides.susp_stiffness_z.front"] for r in rows] == [26e3, 34e3]
+    assert rows[0]["aw_seat_z"] != pytest.approx(rows[1]["aw_seat_z"], rel=1e-3)
+    # the same cases, written as one quoted key
+    same = parse_spec({"vehicle_file": "car.toml", "duration_s": 1, "dt_s": 0.005,
+                       "grid": {"vehicle_overrides.susp_stiffness_z.front": [26e3, 34e3]}}, root=tmp_path).cases()
+    assert [c.case_id for c in same] == [c.case_id for c in cases]
