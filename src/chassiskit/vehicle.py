@@ -325,6 +325,8 @@ def _engineer_keys(canon: dict[str, Any], where: str) -> None:
     """Turn ``wheelbase`` / ``front_axle_load_frac`` and ``track_front`` / ``track_rear`` into fields, in place."""
     def num(name: str) -> float:
         v = canon.pop(name)
+        if isinstance(v, int) and not isinstance(v, bool) and abs(v) > 1e308:
+            v = math.inf  # an integer of hundreds of digits: refused below, as not finite
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
             raise InputError(f"must be a number > 0 [{VEHICLE_INPUTS[name].unit}], got {v!r}", where=f"{where}: field '{name}'")
         return float(v)

@@ -301,3 +301,15 @@ def test_a_sweep_over_the_front_springs(tmp_path):
     same = parse_spec({"vehicle_file": "car.toml", "duration_s": 1, "dt_s": 0.005,
                        "grid": {"vehicle_overrides.susp_stiffness_z.front": [26e3, 34e3]}}, root=tmp_path).cases()
     assert [c.case_id for c in same] == [c.case_id for c in cases]
+
+
+def test_design_cache_keys_follow_the_car(tmp_path):
+    """A per-corner car has its own design key; the scalar car given per corner with equal values keeps the scalar one."""
+    from chassiskit.study.design_cache import DesignCache
+
+    cache = DesignCache(tmp_path)
+    car = preset("wu2014")
+    k0 = cache.centralized_key(car)
+    assert cache.centralized_key(car.replace(unsprung_mass=[40.0] * 4)) == k0
+    assert cache.centralized_key(car.replace(unsprung_mass={"front": 40.0, "rear": 42.0})) != k0
+    assert cache.centralized_key(car.replace(anti_roll_stiffness_rear=1e3)) != k0
