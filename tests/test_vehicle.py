@@ -139,3 +139,12 @@ def test_every_unknown_key_in_one_message_with_a_meaning(car):
     assert "per axle: susp_stiffness_z = { front = ..., rear = ... }" in msg
     c = vehicle.from_mapping({**car.to_dict(), "description": "any text"})
     assert c == car
+
+
+def test_replace_with_the_engineers_keys(car):
+    c = car.replace(wheelbase=3.0)
+    assert c.wheelbase == 3.0 and c.cg_to_rear_axle / 3.0 == pytest.approx(2.2 / 3.7, rel=1e-15)
+    c = car.replace(wheelbase=3.0, front_axle_load_frac=0.5)
+    assert (c.cg_to_front_axle, c.cg_to_rear_axle) == (1.5, 1.5)
+    c = car.replace(track_rear=1.6)
+    assert (c.track_front, c.track_rear) == (1.52, 1.6) and c.axle("cg_to_left_track") == (0.76, 0.8)

@@ -250,8 +250,24 @@ class FullCar:
     def replace(self, **changes: Any) -> "FullCar":
         """A copy with some fields changed; accepts full names or paper symbols (``kz``, ``k_z``),
         any form of a per-corner value, and ``<field>.front`` / ``<field>.rear`` for one axle of a
-        per-corner or per-axle field (``replace(**{"susp_stiffness_z.front": 30e3})``)."""
-        return from_mapping({**self.to_dict(), **_canonical_keys(changes, where="override")})
+        per-corner or per-axle field (``replace(**{"susp_stiffness_z.front": 30e3})``); ``wheelbase``
+        (the front axle's load share kept unless given) and ``track_front`` / ``track_rear`` (the other
+        axle's track kept) in place of the fields they stand for."""
+        changes = _canonical_keys(changes, where="override")
+        base = self.to_dict()
+        # an engineer's key replaces the fields it stands for
+        if "wheelbase" in changes:
+            kept = [n for n in ("cg_to_front_axle", "cg_to_rear_axle") if n in changes]
+            for n in ("cg_to_front_axle", "cg_to_rear_axle"):
+                base.pop(n)
+            if not kept and "front_axle_load_frac" not in changes:  # the load share kept
+                changes["front_axle_load_frac"] = self.cg_to_rear_axle / self.wheelbase
+        if "track_front" in changes or "track_rear" in changes:
+            for n in ("cg_to_left_track", "cg_to_right_track"):
+                base.pop(n)
+            changes.setdefault("track_front", self.track_front)
+            changes.setdefault("track_rear", self.track_rear)
+        return from_mapping({**base, **changes})
 
 
 def _meaning(key: str) -> str | None:

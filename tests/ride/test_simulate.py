@@ -263,3 +263,18 @@ def test_component_labels_are_scipys_on_law_graphs(car):
         link = np.zeros((nr + nc, nr + nc), dtype=bool)
         link[r, nr + c] = link[nr + c, r] = True
         assert np.array_equal(component_labels(link), want)
+
+
+def test_plot_time_histories_takes_a_result_a_list_or_a_dict(car, short_road):
+    from chassiskit.errors import InputError
+    from chassiskit.ride.plot import plot_time_histories
+
+    a = simulate(car, short_road)
+    b = simulate(car.replace(susp_damping_z={"front": 1500.0, "rear": 1300.0}), short_road)
+    labels = lambda fig: [ln.get_label() for ln in fig.axes[0].lines]  # noqa: E731
+    assert labels(plot_time_histories({"soft": a, "firm": b}, channels=["seat_z_acc"])) == ["soft", "firm"]
+    assert labels(plot_time_histories([a, b], channels=["seat_z_acc"])) == ["passive (1)", "passive (2)"]
+    fig = plot_time_histories(a, channels=["seat_z_acc"])
+    np.testing.assert_array_equal(fig.axes[0].lines[0].get_ydata(), a.channel("seat_z_acc"))
+    with pytest.raises(InputError, match="results"):
+        plot_time_histories([1, 2])
