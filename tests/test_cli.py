@@ -400,5 +400,5 @@ def test_own_car_fields_and_malformed_values(capsys, tmp_path):
     code, _, err = run(capsys, "ride", "model", "--vehicle-file", str(p))
     assert code == 2 and len(err.strip().splitlines()) == 1
     for key, meant in (("spring_front", "susp_stiffness_z"), ("damper", "susp_damping_z"),
-                       ("arb", "anti_roll_stiffness_front")):
+                       ("arb", "anti_roll_stiffness_front' or 'anti_roll_stiffness_rear")):
         assert f"'{key}' (did you mean '{meant}'?" in err, err

@@ -148,3 +148,17 @@ def test_replace_with_the_engineers_keys(car):
     assert (c.cg_to_front_axle, c.cg_to_rear_axle) == (1.5, 1.5)
     c = car.replace(track_rear=1.6)
     assert (c.track_front, c.track_rear) == (1.52, 1.6) and c.axle("cg_to_left_track") == (0.76, 0.8)
+
+
+@pytest.mark.parametrize("key,meant", [
+    ("seat_stiffness_z", "'seat_stiffness'"),  # a near-typo of a field wins over its words
+    ("wheel_base", "'wheelbase'"),
+    ("arb", "'anti_roll_stiffness_front' or 'anti_roll_stiffness_rear'"),
+    ("track", "'track_front' or 'track_rear'"),
+    ("sway_bar_rear", "'anti_roll_stiffness_rear'"),
+    ("unsprung_mass_rear", "'unsprung_mass'"),
+    ("kzz", "'susp_stiffness_z'"),
+])
+def test_suggestions(car, key, meant):
+    with pytest.raises(InputError, match=f"'{key}'; did you mean {meant}\\?"):
+        vehicle.from_mapping({**car.to_dict(), key: 1.0})

@@ -270,30 +270,33 @@ class FullCar:
         return from_mapping({**base, **changes})
 
 
-def _meaning(key: str) -> str | None:
+def _meaning(key: str) -> list[str]:
+    """The fields ``key`` most likely means by its words (:data:`MEANINGS`): one, or a front/rear pair."""
     k = key.lower().replace("-", "_")
     for word, name in MEANINGS:
         if word in k:
-            if name == "anti_roll_stiffness_*":
-                return "anti_roll_stiffness_rear" if "rear" in k else "anti_roll_stiffness_front"
-            if name == "track_front" and "rear" in k:
-                return "track_rear"
+            if name in ("anti_roll_stiffness_*", "track_front"):
+                stem = "anti_roll_stiffness_" if name.startswith("anti") else "track_"
+                axles = [a for a in _AXLES if a in k]
+                return [stem + a for a in (axles or _AXLES)]
             if name.endswith("_z") and any(t in k for t in ("lateral", "_y", "side")):
-                return name[:-1] + "y"
-            return name
-    return None
+                return [name[:-1] + "y"]
+            return [name]
+    return []
 
 
 def _suggestion(key: str) -> str:
-    """`` (did you mean 'x'?)`` for an unknown key: by meaning (:data:`MEANINGS`), else by spelling."""
+    """``did you mean 'x'?`` for an unknown key: a near-typo of a name first, then by meaning
+    (:data:`MEANINGS`), then the closest spelling; ``""`` when nothing is close."""
     names = {**{n: n for n in GLOSSARY}, **{n: n for n in VEHICLE_INPUTS}, **ALIASES}
-    close = _meaning(key) or closest_name(key, names, cutoff=0.5)
-    if close is None:
+    typo = closest_name(key, names, cutoff=0.85)
+    close = [typo] if typo else (_meaning(key) or [n for n in [closest_name(key, names, cutoff=0.5)] if n])
+    if not close:
         return ""
     tail = ""
-    if close in PER_CORNER and any(a in key.lower() for a in _AXLES):
-        tail = f" per axle: {close} = {{ front = ..., rear = ... }}"
-    return f"did you mean '{close}'?{tail}"
+    if close[0] in PER_CORNER and any(a in key.lower() for a in _AXLES):
+        tail = f" per axle: {close[0]} = {{ front = ..., rear = ... }}"
+    return "did you mean " + " or ".join(f"'{c}'" for c in close) + f"?{tail}"
 
 
 def _split_axle_key(key: str) -> tuple[str, str | None]:
