@@ -18,7 +18,7 @@ NAME = "ride"
 app = typer.Typer(help="Ride dynamics: the 14-DOF model, simulations, metrics.", no_args_is_help=True)
 
 _VEHICLE = typer.Option("wu2014", "--vehicle", help="Vehicle preset name.")
-_VEHICLE_FILE = typer.Option(None, "--vehicle-file", help="Vehicle TOML file (same fields as the dataclass).")
+_VEHICLE_FILE = typer.Option(None, "--vehicle-file", help="Vehicle TOML file (its fields: chassiskit ride fields, docs/vehicle.md).")
 _ECU_CYCLE = typer.Option(None, "--ecu-cycle-s", help="The ECU's compute time per control cycle \\[s]: the control period "
                                                       "follows it, rounded up to whole time steps (instead of --control-period-s).")
 #: The flag ``--ecu-cycle-s`` replaced: still parsed, so that it is refused with the new one's name.
@@ -94,6 +94,14 @@ def model(
         for i, m in enumerate(d["modes"], 1):
             t.add_row(str(i), f"{m['frequency_hz']:.3f}", f"{m['damping_ratio']:.3f}", m["dominant_dof"])
         Console().print(t)
+
+
+@app.command("fields")
+def fields_cmd() -> None:
+    """The vehicle file's fields: unit, meaning, accepted forms, default, typical passenger-car range (Markdown)."""
+    from ..vehicle import field_reference
+
+    typer.echo(field_reference(), nl=False)
 
 
 @app.command("simulate")
