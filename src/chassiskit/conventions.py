@@ -42,6 +42,20 @@ A per-corner vehicle field (:data:`PER_CORNER`) is one number for the four corne
 ``{front, rear}`` or four numbers in corner order; a per-axle field (:data:`PER_AXLE`) one number
 or ``{front, rear}``.
 
+Nonlinear elements
+------------------
+All optional (:data:`NONLINEAR_FIELDS`); the model's state is measured from the static equilibrium,
+so the suspension travel ``d`` (body point minus wheel, positive extension) and the clearances of
+the end stops are counted from the static position. A damper curve gives the force ``F(v)``
+resisting the extension velocity ``v`` (``F`` has the sign of ``v``). A bump stop adds
+``-k_b (d + s_b) - k_b3 (d + s_b)^3`` along the suspension (the actuators' direction: positive
+pushes the body up) when ``d < -s_b``; a rebound stop ``-k_r (d - s_r) - k_r3 (d - s_r)^3`` when
+``d > s_r``. With ``tire_lift_off`` a tyre whose deflection (wheel minus road) exceeds its static
+compression ``F_static / k_t`` carries no force (vertical and lateral); ``F_static`` the static
+corner load (:data:`STATIC_LOAD_GRAVITY`). An actuator with ``actuator_bandwidth_hz`` applies its
+command through a first-order lag, with ``actuator_rate_limit_n_per_s`` at most that rate of
+change; the force limit applies to the command.
+
 Kingpin side: ISO 8855 for a LEFT wheel, origin at the straight-ahead contact-patch
 centre; right-wheel files are mirrored before solving (see ``chassiskit.kingpin``).
 
@@ -100,11 +114,37 @@ VEHICLE_PARAMETERS: dict[str, Entry] = {name: Entry(*e) for name, e in {
                                   "theta = (d_left - d_right) / track)"),
     "anti_roll_stiffness_rear": ("K_ar", "N m/rad", "rear anti-roll bar stiffness (energy 1/2 K theta^2, "
                                  "theta = (d_left - d_right) / track)"),
+    # the nonlinear elements (all optional; a car without them is the linear car)
+    "damper_curve_z": ("F_z(v)", "N at m/s", "vertical damper force against its extension velocity, a table "
+                       "{ velocity_m_s = [...], force_n = [...] } (piecewise linear, extended linearly beyond the ends, "
+                       "through (0, 0), non-decreasing); replaces susp_damping_z where given"),
+    "bump_stop_clearance_m": ("s_b", "m", "suspension travel from the static position to the bump stop "
+                              "(compression: the stop acts when the travel d < -s_b)"),
+    "bump_stop_stiffness": ("k_b", "N/m", "bump stop stiffness: added force -k_b (d + s_b) - k_b3 (d + s_b)^3 "
+                            "along the suspension when d < -s_b"),
+    "bump_stop_stiffness_cubic": ("k_b3", "N/m^3", "cubic (progressive) term of the bump stop"),
+    "rebound_stop_clearance_m": ("s_r", "m", "suspension travel from the static position to the rebound stop "
+                                 "(extension: the stop acts when d > s_r)"),
+    "rebound_stop_stiffness": ("k_r", "N/m", "rebound stop stiffness: added force -k_r (d - s_r) - k_r3 (d - s_r)^3 "
+                               "when d > s_r"),
+    "rebound_stop_stiffness_cubic": ("k_r3", "N/m^3", "cubic (progressive) term of the rebound stop"),
+    "tire_lift_off": ("lift_off", "-", "true: a tyre extended beyond its static compression carries no force, "
+                      "vertical or lateral (static loads: STATIC_LOAD_GRAVITY)"),
+    "actuator_bandwidth_hz": ("f_a", "Hz", "actuator bandwidth: every active force follows its command through "
+                              "1 / (s / (2 pi f_a) + 1)"),
+    "actuator_rate_limit_n_per_s": ("r_a_max", "N/s", "largest rate of change of an active force"),
 }.items()}
 
 #: Vehicle fields that take a value per corner (a number, ``{front, rear}`` or four numbers).
 PER_CORNER = ("unsprung_mass", "susp_stiffness_z", "susp_damping_z", "susp_stiffness_y", "susp_damping_y",
-              "tire_stiffness_z", "tire_stiffness_y")
+              "tire_stiffness_z", "tire_stiffness_y", "damper_curve_z", "bump_stop_clearance_m", "bump_stop_stiffness",
+              "bump_stop_stiffness_cubic", "rebound_stop_clearance_m", "rebound_stop_stiffness",
+              "rebound_stop_stiffness_cubic")
+#: The optional vehicle fields of the nonlinear elements: a car without any of them is the linear car,
+#: stepped by exactly the linear code.
+NONLINEAR_FIELDS = ("damper_curve_z", "bump_stop_clearance_m", "bump_stop_stiffness", "bump_stop_stiffness_cubic",
+                    "rebound_stop_clearance_m", "rebound_stop_stiffness", "rebound_stop_stiffness_cubic",
+                    "tire_lift_off", "actuator_bandwidth_hz", "actuator_rate_limit_n_per_s")
 #: Vehicle fields that take a value per axle (a number or ``{front, rear}``).
 PER_AXLE = ("cg_to_left_track", "cg_to_right_track")
 
@@ -131,7 +171,11 @@ TYPICAL: dict[str, str] = {
     "cg_to_rear_axle": "1.2 - 1.8", "cg_to_left_track": "0.7 - 0.85", "cg_to_right_track": "0.7 - 0.85",
     "seat_lateral_offset": "-0.45 - 0.45", "seat_longitudinal_offset": "-0.6 - 0.4",
     "lateral_attachment_height": "-0.4 - 0.1", "anti_roll_stiffness_front": "0 - 60e3",
-    "anti_roll_stiffness_rear": "0 - 30e3", "wheelbase": "2.4 - 3.1", "front_axle_load_frac": "0.45 - 0.62",
+    "anti_roll_stiffness_rear": "0 - 30e3", "damper_curve_z": "rebound 1.5-3x compression, digressive above 0.1 m/s",
+    "bump_stop_clearance_m": "0.04 - 0.10", "bump_stop_stiffness": "5e4 - 5e5", "bump_stop_stiffness_cubic": "0 - 1e9",
+    "rebound_stop_clearance_m": "0.05 - 0.12", "rebound_stop_stiffness": "5e4 - 5e5",
+    "rebound_stop_stiffness_cubic": "0 - 1e9", "tire_lift_off": "", "actuator_bandwidth_hz": "5 - 60",
+    "actuator_rate_limit_n_per_s": "1e4 - 2e5", "wheelbase": "2.4 - 3.1", "front_axle_load_frac": "0.45 - 0.62",
     "track_front": "1.4 - 1.7", "track_rear": "1.4 - 1.7", "description": "",
 }
 
@@ -204,6 +248,12 @@ def label(name: str) -> str:
 
 #: Standard gravity [m/s^2] (ISO 80000-3).
 GRAVITY = 9.80665
+
+#: Gravity of the static corner loads [m/s^2], the loads a tyre carries at rest that set its lift-off
+#: (``tire_lift_off``): the linear car's equilibrium under gravity with every mass's weight (body, seat,
+#: the four unsprung masses), :func:`chassiskit.ride.fullcar.static_corner_loads`. 9.81, the value of
+#: vehicle data sheets, so a corner load computed by hand from one agrees to the newton.
+STATIC_LOAD_GRAVITY = 9.81
 
 #: Corner names in order.
 CORNERS = ("front-left", "front-right", "rear-left", "rear-right")

@@ -9,7 +9,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any, Mapping
 
-from .conventions import PER_AXLE, PER_CORNER, TYPICAL, VEHICLE_INPUTS, VEHICLE_PARAMETERS
+from .conventions import NONLINEAR_FIELDS, PER_AXLE, PER_CORNER, TYPICAL, VEHICLE_INPUTS, VEHICLE_PARAMETERS
 from .errors import InputError, closest_hint, closest_name
 from .files import read_toml
 
@@ -20,6 +20,8 @@ GLOSSARY: dict[str, tuple[str, str, str]] = VEHICLE_PARAMETERS
 #: Aliases accepted in files and overrides: paper symbols, with and without the underscore.
 ALIASES: dict[str, str] = {}
 for _name, (_sym, _u, _d) in GLOSSARY.items():
+    if "(" in _sym:  # a function's symbol (F_z(v)) is no name
+        continue
     ALIASES[_sym] = _name
     ALIASES[_sym.replace("_", "")] = _name
 
@@ -40,11 +42,16 @@ MEANINGS: tuple[tuple[str, str], ...] = (
 )
 
 #: Fields that may be zero; every other field must be strictly positive unless it takes any sign.
-_MAY_BE_ZERO = {"anti_roll_stiffness_front", "anti_roll_stiffness_rear"}
+_MAY_BE_ZERO = {"anti_roll_stiffness_front", "anti_roll_stiffness_rear", "bump_stop_clearance_m", "bump_stop_stiffness",
+                "bump_stop_stiffness_cubic", "rebound_stop_clearance_m", "rebound_stop_stiffness",
+                "rebound_stop_stiffness_cubic"}
 _MAY_BE_ANY_SIGN = {"lateral_attachment_height", "seat_lateral_offset", "seat_longitudinal_offset"}
 #: Fields written by :meth:`FullCar.to_dict` and :func:`to_toml` only when not at their default,
 #: so that a car without them serializes (and hashes into case ids and design keys) as before they existed.
-_OMIT_AT_DEFAULT = ("anti_roll_stiffness_front", "anti_roll_stiffness_rear")
+_OMIT_AT_DEFAULT = ("anti_roll_stiffness_front", "anti_roll_stiffness_rear") + NONLINEAR_FIELDS
+#: The end stops: (clearance, linear stiffness, cubic stiffness) fields of each.
+STOPS = (("bump_stop_clearance_m", "bump_stop_stiffness", "bump_stop_stiffness_cubic"),
+         ("rebound_stop_clearance_m", "rebound_stop_stiffness", "rebound_stop_stiffness_cubic"))
 _AXLES = ("front", "rear")
 
 #: Largest magnitude of a parameter, by unit: beyond any road vehicle by a wide margin (a 450 t mining
@@ -53,7 +60,7 @@ _AXLES = ("front", "rear")
 #: step check could catch. Small values are left to the step check of a simulation
 #: (:mod:`chassiskit.ride.step_check`), which names the fastest mode they make.
 PLAUSIBLE_MAX: dict[str, float] = {"kg": 1e6, "kg m^2": 1e8, "N/m": 1e10, "N s/m": 1e9, "m": 100.0,
-                                   "N m/rad": 1e10}
+                                   "N m/rad": 1e10, "N/m^3": 1e14, "Hz": 1e5, "N/s": 1e10}
 
 _FORMS = {"corner": "a number, { front = ..., rear = ... } or four numbers in corner order "
                     "(front-left, front-right, rear-left, rear-right)",
@@ -103,6 +110,80 @@ def _values(v: Any, name: str, n: int) -> tuple[float, ...]:
         raise InputError(f"must be {_FORMS[kind]}, got {v!r}", where=f"field '{name}'")
     x = _number(v, name)
     return (x,) * n
+
+
+@dataclass(frozen=True)
+class DamperCurve:
+    """A damper's force against its extension velocity: piecewise linear through the points
+    ``(velocity_m_s[j], force_n[j])`` [m/s, N], extended linearly beyond the ends; validated on
+    construction (at least two points, velocities increasing, forces non-decreasing, ``F(0) = 0``)."""
+
+    velocity_m_s: tuple[float, ...]
+    force_n: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        where = "field 'damper_curve_z'"
+        v, f = self.velocity_m_s, self.force_n
+        for key, vals in (("velocity_m_s", v), ("force_n", f)):
+            if not isinstance(vals, (list, tuple)) or any(isinstance(x, bool) or not isinstance(x, (int, float))
+                                                          or not math.isfinite(x) for x in vals):
+                raise InputError(f"'{key}' must be a list of finite numbers, got {vals!r}", where=where)
+        v, f = tuple(float(x) for x in v), tuple(float(x) for x in f)
+        if len(v) != len(f):
+            raise InputError(f"{len(v)} velocities and {len(f)} forces; give one force per velocity", where=where)
+        if len(v) < 2:
+            raise InputError(f"needs at least two points, got {len(v)}", where=where)
+        for j in range(1, len(v)):
+            if not v[j] > v[j - 1]:
+                raise InputError(f"velocities must increase: {v[j]:g} m/s after {v[j - 1]:g} m/s", where=where)
+            if f[j] < f[j - 1]:
+                raise InputError(f"not monotone: the force falls from {f[j - 1]:g} N at {v[j - 1]:g} m/s to {f[j]:g} N "
+                                 f"at {v[j]:g} m/s; a damper's force grows with its velocity", where=where)
+        f0 = self._at(v, f, 0.0)
+        if abs(f0) > 1e-9 * max(abs(x) for x in f):
+            raise InputError(f"must pass through (0, 0): the force at 0 m/s is {f0:g} N", where=where)
+        if max(abs(x) for x in f) > 1e7 or max(abs(x) for x in v) > 1e3:
+            raise InputError("beyond any physical range for a road vehicle (forces within 1e7 N, velocities within "
+                             "1e3 m/s); check the units", where=where)
+        object.__setattr__(self, "velocity_m_s", v)
+        object.__setattr__(self, "force_n", f)
+
+    @staticmethod
+    def _at(v, f, x: float) -> float:
+        j = 0
+        while j < len(v) - 2 and x > v[j + 1]:
+            j += 1
+        return f[j] + (f[j + 1] - f[j]) * (x - v[j]) / (v[j + 1] - v[j])
+
+    def force(self, velocity: float) -> float:
+        """The force [N] at the extension velocity ``velocity`` [m/s]."""
+        return self._at(self.velocity_m_s, self.force_n, float(velocity))
+
+    def to_dict(self) -> dict:
+        """``{"velocity_m_s": [...], "force_n": [...]}``, the vehicle file's table."""
+        return {"velocity_m_s": list(self.velocity_m_s), "force_n": list(self.force_n)}
+
+
+def _curve(v: Any) -> DamperCurve:
+    if isinstance(v, DamperCurve):
+        return v
+    if isinstance(v, Mapping) and set(v) == {"velocity_m_s", "force_n"}:
+        return DamperCurve(v["velocity_m_s"], v["force_n"])
+    raise InputError(f"must be a table {{ velocity_m_s = [...], force_n = [...] }}, {{ front = table, rear = table }} "
+                     f"or four tables, got {v!r}", where="field 'damper_curve_z'")
+
+
+def _curves(v: Any) -> tuple[DamperCurve, ...]:
+    """A damper curve in any per-corner form as four :class:`DamperCurve`."""
+    if isinstance(v, Mapping) and set(v) == set(_AXLES):
+        f, r = _curve(v["front"]), _curve(v["rear"])
+        return (f, f, r, r)
+    if isinstance(v, (list, tuple)) and not isinstance(v, DamperCurve):
+        if len(v) != 4:
+            raise InputError(f"{len(v)} tables; give one table, {{ front = table, rear = table }} or four tables",
+                             where="field 'damper_curve_z'")
+        return tuple(_curve(x) for x in v)
+    return (_curve(v),) * 4
 
 
 def _stored(vals: tuple[float, ...]) -> float | tuple[float, ...]:
@@ -165,23 +246,55 @@ class FullCar:
     lateral_attachment_height: float = 0.0
     anti_roll_stiffness_front: float = 0.0
     anti_roll_stiffness_rear: float = 0.0
+    damper_curve_z: DamperCurve | tuple | None = None
+    bump_stop_clearance_m: float | tuple[float, float, float, float] | None = None
+    bump_stop_stiffness: float | tuple[float, float, float, float] | None = None
+    bump_stop_stiffness_cubic: float | tuple[float, float, float, float] | None = None
+    rebound_stop_clearance_m: float | tuple[float, float, float, float] | None = None
+    rebound_stop_stiffness: float | tuple[float, float, float, float] | None = None
+    rebound_stop_stiffness_cubic: float | tuple[float, float, float, float] | None = None
+    tire_lift_off: bool = False
+    actuator_bandwidth_hz: float | None = None
+    actuator_rate_limit_n_per_s: float | None = None
 
     def __post_init__(self) -> None:
         for f in fields(self):
             v = getattr(self, f.name)
-            if f.name in PER_CORNER:
+            if f.name in NONLINEAR_FIELDS and v is None:
+                continue
+            if f.name == "damper_curve_z":
+                v = _stored(_curves(v))
+            elif f.name == "tire_lift_off":
+                if not isinstance(v, bool):
+                    raise InputError(f"must be true or false, got {v!r}", where="field 'tire_lift_off'")
+            elif f.name in PER_CORNER:
                 v = _stored(_values(v, f.name, 4))
             elif f.name in PER_AXLE:
                 v = _stored(_values(v, f.name, 2))
             else:
                 v = _number(v, f.name)
             object.__setattr__(self, f.name, v)
+        for clearance, *stiffness in STOPS:
+            given = [n for n in stiffness if getattr(self, n) is not None]
+            if getattr(self, clearance) is None and given:
+                raise InputError(f"needs {clearance} (where the stop starts)", where=f"field '{given[0]}'")
+            if getattr(self, clearance) is not None and not given:
+                raise InputError(f"needs {stiffness[0]} or {stiffness[1]} (the stop's stiffness)",
+                                 where=f"field '{clearance}'")
 
-    def corner(self, name: str) -> tuple[float, float, float, float]:
-        """The four corner values of a per-corner field (corners 1..4) [the field's unit]."""
+    @property
+    def is_nonlinear(self) -> bool:
+        """Whether the car has any nonlinear element (:data:`chassiskit.conventions.NONLINEAR_FIELDS`)."""
+        return any(getattr(self, n) not in (None, False) for n in NONLINEAR_FIELDS)
+
+    def corner(self, name: str) -> tuple:
+        """The four corner values of a per-corner field (corners 1..4) [the field's unit]; ``None`` for an
+        optional field the car does not have."""
         if name not in PER_CORNER:
             raise InputError(f"not a per-corner field; per-corner fields are {', '.join(PER_CORNER)}", where=name)
         v = getattr(self, name)
+        if v is None:
+            return None
         return v if isinstance(v, tuple) else (v,) * 4
 
     def axle(self, name: str) -> tuple[float, float]:
@@ -242,7 +355,12 @@ class FullCar:
             v = getattr(self, f.name)
             if f.name in _OMIT_AT_DEFAULT and v == f.default:
                 continue
-            if isinstance(v, tuple):
+            if isinstance(v, DamperCurve):
+                v = v.to_dict()
+            elif f.name == "damper_curve_z":
+                v = ({"front": v[0].to_dict(), "rear": v[2].to_dict()} if v[0] == v[1] and v[2] == v[3]
+                     else [c.to_dict() for c in v])
+            elif isinstance(v, tuple):
                 v = dict(zip(_AXLES, v)) if f.name in PER_AXLE else list(v)
             out[f.name] = v
         return out
@@ -402,7 +520,12 @@ def _apply_axle_keys(canon: dict[str, Any], where: str) -> None:
         if name not in canon:
             raise InputError(f"'{key}' needs a value of '{name}' for the other axle", where=where)
         try:
-            if name in PER_CORNER:
+            if name == "damper_curve_z":
+                c = list(_curves(canon[name]))
+                k = 0 if axle == "front" else 2
+                c[k] = c[k + 1] = _curve(value)
+                canon[name] = c
+            elif name in PER_CORNER:
                 c = list(_values(canon[name], name, 4))
                 k = 0 if axle == "front" else 2
                 c[k] = c[k + 1] = value
@@ -454,6 +577,10 @@ def field_reference() -> str:
             "|---|---|---|---|---|---|---|"]
 
     def form(name: str) -> str:
+        if name == "damper_curve_z":
+            return "table; `{ front = table, rear = table }`; four tables"
+        if name == "tire_lift_off":
+            return "true / false"
         if name in PER_CORNER:
             return "number; `{ front, rear }`; `[FL, FR, RL, RR]`"
         if name in PER_AXLE:
@@ -464,6 +591,8 @@ def field_reference() -> str:
         d = defaults.get(name, dataclasses.MISSING)
         if name == "tire_stiffness_y":
             dtext = "tire_stiffness_z"
+        elif name in NONLINEAR_FIELDS:
+            dtext = "false" if name == "tire_lift_off" else "none (linear car)"
         elif name in defaults:
             dtext = "required" if d is dataclasses.MISSING else f"{d:g}"
         else:
@@ -505,7 +634,19 @@ def preset(name: str) -> FullCar:
     return load_toml(PRESETS_DIR / f"{name}.toml")
 
 
+def _toml_inline(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{k} = {_toml_inline(x)}" for k, x in v.items()) + " }"
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_inline(x) for x in v) + "]"
+    return repr(v)
+
+
 def _toml_value(name: str, v: Any) -> str:
+    if isinstance(v, bool) or name == "damper_curve_z":
+        return _toml_inline(v)
     if isinstance(v, dict):
         return "{ " + ", ".join(f"{k} = {x!r}" for k, x in v.items()) + " }"
     if isinstance(v, list):
