@@ -174,6 +174,7 @@ def test_no_private_name_imported_across_modules():
 RIDE_PARTS = {
     "chassiskit.ride.fullcar": "model", "chassiskit.ride.quartercar": "model", "chassiskit.ride.road": "model",
     "chassiskit.ride.discretize": "model", "chassiskit.ride.stationary": "model", "chassiskit.ride.step_check": "model",
+    "chassiskit.ride.nonlinear": "model",
     "chassiskit.ride.metrics": "metrics", "chassiskit.ride.moments": "metrics", "chassiskit.ride.iso2631": "metrics",
     "chassiskit.ride.law": "law",
     "chassiskit.ride.engine": "engine",

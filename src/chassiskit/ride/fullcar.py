@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..conventions import GLOSSARY, anti_roll_angle
+from ..conventions import GLOSSARY, STATIC_LOAD_GRAVITY, anti_roll_angle
 from ..vehicle import FullCar
 
 DOF = (
@@ -185,6 +185,9 @@ class StateSpaceModel:
     outputs: tuple[str, ...]
     dof: tuple[str, ...] = DOF
     signals: dict = field(default_factory=dict, repr=False)  # extra measurable signals: name -> (c, d)
+    #: The car's nonlinear elements (:class:`chassiskit.ride.nonlinear.NonlinearElements`), which the
+    #: simulation runs around this linear model; ``None``: the linear car. Laws are designed on the linear model.
+    nonlinear: object = field(default=None, repr=False, compare=False)
 
     @property
     def n_actuators(self) -> int:
@@ -260,7 +263,20 @@ class StateSpaceModel:
 def state_space(car: FullCar) -> StateSpaceModel:
     """The 14-DOF full car as a named continuous-time state space (28 states, 16 inputs, 22 outputs)."""
     so = second_order(car)
-    return state_space_from_second_order(so, car)
+    ss = state_space_from_second_order(so, car)
+    if not car.is_nonlinear:
+        return ss
+    from dataclasses import replace
+
+    from .nonlinear import from_car
+
+    accelerations = {name: _I[dof] for name, dof in ACCELERATION_DOF.items()}
+    return replace(ss, nonlinear=from_car(car, so, OUTPUTS, accelerations))
+
+
+#: The acceleration output channels and the DOF each is the second derivative of.
+ACCELERATION_DOF = {"seat_z_acc": "zp", "body_z_acc": "zc", "body_y_acc": "yc",
+                    "body_pitch_acc": "pitch", "body_roll_acc": "roll", "body_yaw_acc": "yaw"}
 
 
 def state_space_from_second_order(so: SecondOrderModel, car: FullCar) -> StateSpaceModel:
@@ -270,8 +286,7 @@ def state_space_from_second_order(so: SecondOrderModel, car: FullCar) -> StateSp
     Bq = np.hstack([so.Bu, so.Br_k])  # generalized force per input
     B = np.vstack([np.zeros((n, 16)), Minv @ Bq])
     # Rows of the outputs.
-    acc_rows = {"seat_z_acc": "zp", "body_z_acc": "zc", "body_y_acc": "yc",
-                "body_pitch_acc": "pitch", "body_roll_acc": "roll", "body_yaw_acc": "yaw"}
+    acc_rows = ACCELERATION_DOF
     by_name = {e.name: e for e in so.elements}
     Cm = []
     Dm = []
@@ -376,3 +391,12 @@ def static_deflection(car: FullCar, gravity: float) -> dict[str, np.ndarray]:
     for e in so.elements:
         out[e.name] = e.J @ q
     return out
+
+
+def static_corner_loads(car: FullCar) -> np.ndarray:
+    """The four static tyre loads [N], corners 1..4: the linear car's equilibrium under gravity
+    :data:`chassiskit.conventions.STATIC_LOAD_GRAVITY` with every mass's weight (body, seat, the
+    unsprung masses), ``-k_t`` times each tyre's static deflection. They sum to the car's weight."""
+    s = static_deflection(car, STATIC_LOAD_GRAVITY)
+    kt = np.array(car.corner("tire_stiffness_z"), dtype=float)
+    return np.array([-kt[i] * s[f"tire_z_{i + 1}"] for i in range(4)])

@@ -115,11 +115,19 @@ class LimitFractions:
         Fraction of steps at which any corner's tyre deflection is beyond its limit [-].
     force_saturated_frac : float
         Fraction of steps at which the applied command had been clipped at the force limit [-].
+    lift_off_frac : float or None
+        A car with nonlinear elements: fraction of steps at which any wheel is off the ground [-]
+        (0 without ``tire_lift_off``); ``None`` for the linear car, whose JSON leaves it out.
+    bump_stop_frac : float or None
+        A car with nonlinear elements: fraction of steps at which any end stop (bump or rebound)
+        is engaged [-]; ``None`` for the linear car, left out of its JSON.
     """
 
     susp_travel_exceed_frac: float
     tire_defl_exceed_frac: float
     force_saturated_frac: float
+    lift_off_frac: float | None = None
+    bump_stop_frac: float | None = None
 
 
 @dataclass(frozen=True)
@@ -149,8 +157,9 @@ class RideMetrics:
     def to_dict(self) -> dict:
         """The ``ride simulate --json`` structure: ``std``, ``rms``, ``max_abs`` (channel -> value),
         ``iso2631`` and ``limits`` (field -> value), new dicts in that order."""
+        limits = {k: v for k, v in asdict(self.limits).items() if v is not None}  # the linear car's as before
         return {"std": dict(self.std), "rms": dict(self.rms), "max_abs": dict(self.max_abs),
-                "iso2631": asdict(self.iso2631), "limits": asdict(self.limits)}
+                "iso2631": asdict(self.iso2631), "limits": limits}
 
     @classmethod
     def from_dict(cls, d) -> "RideMetrics":
@@ -196,6 +205,11 @@ def ride_metrics(result, limits: Limits = Limits(), drop_s: float = 0.0) -> Ride
         body_y_aw=float(iso2631.weighted_rms(y[:, col("body_y_acc")], fs, "Wd")),
         seat_z_vdv=float(iso2631.vdv(seat_w, fs, None)),
     )
+    events = getattr(result, "events", None)
+    extra = {}
+    if events is not None:  # the nonlinear car's contact and stop events (chassiskit.ride.nonlinear: bits 1, 2)
+        ev = events[start:]
+        extra = {"lift_off_frac": float(np.mean((ev & 1) != 0)), "bump_stop_frac": float(np.mean((ev & 2) != 0))}
     fractions = LimitFractions(susp_travel_exceed_frac=f_travel, tire_defl_exceed_frac=f_tyre,
-                               force_saturated_frac=float(np.mean(result.saturated[start:])))
+                               force_saturated_frac=float(np.mean(result.saturated[start:])), **extra)
     return RideMetrics(std=stats["std"], rms=stats["rms"], max_abs=stats["max_abs"], iso2631=comfort, limits=fractions)

@@ -40,6 +40,12 @@ class SimulationResult:
         Actuator force limit of the run [N].
     info : dict
         Step, control period in steps, latency and kernel of the run.
+    events : ndarray of uint8, shape (n,), or None
+        A car with nonlinear elements: per step, bit 1 set when any wheel is off the ground, bit 2
+        when any end stop is engaged (:data:`chassiskit.ride.nonlinear.LIFT_OFF`, ``STOP``); ``None``
+        for the linear car.
+    states : ndarray, shape (n, nx), or None
+        The model's state at every step (``simulate(..., keep_states=True)`` of a nonlinear car).
 
     Notes
     -----
@@ -61,6 +67,8 @@ class SimulationResult:
     controller: str
     force_limit: float
     info: dict = field(default_factory=dict)
+    events: np.ndarray | None = None
+    states: np.ndarray | None = None
 
     @property
     def t(self) -> np.ndarray:
@@ -118,7 +126,7 @@ def result(t, Y, U, SAT, model: fullcar.StateSpaceModel, name: str, force_limit:
 
 def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: DiscreteLaw | None = None, *,
              force_limit: float = DEFAULT_FORCE_LIMIT_N, latency_s: float = 0.0, kernel: str = "numba",
-             start: str = "equilibrium") -> SimulationResult:
+             start="equilibrium", keep_states: bool = False) -> SimulationResult:
     """Simulate the full car on ``road`` with an optional control law.
 
     Parameters
@@ -135,8 +143,18 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
         Delay from a control instant to its command being applied [s] (rounded to steps).
     kernel : {"numba", "numpy"}
         The compiled kernel or its NumPy twin.
-    start : {"equilibrium", "rest"}
-        Initial state: static equilibrium on the first road sample (no start-up transient), or zero.
+    start : {"equilibrium", "rest"} or ndarray
+        Initial state: static equilibrium on the first road sample (no start-up transient), zero, or
+        the model's state itself (nx,) [SI], measured from the static equilibrium.
+    keep_states : bool
+        Keep the model's state at every step in ``states`` (a car with nonlinear elements only).
+
+    Notes
+    -----
+    A car with nonlinear elements (:attr:`chassiskit.ride.fullcar.StateSpaceModel.nonlinear`) runs
+    through the nonlinear kernel (:func:`chassiskit.ride.engine.kernels.run_nonlinear`): the linear
+    model discretised exactly, the elements' forces evaluated each step and held over it; the linear
+    car through the linear kernel, unchanged.
 
     Returns
     -------
@@ -147,14 +165,15 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
     InputError
         A bad argument, or a law that does not fit the model or the step.
     SimulationError
-        The state became non-finite.
+        The state became non-finite, or an element is too stiff for the step.
     """
     model = car if isinstance(car, fullcar.StateSpaceModel) else fullcar.state_space(car)
+    if keep_states and model.nonlinear is None:
+        raise InputError("applies to a car with nonlinear elements", where="keep_states")
     if kernel not in KERNEL_NAMES:
         raise InputError(f"kernel must be one of {', '.join(KERNEL_NAMES)}, got {kernel!r}", where="kernel")
     check_limits(force_limit, latency_s)
-    if start not in ("equilibrium", "rest"):
-        raise InputError(f"start must be 'equilibrium' or 'rest', got {start!r}", where="start")
+    check_start(start, model)
     t = road.t
     if t.size < 2:
         raise InputError("needs at least 2 time samples", where="road")
@@ -183,12 +202,45 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
     DuT = c(Du[stepped].T) if prep.has_ctrl else np.zeros((nu, stepped.size))
     outputs = Outputs(c(prep.C[stepped].T), DuT, c(Dw[stepped].T), stepped.astype(np.int64))
     FF = prep.feedforward_forces(W, kernel)
-    status, k = KERNELS[kernel](prep.plant, prep.law, prep.actuators, outputs, W, FF, z0,
-                                np.zeros(prep.law.LxT.shape[0]), Y, U, SAT)
     name = law.name if law is not None else "passive"
+    events = states = None
+    if prep.elements is None:
+        status, k = KERNELS[kernel](prep.plant, prep.law, prep.actuators, outputs, W, FF, z0,
+                                    np.zeros(prep.law.LxT.shape[0]), Y, U, SAT)
+    else:
+        from .engine.kernels import NONLINEAR_KERNELS
+
+        el = prep.elements
+        ng = el.BnT.shape[0]
+        Dn = model.nonlinear.Dn
+        outputs = outputs._replace(DuT=c(np.vstack([outputs.DuT, Dn[stepped].T])))
+        UG = np.zeros((n, nu + ng))
+        events = np.zeros(n, dtype=np.uint8)
+        XS = np.zeros((n if keep_states else 0, z0.size))
+        status, k = NONLINEAR_KERNELS[kernel](prep.plant, prep.law, prep.actuators, outputs, el, W, FF, z0,
+                                              np.zeros(prep.law.LxT.shape[0]), Y, UG, SAT, events, XS)
+        U[:] = UG[:, :nu]
+        if status >= 2:
+            from .nonlinear import stop_too_stiff
+
+            raise stop_too_stiff(model.nonlinear, dt, float(t[k]), status - 2)
+        if keep_states:  # step coordinates -> the model's state: x = V s + Bw1 w
+            states = XS @ prep.V.T + W @ prep.Bw1.T
     if status != 0:
         raise diverged(name, t, k)
     if forces_only.size and nu and law is not None:
         Y[:, forces_only] = U @ Du[forces_only].T
-    return result(t, Y, U, SAT, model, name, force_limit,
-                  {"dt_s": dt, "ctrl_every": prep.law.ctrl_every, "latency_s": latency_s, "kernel": kernel})
+    res = result(t, Y, U, SAT, model, name, force_limit,
+                 {"dt_s": dt, "ctrl_every": prep.law.ctrl_every, "latency_s": latency_s, "kernel": kernel})
+    res.events, res.states = events, states
+    return res
+
+
+def check_start(start, model: fullcar.StateSpaceModel) -> None:
+    """Refuse a ``start`` that is neither ``"equilibrium"``, ``"rest"`` nor a finite state of ``model``."""
+    if isinstance(start, np.ndarray):
+        if start.shape != (model.A.shape[0],) or not np.all(np.isfinite(start)):
+            raise InputError(f"a state must be {model.A.shape[0]} finite numbers, got shape {start.shape}", where="start")
+        return
+    if start not in ("equilibrium", "rest"):
+        raise InputError(f"start must be 'equilibrium', 'rest' or a state, got {start!r}", where="start")

@@ -56,3 +56,29 @@ class BatchOutputs(NamedTuple):
 
     M: np.ndarray
     cols: np.ndarray
+
+
+class Elements(NamedTuple):
+    """The nonlinear elements as the nonlinear kernel runs them (:func:`chassiskit.ride.engine.prepare.element_arrays`).
+
+    Signals ``sig = Sn s + Dnw w_k`` (16: travels, travel velocities, vertical and lateral tyre
+    deflections, :data:`chassiskit.ride.nonlinear.SIGNALS`); forces ``g`` (12) entering the step
+    as ``Bn g`` (held over it), the outputs as ``Dn g`` and the law's measurements as ``Dmn g``.
+    """
+
+    SnT: np.ndarray  # (nx, 16)
+    DnwT: np.ndarray  # (8, 16)
+    BnT: np.ndarray  # (12, nx)
+    DmnT: np.ndarray  # (12, nm)
+    curve_v: np.ndarray  # (4, K)
+    curve_f: np.ndarray  # (4, K)
+    curve_n: np.ndarray  # (4,) int64
+    damping_lin: np.ndarray  # (4,)
+    stops: np.ndarray  # (4, 6): s_b, k_b, k_b3, s_r, k_r, k_r3
+    static_defl: np.ndarray  # (4,)
+    tire_kz: np.ndarray  # (4,)
+    tire_ky: np.ndarray  # (4,)
+    k_max: np.ndarray  # (4,): largest tangent stiffness of a stop held over a step [N/m]
+    lag: float  # exp(-2 pi f_a dt), 0: no lag
+    rate_step: float  # largest force change per step [N], inf: none
+    actuator_dynamics: bool

@@ -65,7 +65,7 @@ import numba
 import numpy as np
 from numba.extending import overload, register_jitable
 
-from .arrays import Actuators, BatchOutputs, Law, Outputs, Plant  # noqa: F401 (annotations)
+from .arrays import Actuators, BatchOutputs, Elements, Law, Outputs, Plant  # noqa: F401 (annotations)
 
 _CHUNK = 4096
 _COLUMNS = 2048  # steps x runs per chunk of the batch: its [x; u; w] and output buffers (~1 MB) stay in the L2 cache
@@ -466,6 +466,188 @@ def run(plant: Plant, law: Law, act: Actuators, out: Outputs, W, FF, x0, xc0, Y,
 
 #: The compiled kernel (first call compiles; cached on disk) and its twin, the same function interpreted.
 KERNELS = {"numba": numba.njit(cache=True)(run), "numpy": run}
+
+
+@register_jitable
+def curve_force(v, cv, cf, n):
+    """The damper curve ``(cv[:n], cf[:n])`` at velocity ``v``: piecewise linear, its end segments extended [N]."""
+    j = 0
+    while j < n - 2 and v > cv[j + 1]:
+        j += 1
+    return cf[j] + (cf[j + 1] - cf[j]) * (v - cv[j]) / (cv[j + 1] - cv[j])
+
+
+@register_jitable
+def element_forces(sig, el, g):
+    """The twelve nonlinear force inputs ``g`` from the signals ``sig`` (:class:`~.arrays.Elements`;
+    :mod:`chassiskit.ride.nonlinear` gives the forces). Returns ``(events, corner)``: the event bits
+    (1: a wheel off the ground, 2: an end stop engaged) and the first corner whose stop is stiffer
+    than the step holds (``-1``: none)."""
+    ev = 0
+    bad = -1
+    for i in range(4):
+        d = sig[i]
+        f = 0.0
+        n = el.curve_n[i]
+        if n > 0:
+            v = sig[4 + i]
+            f -= curve_force(v, el.curve_v[i], el.curve_f[i], n) - el.damping_lin[i] * v
+        p = d + el.stops[i, 0]  # bump: d < -s_b
+        if p < 0.0:
+            ev |= 2
+            if el.stops[i, 1] + 3.0 * el.stops[i, 2] * p * p > el.k_max[i] and bad < 0:
+                bad = i
+            f -= el.stops[i, 1] * p + el.stops[i, 2] * p * p * p
+        p = d - el.stops[i, 3]  # rebound: d > s_r
+        if p > 0.0:
+            ev |= 2
+            if el.stops[i, 4] + 3.0 * el.stops[i, 5] * p * p > el.k_max[i] and bad < 0:
+                bad = i
+            f -= el.stops[i, 4] * p + el.stops[i, 5] * p * p * p
+        g[i] = f
+        e = sig[8 + i] - el.static_defl[i]
+        if e > 0.0:  # off the ground: the tyre's linear force and its static load cancelled
+            ev |= 1
+            g[4 + i] = el.tire_kz[i] * e
+            g[8 + i] = el.tire_ky[i] * sig[12 + i]
+        else:
+            g[4 + i] = 0.0
+            g[8 + i] = 0.0
+    return ev, bad
+
+
+@register_jitable
+def actuator_step(c, ua, lag, rate_step):
+    """One step of an actuator's force ``ua`` toward its command ``c``: the first-order lag's exact step
+    for a held command (``lag = exp(-2 pi f_a dt)``; 0: none), at most ``rate_step`` [N]. Returns
+    ``(applied, next)``: the force held over the step (the mean of its ends) and the force at its end."""
+    du = (c - ua) * (1.0 - lag)
+    if du > rate_step:
+        du = rate_step
+    elif du < -rate_step:
+        du = -rate_step
+    return ua + 0.5 * du, ua + du
+
+
+def run_nonlinear(plant: Plant, law: Law, act: Actuators, out: Outputs, el: Elements, W, FF, x0, xc0, Y, UG, SAT, EV, XS):
+    """:func:`run` with the car's nonlinear elements (:class:`~.arrays.Elements`): per step ``k``, the
+    signals ``sig = Sn x + Dnw w_k`` and the forces ``g`` (:func:`element_forces`) first; at a control
+    instant the measurement adds ``Dmn g``; the command applied goes through the actuator's lag and rate
+    limit (:func:`actuator_step`) when the car has them; ``x <- Ad x + Bu u + Bn g + Bw w_k``.
+
+    ``UG`` (n, nu + 12) receives the applied forces then ``g`` (the outputs are ``C x + [Du, Dn] [u; g] +
+    Dw w``, ``out.DuT`` holding both); ``EV`` (n,) the event bits; ``XS`` (n, nx) the states, when it
+    has rows. Returns ``(0, n)``, ``(1, k)`` for a non-finite state at step ``k``, or ``(2 + i, k)``
+    when corner ``i``'s end stop got stiffer than the step holds at step ``k``.
+    """
+    AdT, ad_lower, ad_upper, BuT, BwT = plant
+    CT, DuT, DwT, out_idx = out
+    CmT, DmuT, DmwT, B, TT = law.CmT, law.DmuT, law.DmwT, law.B, law.TT
+    ctrl_every, delay_steps, u_max = law.ctrl_every, act.delay_steps, act.u_max
+    n_steps = W.shape[0]
+    nx = AdT.shape[0]
+    nu = BuT.shape[0]
+    nm = CmT.shape[1]
+    nc = xc0.shape[0]
+    ng = el.BnT.shape[0]
+    keep = XS.shape[0] > 0
+    has_ctrl = nu > 0 and (nm > 0 or nc > 0)
+    n_ctrl = (n_steps + ctrl_every - 1) // ctrl_every if has_ctrl else 0
+    cmd_hist = np.zeros((n_ctrl, nu))
+    sat_hist = np.zeros(n_ctrl, dtype=np.uint8)
+    x = x0.copy()
+    xn = np.zeros(nx)
+    xc = xc0.copy()
+    o = np.zeros(nu + nc)
+    t = np.zeros(B[1].shape[0])
+    w = np.zeros(B[1].shape[0] + nc + nm)
+    t8 = np.zeros(nu)
+    meas = np.zeros(nm)
+    cmd = np.zeros(nu)
+    err = np.zeros(nu)
+    u = np.zeros(nu)
+    c_now = np.zeros(nu)  # the command in force
+    ua = np.zeros(nu)  # the actuators' forces (with their dynamics)
+    sig = np.zeros(el.SnT.shape[1])
+    g = np.zeros(ng)
+    Xc = np.zeros((_CHUNK, nx))
+    tridiag = ad_lower == 1 and ad_upper == 1 and nx >= 2
+    dg = np.zeros(nx)
+    sp = np.zeros(nx)
+    sb = np.zeros(nx)
+    for i in range(nx):
+        dg[i] = AdT[i, i]
+        if i + 1 < nx:
+            sp[i] = AdT[i + 1, i]
+        if i > 0:
+            sb[i] = AdT[i - 1, i]
+    Yt = np.zeros((out_idx.shape[0], _CHUNK))
+    for a in range(0, n_steps, _CHUNK):
+        b = min(a + _CHUNK, n_steps)
+        for k in range(a, b):
+            for i in range(sig.shape[0]):
+                sig[i] = 0.0
+            gemv(sig, el.SnT, x)
+            gemv_row(sig, el.DnwT, W, k)
+            ev, bad = element_forces(sig, el, g)
+            EV[k] = ev
+            if bad >= 0:
+                return 2 + bad, k
+            if has_ctrl and k % ctrl_every == 0:
+                j = k // ctrl_every
+                measure(x, W[k], u, meas, CmT, DmuT, DmwT)
+                gemv(meas, el.DmnT, g)
+                sat_hist[j] = law_cycle(xc, meas, t, w, o, t8, cmd, FF, j, err, cmd_hist[j], B, TT, u_max,
+                                        law.passive_mask, law.vrel_index, law.carry_error, law.guard_index,
+                                        law.guard_par)
+            if has_ctrl and k >= delay_steps:
+                j = (k - delay_steps) // ctrl_every
+                for i in range(nu):
+                    c_now[i] = cmd_hist[j, i]
+                SAT[k] = sat_hist[j]
+            if has_ctrl:
+                for i in range(nu):
+                    if el.actuator_dynamics:
+                        u[i], ua[i] = actuator_step(c_now[i], ua[i], el.lag, el.rate_step)
+                    else:
+                        u[i] = c_now[i]
+            for i in range(nx):
+                Xc[k - a, i] = x[i]
+                xn[i] = 0.0
+            if keep:
+                for i in range(nx):
+                    XS[k, i] = x[i]
+            if tridiag:
+                xn[0] = dg[0] * x[0] + sp[0] * x[1]
+                for i in range(1, nx - 1):
+                    xn[i] = sb[i] * x[i - 1] + dg[i] * x[i] + sp[i] * x[i + 1]
+                xn[nx - 1] = sb[nx - 1] * x[nx - 2] + dg[nx - 1] * x[nx - 1]
+            else:
+                gemv_band(xn, AdT, x, ad_lower, ad_upper)
+            if has_ctrl:
+                for i in range(nu):
+                    UG[k, i] = u[i]
+                gemv(xn, BuT, u)
+            for i in range(ng):
+                UG[k, nu + i] = g[i]
+            gemv(xn, el.BnT, g)
+            gemv_row(xn, BwT, W, k)
+            for i in range(nx):
+                x[i] = xn[i]
+        m = b - a
+        for r in range(m):
+            for i in range(nx):
+                if not np.isfinite(Xc[r, i]):
+                    return 1, a + r
+        outputs(Yt, CT, DuT, DwT, np.ascontiguousarray(Xc[:m].T), UG, W, a, b)
+        for r in range(m):
+            for i in range(Yt.shape[0]):
+                Y[a + r, out_idx[i]] = Yt[i, r]
+    return 0, n_steps
+
+
+#: The nonlinear car's kernel, compiled (first call compiles; cached on disk), and its twin.
+NONLINEAR_KERNELS = {"numba": numba.njit(cache=True)(run_nonlinear), "numpy": run_nonlinear}
 
 
 def _gemm_loops(out, AT, X):  # out += A @ X with AT = A.T (n_in, n_out), X (n_in, R): each entry summed as gemv sums it

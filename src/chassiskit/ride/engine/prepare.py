@@ -15,7 +15,7 @@ from ...errors import InputError, SimulationError
 from .. import fullcar
 from ..discretize import discretize, shift_foh
 from ..law import DiscreteLaw, RoadFeedforward, grouped, guard_arrays, law_blocks
-from .arrays import Actuators, Law, Plant
+from .arrays import Actuators, Elements, Law, Plant
 from .coordinates import step_coordinates
 
 #: The kernels by name (:data:`chassiskit.ride.engine.kernels.KERNELS`), named here without loading numba.
@@ -151,10 +151,16 @@ class Prepared:
     Dw: np.ndarray
     has_ctrl: bool
     feedforward: RoadFeedforward | None = None
+    V: np.ndarray | None = None  # step coordinates -> shifted model state, s = Vinv z
+    elements: Elements | None = None  # the nonlinear elements (element_arrays), None: the linear car
 
-    def initial_state(self, model: fullcar.StateSpaceModel, w0: np.ndarray, start: str) -> np.ndarray:
-        """Step coordinates of the static equilibrium on the road sample ``w0`` (8,), or of rest."""
-        x0 = equilibrium_state(model, w0) if start == "equilibrium" else np.zeros(model.A.shape[0])
+    def initial_state(self, model: fullcar.StateSpaceModel, w0: np.ndarray, start) -> np.ndarray:
+        """Step coordinates of the static equilibrium on the road sample ``w0`` (8,), of rest, or of the model
+        state ``start`` (an array)."""
+        if isinstance(start, np.ndarray):
+            x0 = start
+        else:
+            x0 = equilibrium_state(model, w0) if start == "equilibrium" else np.zeros(model.A.shape[0])
         return self.Vinv @ (x0 - self.Bw1 @ w0)
 
     def feedforward_forces(self, W: np.ndarray, kernel: str = "numba") -> np.ndarray:
@@ -177,10 +183,42 @@ def prepare(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: float, 
     Ad, Bu, Bw0, Bw1 = discretize(model.A, model.B[:, :nu], model.B[:, nu:], dt)
     Bw, Dw = shift_foh(Ad, Bu, Bw0, Bw1, model.C, model.D[:, nu:])
     la = law_arrays(model, law, dt, Bw1)
-    T, _, Vinv, Bu_s, Bw_s, C_s, ad_lower, ad_upper = step_coordinates(Ad, Bu, Bw, model.C, la)
+    T, V, Vinv, Bu_s, Bw_s, C_s, ad_lower, ad_upper = step_coordinates(Ad, Bu, Bw, model.C, la)
     c = np.ascontiguousarray
     kernel_law = Law(**{name: la[name] for name in Law._fields})
     has_ctrl = nu > 0 and (la["CmT"].shape[1] > 0 or la["LxT"].shape[0] > 0)
+    el = None if model.nonlinear is None else element_arrays(model, law, dt, V, Vinv, Bw1)
     return Prepared(Plant(c(T.T), ad_lower, ad_upper, c(Bu_s.T), c(Bw_s.T)), kernel_law,
                     Actuators(np.full(nu, float(force_limit)), latency_steps(latency_s, dt)),
-                    Vinv, Bw1, C_s, model.D[:, :nu], Dw, has_ctrl, None if law is None else law.feedforward)
+                    Vinv, Bw1, C_s, model.D[:, :nu], Dw, has_ctrl, None if law is None else law.feedforward, V, el)
+
+
+def element_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: float, V: np.ndarray, Vinv: np.ndarray,
+                   Bw1: np.ndarray) -> Elements:
+    """The nonlinear elements of ``model`` (:attr:`~chassiskit.ride.fullcar.StateSpaceModel.nonlinear`) as the
+    nonlinear kernel runs them at step ``dt`` [s], in the step coordinates ``s = Vinv z`` of the shifted state
+    ``z = x - Bw1 w``: signal rows ``Sn V`` and ``Dn + Sn Bw1`` (as the law's measurements,
+    :func:`law_arrays`), the force inputs ``Vinv Ga`` (zero-order hold, as the actuator forces), the
+    measurements' feedthrough of the forces in the law's measurement order (:func:`chassiskit.ride.law.grouped`).
+    The step is checked first (:func:`chassiskit.ride.nonlinear.check_step`)."""
+    from ..discretize import hold_matrices
+    from ..nonlinear import SIGNALS, check_step, max_tangent_stiffness
+
+    nl = model.nonlinear
+    check_step(nl, dt)
+    nu = model.n_actuators
+    Sn, Dn = model.signal_rows(SIGNALS)
+    _, Ga, _ = hold_matrices(model.A, nl.Bn, dt)
+    if law is None:
+        DmnT = np.zeros((nl.Bn.shape[1], 0))
+    else:
+        names = grouped(law).measurements
+        DmnT = np.array([nl.Dn[model.outputs.index(m)] if m in model.outputs else np.zeros(nl.Bn.shape[1])
+                         for m in names]).reshape(len(names), -1).T
+    lag = 0.0 if nl.bandwidth_hz is None else math.exp(-2.0 * math.pi * nl.bandwidth_hz * dt)
+    rate = math.inf if nl.rate_limit_n_per_s is None else nl.rate_limit_n_per_s * dt
+    c = np.ascontiguousarray
+    return Elements(c((Sn @ V).T), c((Dn[:, nu:] + Sn @ Bw1).T), c((Vinv @ Ga).T), c(DmnT),
+                    c(nl.curve_v), c(nl.curve_f), c(nl.curve_n), c(nl.damping_lin), c(nl.stops), c(nl.static_defl),
+                    c(nl.tire_kz), c(nl.tire_ky), c(max_tangent_stiffness(nl, dt)), float(lag), float(rate),
+                    bool(nl.has_actuator_dynamics))
