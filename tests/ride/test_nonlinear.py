@@ -173,3 +173,190 @@ def test_skyhook_with_a_10_hz_actuator_against_solve_ivp():
     res = simulate(car, w, law, force_limit=2000.0)
     ref, flags = reference(car, w, law, force_limit=2000.0)
     check_against_reference(res, ref, flags)
+
+
+def still_road(duration_s=3.0, dt=0.001):
+    t = np.arange(int(round(duration_s / dt)) + 1) * dt
+    return road.WheelInput(t, np.zeros((t.size, 4)), np.zeros((t.size, 4)))
+
+
+def test_a_straight_damper_curve_is_the_linear_damper():
+    car = preset("wu2014")
+    c = car.susp_damping_z
+    line = car.replace(damper_curve_z={"velocity_m_s": [-2.0, 0.0, 3.0], "force_n": [-2 * c, 0.0, 3 * c]})
+    w = harsh_road(duration_s=1.0)
+    lin, nl = simulate(car, w), simulate(line, w)
+    assert nl.events is not None and lin.events is None  # the curve's car went through the nonlinear kernel
+    scale = np.abs(lin.outputs).max(axis=1)
+    stepped = scale > 0
+    err = np.abs(nl.outputs - lin.outputs).max(axis=1)[stepped] / scale[stepped]
+    assert err.max() <= 1e-12
+
+
+def energy(car, states):
+    """Kinetic plus potential energy [J] of the unforced car (no road): the linear springs and the stops."""
+    so = fullcar.second_order(car)
+    n = so.M.shape[0]
+    q, qd = states[:, :n], states[:, n:]
+    e = 0.5 * np.einsum("ki,ij,kj->k", qd, so.M, qd) + 0.5 * np.einsum("ki,ij,kj->k", q, so.K, q)
+    d = q @ np.array([e.J for e in so.elements[:4]]).T
+    p = np.minimum(d + car.bump_stop_clearance_m, 0.0)
+    e += (0.5 * car.bump_stop_stiffness * p ** 2 + 0.25 * car.bump_stop_stiffness_cubic * p ** 4).sum(axis=1)
+    p = np.maximum(d - car.rebound_stop_clearance_m, 0.0)
+    e += (0.5 * car.rebound_stop_stiffness * p ** 2).sum(axis=1)
+    return e
+
+
+def test_stops_and_a_curve_only_take_energy_out():
+    """No road: from a body pushed 60 mm down and pitched, released at rest, the energy decays and never grows."""
+    car = harsh_car(tire_lift_off=False, bump_stop_clearance_m=0.02)
+    model = fullcar.state_space(car)
+    x0 = np.zeros(model.A.shape[0])
+    x0[fullcar.DOF.index("zc")] = -0.06
+    x0[fullcar.DOF.index("pitch")] = 0.02
+    res = simulate(model, still_road(), start=x0, keep_states=True)
+    assert res.metrics().limits.bump_stop_frac > 0.01  # the stops did act
+    e = energy(car, res.states)
+    assert e[-1] < 0.01 * e[0]
+    assert np.all(np.diff(e) <= 1e-9 * e[0]), np.diff(e).max() / e[0]
+
+
+def test_rate_limit_and_force_limit_hold():
+    car = harsh_car(actuator_bandwidth_hz=30.0, actuator_rate_limit_n_per_s=5e3)
+    w = harsh_road(duration_s=1.0)
+    res = simulate(car, w, skyhook(w.dt), force_limit=300.0)
+    u = res.u
+    assert np.abs(u).max() <= 300.0 and np.abs(u).max() > 200.0
+    rate = np.abs(np.diff(u, axis=0)).max() / w.dt
+    assert 0.9 * 5e3 < rate <= 5e3 * (1 + 1e-9)  # the limit was reached, and held
+
+
+def test_static_corner_loads_balance_the_weight():
+    """Statics: the four loads carry every mass's weight, and its moments about the CG's x and y axes."""
+    car = preset("wu2014").replace(unsprung_mass={"front": 45, "rear": 38})
+    loads = fullcar.static_corner_loads(car)
+    x, y = car.corner_positions()
+    mu = np.array(car.corner("unsprung_mass"))
+    mp = car.seat_mass
+    assert loads.sum() == pytest.approx(G * (car.sprung_mass + mp + mu.sum()), rel=1e-12)
+    assert loads @ x == pytest.approx(G * (mp * car.seat_longitudinal_offset + mu @ x), rel=1e-9)
+    assert loads @ y == pytest.approx(G * (-mp * car.seat_lateral_offset + mu @ y), rel=1e-9)
+
+
+def test_linear_car_json_unchanged_and_nonlinear_adds_two_fractions():
+    w = harsh_road(duration_s=0.5)
+    lin = simulate(preset("wu2014"), w).metrics().to_dict()
+    assert set(lin["limits"]) == {"susp_travel_exceed_frac", "tire_defl_exceed_frac", "force_saturated_frac"}
+    nl = simulate(harsh_car(), w).metrics().to_dict()
+    assert set(nl["limits"]) - set(lin["limits"]) == {"lift_off_frac", "bump_stop_frac"}
+
+
+def test_batch_of_a_nonlinear_car_is_each_run():
+    from chassiskit.ride.batch import simulate_batch
+
+    car = harsh_car(actuator_bandwidth_hz=10.0)
+    roads = [harsh_road(duration_s=0.5, seed=s) for s in (3, 4)]
+    law = skyhook(roads[0].dt)
+    batch = simulate_batch(car, roads, law, force_limit=2000.0)
+    for w, b in zip(roads, batch):
+        one = simulate(car, w, law, force_limit=2000.0)
+        assert np.array_equal(one.outputs, b.outputs) and np.array_equal(one.events, b.events)
+
+
+def test_numpy_twin_with_a_law_and_lag_matches_the_compiled_kernel():
+    car = harsh_car(actuator_bandwidth_hz=10.0, actuator_rate_limit_n_per_s=5e4)
+    w = harsh_road(duration_s=0.5)
+    law = skyhook(w.dt)
+    a = simulate(car, w, law, force_limit=2000.0)
+    b = simulate(car, w, law, force_limit=2000.0, kernel="numpy")
+    scale = np.abs(a.outputs).max(axis=1)
+    ok = scale > 0
+    assert (np.abs(a.outputs - b.outputs).max(axis=1)[ok] / scale[ok]).max() < 1e-9
+    assert np.array_equal(a.events, b.events)
+
+
+def test_exact_stationary_std_refuses_a_nonlinear_car():
+    from chassiskit.ride.stationary import stationary_std
+
+    with pytest.raises(InputError, match="linear theory"):
+        stationary_std(fullcar.state_space(harsh_car()), road.RoadSpec(), 3.7)
+
+
+def test_a_stop_too_stiff_for_the_step_is_refused():
+    w = harsh_road(duration_s=0.5)
+    with pytest.raises(SimulationError, match="bump stop of corner 1 .* too stiff for the time step 0.001 s"):
+        simulate(harsh_car(bump_stop_stiffness=1e8), w)
+    # a cubic stop that stiffens beyond the step during the run stops it, naming the time and the corner
+    with pytest.raises(SimulationError, match=r"at t = .* the end stop of corner \d is compressed so far"):
+        simulate(harsh_car(bump_stop_clearance_m=0.005, bump_stop_stiffness=0.0, bump_stop_stiffness_cubic=1e13), w)
+
+
+def test_every_law_runs_on_the_nonlinear_car(capsys):
+    from chassiskit.cli import main
+
+    for law in ("skyhook", "groundhook", "lqr", "hierarchical"):
+        code = main(["ride", "simulate", "--vehicle-file", str(write_car(harsh_car(actuator_bandwidth_hz=10.0))),
+                     "--controller", law, "--road-class", "C", "--speed-kmh", "100", "--duration-s", "1", "--json"])
+        out, err = capsys.readouterr()
+        assert code == 0, (law, err)
+        d = json.loads(out)
+        assert 0.0 < d["limits"]["lift_off_frac"] < 0.2 and "bump_stop_frac" in d["limits"], law
+
+
+_TMP = []
+
+
+def write_car(car):
+    import tempfile
+
+    from chassiskit.vehicle import to_toml
+
+    f = tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False)
+    f.write(to_toml(car))
+    f.close()
+    _TMP.append(f.name)
+    return f.name
+
+
+BAD = [
+    ("damper_curve_z = { velocity_m_s = [0.0, -1.0], force_n = [0.0, 1.0] }", "damper_curve_z", "velocities must increase"),
+    ("damper_curve_z = { velocity_m_s = [-1.0, 1.0], force_n = [100.0, 200.0] }", "damper_curve_z", "through (0, 0)"),
+    ("damper_curve_z = { velocity_m_s = [-1.0, 0.0, 1.0], force_n = [-1.0, 0.0, -2.0] }", "damper_curve_z", "not monotone"),
+    ("damper_curve_z = { velocity_m_s = [0.0], force_n = [0.0] }", "damper_curve_z", "at least two points"),
+    ("damper_curve_z = { velocity_m_s = [-1.0, 0.0], force_n = [-1.0] }", "damper_curve_z", "one force per velocity"),
+    ("damper_curve_z = { front = { velocity_m_s = [-1.0, 1.0], force_n = [-1.0, 1.0] } }", "damper_curve_z", "four tables"),
+    ("bump_stop_clearance_m = -0.01\nbump_stop_stiffness = 1e5", "bump_stop_clearance_m", ">= 0"),
+    ("bump_stop_clearance_m = 0.05\nbump_stop_stiffness = -1.0", "bump_stop_stiffness", ">= 0"),
+    ("bump_stop_stiffness = 1e5", "bump_stop_stiffness", "needs bump_stop_clearance_m"),
+    ("rebound_stop_clearance_m = 0.05", "rebound_stop_clearance_m", "needs rebound_stop_stiffness"),
+    ("rebound_stop_clearance_m = 0.05\nrebound_stop_stiffness_cubic = [1e7, 1e7]", "rebound_stop_stiffness_cubic",
+     "2 numbers"),
+    ("bump_stop_clearance_m = 0.05\nbump_stop_stiffness = 'hard'", "bump_stop_stiffness", "must be"),
+    ("tire_lift_off = 1", "tire_lift_off", "true or false"),
+    ("actuator_bandwidth_hz = 0.0", "actuator_bandwidth_hz", "> 0"),
+    ("actuator_rate_limit_n_per_s = -5.0", "actuator_rate_limit_n_per_s", "> 0"),
+]
+
+
+@pytest.mark.parametrize("line, field, words", BAD, ids=[b[1] + "-" + b[2].split()[0] for b in BAD])
+def test_bad_element_values_exit_2_naming_the_field(capsys, tmp_path, line, field, words):
+    from chassiskit.cli import main
+    from chassiskit.vehicle import to_toml
+
+    f = tmp_path / "car.toml"
+    f.write_text(to_toml(preset("wu2014")) + line + "\n")
+    code = main(["ride", "model", "--vehicle-file", str(f), "--json"])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and f"field '{field}'" in lines[0] and words in lines[0], err
+
+
+def test_model_json_reports_the_static_corner_loads(capsys):
+    from chassiskit.cli import main
+
+    code = main(["ride", "model", "--vehicle", "wu2014", "--json"])
+    d = json.loads(capsys.readouterr()[0])
+    assert code == 0
+    np.testing.assert_allclose(d["static_corner_loads_n"], fullcar.static_corner_loads(preset("wu2014")), rtol=1e-15)
+    assert sum(d["static_corner_loads_n"]) == pytest.approx(G * (730 + 100 + 4 * 40), rel=1e-12)

@@ -52,6 +52,7 @@ def model_dict(car) -> dict:
         "A": ss.A, "B": ss.B, "C": ss.C, "D": ss.D,
         "modes": [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio, "dominant_dof": m.dominant_dof}
                   for m in fullcar.modes(car)],
+        "static_corner_loads_n": fullcar.static_corner_loads(car),
     }
 
 

@@ -8,7 +8,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, SimulationError
 from ..vehicle import FullCar
 from . import fullcar
 from .engine.arrays import BatchOutputs
@@ -16,7 +16,7 @@ from .engine.prepare import KERNEL_NAMES, check_limits, diverged, prepare
 from .law import DiscreteLaw
 from .metrics import DEFAULT_FORCE_LIMIT_N
 from .road import WheelInput
-from .simulation import result
+from .simulation import result, simulate
 
 
 def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[WheelInput], law: DiscreteLaw | None = None, *,
@@ -53,6 +53,12 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     list of SimulationResult (or SimulationError where a run diverged and ``on_error="return"``)
         One entry per road, in order.
 
+    Notes
+    -----
+    A car with nonlinear elements (:attr:`chassiskit.ride.fullcar.StateSpaceModel.nonlinear`) runs road by
+    road through the single nonlinear kernel (:func:`chassiskit.ride.simulation.simulate`'s): each
+    result is that run's, bit for bit, without the batched kernel's interleaving of runs.
+
     Raises
     ------
     InputError
@@ -77,6 +83,8 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     for i, w in enumerate(roads[1:], start=1):
         if not np.array_equal(w.t, t):
             raise InputError(f"road {i} is on a different time grid from road 0; a batch shares one grid", where="roads")
+    if model.nonlinear is not None:
+        return _run_by_run(model, roads, law, force_limit, latency_s, kernel, start, on_error)
     dt = roads[0].dt
     nu = model.n_actuators
     R, n = len(roads), t.size
@@ -122,4 +130,23 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
         out.append(result(roads[r].t, Y[r], U[r], SAT[r], model, name, force_limit,
                           {"dt_s": dt, "ctrl_every": prep.law.ctrl_every, "latency_s": latency_s,
                            "kernel": f"batch-{kernel}", "batch_runs": R}))
+    return out
+
+
+def _run_by_run(model, roads, law, force_limit, latency_s, kernel, start, on_error) -> list:
+    """The nonlinear car's batch: each road through :func:`chassiskit.ride.simulation.simulate`, errors as
+    :func:`simulate_batch` handles them (raised after all runs, or in the run's place)."""
+    out: list = []
+    first_error = None
+    for w in roads:
+        try:
+            res = simulate(model, w, law, force_limit=force_limit, latency_s=latency_s, kernel=kernel, start=start)
+        except SimulationError as err:
+            first_error = first_error or err
+            out.append(err)
+            continue
+        res.info.update(kernel=f"batch-{kernel}", batch_runs=len(roads))
+        out.append(res)
+    if first_error is not None and on_error == "raise":
+        raise first_error
     return out

@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import simpson
 
+from ..errors import InputError
 from . import fullcar
 from .road import RoadSpec, psd
 
@@ -48,7 +49,17 @@ def stationary_std(model: fullcar.StateSpaceModel, spec: RoadSpec, wheelbase_m: 
         Wheelbase [m] (front-to-rear delay ``L / v``).
     outputs : sequence of str, optional
         Channels (default: every output).
+
+    Raises
+    ------
+    InputError
+        The model has nonlinear elements (:attr:`~chassiskit.ride.fullcar.StateSpaceModel.nonlinear`):
+        its stationary response is not this linear theory's.
     """
+    if model.nonlinear is not None:
+        raise InputError("the exact stationary std is linear theory: this car has nonlinear elements (damper curve, "
+                         "end stops, tyre lift-off or actuator dynamics); simulate it, or compute the std of its linear "
+                         "model (the car without those fields)", where="stationary_std")
     outputs = list(outputs or model.outputs)
     oi = [model.outputs.index(o) for o in outputs]
     nu = model.n_actuators

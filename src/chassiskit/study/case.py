@@ -271,6 +271,10 @@ def run_case(case: Case, time_series: bool = False) -> tuple[SimulationResult, d
         check_memory(case, model, time_series)
     road_hz = case.road.speed_ms * case.road.band[1] if case.road is not None else None
     warnings = check_step(model.A, w.dt, road_hz)  # before any design: a step that cannot represent the car is refused
+    if model.nonlinear is not None:  # and a stop or damper curve too stiff to hold over the step
+        from ..ride.nonlinear import check_step as check_elements
+
+        check_elements(model.nonlinear, w.dt)
     from ..ride.engine.prepare import latency_steps
 
     latency_steps(case.latency_s, w.dt)  # before any design too: a latency of no whole number of steps is refused
