@@ -61,15 +61,25 @@ class BatchOutputs(NamedTuple):
 class Elements(NamedTuple):
     """The nonlinear elements as the nonlinear kernel runs them (:func:`chassiskit.ride.engine.prepare.element_arrays`).
 
-    Signals ``sig = Sn s + Dnw w_k`` (16: travels, travel velocities, vertical and lateral tyre
-    deflections, :data:`chassiskit.ride.nonlinear.SIGNALS`); forces ``g`` (12) entering the step
-    as ``Bn g`` (held over it), the outputs as ``Dn g`` and the law's measurements as ``Dmn g``.
+    Signal ``r`` (16: travels, travel velocities, vertical and lateral tyre deflections,
+    :data:`chassiskit.ride.nonlinear.SIGNALS`) is ``Sn[r, lo:hi] s[lo:hi] + Dnw[r] w_k`` with
+    ``lo, hi = sn_lo[r], sn_hi[r]`` (its nonzero states: the vertical or the lateral block of the
+    step coordinates); ``need[r]``: computed every step (a lateral tyre deflection only while its
+    wheel is off the ground). Forces ``g`` (12) enter the step as ``Bn g`` (column ``c``'s nonzero
+    rows ``bn_lo[c]:bn_hi[c]``), the outputs as ``Dn g`` and, when ``has_dmn``, the law's
+    measurements as ``Dmn g``.
     """
 
-    SnT: np.ndarray  # (nx, 16)
-    DnwT: np.ndarray  # (8, 16)
+    Sn: np.ndarray  # (16, nx)
+    sn_lo: np.ndarray  # (16,) int64
+    sn_hi: np.ndarray
+    Dnw: np.ndarray  # (16, 8)
+    need: np.ndarray  # (16,) bool
     BnT: np.ndarray  # (12, nx)
+    bn_lo: np.ndarray  # (12,) int64
+    bn_hi: np.ndarray
     DmnT: np.ndarray  # (12, nm)
+    has_dmn: bool
     curve_v: np.ndarray  # (4, K)
     curve_f: np.ndarray  # (4, K)
     curve_n: np.ndarray  # (4,) int64

@@ -478,11 +478,33 @@ def curve_force(v, cv, cf, n):
 
 
 @register_jitable
-def element_forces(sig, el, g):
+def signal(el, r, x, W, k):
+    """Signal ``r`` of the nonlinear elements at step ``k``: its nonzero states, then the road (:class:`~.arrays.Elements`)."""
+    s = 0.0
+    for j in range(el.sn_lo[r], el.sn_hi[r]):
+        s += el.Sn[r, j] * x[j]
+    for j in range(W.shape[1]):
+        s += el.Dnw[r, j] * W[k, j]
+    return s
+
+
+@register_jitable
+def add_forces(xn, el, g):
+    """``xn += Bn g``, each nonzero force over its column's nonzero rows."""
+    for c in range(g.shape[0]):
+        gc = g[c]
+        if gc != 0.0:
+            for i in range(el.bn_lo[c], el.bn_hi[c]):
+                xn[i] += el.BnT[c, i] * gc
+
+
+@register_jitable
+def element_forces(sig, el, g, x, W, k):
     """The twelve nonlinear force inputs ``g`` from the signals ``sig`` (:class:`~.arrays.Elements`;
-    :mod:`chassiskit.ride.nonlinear` gives the forces). Returns ``(events, corner)``: the event bits
-    (1: a wheel off the ground, 2: an end stop engaged) and the first corner whose stop is stiffer
-    than the step holds (``-1``: none)."""
+    :mod:`chassiskit.ride.nonlinear` gives the forces), a lateral tyre deflection formed from the
+    state ``x`` and the road ``W[k]`` only while its wheel is off the ground. Returns ``(events,
+    corner)``: the event bits (1: a wheel off the ground, 2: an end stop engaged) and the first
+    corner whose stop is stiffer than the step holds (``-1``: none)."""
     ev = 0
     bad = -1
     for i in range(4):
@@ -509,7 +531,7 @@ def element_forces(sig, el, g):
         if e > 0.0:  # off the ground: the tyre's linear force and its static load cancelled
             ev |= 1
             g[4 + i] = el.tire_kz[i] * e
-            g[8 + i] = el.tire_ky[i] * sig[12 + i]
+            g[8 + i] = el.tire_ky[i] * signal(el, 12 + i, x, W, k)
         else:
             g[4 + i] = 0.0
             g[8 + i] = 0.0
@@ -533,7 +555,8 @@ def run_nonlinear(plant: Plant, law: Law, act: Actuators, out: Outputs, el: Elem
     """:func:`run` with the car's nonlinear elements (:class:`~.arrays.Elements`): per step ``k``, the
     signals ``sig = Sn x + Dnw w_k`` and the forces ``g`` (:func:`element_forces`) first; at a control
     instant the measurement adds ``Dmn g``; the command applied goes through the actuator's lag and rate
-    limit (:func:`actuator_step`) when the car has them; ``x <- Ad x + Bu u + Bn g + Bw w_k``.
+    limit (:func:`actuator_step`) when the car has them; ``x <- Ad x + Bu u + Bn g + Bw w_k``. Only the
+    signals and forces the car's elements use are formed (a damper curve alone: four velocities a step).
 
     ``UG`` (n, nu + 12) receives the applied forces then ``g`` (the outputs are ``C x + [Du, Dn] [u; g] +
     Dw w``, ``out.DuT`` holding both); ``EV`` (n,) the event bits; ``XS`` (n, nx) the states, when it
@@ -568,7 +591,7 @@ def run_nonlinear(plant: Plant, law: Law, act: Actuators, out: Outputs, el: Elem
     u = np.zeros(nu)
     c_now = np.zeros(nu)  # the command in force
     ua = np.zeros(nu)  # the actuators' forces (with their dynamics)
-    sig = np.zeros(el.SnT.shape[1])
+    sig = np.zeros(el.Sn.shape[0])
     g = np.zeros(ng)
     Xc = np.zeros((_CHUNK, nx))
     tridiag = ad_lower == 1 and ad_upper == 1 and nx >= 2
@@ -585,18 +608,18 @@ def run_nonlinear(plant: Plant, law: Law, act: Actuators, out: Outputs, el: Elem
     for a in range(0, n_steps, _CHUNK):
         b = min(a + _CHUNK, n_steps)
         for k in range(a, b):
-            for i in range(sig.shape[0]):
-                sig[i] = 0.0
-            gemv(sig, el.SnT, x)
-            gemv_row(sig, el.DnwT, W, k)
-            ev, bad = element_forces(sig, el, g)
+            for r in range(sig.shape[0]):
+                if el.need[r]:
+                    sig[r] = signal(el, r, x, W, k)
+            ev, bad = element_forces(sig, el, g, x, W, k)
             EV[k] = ev
             if bad >= 0:
                 return 2 + bad, k
             if has_ctrl and k % ctrl_every == 0:
                 j = k // ctrl_every
                 measure(x, W[k], u, meas, CmT, DmuT, DmwT)
-                gemv(meas, el.DmnT, g)
+                if el.has_dmn:
+                    gemv(meas, el.DmnT, g)
                 sat_hist[j] = law_cycle(xc, meas, t, w, o, t8, cmd, FF, j, err, cmd_hist[j], B, TT, u_max,
                                         law.passive_mask, law.vrel_index, law.carry_error, law.guard_index,
                                         law.guard_par)
@@ -630,7 +653,7 @@ def run_nonlinear(plant: Plant, law: Law, act: Actuators, out: Outputs, el: Elem
                 gemv(xn, BuT, u)
             for i in range(ng):
                 UG[k, nu + i] = g[i]
-            gemv(xn, el.BnT, g)
+            add_forces(xn, el, g)
             gemv_row(xn, BwT, W, k)
             for i in range(nx):
                 x[i] = xn[i]

@@ -187,28 +187,33 @@ def prepare(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: float, 
     c = np.ascontiguousarray
     kernel_law = Law(**{name: la[name] for name in Law._fields})
     has_ctrl = nu > 0 and (la["CmT"].shape[1] > 0 or la["LxT"].shape[0] > 0)
-    el = None if model.nonlinear is None else element_arrays(model, law, dt, V, Vinv, Bw1)
+    el = None if model.nonlinear is None else element_arrays(model, law, dt, V, Vinv, Bu, Bw0, Bw1)
     return Prepared(Plant(c(T.T), ad_lower, ad_upper, c(Bu_s.T), c(Bw_s.T)), kernel_law,
                     Actuators(np.full(nu, float(force_limit)), latency_steps(latency_s, dt)),
                     Vinv, Bw1, C_s, model.D[:, :nu], Dw, has_ctrl, None if law is None else law.feedforward, V, el)
 
 
 def element_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: float, V: np.ndarray, Vinv: np.ndarray,
-                   Bw1: np.ndarray) -> Elements:
+                   Bu: np.ndarray, Bw0: np.ndarray, Bw1: np.ndarray) -> Elements:
     """The nonlinear elements of ``model`` (:attr:`~chassiskit.ride.fullcar.StateSpaceModel.nonlinear`) as the
     nonlinear kernel runs them at step ``dt`` [s], in the step coordinates ``s = Vinv z`` of the shifted state
-    ``z = x - Bw1 w``: signal rows ``Sn V`` and ``Dn + Sn Bw1`` (as the law's measurements,
-    :func:`law_arrays`), the force inputs ``Vinv Ga`` (zero-order hold, as the actuator forces), the
-    measurements' feedthrough of the forces in the law's measurement order (:func:`chassiskit.ride.law.grouped`).
-    The step is checked first (:func:`chassiskit.ride.nonlinear.check_step`)."""
-    from ..discretize import hold_matrices
+    ``z = x - Bw1 w``: signal rows ``Sn V`` and ``Dn + Sn Bw1`` (as the law's measurements, :func:`law_arrays`);
+    the force inputs held over a step (zero-order hold) in step coordinates; the measurements' feedthrough of
+    the forces in the law's measurement order (:func:`chassiskit.ride.law.grouped`). The step is checked first
+    (:func:`chassiskit.ride.nonlinear.check_step`).
+
+    The held force inputs need no exponential of their own: along suspension i the input is the actuator
+    ``fz_i``'s (``Bu`` column i), and a force on wheel i is the road input's column over the tyre's
+    stiffness, whose zero-order hold is ``(Bw0 + Bw1) / k`` (``discretize``'s first-order hold split).
+    """
     from ..nonlinear import SIGNALS, check_step, max_tangent_stiffness
 
     nl = model.nonlinear
     check_step(nl, dt)
     nu = model.n_actuators
     Sn, Dn = model.signal_rows(SIGNALS)
-    _, Ga, _ = hold_matrices(model.A, nl.Bn, dt)
+    road_hold = Bw0 + Bw1
+    Ga = np.hstack([Bu[:, :4], road_hold[:, :4] / nl.tire_kz, road_hold[:, 4:8] / nl.tire_ky])
     if law is None:
         DmnT = np.zeros((nl.Bn.shape[1], 0))
     else:
@@ -217,8 +222,24 @@ def element_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: 
                          for m in names]).reshape(len(names), -1).T
     lag = 0.0 if nl.bandwidth_hz is None else math.exp(-2.0 * math.pi * nl.bandwidth_hz * dt)
     rate = math.inf if nl.rate_limit_n_per_s is None else nl.rate_limit_n_per_s * dt
+    S = Sn @ V
+    BnT = (Vinv @ Ga).T
+    need = np.zeros(len(SIGNALS), dtype=np.bool_)
+    has_stops = bool(np.isfinite(nl.stops[:, [0, 3]]).any())
+    need[0:4] = has_stops or bool(nl.curve_n.any())
+    need[4:8] = bool(nl.curve_n.any())
+    need[8:12] = bool(np.isfinite(nl.static_defl).any())
     c = np.ascontiguousarray
-    return Elements(c((Sn @ V).T), c((Dn[:, nu:] + Sn @ Bw1).T), c((Vinv @ Ga).T), c(DmnT),
-                    c(nl.curve_v), c(nl.curve_f), c(nl.curve_n), c(nl.damping_lin), c(nl.stops), c(nl.static_defl),
-                    c(nl.tire_kz), c(nl.tire_ky), c(max_tangent_stiffness(nl, dt)), float(lag), float(rate),
-                    bool(nl.has_actuator_dynamics))
+    return Elements(c(S), *_support(S), c(Dn[:, nu:] + Sn @ Bw1), need, c(BnT), *_support(BnT), c(DmnT),
+                    bool(np.any(DmnT != 0.0)), c(nl.curve_v), c(nl.curve_f), c(nl.curve_n), c(nl.damping_lin),
+                    c(nl.stops), c(nl.static_defl), c(nl.tire_kz), c(nl.tire_ky), c(max_tangent_stiffness(nl, dt)),
+                    float(lag), float(rate), bool(nl.has_actuator_dynamics))
+
+
+def _support(M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per row of ``M``, the range ``[lo, hi)`` holding its nonzeros (``lo = hi = 0``: none)."""
+    nz = M != 0.0
+    any_ = nz.any(axis=1)
+    lo = np.where(any_, nz.argmax(axis=1), 0)
+    hi = np.where(any_, M.shape[1] - nz[:, ::-1].argmax(axis=1), 0)
+    return lo.astype(np.int64), hi.astype(np.int64)
