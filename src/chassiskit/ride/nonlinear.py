@@ -83,6 +83,13 @@ class NonlinearElements:
     def has_actuator_dynamics(self) -> bool:
         return self.bandwidth_hz is not None or self.rate_limit_n_per_s is not None
 
+    @property
+    def active_forces(self) -> np.ndarray:
+        """Which of the twelve force inputs the car's elements can make nonzero (bool (12,))."""
+        susp = bool(self.curve_n.any() or np.isfinite(self.stops[:, [0, 3]]).any())
+        tyre = bool(np.isfinite(self.static_defl).any())
+        return np.array([susp] * 4 + [tyre] * 8)
+
 
 def from_car(car, so, outputs: tuple, accelerations: dict) -> NonlinearElements | None:
     """The nonlinear elements of ``car`` (``None`` for the linear car), ``so`` its

@@ -212,9 +212,9 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
 
         el = prep.elements
         ng = el.BnT.shape[0]
-        Dn = model.nonlinear.Dn
+        Dn = model.nonlinear.Dn * model.nonlinear.active_forces  # a force that stays 0 is left out of the outputs
         outputs = outputs._replace(DuT=c(np.vstack([outputs.DuT, Dn[stepped].T])))
-        UG = np.zeros((n, nu + ng))
+        UG = np.zeros((n, nu + ng), order="F")  # column-major: the outputs read each force along time
         events = np.zeros(n, dtype=np.uint8)
         XS = np.zeros((n if keep_states else 0, z0.size))
         status, k = NONLINEAR_KERNELS[kernel](prep.plant, prep.law, prep.actuators, outputs, el, W, FF, z0,

@@ -64,8 +64,8 @@ class Elements(NamedTuple):
     Signal ``r`` (16: travels, travel velocities, vertical and lateral tyre deflections,
     :data:`chassiskit.ride.nonlinear.SIGNALS`) is ``Sn[r, lo:hi] s[lo:hi] + Dnw[r] w_k`` with
     ``lo, hi = sn_lo[r], sn_hi[r]`` (its nonzero states: the vertical or the lateral block of the
-    step coordinates); ``need[r]``: computed every step (a lateral tyre deflection only while its
-    wheel is off the ground). Forces ``g`` (12) enter the step as ``Bn g`` (column ``c``'s nonzero
+    step coordinates); the lateral tyre deflections are formed only while their wheel is off the ground, alone: :func:`~chassiskit.ride.engine.kernels.signal`), the others side
+    by side every step (``SnT``, ``DnwT``: :func:`~chassiskit.ride.engine.kernels.signals`). Forces ``g`` (12) enter the step as ``Bn g`` (column ``c``'s nonzero
     rows ``bn_lo[c]:bn_hi[c]``), the outputs as ``Dn g`` and, when ``has_dmn``, the law's
     measurements as ``Dmn g``.
     """
@@ -74,14 +74,20 @@ class Elements(NamedTuple):
     sn_lo: np.ndarray  # (16,) int64
     sn_hi: np.ndarray
     Dnw: np.ndarray  # (16, 8)
-    need: np.ndarray  # (16,) bool
+    SnT: np.ndarray  # (nx, 16): the rows computed every step, transposed (the others zero)
+    DnwT: np.ndarray  # (8, 16)
+    s_lo: int  # their nonzero states
+    s_hi: int
     BnT: np.ndarray  # (12, nx)
     bn_lo: np.ndarray  # (12,) int64
     bn_hi: np.ndarray
     DmnT: np.ndarray  # (12, nm)
     has_dmn: bool
+    has_susp: bool  # a damper curve or end stops
+    has_lift: bool  # tyre lift-off
     curve_v: np.ndarray  # (4, K)
     curve_f: np.ndarray  # (4, K)
+    curve_s: np.ndarray  # (4, K): slope of segment j (the last column unused)
     curve_n: np.ndarray  # (4,) int64
     damping_lin: np.ndarray  # (4,)
     stops: np.ndarray  # (4, 6): s_b, k_b, k_b3, s_r, k_r, k_r3

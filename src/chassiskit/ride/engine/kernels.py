@@ -469,69 +469,98 @@ KERNELS = {"numba": numba.njit(cache=True)(run), "numpy": run}
 
 
 @register_jitable
-def curve_force(v, cv, cf, n):
-    """The damper curve ``(cv[:n], cf[:n])`` at velocity ``v``: piecewise linear, its end segments extended [N]."""
+def curve_force(v, cv, cf, cs, n):
+    """The damper curve ``(cv[:n], cf[:n])`` at velocity ``v``: piecewise linear (``cs[j]`` the slope of segment
+    ``j``, divided once before the run), its end segments extended [N]."""
     j = 0
     while j < n - 2 and v > cv[j + 1]:
         j += 1
-    return cf[j] + (cf[j + 1] - cf[j]) * (v - cv[j]) / (cv[j + 1] - cv[j])
+    return cf[j] + cs[j] * (v - cv[j])
 
 
 @register_jitable
-def signal(el, r, x, W, k):
-    """Signal ``r`` of the nonlinear elements at step ``k``: its nonzero states, then the road (:class:`~.arrays.Elements`)."""
+def signal(Sn, sn_lo, sn_hi, Dnw, r, x, W, k):
+    """Signal ``r`` of the nonlinear elements at step ``k`` alone: its nonzero states, then the road (:class:`~.arrays.Elements`)."""
     s = 0.0
-    for j in range(el.sn_lo[r], el.sn_hi[r]):
-        s += el.Sn[r, j] * x[j]
+    for j in range(sn_lo[r], sn_hi[r]):
+        s += Sn[r, j] * x[j]
     for j in range(W.shape[1]):
-        s += el.Dnw[r, j] * W[k, j]
+        s += Dnw[r, j] * W[k, j]
     return s
 
 
+def _signals_loops(sig, SnT, lo, hi, x, DnwT, W, k):  # sig = SnT[lo:hi].T x[lo:hi] + DnwT.T W[k], all signals side by side
+    n = sig.shape[0]
+    for r in range(n):
+        sig[r] = 0.0
+    for j in range(lo, hi):
+        xj = x[j]
+        for r in range(n):
+            sig[r] += SnT[j, r] * xj
+    for j in range(DnwT.shape[0]):
+        wj = W[k, j]
+        for r in range(n):
+            sig[r] += DnwT[j, r] * wj
+
+
+@twin(_signals_loops, fastmath=_FASTMATH)
+def signals(sig, SnT, lo, hi, x, DnwT, W, k):
+    """The signals the elements read every step (``SnT`` columns; the others' are zero), from the states
+    ``lo:hi`` (where those columns have nonzeros) and the road ``W[k]`` (compiled: the signals side by side)."""
+    sig[:] = x[lo:hi] @ SnT[lo:hi] + W[k] @ DnwT
+
+
 @register_jitable
-def add_forces(xn, el, g):
-    """``xn += Bn g``, each nonzero force over its column's nonzero rows."""
+def add_forces(xn, BnT, bn_lo, bn_hi, g):
+    """``xn += Bn g``, each nonzero force over its column's nonzero rows ``bn_lo[c]:bn_hi[c]``."""
     for c in range(g.shape[0]):
         gc = g[c]
         if gc != 0.0:
-            for i in range(el.bn_lo[c], el.bn_hi[c]):
-                xn[i] += el.BnT[c, i] * gc
+            for i in range(bn_lo[c], bn_hi[c]):
+                xn[i] += BnT[c, i] * gc
 
 
-@register_jitable
-def element_forces(sig, el, g, x, W, k):
-    """The twelve nonlinear force inputs ``g`` from the signals ``sig`` (:class:`~.arrays.Elements`;
+@register_jitable(inline="always")  # a call would pass (and reference-count) its arrays every step: +0.3 us
+def element_forces(sig, g, x, W, k, has_susp, has_lift, curve_v, curve_f, curve_s, curve_n, damping_lin, stops,
+                   static_defl, tire_kz, tire_ky, k_max, Sn, sn_lo, sn_hi, Dnw):
+    """The twelve nonlinear force inputs ``g`` from the signals ``sig`` (the arrays of :class:`~.arrays.Elements`;
     :mod:`chassiskit.ride.nonlinear` gives the forces), a lateral tyre deflection formed from the
     state ``x`` and the road ``W[k]`` only while its wheel is off the ground. Returns ``(events,
     corner)``: the event bits (1: a wheel off the ground, 2: an end stop engaged) and the first
-    corner whose stop is stiffer than the step holds (``-1``: none)."""
+    corner whose stop is stiffer than the step holds (``-1``: none). ``has_susp``, ``has_lift``: whether the
+    car has suspension elements (a curve or stops) and lift-off at all (the forces of the others stay 0)."""
     ev = 0
     bad = -1
     for i in range(4):
+        if not has_susp:
+            break
         d = sig[i]
         f = 0.0
-        n = el.curve_n[i]
+        n = curve_n[i]
         if n > 0:
             v = sig[4 + i]
-            f -= curve_force(v, el.curve_v[i], el.curve_f[i], n) - el.damping_lin[i] * v
-        p = d + el.stops[i, 0]  # bump: d < -s_b
+            f -= curve_force(v, curve_v[i], curve_f[i], curve_s[i], n) - damping_lin[i] * v
+        p = d + stops[i, 0]  # bump: d < -s_b
         if p < 0.0:
             ev |= 2
-            if el.stops[i, 1] + 3.0 * el.stops[i, 2] * p * p > el.k_max[i] and bad < 0:
+            if stops[i, 1] + 3.0 * stops[i, 2] * p * p > k_max[i] and bad < 0:
                 bad = i
-            f -= el.stops[i, 1] * p + el.stops[i, 2] * p * p * p
-        p = d - el.stops[i, 3]  # rebound: d > s_r
+            f -= stops[i, 1] * p + stops[i, 2] * p * p * p
+        p = d - stops[i, 3]  # rebound: d > s_r
         if p > 0.0:
             ev |= 2
-            if el.stops[i, 4] + 3.0 * el.stops[i, 5] * p * p > el.k_max[i] and bad < 0:
+            if stops[i, 4] + 3.0 * stops[i, 5] * p * p > k_max[i] and bad < 0:
                 bad = i
-            f -= el.stops[i, 4] * p + el.stops[i, 5] * p * p * p
+            f -= stops[i, 4] * p + stops[i, 5] * p * p * p
         g[i] = f
-        e = sig[8 + i] - el.static_defl[i]
+    for i in range(4):
+        if not has_lift:
+            break
+        e = sig[8 + i] - static_defl[i]
         if e > 0.0:  # off the ground: the tyre's linear force and its static load cancelled
             ev |= 1
-            g[4 + i] = el.tire_kz[i] * e
-            g[8 + i] = el.tire_ky[i] * signal(el, 12 + i, x, W, k)
+            g[4 + i] = tire_kz[i] * e
+            g[8 + i] = tire_ky[i] * signal(Sn, sn_lo, sn_hi, Dnw, 12 + i, x, W, k)
         else:
             g[4 + i] = 0.0
             g[8 + i] = 0.0
@@ -608,10 +637,10 @@ def run_nonlinear(plant: Plant, law: Law, act: Actuators, out: Outputs, el: Elem
     for a in range(0, n_steps, _CHUNK):
         b = min(a + _CHUNK, n_steps)
         for k in range(a, b):
-            for r in range(sig.shape[0]):
-                if el.need[r]:
-                    sig[r] = signal(el, r, x, W, k)
-            ev, bad = element_forces(sig, el, g, x, W, k)
+            signals(sig, el.SnT, el.s_lo, el.s_hi, x, el.DnwT, W, k)
+            ev, bad = element_forces(sig, g, x, W, k, el.has_susp, el.has_lift, el.curve_v, el.curve_f, el.curve_s,
+                                     el.curve_n, el.damping_lin, el.stops, el.static_defl, el.tire_kz, el.tire_ky, el.k_max,
+                                     el.Sn, el.sn_lo, el.sn_hi, el.Dnw)
             EV[k] = ev
             if bad >= 0:
                 return 2 + bad, k
@@ -653,7 +682,7 @@ def run_nonlinear(plant: Plant, law: Law, act: Actuators, out: Outputs, el: Elem
                 gemv(xn, BuT, u)
             for i in range(ng):
                 UG[k, nu + i] = g[i]
-            add_forces(xn, el, g)
+            add_forces(xn, el.BnT, el.bn_lo, el.bn_hi, g)
             gemv_row(xn, BwT, W, k)
             for i in range(nx):
                 x[i] = xn[i]

@@ -230,8 +230,14 @@ def element_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: 
     need[4:8] = bool(nl.curve_n.any())
     need[8:12] = bool(np.isfinite(nl.static_defl).any())
     c = np.ascontiguousarray
-    return Elements(c(S), *_support(S), c(Dn[:, nu:] + Sn @ Bw1), need, c(BnT), *_support(BnT), c(DmnT),
-                    bool(np.any(DmnT != 0.0)), c(nl.curve_v), c(nl.curve_f), c(nl.curve_n), c(nl.damping_lin),
+    Dnw = Dn[:, nu:] + Sn @ Bw1
+    every = np.where(need[:, None], S, 0.0)  # the signals formed every step, side by side
+    lo, hi = _support(every[need]) if need.any() else (np.zeros(1, np.int64), np.zeros(1, np.int64))
+    s_lo, s_hi = int(lo.min()), int(hi.max())
+    return Elements(c(S), *_support(S), c(Dnw), c(every.T), c(np.where(need[:, None], Dnw, 0.0).T), s_lo, s_hi,
+                    c(BnT), *_support(BnT), c(DmnT),
+                    bool(np.any(DmnT != 0.0)), bool(nl.active_forces[0]), bool(nl.active_forces[4]), c(nl.curve_v),
+                    c(nl.curve_f), c(_slopes(nl.curve_v, nl.curve_f, nl.curve_n)), c(nl.curve_n), c(nl.damping_lin),
                     c(nl.stops), c(nl.static_defl), c(nl.tire_kz), c(nl.tire_ky), c(max_tangent_stiffness(nl, dt)),
                     float(lag), float(rate), bool(nl.has_actuator_dynamics))
 
@@ -243,3 +249,12 @@ def _support(M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     lo = np.where(any_, nz.argmax(axis=1), 0)
     hi = np.where(any_, M.shape[1] - nz[:, ::-1].argmax(axis=1), 0)
     return lo.astype(np.int64), hi.astype(np.int64)
+
+
+def _slopes(cv: np.ndarray, cf: np.ndarray, cn: np.ndarray) -> np.ndarray:
+    """Slope of each damper curve's segments [N s/m], ``(cf[j + 1] - cf[j]) / (cv[j + 1] - cv[j])`` (0 past a curve's end)."""
+    out = np.zeros_like(cf)
+    for i, n in enumerate(cn):
+        if n > 1:
+            out[i, :n - 1] = np.diff(cf[i, :n]) / np.diff(cv[i, :n])
+    return out
