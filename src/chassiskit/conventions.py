@@ -115,7 +115,7 @@ VEHICLE_PARAMETERS: dict[str, Entry] = {name: Entry(*e) for name, e in {
     "anti_roll_stiffness_rear": ("K_ar", "N m/rad", "rear anti-roll bar stiffness (energy 1/2 K theta^2, "
                                  "theta = (d_left - d_right) / track)"),
     # the nonlinear elements (all optional; a car without them is the linear car)
-    "damper_curve_z": ("F_z(v)", "N at m/s", "vertical damper force against its extension velocity, a table "
+    "damper_curve_z": ("F_z(v)", "N", "vertical damper force against its extension velocity, a table "
                        "{ velocity_m_s = [...], force_n = [...] } (piecewise linear, extended linearly beyond the ends, "
                        "through (0, 0), non-decreasing); replaces susp_damping_z where given"),
     "bump_stop_clearance_m": ("s_b", "m", "suspension travel from the static position to the bump stop "
