@@ -178,6 +178,7 @@ RIDE_PARTS = {
     "chassiskit.ride.law": "law",
     "chassiskit.ride.engine": "engine",
     "chassiskit.ride.simulation": "simulate", "chassiskit.ride.batch": "simulate", "chassiskit.ride.plot": "simulate",
+    "chassiskit.ride.footprint": "simulate",
     "chassiskit.ride.control": "control",
     "chassiskit.ride.codegen": "codegen",
     "chassiskit.ride.timing": "timing",
