@@ -101,13 +101,18 @@ def main(argv: list[str] | None = None) -> int:
     main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _on_sigterm) if main_thread else None
     try:
-        return _run(argv, debug)
+        status = _run(argv, debug)
     except Terminated:
         _say("chassiskit: terminated")
-        return TERMINATED
-    finally:
-        if main_thread:
+        status = TERMINATED
+    except KeyboardInterrupt:  # one arriving after the command's own handling (while it reported)
+        status = INTERRUPTED
+    if main_thread:
+        try:
             signal.signal(signal.SIGTERM, previous)
+        except KeyboardInterrupt:  # signal.signal runs pending handlers: a Ctrl-C now changes nothing more
+            status = status if status == INTERRUPTED else INTERRUPTED
+    return status
 
 
 def _run(argv, debug: bool) -> int:

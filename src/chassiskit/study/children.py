@@ -1,13 +1,18 @@
 """Processes a study starts (Dask workers, design workers): Ctrl-C reaches the command, not them.
 
-A terminal sends Ctrl-C's SIGINT to every process of its foreground group, so each worker a command had
-started printed its own KeyboardInterrupt traceback (some 70 lines for a sweep) while the command was
-stopping it. A signal ignored when a process is started stays ignored in it (through fork and exec;
-Python installs its KeyboardInterrupt handler, and asyncio its own, only over the default action), so a
-worker started inside :func:`interrupts_to_this_process` never sees Ctrl-C, and the command, which
-stops its workers when it stops, prints one line. (Blocking the signal instead would keep an interrupt
-pending for the command, but the standard library's process start unblocks it in the thread that starts
-the worker.)
+A terminal sends Ctrl-C's SIGINT to every process of its foreground group, so each worker a command
+had started printed its own KeyboardInterrupt traceback (some 70 lines for a sweep) while the command
+was stopping it. Each worker now ignores SIGINT as its first act (:func:`ignore_interrupts`: a Dask
+worker through the preload :mod:`chassiskit.study.sweep.worker_setup`, a design worker through
+:func:`run_ignoring_interrupts`); the command, which stops its workers when it stops, prints one line.
+
+That leaves the worker's own start (its imports, up to a second), where a Ctrl-C could still print a
+traceback from it. A signal ignored at fork and exec stays ignored, so a design worker is also started
+inside :func:`ignoring_interrupts` (``Process.start`` takes 7-8 ms: a Ctrl-C in those is not seen, press
+it again), which closes that window. A Dask cluster's start is no such moment (the command waits a
+second or two for its workers), so a Ctrl-C in a sweep's first seconds may still show a worker's
+traceback; the sweep stops all the same. (Blocking the signal instead of ignoring it does not carry
+over: the standard library's process start unblocks SIGINT in the thread that starts the worker.)
 """
 
 from __future__ import annotations
@@ -17,19 +22,32 @@ import threading
 from contextlib import contextmanager
 
 
+def ignore_interrupts() -> None:
+    """Ignore SIGINT in this process from now on (in its main thread, where handlers are set; elsewhere
+    nothing changes). For worker processes, whose parent handles Ctrl-C and stops them."""
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def run_ignoring_interrupts(target, *args):
+    """``target(*args)`` after :func:`ignore_interrupts`: the target of a worker process."""
+    ignore_interrupts()
+    return target(*args)
+
+
 @contextmanager
-def interrupts_to_this_process():
-    """Ignore SIGINT in this process while processes are started inside the block (they keep ignoring it);
-    the previous handler is back at the end. A Ctrl-C during the block (a worker's start: a second or
-    less) is not seen: press it again. Off the main thread, where handlers cannot be set, nothing changes."""
+def ignoring_interrupts():
+    """SIGINT ignored in this process for the block, the previous handler back after it: for the few
+    milliseconds of starting a process, which then never sees Ctrl-C. Off the main thread nothing changes."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
+    previous = signal.getsignal(signal.SIGINT)
+    try:  # set inside the try: signal.signal raises a KeyboardInterrupt already pending, and the finally still runs
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
 
 
-__all__ = ["interrupts_to_this_process"]
+__all__ = ["ignore_interrupts", "ignoring_interrupts", "run_ignoring_interrupts"]

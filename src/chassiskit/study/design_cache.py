@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .children import interrupts_to_this_process
+from .children import ignoring_interrupts, run_ignoring_interrupts
 
 #: Relative tolerance between the stored and the re-measured closed-loop H-infinity norm [-].
 GAMMA_RTOL = 1e-3
@@ -410,8 +410,10 @@ class Background:
         import multiprocessing
 
         ctx = multiprocessing.get_context("spawn")
-        self.process = ctx.Process(target=target, args=args, name="chassiskit-hinf-synthesis", daemon=True)
-        with interrupts_to_this_process():  # Ctrl-C reaches the command, which stops this worker
+        # the worker ignores Ctrl-C: the command stops it (study.children)
+        self.process = ctx.Process(target=run_ignoring_interrupts, args=(target, *args), name="chassiskit-hinf-synthesis",
+                                   daemon=True)
+        with ignoring_interrupts():  # nor does it see one while it starts
             self.process.start()
 
     def result(self, timeout: float | None = None) -> None:

@@ -8,12 +8,15 @@ import os
 from contextlib import contextmanager
 
 from ...errors import InputError
-from ..children import interrupts_to_this_process
 
 #: Dask's own default of ``MALLOC_TRIM_THRESHOLD_`` for the worker processes it spawns [bytes].
 DASK_DEFAULT_TRIM = 65536
 #: Longest wait for the workers to silence their logs when a sweep is interrupted [s].
 SILENCE_TIMEOUT_S = 2.0
+#: Dask's configuration key of the modules each worker runs as it starts.
+PRELOAD_KEY = "distributed.worker.preload"
+#: The local cluster's own preload (:mod:`chassiskit.study.sweep.worker_setup`).
+WORKER_SETUP = "chassiskit.study.sweep.worker_setup"
 #: Dask's configuration key of the environment its nannies give the workers they start.
 ENVIRON_KEY = "distributed.nanny.pre-spawn-environ"
 
@@ -35,6 +38,15 @@ def worker_environ() -> dict:
     if str(environ.get("MALLOC_TRIM_THRESHOLD_")) == str(DASK_DEFAULT_TRIM):
         del environ["MALLOC_TRIM_THRESHOLD_"]
     return environ
+
+
+def _preloads() -> list:
+    """The user's configured worker preloads, and ours."""
+    import dask
+
+    mine = dask.config.get(PRELOAD_KEY, default=[]) or []
+    mine = [mine] if isinstance(mine, str) else list(mine)
+    return mine if WORKER_SETUP in mine else mine + [WORKER_SETUP]
 
 
 def check_start(workers: int | None, dashboard_address: str | None) -> bool:
@@ -107,9 +119,9 @@ def connected(scheduler: str | None, workers: int | None, processes: bool, dashb
     n = workers if workers is not None else (len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
     if n < 1:
         raise InputError(f"must be >= 1, got {n}", where="--workers")
-    with dask.config.set({ENVIRON_KEY: worker_environ()}):
-        with interrupts_to_this_process():  # Ctrl-C reaches this process, which stops the workers
-            cluster = _local_cluster(n, processes, dashboard_address)
+    # the workers ignore Ctrl-C (this process stops them: study.children) and get worker_environ()
+    with dask.config.set({ENVIRON_KEY: worker_environ(), PRELOAD_KEY: _preloads()}):
+        cluster = _local_cluster(n, processes, dashboard_address)
         client = None
         try:
             client = Client(cluster)
