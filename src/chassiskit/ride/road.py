@@ -14,7 +14,6 @@ even 5-smooth size of at least the points it needs (e.g. 180000 points for 116 s
 from __future__ import annotations
 
 import functools
-import io
 import math
 from dataclasses import dataclass
 
@@ -22,8 +21,7 @@ import numpy as np
 
 from .. import defaults
 from ..conventions import CORNER_IS_REAR, CORNER_TRACK
-from ..csvread import NUMBER_FORM, number, read_text
-from ..csvread import records as csv_records
+from ..csvread import read_numbers
 from ..errors import InputError, closest_hint
 
 N0 = 0.1  #: ISO 8608 reference spatial frequency [cycles/m]
@@ -317,10 +315,13 @@ class WheelInput:
     t: np.ndarray
     zr: np.ndarray
     yr: np.ndarray
+    #: The time step [s] when ``t[1] - t[0]`` is not it to float resolution (a clock near 1e8 s); None: that difference.
+    step: float | None = None
 
     @property
     def dt(self) -> float:
-        return float(self.t[1] - self.t[0])
+        """Time step [s]: ``step``, or ``t[1] - t[0]``."""
+        return self.step if self.step is not None else float(self.t[1] - self.t[0])
 
     @property
     def r(self) -> np.ndarray:
@@ -437,8 +438,39 @@ def fit_class(n: np.ndarray, G: np.ndarray, band=(0.05, 1.0)) -> tuple[float, fl
     return float(np.exp(coef[0])), float(coef[1])
 
 
+def _check_wheel_header(header: list[str], where: str) -> None:
+    for h in header:
+        if h not in WHEEL_INPUT_COLUMNS:
+            hint = closest_hint(h, WHEEL_INPUT_COLUMNS, form=" (did you mean '{}'?)")
+            raise InputError(f"unknown column {h!r}{hint}; expected {', '.join(WHEEL_INPUT_COLUMNS)}", where=where)
+    if len(set(header)) != len(header):
+        dup = next(h for h in header if header.count(h) > 1)
+        raise InputError(f"column '{dup}' appears twice", where=where)
+    missing = [c for c in WHEEL_INPUT_COLUMNS if c not in header]
+    if missing:
+        raise InputError(f"missing column(s): {', '.join(missing)}", where=where)
+
+
+def _wheel_limit(column: str) -> tuple[float, str]:
+    return (MAX_ABS_TIME_S, "s") if column == "t_s" else (MAX_ABS_INPUT_M, "m")
+
+
+#: A time step is uniform when every step is within this fraction of the median step ...
+STEP_RTOL = 1e-6
+#: ... plus this many units in the last place of the largest time (the resolution of the file's
+#: times as doubles: a clock near 1e8 s holds a time to 1.5e-8 s only).
+STEP_ULPS = 2.0
+
+
 def read_wheel_input(path) -> WheelInput:
     """Read and validate a wheel-input CSV (``t_s, zr_1..zr_4, yr_1..yr_4`` [s, m]).
+
+    The file is read a chunk at a time (:func:`chassiskit.csvread.read_numbers`). The time step is
+    uniform when every step is within ``1e-6`` of the median step plus twice the resolution of the
+    largest time as a double (:data:`STEP_RTOL`, :data:`STEP_ULPS`): the step is then ``t[1] - t[0]``
+    when the steps agree within ``1e-6`` alone, and the mean step ``(t[-1] - t[0]) / (n - 1)`` when
+    only the resolution makes them agree (a clock that starts at 1e8 s: ``t[1] - t[0]`` is off by
+    up to 1.5e-8 s there).
 
     Raises
     ------
@@ -449,51 +481,12 @@ def read_wheel_input(path) -> WheelInput:
         not increasing or not uniform; the message names the file, line and column.
     """
     where = str(path)
-    recs = csv_records(io.StringIO(read_text(path), newline=""), where)
-    try:
-        _, header = next(recs)
-    except StopIteration:
-        raise InputError("file is empty", where=where) from None
-    header = [h.strip() for h in header]
-    if len(header) == 1 and (";" in header[0] or "\t" in header[0]):
-        raise InputError("wrong delimiter: columns must be separated by commas", where=f"{where}, line 1")
-    for h in header:
-        if h not in WHEEL_INPUT_COLUMNS:
-            hint = closest_hint(h, WHEEL_INPUT_COLUMNS, form=" (did you mean '{}'?)")
-            raise InputError(f"unknown column {h!r}{hint}; expected {', '.join(WHEEL_INPUT_COLUMNS)}",
-                             where=f"{where}, line 1")
-    if len(set(header)) != len(header):
-        dup = next(h for h in header if header.count(h) > 1)
-        raise InputError(f"column '{dup}' appears twice", where=f"{where}, line 1")
-    missing = [c for c in WHEEL_INPUT_COLUMNS if c not in header]
-    if missing:
-        raise InputError(f"missing column(s): {', '.join(missing)}", where=f"{where}, line 1")
-    rows = []
-    for lineno, row in recs:
-        if not row or all(not c.strip() for c in row):
-            continue
-        if len(row) != len(header):
-            raise InputError(f"expected {len(header)} fields, got {len(row)}", where=f"{where}, line {lineno}")
-        vals = []
-        for col, cell in zip(header, row):
-            v = number(cell)
-            if v is None:
-                raise InputError(f"not a number: {cell.strip()!r} (give {NUMBER_FORM})",
-                                 where=f"{where}, line {lineno}, column {col}")
-            if not math.isfinite(v):
-                raise InputError(f"not finite: {cell.strip()!r}", where=f"{where}, line {lineno}, column {col}")
-            limit = MAX_ABS_TIME_S if col == "t_s" else MAX_ABS_INPUT_M
-            if abs(v) > limit:
-                unit = "s" if col == "t_s" else "m"
-                raise InputError(f"{v:g} {unit} is beyond +-{limit:g} {unit}", where=f"{where}, line {lineno}, column {col}")
-            vals.append(v)
-        rows.append((lineno, vals))
-    if len(rows) < 2:
+    table = read_numbers(path, _check_wheel_header, _wheel_limit)
+    if table.values.shape[0] < 2:
         raise InputError("needs at least 2 data rows", where=where)
-    data = np.array([v for _, v in rows])
-    lines = [ln for ln, _ in rows]
-    order = [header.index(c) for c in WHEEL_INPUT_COLUMNS]
-    data = data[:, order]
+    order = [table.header.index(c) for c in WHEEL_INPUT_COLUMNS]
+    data = table.values if order == list(range(len(order))) else table.values[:, order]
+    lines = table.lines
     t = data[:, 0]
     dt = np.diff(t)
     bad = np.flatnonzero(dt <= 0)
@@ -504,9 +497,12 @@ def read_wheel_input(path) -> WheelInput:
     if step < MIN_STEP_S:
         raise InputError(f"time step {step:g} s is below {MIN_STEP_S:g} s", where=f"{where}, column t_s")
     dev = np.abs(dt - step)
-    bad = np.flatnonzero(dev > 1e-6 * step + 1e-12)
+    within = 1e-6 * step + 1e-12
+    resolution = STEP_ULPS * float(np.spacing(max(abs(t[0]), abs(t[-1]))))
+    bad = np.flatnonzero(dev > within + resolution)
     if bad.size:
         k = bad[0] + 1
         raise InputError(f"time step not uniform (step {dt[k - 1]:g} s, median step {step:g} s)",
                          where=f"{where}, line {lines[k]}, column t_s")
-    return WheelInput(t, data[:, 1:5], data[:, 5:9])
+    mean = None if (dev <= within).all() else float((t[-1] - t[0]) / (t.size - 1))
+    return WheelInput(t, data[:, 1:5], data[:, 5:9], step=mean)
