@@ -505,4 +505,5 @@ def read_wheel_input(path) -> WheelInput:
         raise InputError(f"time step not uniform (step {dt[k - 1]:g} s, median step {step:g} s)",
                          where=f"{where}, line {lines[k]}, column t_s")
     mean = None if (dev <= within).all() else float((t[-1] - t[0]) / (t.size - 1))
-    return WheelInput(t, data[:, 1:5], data[:, 5:9], step=mean)
+    r = np.ascontiguousarray(data[:, 1:9])  # zr and yr as the halves of one array: WheelInput.r is it, no copy
+    return WheelInput(np.ascontiguousarray(t), r[:, :4], r[:, 4:], step=mean)
