@@ -5,7 +5,7 @@
     reproduce/                   the papers redone, each in one package (runs, studies, page, figures)
     report/                      the generic parts of an HTML page and its figures (no paper)
     study/                       single cases, the design cache, sweeps
-    physics and foundations      vehicle, conventions, errors, files, csvread, threads, ride/, kingpin/
+    physics and foundations      vehicle, conventions, errors, files, csvread, csvnumbers, threads, ride/, kingpin/
 
 A lower layer imports nothing from a higher one; cycles between modules of the layers above
 physics are refused too (two modules that need each other are one idea, or need a third below).
@@ -21,7 +21,7 @@ import chassiskit
 ROOT = Path(chassiskit.__file__).parent
 
 #: Physics and the low-level modules everything may use.
-PHYSICS = {"vehicle", "conventions", "errors", "files", "csvread", "threads", "ride", "kingpin"}
+PHYSICS = {"vehicle", "conventions", "errors", "files", "csvread", "csvnumbers", "threads", "ride", "kingpin"}
 #: Top-level names (first part under ``chassiskit``) a layer must not import, by layer.
 FORBIDDEN = {
     **{name: {"study", "reproduce", "report", "cli"} for name in PHYSICS},
@@ -173,6 +173,7 @@ def test_no_private_name_imported_across_modules():
 #: ride's parts, by module (longest prefix wins); every module of chassiskit.ride is in one.
 RIDE_PARTS = {
     "chassiskit.ride.fullcar": "model", "chassiskit.ride.quartercar": "model", "chassiskit.ride.road": "model",
+    "chassiskit.ride.profile": "model",
     "chassiskit.ride.discretize": "model", "chassiskit.ride.stationary": "model", "chassiskit.ride.step_check": "model",
     "chassiskit.ride.metrics": "metrics", "chassiskit.ride.moments": "metrics", "chassiskit.ride.iso2631": "metrics",
     "chassiskit.ride.law": "law",

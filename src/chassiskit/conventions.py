@@ -20,6 +20,16 @@ Corner numbering
 Road tracks: the LEFT track feeds corners 1 and 3, the RIGHT track corners 2 and 4; the rear
 corners see their track delayed by the wheelbase ``(l_f + l_r) / speed``.
 
+Road profiles (distance based)
+------------------------------
+A measured profile gives road heights against travelled distance ``d`` [m]. At ``t = 0`` the rear
+axle stands at the profile's first distance ``d_0`` and the front axle a wheelbase ``L`` ahead, at
+``d_0 + L``. At constant speed ``v`` the rear wheels are at ``d_0 + v t`` and the front ones at
+``d_0 + L + v t``: the rear wheels see what the front ones saw ``L / v`` earlier. The run ends when
+the front axle reaches the last distance ``d_1``, so it lasts ``(d_1 - d_0 - L) / v``; a profile no
+longer than the wheelbase is refused. Heights between the profile's points are linear
+interpolations (:func:`chassiskit.ride.profile.profile_wheel_input`).
+
 Actuators and deflections
 -------------------------
 An actuator force ``fz_i`` (``fy_i``) acts between body and wheel i, pushing the body up

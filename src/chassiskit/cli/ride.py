@@ -103,12 +103,17 @@ def simulate(
     vehicle_file: Optional[Path] = _VEHICLE_FILE,
     controller: str = typer.Option("passive", "--controller", help=f"Control law: {', '.join(BUILDERS)}."),
     road_file: Optional[Path] = typer.Option(None, "--road", help="Wheel-input CSV (t_s, zr_1..zr_4, yr_1..yr_4)."),
+    road_profile: Optional[Path] = typer.Option(None, "--road-profile",
+                                                help="Measured road profile CSV (distance_m, z_m or z_left_m, z_right_m), "
+                                                     "driven at --speed-kmh, sampled at --dt-s."),
     road_class: Optional[str] = typer.Option(None, "--road-class", help="ISO 8608 class A-H of a generated road."),
     lateral_class: Optional[str] = typer.Option(None, "--lateral-class", help="ISO 8608 class of the lateral input" + model_default("lateral_class")),
     speed_kmh: Optional[float] = typer.Option(None, "--speed-kmh", help="Speed \\[km/h]" + model_default("speed_kmh")),
     duration_s: Optional[float] = typer.Option(None, "--duration-s", help="Duration \\[s]" + model_default("duration_s")),
     seed: Optional[int] = typer.Option(None, "--seed", min=0, help="Road seed" + model_default("seed")),
-    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step of a generated road \\[s]" + model_default("dt_s")),
+    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step of a generated road or a profile \\[s]" + model_default("dt_s")),
+    coherence: Optional[float] = typer.Option(None, "--track-coherence", help="Left/right track coherence 0..1 of a "
+                                              "generated road (0: independent)" + model_default("track_coherence")),
     force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Actuator force limit \\[N]" + model_default("force_limit")),
     latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency \\[s]" + model_default("latency_s")),
     control_period_s: Optional[float] = typer.Option(None, "--control-period-s", help="Control period \\[s] (default: the time step)."),
@@ -147,27 +152,40 @@ def simulate(
         return
     _refuse_slowdown(ecu_slowdown)
     check_outputs({"--out": out, "--json-out": json_out, "--plot": plot},
-                  {"--road": road_file, "--vehicle-file": vehicle_file})
+                  {"--road": road_file, "--road-profile": road_profile, "--vehicle-file": vehicle_file})
     car = resolve_vehicle(vehicle, vehicle_file)
-    if (road_file is None) == (road_class is None):
-        raise InputError("give exactly one of --road FILE or --road-class A-H", where="--road")
+    if sum(x is not None for x in (road_file, road_profile, road_class)) != 1:
+        raise InputError("give exactly one of --road FILE, --road-profile FILE or --road-class A-H", where="--road")
+    generated = (("--lateral-class", lateral_class), ("--duration-s", duration_s), ("--seed", seed),
+                 ("--road-sample-s", road_sample_s), ("--track-coherence", coherence))
     if road_file is not None:  # flags of a generated road do nothing with a road file: refused, not ignored
-        for flag, value in (("--lateral-class", lateral_class), ("--speed-kmh", speed_kmh), ("--duration-s", duration_s),
-                            ("--seed", seed), ("--dt-s", dt_s), ("--road-sample-s", road_sample_s)):
+        for flag, value in (("--speed-kmh", speed_kmh), ("--dt-s", dt_s)) + generated:
             if value is not None:
                 raise InputError(f"applies to a generated road (--road-class); a road file gives its own time steps, "
                                  "duration and speed", where=f"{flag} with --road")
+    if road_profile is not None:
+        for flag, value in generated:
+            if value is not None:
+                raise InputError("applies to a generated road (--road-class); a measured profile gives its own tracks "
+                                 "and its length the duration", where=f"{flag} with --road-profile")
+        if speed_kmh is None:
+            raise InputError("a measured profile is driven at the speed given: add --speed-kmh V", where="--road-profile")
     options = {k: v for k, v in (("strategy", strategy), ("upper_level", upper_level), ("local_design", local_design),
                                  ("travel_guard", travel_guard), ("design", design)) if v is not None}
     options = parse_law_options(controller, law_option, options)
-    road = None if road_file is not None else _road.RoadSpec(**given(
+    road = None if road_class is None else _road.RoadSpec(**given(
         road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh, duration_s=duration_s, dt_s=dt_s,
-        seed=seed, sample_s=road_sample_s))
+        seed=seed, sample_s=road_sample_s, track_coherence=coherence))
     case = Case(car, controller, road=road, controller_options=options, designs=design_cache(), time_cycle=time_cycle,
                 **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
                         ecu_cycle_s=ecu_cycle_s))
     if road_file is not None:
         case = replace(case, wheel_input=_road.read_wheel_input(road_file))
+    if road_profile is not None:
+        from ..ride.profile import profile_wheel_input, read_profile
+
+        case = replace(case, wheel_input=profile_wheel_input(read_profile(road_profile), car.wheelbase, speed_kmh,
+                                                             **given(dt_s=dt_s)))
     res, body = run_case(case)
     with atomic_outputs(out, json_out, plot) as (tmp_csv, tmp_json, tmp_png):
         if tmp_csv is not None:
@@ -197,6 +215,8 @@ def _print_table(body: dict) -> None:
         t.add_row(ch, f"{sd:.4g}", f"{body['rms'][ch]:.4g}", f"{body['max_abs'][ch]:.4g}", fullcar.OUTPUT_UNITS[ch])
     c = Console()
     c.print(t)
+    for w in body.get("warnings", []):
+        c.print(f"warning: {w}", markup=False)
     iso = body["iso2631"]
     c.print(f"ISO 2631-1: seat a_w {iso['seat_z_aw']:.4g} m/s² (Wk), body a_w {iso['body_z_aw']:.4g} m/s² (Wk), "
             f"lateral a_w {iso['body_y_aw']:.4g} m/s² (Wd), seat VDV {iso['seat_z_vdv']:.4g} m/s^1.75")

@@ -1,4 +1,4 @@
-"""`chassiskit road` commands: generate ISO 8608 wheel inputs."""
+"""`chassiskit road` commands: wheel inputs from ISO 8608 roads or measured profiles."""
 
 from __future__ import annotations
 
@@ -42,3 +42,25 @@ def generate(
     with atomic_path(out) as tmp:
         w.to_csv(tmp)
     typer.echo(f"wrote {out} ({w.t.size} rows, dt {w.dt:g} s)", err=True)
+
+
+@app.command("from-profile")
+@field_flags
+def from_profile(
+    profile: Path = typer.Argument(..., help="Road profile CSV: distance_m and z_m, or z_left_m and z_right_m \\[m]."),
+    out: Path = typer.Option(..., "--out", help="Wheel-input CSV to write (t_s, zr_1..zr_4, yr_1..yr_4) [s, m]."),
+    vehicle: Optional[str] = typer.Option("wu2014", "--vehicle", help="Vehicle preset (sets the wheelbase)."),
+    vehicle_file: Optional[Path] = typer.Option(None, "--vehicle-file", help="Vehicle TOML file instead of a preset."),
+    speed_kmh: float = typer.Option(..., "--speed-kmh", help="Vehicle speed \\[km/h]."),
+    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="Time step \\[s]" + model_default("dt_s")),
+) -> None:
+    """Wheel inputs of a car driving over a measured profile: rear axle at the first distance at t = 0, front axle a
+    wheelbase ahead; the run ends when the front axle reaches the last distance."""
+    from ..ride.profile import profile_wheel_input, read_profile
+
+    check_outputs({"--out": out}, {"PROFILE": profile, "--vehicle-file": vehicle_file})
+    car = resolve_vehicle(vehicle, vehicle_file)
+    w = profile_wheel_input(read_profile(profile), car.wheelbase, speed_kmh, **given(dt_s=dt_s))
+    with atomic_path(out) as tmp:
+        w.to_csv(tmp)
+    typer.echo(f"wrote {out} ({w.t.size} rows, dt {w.dt:g} s, {w.t[-1]:g} s)", err=True)

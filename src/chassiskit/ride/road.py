@@ -440,6 +440,9 @@ def fit_class(n: np.ndarray, G: np.ndarray, band=(0.05, 1.0)) -> tuple[float, fl
 
 def _check_wheel_header(header: list[str], where: str) -> None:
     for h in header:
+        if h == "distance_m":
+            raise InputError("a distance-based road profile (column 'distance_m'): give it as a road profile "
+                             "(--road-profile FILE --speed-kmh V), not as wheel inputs", where=where)
         if h not in WHEEL_INPUT_COLUMNS:
             hint = closest_hint(h, WHEEL_INPUT_COLUMNS, form=" (did you mean '{}'?)")
             raise InputError(f"unknown column {h!r}{hint}; expected {', '.join(WHEEL_INPUT_COLUMNS)}", where=where)

@@ -79,8 +79,10 @@ class SimulationResult:
 
     @property
     def dt(self) -> float:
-        """Time step [s]."""
-        return float(self.time[1] - self.time[0])
+        """Time step [s]: the run's (``info["dt_s"]``, the road's :attr:`~chassiskit.ride.road.WheelInput.dt`),
+        else ``time[1] - time[0]``."""
+        dt = self.info.get("dt_s")
+        return float(dt) if dt is not None else float(self.time[1] - self.time[0])
 
     def channel(self, name: str) -> np.ndarray:
         """One output channel's time history."""
