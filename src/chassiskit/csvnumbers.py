@@ -64,7 +64,7 @@ def _parse_rows(buf, ncol, field_limit, last, out, slow):  # pragma: no cover - 
             exact = True
             while i < n and 48 <= buf[i] <= 57:
                 if m < 100000000000000:
-                    m = m * 10 + (buf[i] - 48)
+                    m = m * 10 + (int(buf[i]) - 48)
                 elif exact:
                     exact = False
                 digits += 1
@@ -73,7 +73,7 @@ def _parse_rows(buf, ncol, field_limit, last, out, slow):  # pragma: no cover - 
                 i += 1
                 while i < n and 48 <= buf[i] <= 57:
                     if m < 100000000000000:
-                        m = m * 10 + (buf[i] - 48)
+                        m = m * 10 + (int(buf[i]) - 48)
                         e10 -= 1
                     elif exact:
                         exact = False
@@ -91,7 +91,7 @@ def _parse_rows(buf, ncol, field_limit, last, out, slow):  # pragma: no cover - 
                 ed = 0
                 while i < n and 48 <= buf[i] <= 57:
                     if ev < 100000:
-                        ev = ev * 10 + (buf[i] - 48)
+                        ev = ev * 10 + (int(buf[i]) - 48)
                     ed += 1
                     i += 1
                 if ed == 0:

@@ -152,9 +152,19 @@ def read_text(path) -> str:
 
 
 def text_lines(parts: Iterable[Chunk], source: str) -> Iterator[str]:
-    """The lines of consecutive chunks, line ends kept (``\\n``, ``\\r\\n`` or ``\\r``, as ``csv`` wants)."""
+    """The lines of consecutive chunks, line ends kept (``\\n``, ``\\r\\n`` or ``\\r``, as ``csv`` wants).
+
+    A line longer than a chunk is joined again, up to four chunks (a line that long is refused by
+    any reader: ``csv`` then sees a piece of it, over the field limit or with too many fields)."""
+    pending = ""
     for c in parts:
-        yield from io.StringIO(chunk_text(c, source), newline="")
+        lines = io.StringIO(pending + chunk_text(c, source), newline="").readlines()
+        pending = ""
+        if not c.whole_lines and lines and len(lines[-1]) < 4 * CHUNK_BYTES:
+            pending = lines.pop()
+        yield from lines
+    if pending:
+        yield pending
 
 
 def records(lines: Iterable[str], source: str, *, delimiter: str = ",", skipinitialspace: bool = False,
@@ -245,13 +255,15 @@ def read_numbers(path, check_header: Callable[[list[str], str], None],
         slow = head_recs
     else:
         slow = None
-        for c in _chain(rest_first, parts):
+        c = rest_first
+        while c is not None:  # next(), not a for loop over a chain: leaving that loop would close the file's chunks
             got = _fast_chunk(c, ncol, bound)
             if got is None:  # not plain numbers, or a value to refuse: row by row from here, for the exact message
                 slow = records(text_lines(_chain(c, parts), where), where, first_line=c.first_line)
                 break
             blocks.append(got)
             line_blocks.append(np.arange(c.first_line, c.first_line + got.shape[0], dtype=np.int64))
+            c = next(parts, None)
     if slow is not None:
         vals, lines = _slow_rows(slow, header, limits, where)
         blocks.append(np.frombuffer(vals, dtype=float).reshape(-1, ncol))

@@ -6,8 +6,8 @@ the machine code on disk, so only the first run of each kind pays: about 13 s fo
 with an empty cache). The install step (``make``) runs this module, so no command pays it later: the
 single-run kernel without and with a law, the batched kernel (both :mod:`chassiskit.ride.engine.kernels`),
 the metrics' pass (:mod:`chassiskit.ride.moments`) for each layout the results come in (column-major
-single runs, C-ordered batch rows, either sliced by ``drop_s``), and the road's interpolation (into a
-column, and by :meth:`Profile.at`).
+single runs, C-ordered batch rows, either sliced by ``drop_s``), the road's interpolation (into a
+column, and by :meth:`Profile.at`), and the road files' number parser (:mod:`chassiskit.csvnumbers`).
 """
 
 from __future__ import annotations
@@ -28,6 +28,9 @@ def compile_kernels() -> float:
     model = fullcar.state_space(car)
     roads = [road.generate(road.RoadSpec(duration_s=0.2, seed=seed), car.wheelbase) for seed in (1, 2)]
     road.tracks(road.RoadSpec(duration_s=0.2), 1.0)["z_left"].at(0.5)
+    from ..csvnumbers import parse_rows
+
+    parse_rows(b"0,1.5\n", 2, 1000, True)
     law = semiactive.skyhook(roads[0].dt)
     for a_law in (None, law):  # the single-run kernel, then the batched one, each without and with a law
         run = simulate(model, roads[0], a_law)
