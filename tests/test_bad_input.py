@@ -422,10 +422,84 @@ def test_a_spec_with_a_byte_order_mark_is_read_as_the_csvs_are(capsys, tmp_path)
 
 
 @pytest.mark.parametrize("flag, value", [("--dt-s", "0.0005"), ("--duration-s", "5"), ("--speed-kmh", "90"), ("--seed", "3"),
-                                         ("--lateral-class", "B"), ("--road-sample-s", "0.02")])
+                                         ("--lateral-class", "B"), ("--road-sample-s", "0.02"), ("--track-coherence", "0.5")])
 def test_generated_road_flags_with_a_road_file_are_refused_not_ignored(capsys, tmp_path, road, flag, value):
     assert_refused(capsys, tmp_path, ["ride", "simulate", "--road", road, flag, value, "--json-out", tmp_path / "m.json"],
                    f"{flag} with --road", "generated road")
+
+
+@pytest.fixture
+def profile(tmp_path):
+    p = tmp_path / "profile.csv"
+    d = np.arange(0.0, 60.0, 0.05)
+    p.write_text("distance_m,z_m\n" + "".join(f"{x:.2f},{0.01 * np.sin(x):.6f}\n" for x in d))
+    return p
+
+
+@pytest.mark.parametrize("extra, names", [
+    (["--speed-kmh", "50", "--duration-s", "5"], ["--duration-s with --road-profile", "length"]),
+    (["--speed-kmh", "50", "--seed", "3"], ["--seed with --road-profile"]),
+    (["--speed-kmh", "50", "--track-coherence", "0.5"], ["--track-coherence with --road-profile"]),
+    (["--speed-kmh", "50", "--road-sample-s", "0.02"], ["--road-sample-s with --road-profile"]),
+    ([], ["--road-profile", "--speed-kmh"]),
+    (["--speed-kmh", "0"], ["--speed-kmh", "positive"]),
+    (["--speed-kmh", "50", "--dt-s", "-1"], ["--dt-s", "positive"]),
+    (["--speed-kmh", "50", "--road-class", "D"], ["exactly one of --road FILE, --road-profile FILE or --road-class"]),
+])
+def test_road_profile_flags_that_cannot_apply_are_refused(capsys, tmp_path, profile, extra, names):
+    assert_refused(capsys, tmp_path, ["ride", "simulate", "--road-profile", profile, *extra, "--json-out", tmp_path / "m.json"],
+                   *names)
+
+
+@pytest.mark.parametrize("text, names", [
+    ("distance_m,z_m\n0,0\n10,0.01\n5,0\n", ["line 4, column distance_m", "not increasing"]),
+    ("distance_m,z_m\n0,0\n2,0.01\n", ["2 m long", "wheelbase"]),
+    ("distance_m,z_m\n0,0\n10,1.2\n", ["line 3, column z_m", "beyond"]),
+    ("distance_m,z_m\n0,0\n10,0\x00\n", ["line 3", "NUL"]),
+])
+def test_road_profile_files_refused(capsys, tmp_path, text, names):
+    p = tmp_path / "p.csv"
+    p.write_text(text)
+    for cmd in (["ride", "simulate", "--road-profile", p, "--speed-kmh", "50", "--json-out", tmp_path / "m.json"],
+                ["road", "from-profile", p, "--speed-kmh", "50", "--out", tmp_path / "w.csv"]):
+        assert_refused(capsys, tmp_path, cmd, str(p), *names)
+
+
+def test_a_road_clock_near_1e8_s_is_uniform_to_its_resolution(capsys, tmp_path):
+    """A road whose times run from 1e8 s in 1 ms steps (written exactly, ``100000000.001``; held as doubles
+    to 1.5e-8 s) is accepted with a 1 ms step, and gives the metrics of the same road from t = 0 (the mean
+    step's error is the resolution over the duration, 7.5e-8 relative here); a step of 2 ms among them is
+    still refused."""
+    base = road_text().splitlines()
+    late = [base[0]] + [f"{1e8 + k / 1000:.3f}," + line.split(",", 1)[1] for k, line in enumerate(base[1:])]
+    bodies = []
+    for name, lines in (("early.csv", base), ("late.csv", late)):
+        p = tmp_path / name
+        p.write_text("\n".join(lines) + "\n")
+        out = tmp_path / f"{name}.json"
+        assert main(["ride", "simulate", "--road", str(p), "--json-out", str(out)]) == 0, capsys.readouterr().err
+        bodies.append(json.loads(out.read_text()))
+    early, late_body = bodies
+    assert late_body["dt_s"] == pytest.approx(0.001, rel=1e-6) and late_body["duration_s"] == pytest.approx(0.2, rel=1e-6)
+    for k, v in early["std"].items():
+        assert late_body["std"][k] == pytest.approx(v, rel=1e-5, abs=1e-15), k
+    gap = [late[0]] + late[1:100] + [f"{1e8 + 0.1 + k / 1000:.3f}," + line.split(",", 1)[1] for k, line in enumerate(base[101:])]
+    bad = tmp_path / "gap.csv"
+    bad.write_text("\n".join(gap) + "\n")
+    assert_refused(capsys, tmp_path, ["ride", "simulate", "--road", bad, "--json-out", tmp_path / "m.json"],
+                   "line 101, column t_s", "not uniform")
+
+
+def test_a_two_row_road_says_its_metrics_mean_nothing(capsys, tmp_path):
+    """Two rows (one step of 1 ms) run, and both the table and the JSON say that two samples are too few
+    for a standard deviation (the metrics are not given as if they meant something)."""
+    p = tmp_path / "two.csv"
+    p.write_text("\n".join(road_text().splitlines()[:3]) + "\n")
+    out = tmp_path / "m.json"
+    assert main(["ride", "simulate", "--road", str(p)]) == 0
+    assert "warning: the record has 2 samples, too few for meaningful standard deviations" in capsys.readouterr().out
+    assert main(["ride", "simulate", "--road", str(p), "--json-out", str(out)]) == 0
+    assert any("2 samples" in w for w in json.loads(out.read_text())["warnings"])
 
 
 def test_an_output_that_becomes_a_folder_mid_run_leaves_no_other_output(capsys, tmp_path, monkeypatch):
