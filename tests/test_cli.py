@@ -282,7 +282,7 @@ def test_help_shows_the_models_defaults_and_units():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env={**__import__("os").environ, "COLUMNS": "200"})
     text = " ".join(r.stdout.split())
     assert "Speed [km/h] (default: 60)." in text and "Actuator force limit [N] (default: 2000)." in text
-    assert "Time step of a generated road [s] (default: 0.001)." in text
+    assert "Time step of a generated road or a profile [s] (default: 0.001)." in text
     assert r.stdout.strip().splitlines()[-1] == "LOADED:"
 
 

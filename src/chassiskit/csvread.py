@@ -19,11 +19,12 @@ import re
 from array import array
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Iterable, Iterator
-
-import numpy as np
+from typing import TYPE_CHECKING, Callable, Iterable, Iterator
 
 from .errors import InputError
+
+if TYPE_CHECKING:  # NumPy is loaded by the reading of numbers only: the TOML readers and `--help` need none
+    import numpy as np
 
 #: Largest field accepted [characters]: a number never needs more; Python's csv default is 131072.
 FIELD_LIMIT = 1000
@@ -224,6 +225,8 @@ def read_numbers(path, check_header: Callable[[list[str], str], None],
         cell that is not a :data:`NUMBER`, not finite, or beyond its column's limit. The message
         names the file, line and column.
     """
+    import numpy as np
+
     where = str(path)
     parts = chunks(path)
     first = next(parts, None)
@@ -305,6 +308,8 @@ def _fast_chunk(c: Chunk, ncol: int, bound: np.ndarray) -> np.ndarray | None:
     needs the row-by-row reading: other characters, blank lines before its end, a value to refuse)."""
     if not c.whole_lines:
         return None
+    import numpy as np
+
     from .csvnumbers import parse_rows
 
     got = parse_rows(c.data, ncol, FIELD_LIMIT, c.last)
