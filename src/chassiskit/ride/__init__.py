@@ -7,6 +7,8 @@ What a script uses, loaded on first use (PEP 562), so ``import chassiskit.ride``
 * the model: :mod:`fullcar` (:func:`state_space` -> :class:`StateSpaceModel`, with
   ``to_control()`` for a :class:`control.StateSpace`);
 * the road: :mod:`road` (:class:`RoadSpec`, ``road.generate(spec, wheelbase)`` -> :class:`WheelInput`);
+  measured profiles: :func:`read_profile` -> :class:`RoadProfile`, ``profile_wheel_input(profile,
+  wheelbase, speed_kmh, dt_s)`` -> :class:`WheelInput` (:mod:`chassiskit.ride.profile`);
 * the law type: :class:`DiscreteLaw` (:mod:`law`: its blocks, :class:`TravelGuard`,
   :class:`RoadFeedforward`);
 * control laws: :data:`CONTROLLERS` (name -> builder ``(model, car, dt, options) -> DiscreteLaw``,
@@ -38,6 +40,9 @@ _EXPORTS = {
     "road": ("chassiskit.ride.road", None),
     "RoadSpec": ("chassiskit.ride.road", "RoadSpec"),
     "WheelInput": ("chassiskit.ride.road", "WheelInput"),
+    "RoadProfile": ("chassiskit.ride.profile", "RoadProfile"),
+    "read_profile": ("chassiskit.ride.profile", "read_profile"),
+    "profile_wheel_input": ("chassiskit.ride.profile", "profile_wheel_input"),
     "control": ("chassiskit.ride.control", None),
     "CONTROLLERS": ("chassiskit.ride.control.registry", "BUILDERS"),
     "law": ("chassiskit.ride.law", None),
