@@ -20,10 +20,12 @@ NOT_PLAIN = -1
 
 
 def _parse_rows(buf, ncol, field_limit, last, out, slow):  # pragma: no cover - compiled (tested against float)
-    """Parse ``buf`` (uint8) into ``out`` (rows, ncol); returns ``(rows, slow fields)`` or ``(NOT_PLAIN, 0)``.
+    """Parse ``buf`` (uint8, ending with a line end) into ``out`` (rows, ncol); returns ``(rows, slow
+    fields)`` or ``(NOT_PLAIN, 0)``.
 
     A field the one-operation rule cannot convert is left NaN in ``out`` and recorded in ``slow``
-    as ``(start, end, row, column)``. Blank lines are taken only at the end of the file's last chunk."""
+    as ``(start, end, row, column)``. Blank lines are taken only at the end of the file's last chunk.
+    The final ``\\n`` stops every scan, so no byte is read past the end."""
     pow10 = np.empty(23)
     p = 1.0
     for k in range(23):
@@ -35,9 +37,11 @@ def _parse_rows(buf, ncol, field_limit, last, out, slow):  # pragma: no cover - 
     ns = 0
     while i < n:
         j = i
-        while j < n and (buf[j] == 32 or buf[j] == 9 or buf[j] == 13):
+        b = buf[j]
+        while b == 32 or b == 9 or b == 13:
             j += 1
-        if j == n or buf[j] == 10:  # a blank line: only trailing ones, in the last chunk
+            b = buf[j]
+        if b == 10:  # a blank line: only trailing ones, in the last chunk
             if not last:
                 return NOT_PLAIN, 0
             while j < n:
@@ -51,55 +55,66 @@ def _parse_rows(buf, ncol, field_limit, last, out, slow):  # pragma: no cover - 
         col = 0
         while True:
             fstart = i
-            while i < n and (buf[i] == 32 or buf[i] == 9):
+            b = buf[i]
+            while b == 32 or b == 9:
                 i += 1
+                b = buf[i]
             start = i
-            neg = False
-            if i < n and (buf[i] == 43 or buf[i] == 45):
-                neg = buf[i] == 45
+            neg = b == 45
+            if neg or b == 43:
                 i += 1
+                b = buf[i]
             m = np.int64(0)
             digits = 0
             e10 = 0
             exact = True
-            while i < n and 48 <= buf[i] <= 57:
+            d = np.int64(b) - 48
+            while 0 <= d <= 9:
                 if m < 100000000000000:
-                    m = m * 10 + (int(buf[i]) - 48)
-                elif exact:
+                    m = m * 10 + d
+                else:
                     exact = False
                 digits += 1
                 i += 1
-            if i < n and buf[i] == 46:
+                d = np.int64(buf[i]) - 48
+            if d == -2:  # a point ('.' is '0' - 2)
                 i += 1
-                while i < n and 48 <= buf[i] <= 57:
+                d = np.int64(buf[i]) - 48
+                while 0 <= d <= 9:
                     if m < 100000000000000:
-                        m = m * 10 + (int(buf[i]) - 48)
+                        m = m * 10 + d
                         e10 -= 1
-                    elif exact:
+                    else:
                         exact = False
                     digits += 1
                     i += 1
+                    d = np.int64(buf[i]) - 48
             if digits == 0:
                 return NOT_PLAIN, 0
-            if i < n and (buf[i] == 101 or buf[i] == 69):
+            b = buf[i]
+            if b == 101 or b == 69:
                 i += 1
-                eneg = False
-                if i < n and (buf[i] == 43 or buf[i] == 45):
-                    eneg = buf[i] == 45
+                b = buf[i]
+                eneg = b == 45
+                if eneg or b == 43:
                     i += 1
                 ev = 0
                 ed = 0
-                while i < n and 48 <= buf[i] <= 57:
+                d = np.int64(buf[i]) - 48
+                while 0 <= d <= 9:
                     if ev < 100000:
-                        ev = ev * 10 + (int(buf[i]) - 48)
+                        ev = ev * 10 + d
                     ed += 1
                     i += 1
+                    d = np.int64(buf[i]) - 48
                 if ed == 0:
                     return NOT_PLAIN, 0
                 e10 += -ev if eneg else ev
             end = i
-            while i < n and (buf[i] == 32 or buf[i] == 9):
+            b = buf[i]
+            while b == 32 or b == 9:
                 i += 1
+                b = buf[i]
             if col >= ncol or i - fstart > field_limit:
                 return NOT_PLAIN, 0
             if exact and -22 <= e10 <= 22:
@@ -114,17 +129,15 @@ def _parse_rows(buf, ncol, field_limit, last, out, slow):  # pragma: no cover - 
                 slow[ns, 3] = col
                 ns += 1
             col += 1
-            if i < n and buf[i] == 44:
+            if b == 44:
                 i += 1
                 continue
-            if i < n and buf[i] == 13:  # only as part of a \r\n line end (csv takes a lone \r as one)
+            if b == 13:  # only as part of a \r\n line end (csv takes a lone \r as one)
                 i += 1
-                if i < n and buf[i] != 10:
-                    return NOT_PLAIN, 0
-            if i < n:
-                if buf[i] != 10:
-                    return NOT_PLAIN, 0
-                i += 1
+                b = buf[i]
+            if b != 10:
+                return NOT_PLAIN, 0
+            i += 1
             break
         if col != ncol:
             return NOT_PLAIN, 0
@@ -146,6 +159,10 @@ def parse_rows(data: bytes, ncol: int, field_limit: int, last: bool, compiled: b
     character, another number of fields, a field over ``field_limit`` characters).
 
     ``compiled=False`` runs the same code as Python (slow; for tests of the compiled code)."""
+    if not data:
+        return np.empty((0, ncol))
+    if not data.endswith(b"\n"):  # the file's last line without its line end: the scans stop at one
+        data = data + b"\n"
     buf = np.frombuffer(data, dtype=np.uint8)
     cap = data.count(b"\n") + 1
     out = np.empty((cap, ncol))
