@@ -36,6 +36,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_c.py
 	$(BIN)/python benchmarks/bench_batch.py
 	$(BIN)/python benchmarks/bench_kingpin.py
+	$(BIN)/python benchmarks/bench_road_file.py
 	$(BIN)/python benchmarks/bench_hinf.py
 	$(BIN)/python benchmarks/table.py   # docs/benchmarks.md from benchmarks/results/*.json
 
