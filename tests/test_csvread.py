@@ -88,8 +88,7 @@ def test_chunks_give_what_the_whole_text_gives(tmp_path, monkeypatch):
     whole = csvread.read_numbers(p, _columns, _limit)
     assert csvread.read_text(p) == body
     monkeypatch.setattr(csvread, "CHUNK_BYTES", 64)
-    monkeypatch.setattr(csvread.chunks, "__defaults__", (64,))
-    assert len(list(csvread.chunks(p))) >= 8
+    assert len(list(csvread.chunks(p))) >= 8  # the default size is CHUNK_BYTES at the call
     small = csvread.read_numbers(p, _columns, _limit)
     assert csvread.read_text(p) == body
     assert np.array_equal(_bits(whole.values), _bits(small.values)) and whole.values.shape == (72, 2)

@@ -164,7 +164,7 @@ def parse_rows(data: bytes, ncol: int, field_limit: int, last: bool, compiled: b
     if not data.endswith(b"\n"):  # the file's last line without its line end: the scans stop at one
         data = data + b"\n"
     buf = np.frombuffer(data, dtype=np.uint8)
-    cap = data.count(b"\n") + 1
+    cap = int(np.count_nonzero(buf == 10)) + 1
     out = np.empty((cap, ncol))
     slow = np.empty((cap * ncol, 4), dtype=np.int64)  # room for every field (untouched pages cost nothing)
     rows, ns = (_compiled() if compiled else _parse_rows)(buf, ncol, field_limit, last, out, slow)

@@ -74,9 +74,15 @@ def _open(path):
         raise InputError(f"cannot read: {exc.strerror}", where=src) from None
 
 
-def chunks(path, size: int = CHUNK_BYTES) -> Iterator[Chunk]:
-    """The file in chunks of about ``size`` bytes, each cut after its last line end (a line longer
-    than ``size`` is cut at a character boundary: ``whole_lines`` False).
+def _count_newlines(data: bytes, end: int) -> int:
+    return data.count(b"\n", 0, end)
+
+
+def chunks(path, size: int | None = None,
+           count_newlines: Callable[[bytes, int], int] = _count_newlines) -> Iterator[Chunk]:
+    """The file in chunks of about ``size`` bytes (default :data:`CHUNK_BYTES`), each cut after its
+    last line end (a line longer than ``size`` is cut at a character boundary: ``whole_lines``
+    False). ``count_newlines(data, end)`` counts the line ends of ``data[:end]`` (line numbers).
 
     Raises
     ------
@@ -84,6 +90,7 @@ def chunks(path, size: int = CHUNK_BYTES) -> Iterator[Chunk]:
         No such file, a folder (or anything but a regular file), unreadable, a UTF-16 file.
     """
     src = str(path)
+    size = size or CHUNK_BYTES
     with _open(path) as fh:
         def read() -> bytes:
             try:
@@ -114,7 +121,7 @@ def chunks(path, size: int = CHUNK_BYTES) -> Iterator[Chunk]:
                 if data[j] >= 0xC0:
                     cut = j
             yield Chunk(data[:cut], line, offset, whole, False)
-            line += data.count(b"\n", 0, cut)
+            line += count_newlines(data, cut)
             offset += cut
             data = data[cut:] + more
 
@@ -228,7 +235,7 @@ def read_numbers(path, check_header: Callable[[list[str], str], None],
     import numpy as np
 
     where = str(path)
-    parts = chunks(path)
+    parts = chunks(path, count_newlines=_count_newlines_numpy)
     first = next(parts, None)
     if first is None:
         raise InputError("file is empty", where=where)
@@ -273,6 +280,13 @@ def read_numbers(path, check_header: Callable[[list[str], str], None],
         line_blocks.append(np.frombuffer(lines, dtype=np.int64))
     values = blocks[0] if len(blocks) == 1 else np.concatenate(blocks)
     return NumberTable(tuple(header), values, np.concatenate(line_blocks))
+
+
+def _count_newlines_numpy(data: bytes, end: int) -> int:
+    """:func:`_count_newlines` vectorized (``bytes.count`` takes a byte at a time: 0.25 s for 259 MB)."""
+    import numpy as np
+
+    return int(np.count_nonzero(np.frombuffer(data, dtype=np.uint8, count=end) == 10))
 
 
 def _chain(first: Chunk, rest: Iterator[Chunk]) -> Iterator[Chunk]:
