@@ -19,7 +19,7 @@ app = typer.Typer(help="ISO 8608 road profiles and wheel-input files.", no_args_
 @app.command("generate")
 @field_flags(flags={"road_class": "--class"})
 def generate(
-    out: Path = typer.Option(..., "--out", help="Wheel-input CSV to write (t_s, zr_1..zr_4, yr_1..yr_4) [s, m]."),
+    out: Path = typer.Option(..., "--out", help="Wheel-input CSV to write (t_s, zr_1..zr_4, yr_1..yr_4) \\[s, m]."),
     vehicle: Optional[str] = typer.Option("wu2014", "--vehicle", help="Vehicle preset (sets the wheelbase delay)."),
     vehicle_file: Optional[Path] = typer.Option(None, "--vehicle-file", help="Vehicle TOML file instead of a preset."),
     road_class: Optional[str] = typer.Option(None, "--class", help="ISO 8608 class A-H of the vertical profile" + model_default("road_class")),
@@ -48,7 +48,7 @@ def generate(
 @field_flags
 def from_profile(
     profile: Path = typer.Argument(..., help="Road profile CSV: distance_m and z_m, or z_left_m and z_right_m \\[m]."),
-    out: Path = typer.Option(..., "--out", help="Wheel-input CSV to write (t_s, zr_1..zr_4, yr_1..yr_4) [s, m]."),
+    out: Path = typer.Option(..., "--out", help="Wheel-input CSV to write (t_s, zr_1..zr_4, yr_1..yr_4) \\[s, m]."),
     vehicle: Optional[str] = typer.Option("wu2014", "--vehicle", help="Vehicle preset (sets the wheelbase)."),
     vehicle_file: Optional[Path] = typer.Option(None, "--vehicle-file", help="Vehicle TOML file instead of a preset."),
     speed_kmh: float = typer.Option(..., "--speed-kmh", help="Vehicle speed \\[km/h]."),
