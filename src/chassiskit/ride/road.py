@@ -500,7 +500,7 @@ def read_wheel_input(path) -> WheelInput:
     if step < MIN_STEP_S:
         raise InputError(f"time step {step:g} s is below {MIN_STEP_S:g} s", where=f"{where}, column t_s")
     dev = np.abs(dt - step)
-    within = 1e-6 * step + 1e-12
+    within = STEP_RTOL * step + 1e-12
     resolution = STEP_ULPS * float(np.spacing(max(abs(t[0]), abs(t[-1]))))
     bad = np.flatnonzero(dev > within + resolution)
     if bad.size:
