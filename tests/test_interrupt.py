@@ -153,3 +153,23 @@ def test_a_sweep_stops_keeps_its_parts_and_resumes_to_the_rows_of_a_clean_run(tm
     resumed, clean = _rows(tmp_path / "out"), _rows(tmp_path / "clean")
     assert len(clean) == 600 and (clean["status"] == "ok").all()
     pd.testing.assert_frame_equal(resumed, clean, check_exact=True)
+
+
+def test_a_sweep_stopped_by_sigterm_says_one_line_and_keeps_its_parts(tmp_path):
+    import signal
+    import subprocess
+
+    (tmp_path / "spec.toml").write_text(SPEC.format(seeds=", ".join(str(s) for s in range(1, 301))))
+    parts = tmp_path / "out" / "parts"
+    p = subprocess.Popen(CHASSISKIT + ["sweep", "spec.toml", "--out", "out", "--workers", "2", "--batch-size", "4",
+                                       "--no-progress"], cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    deadline = time.monotonic() + START_TIMEOUT_S
+    while not (parts.is_dir() and len(list(parts.glob("part-*.parquet"))) >= 2):
+        assert p.poll() is None and time.monotonic() < deadline, p.communicate()
+        time.sleep(0.05)
+    p.send_signal(signal.SIGTERM)
+    out, err = p.communicate(timeout=STOP_TIMEOUT_S)
+    assert p.returncode == 143, err
+    assert err == "chassiskit: terminated\n", err  # no worker's or Dask's log lines
+    assert len(list(parts.glob("part-*.parquet"))) >= 2 or (tmp_path / "out" / "results.parquet").exists()

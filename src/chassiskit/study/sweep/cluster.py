@@ -126,8 +126,9 @@ def connected(scheduler: str | None, workers: int | None, processes: bool, dashb
         try:
             client = Client(cluster)
             yield client
-        except KeyboardInterrupt:
-            _silence_close(client)
+        except BaseException as exc:
+            if not isinstance(exc, (Exception, GeneratorExit)):  # a stop asked for: Ctrl-C, SIGTERM
+                _silence_close(client)
             raise
         finally:
             _close(client, cluster)
@@ -143,7 +144,7 @@ def silence_logs() -> None:
 
 
 def _silence_close(client) -> None:
-    """Before an interrupted sweep closes its local cluster: the workers' and this process's Dask logs
+    """Before a sweep stopped by Ctrl-C or SIGTERM closes its local cluster: the workers' and this process's Dask logs
     silenced (:func:`silence_logs`), so that the stop prints one line. The workers are asked through
     their event loops (which answer while a task runs), for at most :data:`SILENCE_TIMEOUT_S`."""
     silence_logs()
