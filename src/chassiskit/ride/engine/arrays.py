@@ -64,10 +64,12 @@ class Elements(NamedTuple):
     Signal ``r`` (16: travels, travel velocities, vertical and lateral tyre deflections,
     :data:`chassiskit.ride.nonlinear.SIGNALS`) is ``Sn[r, lo:hi] s[lo:hi] + Dnw[r] w_k`` with
     ``lo, hi = sn_lo[r], sn_hi[r]`` (its nonzero states: the vertical or the lateral block of the
-    step coordinates); the lateral tyre deflections are formed only while their wheel is off the ground, alone: :func:`~chassiskit.ride.engine.kernels.signal`), the others side
-    by side every step (``SnT``, ``DnwT``: :func:`~chassiskit.ride.engine.kernels.signals`). Forces ``g`` (12) enter the step as ``Bn g`` (column ``c``'s nonzero
-    rows ``bn_lo[c]:bn_hi[c]``), the outputs as ``Dn g`` and, when ``has_dmn``, the law's
-    measurements as ``Dmn g``.
+    step coordinates). The kinds ``kinds`` (travels, velocities, vertical tyre deflections) the car's
+    elements read are formed every step, four corners side by side, from ``SnT``, ``DnwT`` over the
+    states ``s_lo:s_hi``; a lateral tyre deflection only while its wheel is off the ground
+    (:func:`~chassiskit.ride.engine.kernels.signal`). Forces ``g`` (12) enter the step as ``Bn g``
+    (column ``c``'s nonzero rows ``bn_lo[c]:bn_hi[c]``), the outputs as ``Dn g`` and, when
+    ``has_dmn``, the law's measurements as ``Dmn g``.
     """
 
     Sn: np.ndarray  # (16, nx)
@@ -78,6 +80,7 @@ class Elements(NamedTuple):
     DnwT: np.ndarray  # (8, 16)
     s_lo: int  # their nonzero states
     s_hi: int
+    kinds: np.ndarray  # (4,) bool: travels, travel velocities, vertical tyre deflections read every step (lateral: never)
     BnT: np.ndarray  # (12, nx)
     bn_lo: np.ndarray  # (12,) int64
     bn_hi: np.ndarray

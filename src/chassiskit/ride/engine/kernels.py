@@ -469,16 +469,6 @@ KERNELS = {"numba": numba.njit(cache=True)(run), "numpy": run}
 
 
 @register_jitable
-def curve_force(v, cv, cf, cs, n):
-    """The damper curve ``(cv[:n], cf[:n])`` at velocity ``v``: piecewise linear (``cs[j]`` the slope of segment
-    ``j``, divided once before the run), its end segments extended [N]."""
-    j = 0
-    while j < n - 2 and v > cv[j + 1]:
-        j += 1
-    return cf[j] + cs[j] * (v - cv[j])
-
-
-@register_jitable
 def signal(Sn, sn_lo, sn_hi, Dnw, r, x, W, k):
     """Signal ``r`` of the nonlinear elements at step ``k`` alone: its nonzero states, then the road (:class:`~.arrays.Elements`)."""
     s = 0.0
@@ -487,84 +477,6 @@ def signal(Sn, sn_lo, sn_hi, Dnw, r, x, W, k):
     for j in range(W.shape[1]):
         s += Dnw[r, j] * W[k, j]
     return s
-
-
-def _signals_loops(sig, SnT, lo, hi, x, DnwT, W, k):  # sig = SnT[lo:hi].T x[lo:hi] + DnwT.T W[k], all signals side by side
-    n = sig.shape[0]
-    for r in range(n):
-        sig[r] = 0.0
-    for j in range(lo, hi):
-        xj = x[j]
-        for r in range(n):
-            sig[r] += SnT[j, r] * xj
-    for j in range(DnwT.shape[0]):
-        wj = W[k, j]
-        for r in range(n):
-            sig[r] += DnwT[j, r] * wj
-
-
-@twin(_signals_loops, fastmath=_FASTMATH)
-def signals(sig, SnT, lo, hi, x, DnwT, W, k):
-    """The signals the elements read every step (``SnT`` columns; the others' are zero), from the states
-    ``lo:hi`` (where those columns have nonzeros) and the road ``W[k]`` (compiled: the signals side by side)."""
-    sig[:] = x[lo:hi] @ SnT[lo:hi] + W[k] @ DnwT
-
-
-@register_jitable
-def add_forces(xn, BnT, bn_lo, bn_hi, g):
-    """``xn += Bn g``, each nonzero force over its column's nonzero rows ``bn_lo[c]:bn_hi[c]``."""
-    for c in range(g.shape[0]):
-        gc = g[c]
-        if gc != 0.0:
-            for i in range(bn_lo[c], bn_hi[c]):
-                xn[i] += BnT[c, i] * gc
-
-
-@register_jitable(inline="always")  # a call would pass (and reference-count) its arrays every step: +0.3 us
-def element_forces(sig, g, x, W, k, has_susp, has_lift, curve_v, curve_f, curve_s, curve_n, damping_lin, stops,
-                   static_defl, tire_kz, tire_ky, k_max, Sn, sn_lo, sn_hi, Dnw):
-    """The twelve nonlinear force inputs ``g`` from the signals ``sig`` (the arrays of :class:`~.arrays.Elements`;
-    :mod:`chassiskit.ride.nonlinear` gives the forces), a lateral tyre deflection formed from the
-    state ``x`` and the road ``W[k]`` only while its wheel is off the ground. Returns ``(events,
-    corner)``: the event bits (1: a wheel off the ground, 2: an end stop engaged) and the first
-    corner whose stop is stiffer than the step holds (``-1``: none). ``has_susp``, ``has_lift``: whether the
-    car has suspension elements (a curve or stops) and lift-off at all (the forces of the others stay 0)."""
-    ev = 0
-    bad = -1
-    for i in range(4):
-        if not has_susp:
-            break
-        d = sig[i]
-        f = 0.0
-        n = curve_n[i]
-        if n > 0:
-            v = sig[4 + i]
-            f -= curve_force(v, curve_v[i], curve_f[i], curve_s[i], n) - damping_lin[i] * v
-        p = d + stops[i, 0]  # bump: d < -s_b
-        if p < 0.0:
-            ev |= 2
-            if stops[i, 1] + 3.0 * stops[i, 2] * p * p > k_max[i] and bad < 0:
-                bad = i
-            f -= stops[i, 1] * p + stops[i, 2] * p * p * p
-        p = d - stops[i, 3]  # rebound: d > s_r
-        if p > 0.0:
-            ev |= 2
-            if stops[i, 4] + 3.0 * stops[i, 5] * p * p > k_max[i] and bad < 0:
-                bad = i
-            f -= stops[i, 4] * p + stops[i, 5] * p * p * p
-        g[i] = f
-    for i in range(4):
-        if not has_lift:
-            break
-        e = sig[8 + i] - static_defl[i]
-        if e > 0.0:  # off the ground: the tyre's linear force and its static load cancelled
-            ev |= 1
-            g[4 + i] = tire_kz[i] * e
-            g[8 + i] = tire_ky[i] * signal(Sn, sn_lo, sn_hi, Dnw, 12 + i, x, W, k)
-        else:
-            g[4 + i] = 0.0
-            g[8 + i] = 0.0
-    return ev, bad
 
 
 @register_jitable
@@ -582,7 +494,8 @@ def actuator_step(c, ua, lag, rate_step):
 
 def run_nonlinear(plant: Plant, law: Law, act: Actuators, out: Outputs, el: Elements, W, FF, x0, xc0, Y, UG, SAT, EV, XS):
     """:func:`run` with the car's nonlinear elements (:class:`~.arrays.Elements`): per step ``k``, the
-    signals ``sig = Sn x + Dnw w_k`` and the forces ``g`` (:func:`element_forces`) first; at a control
+    signals ``sig = Sn x + Dnw w_k`` and the forces ``g`` (:mod:`chassiskit.ride.nonlinear`; returns
+    ``(2 + i, k)`` when corner ``i``'s end stop is stiffer than the step holds) first; at a control
     instant the measurement adds ``Dmn g``; the command applied goes through the actuator's lag and rate
     limit (:func:`actuator_step`) when the car has them; ``x <- Ad x + Bu u + Bn g + Bw w_k``. Only the
     signals and forces the car's elements use are formed (a damper curve alone: four velocities a step).
@@ -634,16 +547,76 @@ def run_nonlinear(plant: Plant, law: Law, act: Actuators, out: Outputs, el: Elem
         if i > 0:
             sb[i] = AdT[i - 1, i]
     Yt = np.zeros((out_idx.shape[0], _CHUNK))
+    has_susp, has_lift = el.has_susp, el.has_lift
+    kinds, SnT, DnwT, s_lo, s_hi, nw = el.kinds, el.SnT, el.DnwT, el.s_lo, el.s_hi, el.DnwT.shape[0]
+    BnT, bn_lo, bn_hi = el.BnT, el.bn_lo, el.bn_hi
+    curve_v, curve_f, curve_s, curve_n, damping_lin = el.curve_v, el.curve_f, el.curve_s, el.curve_n, el.damping_lin
+    stops, static_defl, tire_kz, tire_ky, k_max = el.stops, el.static_defl, el.tire_kz, el.tire_ky, el.k_max
     for a in range(0, n_steps, _CHUNK):
         b = min(a + _CHUNK, n_steps)
         for k in range(a, b):
-            signals(sig, el.SnT, el.s_lo, el.s_hi, x, el.DnwT, W, k)
-            ev, bad = element_forces(sig, g, x, W, k, el.has_susp, el.has_lift, el.curve_v, el.curve_f, el.curve_s,
-                                     el.curve_n, el.damping_lin, el.stops, el.static_defl, el.tire_kz, el.tire_ky, el.k_max,
-                                     el.Sn, el.sn_lo, el.sn_hi, el.Dnw)
+            # the signals, four corners of one kind side by side: four sums in registers (a loop over all sixteen kept
+            # them in memory, 2x slower); written out here, as the forces below: a helper's arrays were
+            # reference-counted on every call (even inlined), +0.1 us a step each
+            for kind in range(4):
+                if not kinds[kind]:
+                    continue
+                q = 4 * kind
+                a0 = 0.0
+                a1 = 0.0
+                a2 = 0.0
+                a3 = 0.0
+                for j in range(s_lo, s_hi):
+                    xj = x[j]
+                    a0 += SnT[j, q] * xj
+                    a1 += SnT[j, q + 1] * xj
+                    a2 += SnT[j, q + 2] * xj
+                    a3 += SnT[j, q + 3] * xj
+                for j in range(nw):
+                    wj = W[k, j]
+                    a0 += DnwT[j, q] * wj
+                    a1 += DnwT[j, q + 1] * wj
+                    a2 += DnwT[j, q + 2] * wj
+                    a3 += DnwT[j, q + 3] * wj
+                sig[q] = a0
+                sig[q + 1] = a1
+                sig[q + 2] = a2
+                sig[q + 3] = a3
+            # the element forces (chassiskit.ride.nonlinear)
+            ev = 0
+            for i in range(4 if has_susp else 0):
+                d = sig[i]
+                f = 0.0
+                n = curve_n[i]
+                if n > 0:  # the curve's force in place of the linear damper's
+                    v = sig[4 + i]
+                    q = 0
+                    while q < n - 2 and v > curve_v[i, q + 1]:
+                        q += 1
+                    f -= curve_f[i, q] + curve_s[i, q] * (v - curve_v[i, q]) - damping_lin[i] * v
+                p = d + stops[i, 0]  # bump: d < -s_b
+                if p < 0.0:
+                    ev |= 2
+                    if stops[i, 1] + 3.0 * stops[i, 2] * p * p > k_max[i]:
+                        return 2 + i, k
+                    f -= stops[i, 1] * p + stops[i, 2] * p * p * p
+                p = d - stops[i, 3]  # rebound: d > s_r
+                if p > 0.0:
+                    ev |= 2
+                    if stops[i, 4] + 3.0 * stops[i, 5] * p * p > k_max[i]:
+                        return 2 + i, k
+                    f -= stops[i, 4] * p + stops[i, 5] * p * p * p
+                g[i] = f
+            for i in range(4 if has_lift else 0):
+                e = sig[8 + i] - static_defl[i]
+                if e > 0.0:  # off the ground: the tyre's linear force and its static load cancelled
+                    ev |= 1
+                    g[4 + i] = tire_kz[i] * e
+                    g[8 + i] = tire_ky[i] * signal(el.Sn, el.sn_lo, el.sn_hi, el.Dnw, 12 + i, x, W, k)
+                else:
+                    g[4 + i] = 0.0
+                    g[8 + i] = 0.0
             EV[k] = ev
-            if bad >= 0:
-                return 2 + bad, k
             if has_ctrl and k % ctrl_every == 0:
                 j = k // ctrl_every
                 measure(x, W[k], u, meas, CmT, DmuT, DmwT)
@@ -682,7 +655,11 @@ def run_nonlinear(plant: Plant, law: Law, act: Actuators, out: Outputs, el: Elem
                 gemv(xn, BuT, u)
             for i in range(ng):
                 UG[k, nu + i] = g[i]
-            add_forces(xn, el.BnT, el.bn_lo, el.bn_hi, g)
+            for c in range(ng):  # xn += Bn g, each nonzero force over its column's nonzero rows
+                gc = g[c]
+                if gc != 0.0:
+                    for i in range(bn_lo[c], bn_hi[c]):
+                        xn[i] += BnT[c, i] * gc
             gemv_row(xn, BwT, W, k)
             for i in range(nx):
                 x[i] = xn[i]

@@ -235,6 +235,7 @@ def element_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: 
     lo, hi = _support(every[need]) if need.any() else (np.zeros(1, np.int64), np.zeros(1, np.int64))
     s_lo, s_hi = int(lo.min()), int(hi.max())
     return Elements(c(S), *_support(S), c(Dnw), c(every.T), c(np.where(need[:, None], Dnw, 0.0).T), s_lo, s_hi,
+                    need[::4].copy(),
                     c(BnT), *_support(BnT), c(DmnT),
                     bool(np.any(DmnT != 0.0)), bool(nl.active_forces[0]), bool(nl.active_forces[4]), c(nl.curve_v),
                     c(nl.curve_f), c(_slopes(nl.curve_v, nl.curve_f, nl.curve_n)), c(nl.curve_n), c(nl.damping_lin),
