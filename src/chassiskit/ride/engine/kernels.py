@@ -40,6 +40,11 @@ Outputs ``y_k = C x_k + Du u_k + Dw w_k`` are formed per chunk, after its finite
 the rows ``out.rows`` of ``Y`` (the caller fills rows that are the applied forces alone).
 Non-finite states stop the run; the caller raises :class:`~chassiskit.errors.SimulationError`.
 
+:func:`run_nonlinear` is :func:`run` for a car with nonlinear elements (damper curves, end stops,
+tyre lift-off, actuator dynamics: :mod:`chassiskit.ride.nonlinear`): the same exact linear step plus
+twelve element forces evaluated from the state each step and held over it; a linear car never
+enters it, so its results are :func:`run`'s, bit for bit.
+
 :func:`run_batch` steps many runs of one plant and law at once, the states of ``R`` runs the
 columns of one array (nx, R), every loop of a step along the runs:
 
