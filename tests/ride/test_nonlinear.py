@@ -360,3 +360,22 @@ def test_model_json_reports_the_static_corner_loads(capsys):
     assert code == 0
     np.testing.assert_allclose(d["static_corner_loads_n"], fullcar.static_corner_loads(preset("wu2014")), rtol=1e-15)
     assert sum(d["static_corner_loads_n"]) == pytest.approx(G * (730 + 100 + 4 * 40), rel=1e-12)
+
+
+def test_element_fields_round_trip_through_toml_and_keep_a_linear_car_as_before():
+    import tomllib
+
+    from chassiskit.vehicle import from_mapping, to_toml
+
+    base = preset("wu2014")
+    soft = {"velocity_m_s": [-1.0, 0.0, 1.0], "force_n": [-800.0, 0.0, 1600.0]}
+    car = base.replace(damper_curve_z={"front": CURVE, "rear": soft}, bump_stop_clearance_m=[0.03, 0.03, 0.04, 0.04],
+                       bump_stop_stiffness=1e5, tire_lift_off=True, actuator_rate_limit_n_per_s=3e4)
+    assert from_mapping(tomllib.loads(to_toml(car))) == car
+    assert car.corner("damper_curve_z")[2].force(0.5) == pytest.approx(800.0, rel=1e-15)
+    assert car.corner("bump_stop_clearance_m") == (0.03, 0.03, 0.04, 0.04) and car.corner("rebound_stop_stiffness") is None
+    one = car.replace(**{"damper_curve_z.rear": CURVE})
+    assert one.damper_curve_z.force(-0.3) == -500.0  # all four corners alike again: stored as one curve
+    assert base.to_dict() == from_mapping(tomllib.loads(to_toml(base))).to_dict()
+    assert not any(name in to_toml(base) for name in ("damper", "stop", "lift", "actuator"))
+    assert not base.is_nonlinear and fullcar.state_space(base).nonlinear is None
