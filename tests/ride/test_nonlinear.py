@@ -251,16 +251,34 @@ def test_linear_car_json_unchanged_and_nonlinear_adds_two_fractions():
     assert set(nl["limits"]) - set(lin["limits"]) == {"lift_off_frac", "bump_stop_frac"}
 
 
-def test_batch_of_a_nonlinear_car_is_each_run():
+@pytest.mark.parametrize("kernel", ["numba", "numpy"])
+@pytest.mark.parametrize("with_law", [False, True])
+def test_batch_of_a_nonlinear_car_is_each_run(kernel, with_law):
+    """The batched nonlinear kernel: each run's forces and events the single run's bit for bit, its outputs
+    (one BLAS product for all runs) to rounding."""
     from chassiskit.ride.batch import simulate_batch
 
-    car = harsh_car(actuator_bandwidth_hz=10.0)
-    roads = [harsh_road(duration_s=0.5, seed=s) for s in (3, 4)]
-    law = skyhook(roads[0].dt)
-    batch = simulate_batch(car, roads, law, force_limit=2000.0)
+    car = harsh_car(actuator_bandwidth_hz=10.0, actuator_rate_limit_n_per_s=5e4)
+    roads = [harsh_road(duration_s=0.5, seed=s) for s in (3, 4, 5)]
+    law = skyhook(roads[0].dt) if with_law else None
+    batch = simulate_batch(car, roads, law, force_limit=2000.0, kernel=kernel, latency_s=0.002)
     for w, b in zip(roads, batch):
-        one = simulate(car, w, law, force_limit=2000.0)
-        assert np.array_equal(one.outputs, b.outputs) and np.array_equal(one.events, b.events)
+        one = simulate(car, w, law, force_limit=2000.0, kernel=kernel, latency_s=0.002)
+        assert np.array_equal(one.inputs, b.inputs) and np.array_equal(one.events, b.events)
+        assert np.array_equal(one.saturated, b.saturated)
+        scale = np.abs(one.outputs).max(axis=1)
+        ok = scale > 0
+        assert (np.abs(one.outputs - b.outputs).max(axis=1)[ok] / scale[ok]).max() < 1e-12
+        assert np.array_equal(scale > 0, np.abs(b.outputs).max(axis=1) > 0)
+    assert batch[0].events.mean() > 0  # the elements acted
+
+
+def test_batch_reports_a_run_whose_stop_got_too_stiff():
+    from chassiskit.ride.batch import simulate_batch
+
+    car = harsh_car(bump_stop_clearance_m=0.005, bump_stop_stiffness=0.0, bump_stop_stiffness_cubic=1e13)
+    out = simulate_batch(car, [harsh_road(duration_s=0.5, seed=s) for s in (3, 4)], on_error="return")
+    assert all(isinstance(r, SimulationError) and "compressed so far" in str(r) for r in out)
 
 
 def test_numpy_twin_with_a_law_and_lag_matches_the_compiled_kernel():

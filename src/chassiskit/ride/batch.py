@@ -8,7 +8,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..errors import InputError, SimulationError
+from ..errors import InputError
 from ..vehicle import FullCar
 from . import fullcar
 from .engine.arrays import BatchOutputs
@@ -16,7 +16,7 @@ from .engine.prepare import KERNEL_NAMES, check_limits, diverged, prepare
 from .law import DiscreteLaw
 from .metrics import DEFAULT_FORCE_LIMIT_N
 from .road import WheelInput
-from .simulation import result, simulate
+from .simulation import result
 
 
 def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[WheelInput], law: DiscreteLaw | None = None, *,
@@ -55,9 +55,9 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
 
     Notes
     -----
-    A car with nonlinear elements (:attr:`chassiskit.ride.fullcar.StateSpaceModel.nonlinear`) runs road by
-    road through the single nonlinear kernel (:func:`chassiskit.ride.simulation.simulate`'s): each
-    result is that run's, bit for bit, without the batched kernel's interleaving of runs.
+    A car with nonlinear elements (:attr:`chassiskit.ride.fullcar.StateSpaceModel.nonlinear`) runs through
+    the batched nonlinear kernel (:func:`chassiskit.ride.engine.kernels.run_batch_nonlinear`): each run's
+    states, forces and events are the single run's bit for bit, its outputs to the BLAS product's rounding.
 
     Raises
     ------
@@ -83,8 +83,6 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     for i, w in enumerate(roads[1:], start=1):
         if not np.array_equal(w.t, t):
             raise InputError(f"road {i} is on a different time grid from road 0; a batch shares one grid", where="roads")
-    if model.nonlinear is not None:
-        return _run_by_run(model, roads, law, force_limit, latency_s, kernel, start, on_error)
     dt = roads[0].dt
     nu = model.n_actuators
     R, n = len(roads), t.size
@@ -102,7 +100,9 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
     X0 = np.zeros((nx, R))
     for r in range(R):  # per run, as simulate starts it
         X0[:, r] = prep.initial_state(model, np.concatenate((ZR[r][0], YR[r][0])), start)
-    Mo = np.hstack([prep.C, prep.Du[:, :nu_s], prep.Dw])  # outputs from [x; u; w]
+    el = prep.elements
+    Dn = [] if el is None else [model.nonlinear.Dn * model.nonlinear.active_forces]  # [x; u; g; w]: the element forces
+    Mo = np.hstack([prep.C, prep.Du[:, :nu_s], *Dn, prep.Dw])  # outputs from [x; u; w]
     y_cols = np.flatnonzero(np.any(Mo != 0.0, axis=1))  # outputs that are identically 0 (forces of the passive
     Mo = Mo[y_cols]                                      # car) stay 0: no rows for them
     Y = np.zeros((R, n, model.C.shape[0]))  # one block (large enough for huge pages: 10x fewer page faults than
@@ -113,14 +113,28 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
         FF = np.zeros((R, 0, nu))
     else:
         FF = np.stack([prep.feedforward_forces(np.concatenate((ZR[r], YR[r]), axis=1), kernel) for r in range(R)])
-    from .engine.kernels import BATCH_KERNELS
+    from .engine.kernels import BATCH_KERNELS, BATCH_NONLINEAR_KERNELS
 
+    stiff_at = np.full((R, 2), -1, dtype=np.int64)
+    EV = None if el is None else np.zeros((R, n), dtype=np.uint8)
     with np.errstate(over="ignore", invalid="ignore"):  # a diverging run overflows on its way to the check that reports it
-        BATCH_KERNELS[kernel](prep.plant, prep.law, prep.actuators, BatchOutputs(c(Mo), y_cols), ZR, YR, FF, X0, Y, U, SAT,
-                              failed_at)
+        if el is None:
+            BATCH_KERNELS[kernel](prep.plant, prep.law, prep.actuators, BatchOutputs(c(Mo), y_cols), ZR, YR, FF, X0, Y, U,
+                                  SAT, failed_at)
+        else:
+            BATCH_NONLINEAR_KERNELS[kernel](prep.plant, prep.law, prep.actuators, BatchOutputs(c(Mo), y_cols), el, ZR, YR,
+                                            FF, X0, Y, U, SAT, EV, failed_at, stiff_at)
     name = law.name if law is not None else "passive"
     out: list = []
     for r in range(R):
+        if stiff_at[r, 0] >= 0:
+            from .nonlinear import stop_too_stiff
+
+            err = stop_too_stiff(model.nonlinear, dt, float(t[stiff_at[r, 0]]), int(stiff_at[r, 1]))
+            if on_error == "raise":
+                raise err
+            out.append(err)
+            continue
         if failed_at[r] >= 0:
             err = diverged(name, t, int(failed_at[r]))
             if on_error == "raise":
@@ -130,23 +144,7 @@ def simulate_batch(car: FullCar | fullcar.StateSpaceModel, roads: Sequence[Wheel
         out.append(result(roads[r].t, Y[r], U[r], SAT[r], model, name, force_limit,
                           {"dt_s": dt, "ctrl_every": prep.law.ctrl_every, "latency_s": latency_s,
                            "kernel": f"batch-{kernel}", "batch_runs": R}))
+        if EV is not None:
+            out[-1].events = EV[r]
     return out
 
-
-def _run_by_run(model, roads, law, force_limit, latency_s, kernel, start, on_error) -> list:
-    """The nonlinear car's batch: each road through :func:`chassiskit.ride.simulation.simulate`, errors as
-    :func:`simulate_batch` handles them (raised after all runs, or in the run's place)."""
-    out: list = []
-    first_error = None
-    for w in roads:
-        try:
-            res = simulate(model, w, law, force_limit=force_limit, latency_s=latency_s, kernel=kernel, start=start)
-        except SimulationError as err:
-            first_error = first_error or err
-            out.append(err)
-            continue
-        res.info.update(kernel=f"batch-{kernel}", batch_runs=len(roads))
-        out.append(res)
-    if first_error is not None and on_error == "raise":
-        raise first_error
-    return out

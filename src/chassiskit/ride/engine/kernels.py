@@ -1012,3 +1012,199 @@ def run_batch(plant: Plant, law: Law, act: Actuators, out: BatchOutputs, ZR, YR,
 
 #: The batched kernel, compiled (first call compiles; cached on disk), and its twin, the same function interpreted.
 BATCH_KERNELS = {"numba": numba.njit(cache=True)(run_batch), "numpy": run_batch}
+
+
+def run_batch_nonlinear(plant: Plant, law: Law, act: Actuators, out: BatchOutputs, el: Elements, ZR, YR, FF, X0, Y, U,
+                        SAT, EV, failed_at, stiff_at):
+    """:func:`run_batch` for a car with nonlinear elements: every run ``r`` steps as :func:`run_nonlinear` steps it
+    alone, the same arithmetic in the same order (states, forces and events bit for bit); the outputs of a step are
+    ``out.M @ [x; u; g; w]`` (one BLAS product for all runs). ``EV[r, k]`` the event bits; ``stiff_at[r] = (k, i)``
+    (initially -1) where corner ``i``'s end stop got stiffer than the step holds (the run stops being meaningful,
+    as a diverged one's)."""
+    AdT, ad_lower, ad_upper, BuT, BwT = plant
+    Mo, y_cols = out
+    CmT, DmuT, DmwT, LxT, LmT, TT = law.CmT, law.DmuT, law.DmwT, law.LxT, law.LmT, law.TT
+    ctrl_every, delay_steps, u_max = law.ctrl_every, act.delay_steps, act.u_max
+    n_steps = ZR[0].shape[0]
+    nx, runs = X0.shape
+    nu = BuT.shape[0]
+    ng = el.BnT.shape[0]
+    nw = ZR[0].shape[1] + YR[0].shape[1]
+    nm = CmT.shape[1]
+    nc = LxT.shape[0]
+    has_ctrl = nu > 0 and (nm > 0 or nc > 0)
+    has_guard = law.guard_par.shape[0] > 0 and law.guard_par[:, 1].max() > 0.0
+    nu_s = nu if has_ctrl else 0
+    n_ctrl = (n_steps + ctrl_every - 1) // ctrl_every if has_ctrl else 0
+    cmd_hist = np.zeros((n_ctrl, nu, runs))
+    sat_hist = np.zeros((n_ctrl, runs), dtype=np.uint8)
+    XC = np.zeros((nc, runs))
+    ERR = np.zeros((nu, runs))
+    o = np.zeros((nu + nc, runs))
+    t8 = np.zeros((nu, runs))
+    meas = np.zeros((nm, runs))
+    cmd = np.zeros((nu, runs))
+    X = X0.copy()
+    Xn = np.zeros((nx, runs))
+    w = np.zeros((nw, runs))
+    u = np.zeros((nu_s, runs))
+    UA = np.zeros((nu_s, runs))  # the actuators' forces (with their dynamics)
+    G = np.zeros((ng, runs))
+    sig = np.zeros(el.Sn.shape[0])
+    tridiag = ad_lower == 1 and ad_upper == 1 and nx >= 2
+    dg = np.zeros(nx)
+    sp = np.zeros(nx)
+    sb = np.zeros(nx)
+    for i in range(nx):
+        dg[i] = AdT[i, i]
+        if i + 1 < nx:
+            sp[i] = AdT[i + 1, i]
+        if i > 0:
+            sb[i] = AdT[i - 1, i]
+    m = max(1, min(n_steps, _COLUMNS // runs))
+    u_cols = np.arange(nu)
+    g_row = nx + nu_s
+    w_row = g_row + ng
+    Z = np.zeros((m, w_row + nw, runs))  # [x; u; g; w] of every run
+    Yb = np.zeros((m, Mo.shape[0], runs))
+    has_susp, has_lift = el.has_susp, el.has_lift
+    kinds, SnT, DnwT, s_lo, s_hi = el.kinds, el.SnT, el.DnwT, el.s_lo, el.s_hi
+    curve_v, curve_f, curve_s, curve_n, damping_lin = el.curve_v, el.curve_f, el.curve_s, el.curve_n, el.damping_lin
+    stops, static_defl, tire_kz, tire_ky, k_max = el.stops, el.static_defl, el.tire_kz, el.tire_ky, el.k_max
+    Sn, sn_lo, sn_hi, Dnw = el.Sn, el.sn_lo, el.sn_hi, el.Dnw
+    for a in range(0, n_steps, m):
+        b = min(a + m, n_steps)
+        _load_roads(Z, w_row, ZR, YR, a, b)
+        for k in range(a, b):
+            q = k - a
+            _copy_to_z(Z, q, 0, X)
+            _copy_z(w, Z, q, w_row)
+            for r in range(runs):  # the element forces, run by run, as run_nonlinear forms them
+                if stiff_at[r, 0] >= 0:
+                    continue
+                for kind in range(4):
+                    if not kinds[kind]:
+                        continue
+                    c4 = 4 * kind
+                    a0 = 0.0
+                    a1 = 0.0
+                    a2 = 0.0
+                    a3 = 0.0
+                    for j in range(s_lo, s_hi):
+                        xj = X[j, r]
+                        a0 += SnT[j, c4] * xj
+                        a1 += SnT[j, c4 + 1] * xj
+                        a2 += SnT[j, c4 + 2] * xj
+                        a3 += SnT[j, c4 + 3] * xj
+                    for j in range(nw):
+                        wj = w[j, r]
+                        a0 += DnwT[j, c4] * wj
+                        a1 += DnwT[j, c4 + 1] * wj
+                        a2 += DnwT[j, c4 + 2] * wj
+                        a3 += DnwT[j, c4 + 3] * wj
+                    sig[c4] = a0
+                    sig[c4 + 1] = a1
+                    sig[c4 + 2] = a2
+                    sig[c4 + 3] = a3
+                ev = 0
+                for i in range(4 if has_susp else 0):
+                    d = sig[i]
+                    f = 0.0
+                    n = curve_n[i]
+                    if n > 0:
+                        v = sig[4 + i]
+                        s = 0
+                        while s < n - 2 and v > curve_v[i, s + 1]:
+                            s += 1
+                        f -= curve_f[i, s] + curve_s[i, s] * (v - curve_v[i, s]) - damping_lin[i] * v
+                    p = d + stops[i, 0]
+                    if p < 0.0:
+                        ev |= 2
+                        if stops[i, 1] + 3.0 * stops[i, 2] * p * p > k_max[i] and stiff_at[r, 0] < 0:
+                            stiff_at[r, 0] = k
+                            stiff_at[r, 1] = i
+                        f -= stops[i, 1] * p + stops[i, 2] * p * p * p
+                    p = d - stops[i, 3]
+                    if p > 0.0:
+                        ev |= 2
+                        if stops[i, 4] + 3.0 * stops[i, 5] * p * p > k_max[i] and stiff_at[r, 0] < 0:
+                            stiff_at[r, 0] = k
+                            stiff_at[r, 1] = i
+                        f -= stops[i, 4] * p + stops[i, 5] * p * p * p
+                    G[i, r] = f
+                for i in range(4 if has_lift else 0):
+                    e = sig[8 + i] - static_defl[i]
+                    if e > 0.0:
+                        ev |= 1
+                        G[4 + i, r] = tire_kz[i] * e
+                        ty = 0.0
+                        for j in range(sn_lo[12 + i], sn_hi[12 + i]):
+                            ty += Sn[12 + i, j] * X[j, r]
+                        for j in range(nw):
+                            ty += Dnw[12 + i, j] * w[j, r]
+                        G[8 + i, r] = tire_ky[i] * ty
+                    else:
+                        G[4 + i, r] = 0.0
+                        G[8 + i, r] = 0.0
+                EV[r, k] = ev
+            if has_ctrl and k % ctrl_every == 0:
+                j = k // ctrl_every
+                meas[:, :] = 0.0
+                _gemm(meas, CmT, X)
+                _gemm(meas, DmwT, w)
+                _gemm(meas, DmuT, u)
+                if el.has_dmn:
+                    _gemm(meas, el.DmnT, G)
+                o[:, :] = 0.0
+                _gemm(o, LxT, XC)
+                _gemm(o, LmT, meas)
+                cmd[:, :] = o[:nu]
+                XC[:, :] = o[nu:]
+                if TT.shape[0] > 0:
+                    t8[:, :] = 0.0
+                    _madd(t8, TT, cmd)
+                    cmd[:, :] = t8
+                if FF.shape[1] > 0:
+                    _feedforward(cmd, FF, j)
+                if has_guard:
+                    _guard(cmd, meas, law.guard_index, law.guard_par)
+                _limit(cmd, meas, ERR, law.passive_mask, law.vrel_index, u_max, law.carry_error, cmd_hist[j], sat_hist[j])
+            if has_ctrl:
+                if k >= delay_steps:
+                    j = (k - delay_steps) // ctrl_every
+                    for r in range(runs):
+                        for i in range(nu):
+                            if el.actuator_dynamics:
+                                u[i, r], UA[i, r] = actuator_step(cmd_hist[j, i, r], UA[i, r], el.lag, el.rate_step)
+                            else:
+                                u[i, r] = cmd_hist[j, i, r]
+                        SAT[r, k] = sat_hist[j, r]
+                elif el.actuator_dynamics:  # no command yet: the forces stay where they are (0), as run_nonlinear's
+                    for r in range(runs):
+                        for i in range(nu):
+                            u[i, r], UA[i, r] = actuator_step(0.0, UA[i, r], el.lag, el.rate_step)
+                _copy_to_z(Z, q, nx, u)
+            _copy_to_z(Z, q, g_row, G)
+            np.dot(Mo, Z[q], Yb[q])
+            if tridiag:
+                _tridiag(Xn, X, dg, sp, sb)
+            else:
+                _gemm_band(Xn, AdT, X, ad_lower, ad_upper)
+            if has_ctrl:
+                _madd(Xn, BuT, u)
+            for r in range(runs):  # Bn g, as run_nonlinear adds it
+                for c in range(ng):
+                    gc = G[c, r]
+                    if gc != 0.0:
+                        for i in range(el.bn_lo[c], el.bn_hi[c]):
+                            Xn[i, r] += el.BnT[c, i] * gc
+            _madd(Xn, BwT, w)
+            X, Xn = Xn, X
+        _check(Z, nx, b - a, a, X, failed_at)
+        _flush(Yb, 0, Y, y_cols, a, b)
+        if has_ctrl:
+            _flush(Z, nx, U, u_cols, a, b)
+
+
+#: The nonlinear car's batched kernel, compiled (first call compiles; cached on disk), and its twin.
+BATCH_NONLINEAR_KERNELS = {"numba": numba.njit(cache=True)(run_batch_nonlinear), "numpy": run_batch_nonlinear}
