@@ -236,6 +236,9 @@ def _print_table(body: dict) -> None:
     lim = body["limits"]
     c.print(f"limits: travel beyond ±0.1 m {100 * lim['susp_travel_exceed_frac']:.2f} % of time, tyre beyond ±0.02 m "
             f"{100 * lim['tire_defl_exceed_frac']:.2f} %, force saturated {100 * lim['force_saturated_frac']:.2f} %")
+    if "lift_off_frac" in lim:  # a car with nonlinear elements
+        c.print(f"a wheel off the ground {100 * lim['lift_off_frac']:.2f} % of time, an end stop engaged "
+                f"{100 * lim['bump_stop_frac']:.2f} %")
 
 
 @app.command("design")
