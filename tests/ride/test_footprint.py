@@ -93,3 +93,19 @@ def test_a_short_run_under_the_same_cap_runs():
                        capture_output=True, text=True, preexec_fn=_cap_address_space(3 << 30))
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["duration_s"] == pytest.approx(5.0, abs=1e-9)
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads the process's sizes from /proc")
+def test_three_rows_at_1e_7_s_under_a_3_gb_cap_are_refused_naming_the_road(tmp_path):
+    # the ISO 2631 weighting pads a record by 16.9 s for its slowest pole to decay: at 1e-7 s steps that is
+    # 1.7e8 points, some 6.8 GB of FFT for a 3-row road; it ended in a MemoryError, it is refused when planned
+    from chassiskit.ride.road import WHEEL_INPUT_COLUMNS
+
+    rows = [",".join(WHEEL_INPUT_COLUMNS)] + [",".join([f"{k * 1e-7:.1e}"] + ["0.001"] * 4 + ["0"] * 4) for k in range(3)]
+    (tmp_path / "road.csv").write_text("\n".join(rows) + "\n")
+    p = subprocess.run(CHASSISKIT + ["ride", "simulate", "--road", "road.csv", "--json-out", "m.json"],
+                       capture_output=True, text=True, preexec_fn=_cap_address_space(3 << 30), cwd=tmp_path)
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.splitlines()
+    assert len(lines) == 1 and "GiB of memory" in lines[0] and "road" in lines[0], p.stderr
+    assert sorted(x.name for x in tmp_path.iterdir()) == ["road.csv"]
