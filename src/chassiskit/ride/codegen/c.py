@@ -113,7 +113,7 @@ def _c_ident(name: str) -> str:
 
 
 def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: float = DEFAULT_FORCE_LIMIT_N,
-           prefix: str | None = None, period_s: float | None = None) -> CCode:
+           prefix: str | None = None, period_s: float | None = None, settable_limit: bool = False) -> CCode:
     """The C99 source, header and README of ``law`` (``None``: the passive car, zero commands).
 
     Parameters
@@ -128,6 +128,10 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
         Prefix of the C names; default ``ck_<law name>``.
     period_s : float, optional
         Sample period for the passive car's README [s] (a law carries its own).
+    settable_limit : bool
+        Hold the force limit in a static variable, ``force_limit`` at start, with a setter
+        ``<p>_set_force_limit(u)`` [N] (the FMU's parameter, :mod:`chassiskit.ride.codegen.fmu`);
+        default: a literal in the code.
 
     Raises
     ------
@@ -221,7 +225,7 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
     else:
         body.append(f"    for (i = 0; i < {N_CMD}; ++i) cmd[i] = {lit(0.0)};")
         semi, vrel = [], {}
-    limit = lit(force_limit)
+    limit = "u_max" if settable_limit else lit(force_limit)
     body.append("    /* per actuator: " + ("carried shortfall, " if carry else "") + ("semi-active rule, " if semi else "")
                 + "force limit */")
     body.append(f"    for (i = 0; i < {N_CMD}; ++i) {{")
@@ -273,7 +277,8 @@ typedef struct {{
 void {p}_init(void);
 void {p}_reset(void);
 void {p}_step(const {p}_meas *in, {p}_cmd *out);
-
+""" + (f"""void {p}_set_force_limit({p}_real u_max);  /* [N], >= 0; {p}_reset() leaves it */
+""" if settable_limit else "") + f"""
 #endif
 """
     tables = []
@@ -297,7 +302,7 @@ void {p}_step(const {p}_meas *in, {p}_cmd *out);
 
 static {real} xc[{n_state}];  /* the law's state{' (unused: a static law)' if not nc else ''} */
 static {real} err[{N_CMD}];  /* the force limit's cut of the previous command, carried once{' (unused)' if not carry else ''} */
-{"".join(x + chr(10) for x in consts + tables)}
+{"".join(x + chr(10) for x in consts + tables)}{f"static {real} u_max = {lit(force_limit)};  /* the force limit [N] */{chr(10)}" if settable_limit else ""}
 static {real} clip({real} c)
 {{
     if (c > {limit}) return {limit};
@@ -316,7 +321,12 @@ void {p}_init(void)
 {{
     {p}_reset();
 }}
-
+""" + (f"""
+void {p}_set_force_limit({real} limit)
+{{
+    u_max = limit;
+}}
+""" if settable_limit else "") + f"""
 void {p}_step(const {p}_meas *in, {p}_cmd *out)
 {{
 {chr(10).join(decl)}
@@ -341,7 +351,7 @@ def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel,
              "Inputs (meas.m[i], SI units: m, m/s, m/s^2, rad, rad/s; signals as chassiskit names them,",
              "chassiskit.ride.fullcar.StateSpaceModel.signal_rows and chassiskit.conventions):"]
     for j, s in enumerate(meas):
-        u = OUTPUT_UNITS.get(s) or _unit(s)
+        u = OUTPUT_UNITS.get(s) or signal_unit(s)
         lines.append(f"  m[{j:2d}]  {s}  [{u}]")
     if not meas:
         lines.append("  none (the passive car: every force is 0)")
@@ -366,7 +376,7 @@ def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel,
     return "\n".join(lines) + "\n"
 
 
-def _unit(signal: str) -> str:
+def signal_unit(signal: str) -> str:
     """The unit of a measurement that is not an output channel (a state or a derived signal)."""
     angle = any(a in signal for a in ("pitch", "roll", "yaw", "phi", "theta", "psi"))
     if "acc" in signal:
