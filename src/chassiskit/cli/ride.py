@@ -421,3 +421,56 @@ def export_c_cmd(
             tmp.write_text(text)
     print(f"{controller}: {', '.join(str(out / n) for n in files)} ({precision}, period {code.period_s:g} s, "
           f"{len(code.measurements)} measurements, {code.multiply_adds} multiply-adds)")
+
+
+@app.command("export-fmu")
+@field_flags
+def export_fmu_cmd(
+    vehicle: Optional[str] = _VEHICLE,
+    vehicle_file: Optional[Path] = _VEHICLE_FILE,
+    controller: Optional[str] = typer.Option(None, "--controller", help=f"Control law to export: {', '.join(BUILDERS)}."),
+    plant: bool = typer.Option(False, "--plant", help="Export the (linear) car instead of a law."),
+    control_period_s: Optional[float] = typer.Option(None, "--control-period-s",
+                                                     help="Control period of the law \\[s] (default: ride simulate's default time step)."),
+    latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency the law is designed for \\[s]" + model_default("latency_s")),
+    design: Optional[str] = typer.Option(None, "--design", help="hinf, lqr, hierarchical: auto (default) | sampled | continuous."),
+    force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Start value of the law FMU's force_limit_n parameter \\[N]" + model_default("force_limit")),
+    law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
+    dt_s: Optional[float] = typer.Option(None, "--dt-s", help="The car FMU's fixed step \\[s] (default: ride simulate's default time step)."),
+    out: Path = typer.Option(..., "--out", help="The .fmu file to write."),
+) -> None:
+    """A controller (--controller) or the car (--plant) as an FMI 2.0 co-simulation FMU, compiled for this platform
+    with its C sources inside (docs/fmu.md)."""
+    from ..ride.codegen import fmu
+    from ..ride import fullcar
+    from ..ride import road as _road
+    from ..study.case import Case
+
+    if (controller is None) == (not plant):
+        raise InputError("give exactly one of --controller NAME or --plant", where="--controller")
+    if plant:
+        for flag, value in (("--control-period-s", control_period_s), ("--latency-s", latency_s), ("--design", design),
+                            ("--force-limit-n", force_limit), ("--law-option", law_option)):
+            if value:
+                raise InputError("applies to a controller, not to --plant", where=flag)
+    elif dt_s is not None:
+        raise InputError("applies to --plant (a law runs at its --control-period-s)", where="--dt-s")
+    if out.is_dir():
+        raise InputError("is a folder: give the .fmu file to write", where=f"--out {out}")
+    car = resolve_vehicle(vehicle, vehicle_file)
+    dt = _road.RoadSpec.dt_s
+    if plant:
+        spec = fmu.plant_fmu(fullcar.state_space(car), dt_s if dt_s is not None else dt,
+                             name=vehicle_file.stem if vehicle_file is not None else (vehicle or "wu2014"))
+    else:
+        case = Case(car, controller, controller_options=parse_law_options(controller, law_option, given(design=design)),
+                    designs=design_cache(),
+                    **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s))
+        law = case.law(fullcar.state_space(car), dt)[0]  # as export-c: the law of `ride simulate --control-period-s P`
+        spec = fmu.law_fmu(law, force_limit=case.force_limit,
+                           period_s=case.control_period_s if case.control_period_s is not None else dt)
+    fmu.write_fmu(spec, out)
+    n_in = sum(v.causality == "input" for v in spec.variables)
+    n_out = sum(v.causality == "output" for v in spec.variables)
+    print(f"{out}: {spec.model_identifier} (FMI 2.0 co-simulation, {n_in} inputs, {n_out} outputs, "
+          f"step {spec.step_s:g} s, GUID {spec.guid})")

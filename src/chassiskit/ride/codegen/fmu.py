@@ -369,7 +369,8 @@ def plant_signals(model: fullcar.StateSpaceModel) -> tuple:
 
 
 def plant_fmu(model: fullcar.StateSpaceModel, dt: float = 0.001, *, name: str = "car") -> Fmu:
-    """The car ``model`` stepped at ``dt`` [s] as a co-simulation FMU (module docstring).
+    """The car ``model`` stepped at ``dt`` [s] as a co-simulation FMU (module docstring); ``name``
+    (the vehicle's) goes into its model name, its ``modelIdentifier`` is ``ck_car``.
 
     Raises
     ------
@@ -402,7 +403,7 @@ def plant_fmu(model: fullcar.StateSpaceModel, dt: float = 0.001, *, name: str = 
     variables += [Variable(s, "output", unit=_unit_of(s), description=_describe(s)) for s in names]
     variables.append(Variable("start_at_equilibrium", "parameter", kind="Boolean", start=True,
                               description="start at the static equilibrium on the initial road inputs (else at rest)"))
-    p = f"ck_{name}"
+    p = "ck_car"
     data = "".join([_c_array("AD", Ad), _c_array("BU", Bu), _c_array("BW", Bw), _c_array("CY", Cy),
                     _c_array("DU", Dy[:, :nu]), _c_array("DW", Dwz), _c_array("Z_EQ", E - Bw1),
                     _c_array("Z_REST", -Bw1)])
