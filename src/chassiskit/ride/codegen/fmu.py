@@ -662,10 +662,18 @@ struct Instance {
 _WRAPPER_TAIL = """
 static void logMessage(Instance *c, fmi2Status status, const char *category, const char *fmt, va_list ap)
 {
-    char msg[512];
+    char msg[512], esc[1024];
+    size_t i, j = 0;
     if (c == NULL || c->cb == NULL || c->cb->logger == NULL) return;
     vsnprintf(msg, sizeof msg, fmt, ap);
-    c->cb->logger(c->cb->componentEnvironment, c->name, status, category, "%s", msg);
+    /* the message is the logger's format, '%' doubled: a logger that does not format (one written in a
+     * language without C varargs) still shows it whole */
+    for (i = 0; msg[i] != '\0' && j + 2 < sizeof esc; ++i) {
+        if (msg[i] == '%') esc[j++] = '%';
+        esc[j++] = msg[i];
+    }
+    esc[j] = '\0';
+    c->cb->logger(c->cb->componentEnvironment, c->name, status, category, esc);
 }
 
 static void logError(Instance *c, const char *fmt, ...)
