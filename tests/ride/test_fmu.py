@@ -7,8 +7,8 @@ command over the step) reproduces ``ride simulate`` on the same road file. The r
 are the FMU's communication points, so the car FMU's first-order hold of the road is the
 simulator's: the whole series is compared. Tolerances: every channel within 1e-6 of its peak (the
 two step the same discretisation, the simulator in modal coordinates, the FMU in the model's, so
-they differ by rounding: measured below 1e-10), the stds of travel, tyre deflection and force within
-0.5 %. The FMU rebuilt from its own sources by FMPy (CMake) gives the same series within 1e-9 of
+they differ by rounding and by the CSV's printed digits: measured 4.7e-9 for the LQR, 4.0e-9 for skyhook), the stds of travel, tyre deflection and force within
+0.5 % (measured 2e-10). The FMU rebuilt from its own sources by FMPy (CMake) gives the same series within 1e-9 of
 the peak. Skipped where no C compiler exists, the rebuild also where CMake is missing.
 """
 
@@ -260,3 +260,30 @@ def test_a_vehicle_that_cannot_be_exported_exits_2(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "car.toml" in err
     assert not out.exists()
+
+
+def test_the_master_loop_in_the_docs_reproduces_ride_simulate(tmp_path, road_file, car_fmu, capsys):
+    """docs/fmu.md's script, run on the files it names, prints ride simulate's std of susp_travel_1."""
+    import pathlib
+    import re
+    import runpy
+
+    doc = (pathlib.Path(__file__).parents[2] / "docs" / "fmu.md").read_text()
+    script = re.search(r"```python\n(.*?)```", doc, re.S).group(1)
+    assert len(script.splitlines()) <= 35
+    shutil.copy(car_fmu, tmp_path / "car.fmu")
+    shutil.copy(road_file, tmp_path / "road.csv")
+    assert main(["ride", "export-fmu", "--controller", "lqr", "--out", str(tmp_path / "lqr.fmu")]) == 0
+    names, sim = simulated(tmp_path, road_file, "lqr")
+    capsys.readouterr()
+    (tmp_path / "loop.py").write_text(script)
+    import os
+
+    cwd = os.getcwd()
+    try:
+        os.chdir(tmp_path)
+        runpy.run_path(str(tmp_path / "loop.py"), run_name="__main__")
+    finally:
+        os.chdir(cwd)
+    printed = float(re.search(r"std susp_travel_1 = ([0-9.]+) m", capsys.readouterr().out).group(1))
+    assert printed == pytest.approx(np.std(sim[:, names.index("susp_travel_1")]), abs=5e-6)  # 5 decimals printed
