@@ -287,3 +287,23 @@ def test_the_master_loop_in_the_docs_reproduces_ride_simulate(tmp_path, road_fil
         os.chdir(cwd)
     printed = float(re.search(r"std susp_travel_1 = ([0-9.]+) m", capsys.readouterr().out).group(1))
     assert printed == pytest.approx(np.std(sim[:, names.index("susp_travel_1")]), abs=5e-6)  # 5 decimals printed
+
+
+@pytest.mark.parametrize("controller", ["passive", "hierarchical"])
+def test_sources_compile_without_warnings(tmp_path, car_fmu, controller):
+    """The shipped sources under -Wall -Wextra -pedantic: a law reading no measurement (passive), one with
+    states, allocation and carry (hierarchical), and the car."""
+    import subprocess
+
+    from chassiskit.ride.codegen.c import CFLAGS
+
+    out = tmp_path / f"{controller}.fmu"
+    assert main(["ride", "export-fmu", "--controller", controller, "--out", str(out)]) == 0
+    assert validate_fmu(str(out)) == []
+    for path in (out, car_fmu):
+        d = tmp_path / path.stem
+        with zipfile.ZipFile(path) as z:
+            z.extractall(d)
+        r = subprocess.run([compiler.find_compiler(), *CFLAGS, "-shared", "-fPIC", "-o", str(d / "x.so"),
+                            *map(str, sorted((d / "sources").glob("*.c")))], capture_output=True, text=True)
+        assert r.returncode == 0 and r.stderr == "", r.stderr

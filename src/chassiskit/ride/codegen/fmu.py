@@ -243,6 +243,7 @@ typedef struct {{
 @FUNCTIONS@
 
 static int live = 0;  /* the generated law's state is static: one instance per process */
+static const long n_meas = NM;  /* a variable: no always-false comparison when the law reads none */
 
 static void model_defaults(Model *m)
 {{
@@ -282,7 +283,7 @@ static fmi2Status model_start(Instance *c)
 static fmi2Status model_get_real(Instance *c, fmi2ValueReference vr, fmi2Real *v)
 {{
     Model *m = &c->model;
-    if (vr < NM) *v = m->in[vr];
+    if ((long)vr < n_meas) *v = m->in[vr];
     else if (vr < VR_OUT + 8) *v = m->out[vr - VR_OUT];
     else if (vr == VR_LIMIT) *v = m->force_limit;
     else return fmi2Error;
@@ -292,7 +293,7 @@ static fmi2Status model_get_real(Instance *c, fmi2ValueReference vr, fmi2Real *v
 static fmi2Status model_set_real(Instance *c, fmi2ValueReference vr, fmi2Real v)
 {{
     Model *m = &c->model;
-    if (vr < NM) m->in[vr] = v;
+    if ((long)vr < n_meas) m->in[vr] = v;
     else if (vr == VR_LIMIT) {{
         if (c->state == STEP_MODE) {{
             logError(c, "force_limit_n is fixed after initialisation");
@@ -668,11 +669,11 @@ static void logMessage(Instance *c, fmi2Status status, const char *category, con
     vsnprintf(msg, sizeof msg, fmt, ap);
     /* the message is the logger's format, '%' doubled: a logger that does not format (one written in a
      * language without C varargs) still shows it whole */
-    for (i = 0; msg[i] != '\0' && j + 2 < sizeof esc; ++i) {
+    for (i = 0; msg[i] != '\\0' && j + 2 < sizeof esc; ++i) {
         if (msg[i] == '%') esc[j++] = '%';
         esc[j++] = msg[i];
     }
-    esc[j] = '\0';
+    esc[j] = '\\0';
     c->cb->logger(c->cb->componentEnvironment, c->name, status, category, esc);
 }
 
