@@ -1,15 +1,16 @@
 """The law and the car as FMI 2.0 co-simulation FMUs, checked with FMPy (the reference importer).
 
-Both FMUs pass ``fmpy.validation.validate_fmu``. A master loop (:func:`cosimulate`: the car and the
-law stepped at 1 ms with FMPy's ``FMU2Slave``, coupled by signal names, in the engine's order of
-:func:`chassiskit.ride.engine.kernels.run`: measure with the previous force, run the law, apply its
-command over the step) reproduces ``ride simulate`` on the same road file. The road file's samples
-are the FMU's communication points, so the car FMU's first-order hold of the road is the
-simulator's: the whole series is compared. Tolerances: every channel within 1e-6 of its peak (the
-two step the same discretisation, the simulator in modal coordinates, the FMU in the model's, so
-they differ by rounding and by the CSV's printed digits: measured 4.7e-9 for the LQR, 4.0e-9 for skyhook), the stds of travel, tyre deflection and force within
-0.5 % (measured 2e-10). The FMU rebuilt from its own sources by FMPy (CMake) gives the same series within 1e-9 of
-the peak. Skipped where no C compiler exists, the rebuild also where CMake is missing.
+Both FMUs pass ``fmpy.validation.validate_fmu``. A master loop (:func:`cosimulate`: the car and the law
+stepped at 1 ms with FMPy's ``FMU2Slave``, coupled by signal names, in the engine's order of
+:func:`chassiskit.ride.engine.kernels.run`: measure with the previous force, run the law, apply its command
+over the step) reproduces ``ride simulate`` on the same road file. The road file's samples are the FMU's
+communication points, so the car FMU's first-order hold of the road is the simulator's: the whole series is
+compared. Tolerances: every channel within 1e-6 of its peak (the two step the same discretisation, the
+simulator in modal coordinates, the FMU in the model's, so they differ by rounding and by the CSV's printed
+digits: measured 4.7e-9 for the LQR, 4.0e-9 for skyhook, 4.5e-9 for H-infinity, 2.5e-9 for the hierarchical
+law), the stds of travel, tyre deflection and force within 0.5 % (measured 2e-10). The FMU rebuilt from its
+own sources by FMPy (CMake) gives the same series within 1e-9 of the peak. Skipped where no C compiler exists,
+the rebuild also where CMake is missing.
 """
 
 from __future__ import annotations
@@ -39,8 +40,9 @@ pytestmark = needs_cc
 DT = 0.001
 #: the LQR's forces on this road peak near 450 N: at 250 N it clips in part of the run
 FORCE_LIMIT = 250.0
-#: controller -> control period [s]; skyhook at 2 ms: a law that runs on every other communication step
-PERIODS = {"lqr": DT, "skyhook": 0.002}
+#: controller -> control period [s]; skyhook at 2 ms: a law that runs on every other communication step;
+#: H-infinity a dynamic law, hierarchical one with an allocation and the carried shortfall
+PERIODS = {"lqr": DT, "skyhook": 0.002, "hinf": DT, "hierarchical": DT}
 
 
 @pytest.fixture(scope="module")
@@ -307,3 +309,63 @@ def test_sources_compile_without_warnings(tmp_path, car_fmu, controller):
         r = subprocess.run([compiler.find_compiler(), *CFLAGS, "-shared", "-fPIC", "-o", str(d / "x.so"),
                             *map(str, sorted((d / "sources").glob("*.c")))], capture_output=True, text=True)
         assert r.returncode == 0 and r.stderr == "", r.stderr
+
+
+def test_car_at_rest_is_ride_simulates_start_at_rest(road_file, car_fmu):
+    """start_at_equilibrium = false, no force: simulate(..., start="rest") of the passive car, within 1e-9 of the peak
+    (both in double, the same discretisation; measured 1e-13)."""
+    from chassiskit.ride.simulation import simulate
+
+    w = _road.read_wheel_input(road_file)
+    ref = simulate(fullcar.state_space(preset("wu2014")), w, None, start="rest")
+    car = Slave(car_fmu, "car")
+    s = car.fmu
+    s.instantiate()
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.setBoolean(car.refs(["start_at_equilibrium"]), [False])
+    s.setReal(car.refs(fullcar.ROAD_INPUTS), list(w.r[0]))
+    s.exitInitializationMode()
+    n = 400
+    Y = np.zeros((n, len(fullcar.OUTPUTS)))
+    for k in range(n):
+        s.setReal(car.refs(fullcar.ROAD_INPUTS), list(w.r[k]))
+        Y[k] = s.getReal(car.refs(fullcar.OUTPUTS))
+        s.doStep(k * DT, DT)
+    s.terminate()
+    s.freeInstance()
+    R = ref.outputs[:, :n].T
+    moving = np.max(np.abs(R), axis=0) > 0  # the passive car's forces are zero throughout
+    assert np.max(np.abs(Y[:, moving] - R[:, moving]) / np.max(np.abs(R[:, moving]), axis=0)) <= 1e-9
+
+
+def test_law_reset_refusals_and_one_instance(tmp_path):
+    """fmi2Reset gives the same commands again; a step longer than the period and a second instance are refused."""
+    path = law_fmu(tmp_path, "lqr")
+    law = Slave(path, "law")
+    ins = [v.name for v in law.md.modelVariables if v.causality == "input"]
+    s = law.fmu
+    s.instantiate()
+
+    def run():
+        s.setupExperiment(startTime=0.0)
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        out = []
+        for k in range(5):
+            s.setReal(law.refs(ins), [0.01 * (k + 1) * (i % 3 - 1) for i in range(len(ins))])
+            s.doStep(k * DT, DT)
+            out.append(s.getReal(law.refs(fullcar.ACTUATORS)))
+        return np.array(out)
+
+    first = run()
+    s.reset()
+    again = run()
+    assert np.any(first != 0.0) and np.array_equal(first, again)
+    with pytest.raises(Exception, match="fmi2DoStep"):
+        s.doStep(5 * DT, 2 * DT)
+    other = Slave(path, "law2", unzipdir=law.unzipdir)  # the same library: its static state is taken
+    with pytest.raises(Exception, match="instantiate"):
+        other.fmu.instantiate()
+    s.terminate()
+    s.freeInstance()
