@@ -245,6 +245,7 @@ def test_law_runs_at_its_own_period(tmp_path):
     (["--plant", "--controller", "lqr"], "--controller"),
     (["--plant", "--dt-s", "0"], "--dt-s"),
     (["--controller", "lqr", "--dt-s", "0.001"], "--dt-s"),
+    (["--controller", "hierarchical", "--law-option", "upper_level=printed_equations"], "road feedforward"),
 ])
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, argv, where):
     out = tmp_path / "x.fmu"
