@@ -27,6 +27,8 @@ from chassiskit.ride import fullcar, road
 from chassiskit.study.case import Case, memory_bytes, run_case
 d, ctrl, ts = float(sys.argv[1]), sys.argv[2], sys.argv[3] == "1"
 car = vehicle.preset("wu2014")
+if sys.argv[5] == "1":  # the nonlinear car: lift-off and bump stops
+    car = car.replace(tire_lift_off=True, bump_stop_clearance_m=0.05, bump_stop_stiffness=2e5)
 case = Case(car, ctrl, road=road.RoadSpec(road_class="C", duration_s=d))
 est = memory_bytes(case, fullcar.state_space(car), ts)
 rss0 = int(open("/proc/self/status").read().split("VmRSS:")[1].split()[0]) * 1024
@@ -39,11 +41,12 @@ print(json.dumps({"estimate": est, "used": peak - rss0}))
 
 
 @pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="reads the resident size from /proc")
-@pytest.mark.parametrize("duration_s, controller, time_series", [(1800, "passive", False), (600, "skyhook", True)])
-def test_the_estimate_is_within_a_third_of_the_measured_peak(tmp_path, duration_s, controller, time_series):
+@pytest.mark.parametrize("duration_s, controller, time_series, nonlinear",
+                         [(1800, "passive", False, False), (600, "skyhook", True, False), (1800, "passive", False, True)])
+def test_the_estimate_is_within_a_third_of_the_measured_peak(tmp_path, duration_s, controller, time_series, nonlinear):
     # the reference is the operating system's own peak count of a real run (ru_maxrss), not our arithmetic
     out = subprocess.run([sys.executable, "-c", PROBE, str(duration_s), controller, "1" if time_series else "0",
-                          str(tmp_path / "ts.csv")], capture_output=True, text=True, check=True)
+                          str(tmp_path / "ts.csv"), "1" if nonlinear else "0"], capture_output=True, text=True, check=True)
     got = json.loads(out.stdout)
     assert 0.75 <= got["estimate"] / got["used"] <= 1.35, got
 

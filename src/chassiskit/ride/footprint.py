@@ -24,12 +24,16 @@ import math
 _F8 = 8
 #: Values a point of one ISO 2631 weighting's FFT holds at its peak (module docstring).
 _WEIGHTING_VALUES = 5
+#: Values a step the nonlinear kernel holds beyond the linear one's (its element forces, held inputs and
+#: event flags: about 170 bytes a step).
+NONLINEAR_VALUES = 22
 #: Libraries a run loads after it is planned (SciPy's FFT, the compiled kernels), with margin [bytes].
 LOADS_BYTES = 250 * (1 << 20)
 
 
 def run_bytes(n_steps: int, n_outputs: int, n_actuators: int, fs_hz: float, weighting_pad_s: float, *,
-              road_bytes: float = 0.0, road_in_memory: bool = False, time_series: bool = False) -> float:
+              road_bytes: float = 0.0, road_in_memory: bool = False, time_series: bool = False,
+              nonlinear: bool = False) -> float:
     """Peak memory of one run beyond what the process holds when it is planned [bytes].
 
     Parameters
@@ -51,14 +55,19 @@ def run_bytes(n_steps: int, n_outputs: int, n_actuators: int, fs_hz: float, weig
         Whether the wheel inputs are already held (a road file): they are not counted again.
     time_series : bool
         Whether every channel is also written out (``ride simulate --out``).
+    nonlinear : bool
+        Whether the car has nonlinear elements: their forces and events are held per step too
+        (:data:`NONLINEAR_VALUES` a step).
     """
     n = float(n_steps)
     wheels = 0.0 if road_in_memory else n * 8 * _F8
     simulation = wheels + n * n_outputs * _F8 + 2 * n * n_actuators * _F8 + n
+    if nonlinear:
+        simulation += n * NONLINEAR_VALUES * _F8
     n_fft = n + math.ceil(weighting_pad_s * fs_hz)
     metrics = n * n_outputs * _F8 + n * _F8 + _WEIGHTING_VALUES * n_fft * _F8
     writing = n * (n_outputs + 1) * _F8 * 2 if time_series else 0.0  # the DataFrame and the text it becomes
     return LOADS_BYTES + max(road_bytes, simulation, metrics + writing)
 
 
-__all__ = ["LOADS_BYTES", "run_bytes"]
+__all__ = ["LOADS_BYTES", "NONLINEAR_VALUES", "run_bytes"]

@@ -224,7 +224,7 @@ def memory_bytes(case: Case, model, time_series: bool = False) -> float:
         n_out, n_act = model.C.shape[0], model.n_actuators
     pad = max(iso2631.padding_s(w) for w in ("Wk", "Wd"))
     return run_bytes(n, n_out, n_act, 1.0 / dt, pad, road_bytes=road, road_in_memory=case.wheel_input is not None,
-                     time_series=time_series)
+                     time_series=time_series, nonlinear=case.car.is_nonlinear)
 
 
 def check_memory(case: Case, model, time_series: bool = False) -> None:
