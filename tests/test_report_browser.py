@@ -1,5 +1,7 @@
 """The report page in a real headless browser (Debian's chromium): it loads with no console
-errors, every image loads, and a screenshot is not blank.
+errors, every image loads, a screenshot is not blank, and on a 1400 x 900 window the verdict
+table (a row for every verdict of ``summary.json``) is on the first screen with no text block
+above it taller than 200 px, and no visible paragraph is longer than four lines.
 
 Chromium is driven through the DevTools protocol on 127.0.0.1 with a minimal WebSocket client
 (standard library only: no websocket package is installed). Skipped when chromium is absent,
@@ -233,6 +235,78 @@ def _errors(events) -> list:
         elif m == "Log.entryAdded" and p.get("entry", {}).get("level") == "error":
             out.append(f"log: {p['entry'].get('text')} {p['entry'].get('url', '')}")
     return out
+
+
+#: The first screen a reader sees: a 1400 x 900 window [CSS px].
+SCREEN_W, SCREEN_H = 1400, 900
+
+
+def _navigate(browser, report, width: int, height: int) -> None:
+    for domain in ("Page", "Runtime", "Log"):
+        browser.call(f"{domain}.enable")
+    browser.events.clear()  # so the load event waited for is this navigation's
+    browser.call("Emulation.setDeviceMetricsOverride", width=width, height=height, deviceScaleFactor=1, mobile=False)
+    browser.call("Page.navigate", url=report.resolve().as_uri())
+    browser.wait_event("Page.loadEventFired", timeout=60)
+
+
+@pytest.fixture()
+def first_screen(browser, report):
+    _navigate(browser, report, SCREEN_W, SCREEN_H)
+    yield browser
+    _navigate(browser, report, 1280, 1600)  # as the module's other tests see it
+
+
+def _js(browser, expression: str):
+    return json.loads(browser.call("Runtime.evaluate", expression=expression, returnByValue=True)["result"]["value"])
+
+
+# The verdict table's box and rows, and every element with text that comes before it in the page.
+_FIRST_SCREEN_JS = """JSON.stringify((() => {
+  const t = document.getElementById('verdicts');
+  if (!t) return null;
+  const box = t.getBoundingClientRect();
+  const rows = Array.from(t.tBodies[0].rows).map(r => ({ids: (r.dataset.verdicts || '').split(' ').filter(Boolean),
+                                                         bottom: r.getBoundingClientRect().bottom}));
+  const above = [];
+  for (const e of document.body.querySelectorAll('*')) {
+    if (e === t || e.contains(t) || t.contains(e) || !e.textContent.trim()) continue;
+    if (!(e.compareDocumentPosition(t) & Node.DOCUMENT_POSITION_FOLLOWING)) continue;
+    above.push({tag: e.tagName, text: e.textContent.trim().slice(0, 60), height: e.getBoundingClientRect().height});
+  }
+  return {top: box.top, bottom: box.bottom, scroll: window.scrollY, first_table: document.querySelector('table') === t,
+          rows: rows, above: above};
+})())"""
+
+# Every visible paragraph and verdict box: its height in lines of its own text
+# (checkVisibility: the content of a closed <details> keeps its boxes in Chromium, hidden by content-visibility.)
+_PARAGRAPHS_JS = """JSON.stringify(Array.from(document.querySelectorAll('p, div.verdict')).filter(
+  e => e.checkVisibility()).map(e => {
+    const cs = getComputedStyle(e);
+    const pad = parseFloat(cs.paddingTop) + parseFloat(cs.paddingBottom);
+    return {text: e.textContent.slice(0, 80), lines: (e.getBoundingClientRect().height - pad) / parseFloat(cs.lineHeight)};
+  }))"""
+
+
+def test_verdict_table_on_the_first_screen(first_screen, report):
+    summary = json.loads((report.parent / "summary.json").read_text())
+    r = _js(first_screen, _FIRST_SCREEN_JS)
+    assert r is not None, "no table with id 'verdicts'"
+    assert r["scroll"] == 0 and r["first_table"]
+    assert 0 <= r["top"] and r["bottom"] <= SCREEN_H, (r["top"], r["bottom"])  # the whole table, unscrolled
+    ids = [i for row in r["rows"] for i in row["ids"]]
+    assert sorted(ids) == sorted(v["id"] for v in summary["verdicts"])  # every verdict in exactly one row
+    assert all(row["ids"] for row in r["rows"])
+    assert r["above"], "the page's title should come first"
+    tall = [a for a in r["above"] if a["height"] > 200]
+    assert not tall, tall
+
+
+def test_no_paragraph_longer_than_four_lines(first_screen):
+    paragraphs = _js(first_screen, _PARAGRAPHS_JS)
+    assert len(paragraphs) > 20  # the page's prose is there (the folded verdicts are not counted)
+    long = [p for p in paragraphs if p["lines"] > 4.5]  # 4 lines and rounding; a fifth line adds 1.0
+    assert not long, long
 
 
 def test_page_loads_without_console_errors(loaded):

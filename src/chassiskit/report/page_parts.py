@@ -5,12 +5,31 @@ from __future__ import annotations
 
 import re
 
-from .html import Figure, Verdict
+from .html import Details, Figure, Verdict
+
+
+#: A verdict longer than this [characters] is folded under its first words: about four lines of
+#: the page's text on a 1400 px wide window.
+FOLD_CHARS = 480
+
+
+def headline(text: str, limit: int = 110) -> str:
+    """The first clause of ``text`` (up to its first colon or full stop), at most ``limit`` characters."""
+    cut = min((i for i in (text.find(": "), text.find(". ")) if i > 0), default=len(text))
+    head = text[:cut]
+    return head if len(head) <= limit else head[:limit].rsplit(" ", 1)[0] + " ..."
+
+
+def verdict_block(v: dict):
+    """One verdict as a :class:`Verdict` block, folded (:class:`Details`) when longer than :data:`FOLD_CHARS`."""
+    if len(v["text"]) <= FOLD_CHARS:
+        return Verdict(v["status"], v["text"])
+    return Details(f"{v['status']}: {headline(v['text'])}", [Verdict(v["status"], v["text"])], open=False)
 
 
 def verdict_blocks(verdicts: list, prefix: str) -> list:
-    """The verdicts whose id starts with ``prefix``, as :class:`Verdict` blocks, in order."""
-    return [Verdict(v["status"], v["text"]) for v in verdicts if v["id"].startswith(prefix)]
+    """The verdicts whose id starts with ``prefix``, as blocks (:func:`verdict_block`), in order."""
+    return [verdict_block(v) for v in verdicts if v["id"].startswith(prefix)]
 
 
 def short(v: dict) -> str:

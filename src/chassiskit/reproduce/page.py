@@ -4,42 +4,46 @@ paper B's (:mod:`.guo2011.page`), and how the page was made; rendered by
 
 from __future__ import annotations
 
-from ..report.html import Para, Section, Table, Verdict
+from ..report.html import Details, Link, Para, Section, Table
+from ..report.page_parts import figure, verdict_block
 from ..study.design_cache import GAMMA_RTOL
 from .guo2011 import page as paper_b_page
 from .guo2011.verdicts import PAPER_B_TOL
+from .claims import claims
 from .verdicts import MATCH_TOL_PCT
 from .wu2014 import page as paper_a_page
 from .wu2014.verdicts import REDUCTION_TOL_PP
+
+
+#: The verdict table's link text per section anchor.
+_SECTION_LABELS = {"a-setup": "set-up", "a-experiment": "paper's experiment", "a-table2": "Table 2 at 1 ms",
+                   "a-periods": "period study", "a-fig5": "Fig. 5", "b-table2": "B Table 2", "b-noisy": "rig noise",
+                   "b-rig": "rig-like sweep", "b-moving": "moving axis"}
 
 
 def page(a: dict, b: dict, summ: dict, figs: dict):
     """(title, subtitle, sections) of the report, from the runs ``a`` and ``b``, the summary
     ``summ`` (the content of ``summary.json``) and the drawn figures ``figs``."""
     V = summ["verdicts"]
-    byid = {v["id"]: v for v in V}
-    rows = a["compare"]["table2"]
     s = summ["settings"]
     counts = summ["verdict_counts"]
     bd = b["dict"]
 
     mode = "quick run (--quick)" if s["quick"] else "full run"
-    sections = []
-    head = [k for k in ("a.reduction.ours", "a.reduction.variant", "a.stability", "a.upper_level", "a.fig5.ratio",
-                        "b.table2.ours_axis", "b.table2.ours_paper_method", "b.rig.coverage", "b.moving.virtual")]
-    n_hinf = sum(1 for r in rows if byid[f"a.table2.hinf.{r['channel']}"]["status"] == "agrees")
-    n_hier = sum(1 for r in rows if byid[f"a.table2.hier.{r['channel']}"]["status"] == "agrees")
-    sections.append(Section("Summary", [
-        Para(f"Both source papers' experiments, redone by chassiskit {summ['chassiskit_version']} ({mode}: paper A road "
-             f"{s['duration_s']:g} s at {s['dt_s'] * 1e3:g} ms steps, seed {s['seed']}; paper B with {s['n_boot']} "
-             f"bootstrap replicates). Every verdict below is computed from the numbers on this page: "
-             f"{counts['agrees']} agree, {counts['differs']} differ, {counts['note']} notes."),
-        Verdict("agrees" if n_hinf == len(rows) else "differs",
-                f"Paper A Table 2, absolute std: our centralized H-inf matches the paper's full-car control on {n_hinf} of "
-                f"{len(rows)} channels, our hierarchical scheme the paper's hierarchical on {n_hier} of "
-                f"{len(rows)} (tolerance {MATCH_TOL_PCT:g} %; the paper prints no units)."),
-        *[Verdict(byid[k]["status"], byid[k]["text"]) for k in head if k in byid],
-    ], "summary"))
+    rows = claims(summ)
+    table = Table(["paper", "claim", "paper's number", "ours (95 % interval)", "verdict (k of n agree)", "why, in one line", "section"],
+                  [[c.paper, c.claim, c.paper_value, c.ours, f"{c.status} ({c.tally})" if c.tally else c.status,
+                    c.reason, Link(_SECTION_LABELS.get(c.anchor, c.anchor), f"#{c.anchor}")] for c in rows],
+                  f"One row per claim: {counts['agrees']} verdicts agree, {counts['differs']} differ, "
+                  f"{counts['note']} notes (tolerances: {MATCH_TOL_PCT:g} % on paper A's values, "
+                  f"{REDUCTION_TOL_PP:g} points on its reductions, {PAPER_B_TOL['deg']} deg / "
+                  f"{PAPER_B_TOL['mm']} mm on paper B's)", row_status=[c.status for c in rows],
+                  row_data=[{"verdicts": " ".join(c.verdict_ids)} for c in rows], anchor="verdicts", wrap=True)
+    sections = [Section("Verdicts", [
+        table, figure(figs, "reductions"),
+        Details("Every verdict in full, paper A", [verdict_block(v) for v in V if v["id"].startswith("a.")], open=False),
+        Details("Every verdict in full, paper B", [verdict_block(v) for v in V if v["id"].startswith("b.")], open=False),
+    ], "summary")]
 
     sections += paper_a_page.sections(a, summ, figs)
     sections += paper_b_page.sections(b, summ, figs)
@@ -59,6 +63,7 @@ def page(a: dict, b: dict, summ: dict, figs: dict):
              f"reductions, within paper B's stated {PAPER_B_TOL['deg']} deg / {PAPER_B_TOL['mm']} mm for paper B), "
              "and writes this page, figures/*.png and summary.json."),
         Para(cache_txt), *notes, *[Para(n) for n in (cache or {}).get("notes", [])], tt], "notes"))
-    sub = (f"Paper A: Wu Long, J. Chongqing Univ. 37(4) 2014. Paper B: Guo, Li & Jing, Trans. CSAM 42(10) 2011. "
-           f"Generated {summ['generated_utc']} by chassiskit {summ['chassiskit_version']}, {mode}.")
+    when = summ["generated_utc"].replace("T", " ").replace("+00:00", " UTC")
+    sub = (f"Paper A: Wu Long, J. Chongqing Univ. 37(4) 2014; paper B: Guo, Li & Jing, Trans. CSAM 42(10) 2011; "
+           f"chassiskit {summ['chassiskit_version']}, {mode}, {when}.")
     return "chassiskit: the two source papers redone", sub, sections

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import pareto, periods
+from . import experiment, pareto, periods
 from .runs import RUN_LABELS
 from .table2 import PAPER_TABLE2
 
@@ -38,12 +38,19 @@ def draw_figures(a: dict, fig_dir: Path) -> dict:
                        "ratio hierarchical / centralized.")
     rows = cmp["table2"]
     p = fig_dir / "a_table2_reductions.png"
-    pf.reductions(rows, {"paper": [r["paper_reduction_pct"] for r in rows],
-                         "ours": [r["ours_reduction_pct"] for r in rows],
-                         "ours, lateral skyhook": [r["ours_variant_reduction_pct"] for r in rows]}, p)
-    figs["reductions"] = (p, "Table 2's reduction column: std of the hierarchical scheme against full-car "
-                             "(centralized) control per channel, positive = lower; bars beyond ±100 % are clipped "
-                             "and labelled.")
+    exp = experiment.table2(a["experiment"], "period")
+    P = a["experiment"]["control_period_s"]
+    pf.reductions(rows, {
+        "paper": ([r["paper_reduction_pct"] for r in rows], None),
+        f"ours, as the paper ran it ({P['hinf'] * 1e3:g} / {P['hierarchical'] * 1e3:g} ms, latency = period; "
+        f"mean of {len(a['experiment']['seeds'])} seeds)":
+            ([r["ours_reduction_pct_mean"] for r in exp], [r["ours_reduction_pct_ci95"] for r in exp]),
+        "ours, both every 1 ms": ([r["ours_reduction_pct"] for r in rows], None),
+        "ours with lateral skyhook, 1 ms": ([r["ours_variant_reduction_pct"] for r in rows], None)}, p)
+    figs["reductions"] = (p, "Paper A Table 2's reduction column, the paper's beside ours: std of the hierarchical "
+                             "scheme against full-car (centralized) control per channel, positive = lower; error "
+                             "bars: 95 % Student-t intervals over the seeds; bars beyond ±100 % are clipped and "
+                             "labelled.")
     fr = a["frf"]
     p = fig_dir / "a_road_to_seat.png"
     est = {RUN_LABELS[k]: v for k, v in fr["estimated"].items()}

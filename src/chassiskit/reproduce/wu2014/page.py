@@ -64,38 +64,40 @@ def sections(a: dict, summ: dict, figs: dict) -> list:
                   v.get("closed_loop_spectral_radius"), v.get("gamma")] for k, v in bodies.items()],
                 "ISO 2631-1 weighted RMS and limit fractions (fraction of time any corner is beyond the limit)")
     td, tz, tab = diagnosis.tables(a, Table, pct)
-    sections.append(Section("Paper A: Table 2, comfort and limits", [
-        t2, tv, Details("Every per-channel verdict in full", [Verdict(v["status"], v["text"]) for v in V
-                                                            if v["id"].startswith("a.table2.")], open=False),
-        *verdict_blocks(V, "a.reduction."), fig("reductions"), iso, *verdict_blocks(V, "a.stability"), td, tz,
-        *verdict_blocks(V, "a.upper_level"), tab,
-        Para("Both hierarchical runs are ours: paper A's architecture (an upper level over eight quarter-car "
-             "controllers, each on its own corner's measurements) with local designs robust to what the split "
-             "ignores and a well-posed upper level (chassiskit.ride.control.hierarchical); the scheme exactly as the "
-             "paper prints it is the ablation's last row."),
-    ], "a-table2"))
     exp = a["experiment"]
+    P = exp["control_period_s"]
     sections.append(Section("Paper A's experiment, as run by the paper", [
         Para(f"Paper A's Table 2 comes from its Sec. 4 item 6: the road sampled every {exp['road_sample_s']:g} s and "
              f"interpolated, each scheme's control period equal to its compute time per cycle (39.52 ms centralized, "
-             f"11.63 ms hierarchical; here {exp['control_period_s']['hinf'] * 1e3:g} and "
-             f"{exp['control_period_s']['hierarchical'] * 1e3:g} ms), with the command ready when the computation "
-             "ends (latency = period). Both schemes use designs made for their period and latency "
-             "(chassiskit.ride.control.sampled), verified in discrete time; the 1 ms designs Tustin-discretised at "
-             "these periods are unstable. The equal-period table above separates the architecture from the sample "
-             "rate: there both schemes run every 1 ms." + (" Quick mode runs 3 seeds on 6 s roads: its intervals are "
-                                                            "wide." if summ["settings"]["quick"] else "")),
+             f"11.63 ms hierarchical; here {P['hinf'] * 1e3:g} and {P['hierarchical'] * 1e3:g} ms), the command "
+             "ready when the computation ends (latency = period)."),
+        Para("Both schemes use designs made for their period and latency (chassiskit.ride.control.sampled), verified "
+             "in discrete time; the 1 ms designs Tustin-discretised at these periods are unstable. The equal-period "
+             "comparison below separates the architecture from the sample rate." + (
+                 " Quick mode runs 3 seeds on 6 s roads: its intervals are wide." if summ["settings"]["quick"] else "")),
         *experiment.tables(exp, Table),
         *verdict_blocks(V, "a.experiment."),
-        Para("Period study: both schemes at every period, latency 0 and = period, on the road of the tables above; "
-             "the split of the experiment's gap into sample rate and architecture follows."),
+    ], "a-experiment"))
+    sections.append(Section("Paper A: Table 2 at equal periods (1 ms), comfort and limits", [
+        Para("Both hierarchical runs are ours: paper A's architecture (an upper level over eight quarter-car "
+             "controllers, each on its own corner's measurements) with local designs robust to what the split "
+             "ignores and a well-posed upper level (chassiskit.ride.control.hierarchical); the scheme exactly as the "
+             "paper prints it is the ablation's last row. The reductions are drawn in the verdicts' figure."),
+        t2, tv, Details("Every per-channel verdict in full", [Verdict(v["status"], v["text"]) for v in V
+                                                            if v["id"].startswith("a.table2.")], open=False),
+        *verdict_blocks(V, "a.reduction."), iso, *verdict_blocks(V, "a.stability"), td, tz,
+        *verdict_blocks(V, "a.upper_level"), tab,
+    ], "a-table2"))
+    sections.append(Section("Paper A: period study and Pareto fronts", [
+        Para("Period study: both schemes at every period, latency 0 and = period, on the road of the equal-period "
+             "table; the split of the experiment's gap into sample rate and architecture follows."),
         fig("periods"), periods.table(a["periods"], Table, [(r[0], r[1]) for r in PAPER_TABLE2]),
         *verdict_blocks(V, "a.period."),
         Para("Pareto fronts: a scheme's numbers at one weight say nothing about its architecture unless the "
              "constraints match; each front sweeps the scheme's comfort weight at equal timing (1 ms)."),
         fig("pareto"), pareto.table(a["pareto"], Table),
         *verdict_blocks(V, "a.pareto."),
-    ], "a-experiment"))
+    ], "a-periods"))
 
     law_h, law_c = a["results"]["hierarchical"].info["law"], a["results"]["hinf"].info["law"]
     law_v = bodies["hierarchical_variant"]

@@ -104,29 +104,35 @@ def control_cycle_times(ours_ns: dict, paper_ms: dict, path, c_ns: dict | None =
 
 
 def reductions(rows: list, series: dict, path, clip_pct: float = 100.0) -> None:
-    """Std reduction of a hierarchical scheme against the centralized one per channel [%].
+    """Std reduction of a hierarchical scheme against the centralized one per channel [%], each
+    series with its 95 % interval where it has one (error bars).
 
     Parameters
     ----------
     rows : list of dict
         Paper A Table 2 rows (``label`` per channel).
-    series : dict of str -> sequence of float
-        Reduction [%] per channel by label (positive: the hierarchical scheme is better).
+    series : dict of str -> (sequence of float, sequence of (low, high) or None)
+        Reduction [%] per channel by label (positive: the hierarchical scheme is better) and its
+        95 % interval per channel [%] (None: no interval).
     path : path-like
         PNG to write.
     clip_pct : float
         Bars are drawn clipped to ``+-clip_pct`` [%]; clipped bars are labelled with their value.
     """
     plt = pyplot()
-    fig, a = plt.subplots(figsize=(9.0, 3.6))
+    fig, a = plt.subplots(figsize=(10.0, 3.3))
     labels = [r["label"] for r in rows]
     x = np.arange(len(labels))
     w = 0.8 / max(1, len(series))
-    for k, (name, vals) in enumerate(series.items()):
+    for k, (name, (vals, ci)) in enumerate(series.items()):
         v = np.asarray(vals, dtype=float)
         shown = np.clip(v, -clip_pct, clip_pct)
         pos = x - 0.4 + w * (k + 0.5)
         a.bar(pos, shown, w, label=name, color=f"C{k}")
+        if ci is not None:
+            lo, hi = (np.clip(np.asarray([c[i] for c in ci], dtype=float), -clip_pct, clip_pct) for i in (0, 1))
+            a.errorbar(pos, shown, yerr=[np.maximum(shown - lo, 0.0), np.maximum(hi - shown, 0.0)], fmt="none",
+                       ecolor="k", elinewidth=1, capsize=3)
         for xi, vi, si in zip(pos, v, shown):
             if vi != si:
                 a.annotate(f"{vi:.0f} %", (xi, si * 0.97), ha="center", va="top" if si > 0 else "bottom", fontsize=7,
@@ -136,8 +142,9 @@ def reductions(rows: list, series: dict, path, clip_pct: float = 100.0) -> None:
     a.set_ylabel("std reduction vs centralized [%]")
     a.set_ylim(-clip_pct * 1.15, clip_pct * 1.15)
     a.grid(alpha=0.3, axis="y")
-    a.legend(fontsize=8)
-    a.set_title("paper A Table 2, 'reduction' column: hierarchical against full-car control", fontsize=9)
+    a.legend(fontsize=8, ncol=2)
+    a.set_title("paper A Table 2, 'reduction' column: hierarchical against full-car control (bars: 95 % intervals "
+                "over the seeds)", fontsize=9)
     fig.tight_layout()
     save(fig, path)
 
