@@ -1,3 +1,9 @@
+import os
+
+# The tests exercise synthesis and the cache folder: the designs shipped as package data are used
+# only where a test names them (tests/study/test_design_cache.py).
+os.environ.setdefault("CHASSISKIT_NO_SHIPPED_DESIGNS", "1")
+
 from chassiskit.threads import limit_blas_threads
 
 limit_blas_threads()  # as the command line does (chassiskit.threads)

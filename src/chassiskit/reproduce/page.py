@@ -52,10 +52,12 @@ def page(a: dict, b: dict, summ: dict, figs: dict):
     notes = [Para(n) for n in bd["notes"]]
     cache = summ.get("design_cache")
     cache_txt = ("Design cache off: every H-inf design was synthesized in this run." if cache is None else
-                 f"H-inf designs: {cache['hits']} loaded from the design cache and re-verified (stable closed loop, "
-                 f"certified H-inf norm equal to the stored gamma within {100 * GAMMA_RTOL:g} %), {cache['background']} synthesized "
-                 f"in a worker process, {cache['misses']} synthesized in this process, {cache['rejected']} cached files "
-                 f"rejected; re-verification took {cache['verify_s']:.1f} s.")
+                 f"H-inf designs: {cache['hits']} loaded and re-verified (stable closed loop, certified H-inf norm "
+                 f"equal to the stored gamma within {100 * GAMMA_RTOL:g} %), {cache.get('shipped', 0)} of them from the "
+                 f"designs shipped with chassiskit; {cache['background']} synthesized in a worker process, "
+                 f"{cache['misses']} in this process, {cache['rejected']} files rejected, "
+                 f"{cache.get('known_failures', 0)} known synthesis failures not attempted again; re-verification "
+                 f"took {cache['verify_s']:.1f} s.")
     tt = Table(["step", "time [s]"], [[k, v] for k, v in t.items()], "Run time per step")
     sections.append(Section("How this page was made", [
         Para("chassiskit reproduce runs every scheme and method, computes each verdict from the numbers (agrees = "

@@ -100,6 +100,8 @@ def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool =
                 studies = [c for c in periods.cases(s.dt_s) + pareto.cases() if c[0] == "hinf"
                            and (c[1].get("control_period_s"), c[1].get("latency_s")) not in own
                            and c[1] != pareto.options("hinf", 1.0)[0]]
+                if cache.has_shipped(cache.centralized_key(preset("wu2014"))):
+                    studies = []  # the shipped designs are this code's: the studies' are there too
                 jobs = cache.prefetch_laws(preset("wu2014"), s.dt_s, studies)
                 for job in jobs:
                     stack.callback(job.cancel)

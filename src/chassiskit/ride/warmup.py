@@ -1,13 +1,15 @@
-"""Compile the numba code of a ride simulation once, ahead of use: ``python -m chassiskit.ride.warmup``.
+"""Compile the numba code of a ride simulation once, ahead of use: ``python -m chassiskit.ride.warmup``
+(a single run's code) and ``python -m chassiskit.ride.warmup --batch`` (that and the batched kernel).
 
 Numba compiles a function the first time it meets a new kind of argument (type, memory layout) and keeps
 the machine code on disk, so only the first run of each kind pays: about 13 s for the single-run kernel,
 7.5 s for the batched one that sweeps use, about a second for each of the rest (measured on a 2-core VM
-with an empty cache). The install step (``make``) runs this module, so no command pays it later: the
-single-run kernel without and with a law, the batched kernel (both :mod:`chassiskit.ride.engine.kernels`),
-the metrics' pass (:mod:`chassiskit.ride.moments`) for each layout the results come in (column-major
-single runs, C-ordered batch rows, either sliced by ``drop_s``), and the road's interpolation (into a
-column, and by :meth:`Profile.at`).
+with an empty cache). ``make demo``'s install compiles what a single run uses (the report, ``ride
+simulate``): the single-run kernel without and with a law (:mod:`chassiskit.ride.engine.kernels`), the
+metrics' pass (:mod:`chassiskit.ride.moments`) for column-major single runs, whole or sliced by
+``drop_s``, and the road's interpolation (into a column, and by :meth:`Profile.at`). ``make test``'s
+install adds the batched kernel and the metrics for its C-ordered batch rows, which sweeps use; without
+it the first sweep compiles them.
 """
 
 from __future__ import annotations
@@ -15,8 +17,9 @@ from __future__ import annotations
 import time
 
 
-def compile_kernels() -> float:
-    """Run every compiled path once on short roads; returns the seconds it took (compiling, or loading)."""
+def compile_kernels(batch: bool = True) -> float:
+    """Run every compiled path once on short roads, the batched ones only with ``batch``; returns the
+    seconds it took (compiling, or loading)."""
     t0 = time.perf_counter()
     from ..vehicle import preset
     from . import fullcar, road
@@ -33,7 +36,7 @@ def compile_kernels() -> float:
         run = simulate(model, roads[0], a_law)
         run.metrics()
         run.metrics(drop_s=0.05)
-    for a_law in (None, law):
+    for a_law in (None, law) if batch else ():
         for run in simulate_batch(model, roads, a_law):
             run.metrics()
             run.metrics(drop_s=0.05)
@@ -41,4 +44,7 @@ def compile_kernels() -> float:
 
 
 if __name__ == "__main__":
-    print(f"chassiskit: numba kernels ready ({compile_kernels():.1f} s)")
+    import sys
+
+    what = "single-run and batched" if "--batch" in sys.argv[1:] else "single-run"
+    print(f"chassiskit: {what} numba kernels ready ({compile_kernels('--batch' in sys.argv[1:]):.1f} s)")

@@ -16,6 +16,18 @@ The key hashes the kind of design, its arguments (vehicle parameters, options), 
 plant's matrices, the chassiskit version and the source text of the modules that define a
 design (so editing the synthesis code invalidates the cache).
 
+chassiskit ships the designs ``chassiskit reproduce`` needs for its presets as package data
+(:func:`shipped_dir`, written by ``make designs``: :mod:`chassiskit.study.ship_designs`). A design
+missing from the cache folder (or failing there) is looked up there by the same key, re-verified
+in the same way, and synthesized when it fails: a shipped file never decides a number without
+passing the checks. Because the key holds the design code's source, any change to that code
+leaves the shipped files unused (every design is synthesized again, as with an empty cache)
+until they are regenerated. The shipped folder also records the designs whose synthesis failed
+(``<key>.failed.json``, the error's text): a design search that meets one raises the same
+:class:`~chassiskit.errors.SynthesisError` at once instead of failing again for seconds. Those
+records are read only from the shipped folder, which is written by the code's own
+maintainers, never from the cache folder a run writes.
+
 A :class:`DesignCache` is a design provider (:mod:`chassiskit.ride.control.design_source`): pass
 it as ``designs=`` to :func:`chassiskit.ride.control.centralized.law`,
 :func:`chassiskit.ride.control.hierarchical.law`, a registry builder's options or a
@@ -45,6 +57,9 @@ GAMMA_RTOL = 1e-3
 STABILITY_MARGIN = 1e-6
 #: Bumped when the file layout changes.
 FORMAT = 1
+#: Set to a non-empty value other than ``0`` to ignore the shipped designs (every design is then
+#: loaded from the cache folder or synthesized), in this process and the workers it starts.
+NO_SHIPPED_ENV = "CHASSISKIT_NO_SHIPPED_DESIGNS"
 
 #: Modules whose source decides what a design is: their text is part of every key.
 _SOURCE_MODULES = ("chassiskit.vehicle", "chassiskit.ride.fullcar", "chassiskit.ride.quartercar",
@@ -59,6 +74,15 @@ def default_dir() -> Path:
     """``$XDG_CACHE_HOME/chassiskit/designs`` (``~/.cache/chassiskit/designs`` when unset)."""
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     return Path(base) / "chassiskit" / "designs"
+
+
+#: The designs shipped with chassiskit (package data).
+SHIPPED_DIR = Path(__file__).resolve().parent.parent / "data" / "designs"
+
+
+def shipped_dir() -> Path | None:
+    """:data:`SHIPPED_DIR`, or None when :data:`NO_SHIPPED_ENV` is set."""
+    return None if os.environ.get(NO_SHIPPED_ENV, "") not in ("", "0") else SHIPPED_DIR
 
 
 def _source_digest() -> str:
@@ -108,6 +132,11 @@ class CacheStats:
         Designs loaded and re-verified; synthesized in this process (no valid file); files
         that failed re-verification (then synthesized); designs synthesized for this run by a
         worker process (then loaded and re-verified).
+    shipped : int
+        Of the hits, the designs loaded from the shipped folder (:func:`shipped_dir`).
+    known_failures : int
+        Designs whose synthesis failed earlier in this process or is recorded as failing in the
+        shipped folder (raised at once, not attempted again).
     verify_s : float
         Time spent re-verifying loaded designs [s].
     synthesis_s : float
@@ -118,6 +147,8 @@ class CacheStats:
     misses: int = 0
     rejected: int = 0
     background: int = 0
+    shipped: int = 0
+    known_failures: int = 0
     verify_s: float = 0.0
     synthesis_s: float = 0.0
 
@@ -132,10 +163,16 @@ class DesignCache:
     ----------
     directory : path-like, optional
         Where the ``.npz`` files live (default :func:`default_dir`); created on first store.
+    shipped : path-like or bool, optional
+        Where to look for a design the folder lacks: the shipped designs (default,
+        :func:`shipped_dir`), another folder, or False for none. Never written.
     """
 
-    def __init__(self, directory=None):
+    def __init__(self, directory=None, shipped=None):
         self.directory = Path(directory) if directory is not None else default_dir()
+        self.shipped = (shipped_dir() if shipped is None or shipped is True else
+                        Path(shipped) if shipped is not False else None)
+        self.failures: dict[str, str] = {}  # key -> the text of the SynthesisError its synthesis raised here
         self.stats = CacheStats()
         self._memory: dict[str, tuple] = {}
         self._lock = threading.Lock()
@@ -159,9 +196,31 @@ class DesignCache:
         return self.directory / f"{key}.npz"
 
     def has(self, key: str) -> bool:
-        """Whether a regular file (not a link) exists for ``key`` (not yet verified)."""
-        p = self.path(key)
-        return p.is_file() and not p.is_symlink()
+        """Whether a regular file (not a link) exists for ``key`` in the folder or the shipped
+        designs (not yet verified)."""
+        return any(p.is_file() and not p.is_symlink() for p in self._paths(key))
+
+    def has_shipped(self, key: str) -> bool:
+        """Whether the shipped designs hold a file for ``key`` (not yet verified)."""
+        return self.shipped is not None and (self.shipped / f"{key}.npz").is_file()
+
+    def _paths(self, key: str) -> list:
+        """Where the design of ``key`` may be: the folder first, then the shipped designs."""
+        return [self.path(key)] + ([self.shipped / f"{key}.npz"] if self.shipped is not None else [])
+
+    def known_failure(self, key: str) -> str | None:
+        """The recorded error text when the shipped designs record ``key``'s synthesis as failing."""
+        if self.shipped is None:
+            return None
+        fh = _open_entry(self.shipped / f"{key}.failed.json")
+        if fh is None:
+            return None
+        try:
+            with fh:
+                rec = json.loads(fh.read().decode("utf-8"))
+            return str(rec["error"]) if rec.get("format") == FORMAT and rec.get("key") == key else None
+        except (ValueError, KeyError, TypeError, OSError):
+            return None
 
     # -- store / load -------------------------------------------------------------------------
     def store(self, key: str, design, synthesis_s: float) -> None:
@@ -186,25 +245,29 @@ class DesignCache:
     def _load(self, key: str, verify):
         """``(verify(npz, meta), synthesis seconds)`` for the file of ``key``, or ``None`` when there
         is none or it fails (then deleted); ``verify`` returns the design or ``None``."""
-        p = self.path(key)
-        fh = _open_entry(p)
-        if fh is None:
-            return None
-        t0 = time.perf_counter()
-        try:
-            with fh, np.load(fh, allow_pickle=False) as z:
-                meta = json.loads(str(z["meta"]))
-                out = verify(z, meta)
-        except Exception:  # unreadable, truncated, from another layout, or failing a check: treat as absent
-            out = None
-        self.stats.verify_s += time.perf_counter() - t0
-        if out is None:
-            self.stats.rejected += 1
-            with contextlib.suppress(OSError):
-                p.unlink()
-            return None
-        self.stats.hits += 1
-        return out, float(meta["synthesis_s"])
+        for i, p in enumerate(self._paths(key)):
+            fh = _open_entry(p)
+            if fh is None:
+                continue
+            t0 = time.perf_counter()
+            try:
+                with fh, np.load(fh, allow_pickle=False) as z:
+                    meta = json.loads(str(z["meta"]))
+                    out = verify(z, meta)
+            except Exception:  # unreadable, truncated, from another layout, or failing a check: treat as absent
+                out = None
+            self.stats.verify_s += time.perf_counter() - t0
+            if out is None:
+                self.stats.rejected += 1
+                if i == 0:  # the shipped designs are never written
+                    with contextlib.suppress(OSError):
+                        p.unlink()
+                continue
+            self.stats.hits += 1
+            if i == 1:
+                self.stats.shipped += 1
+            return out, float(meta["synthesis_s"])
+        return None
 
     def store_sampled(self, key: str, design, synthesis_s: float) -> None:
         """Write a verified :class:`chassiskit.ride.control.sampled.SampledDesign` atomically (its
@@ -313,6 +376,12 @@ class DesignCache:
             with self._lock:
                 if key in self._memory:
                     return self._memory[key]
+            failed = self.failures.get(key)
+            if failed is not None:  # failed in this run already: the same inputs fail the same way
+                from ..errors import SynthesisError
+
+                self.stats.known_failures += 1
+                raise SynthesisError(failed)
             job = self.pending.pop(key, None)
             if job is not None:  # a worker is synthesizing it for this run: wait, then load its file
                 try:
@@ -324,9 +393,22 @@ class DesignCache:
                 self.stats.hits -= 1  # a design made for this run, not a reuse
                 self.stats.background += 1
             if out is None:
+                failed = self.known_failure(key)
+                if failed is not None:
+                    from ..errors import SynthesisError
+
+                    self.stats.known_failures += 1
+                    raise SynthesisError(failed)
                 self.stats.misses += 1
                 t0 = time.perf_counter()
-                out = synthesize(*args, **kwargs)
+                try:
+                    out = synthesize(*args, **kwargs)
+                except Exception as exc:
+                    from ..errors import SynthesisError
+
+                    if isinstance(exc, SynthesisError):
+                        self.failures[key] = str(exc)
+                    raise
                 self.stats.synthesis_s += time.perf_counter() - t0
                 store(key, out[0], out[1])
             with self._lock:
