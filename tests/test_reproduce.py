@@ -482,3 +482,33 @@ def test_student_t_interval_closed_form():
 
     m, lo, hi = interval([1.0, 2.0, 3.0])
     assert m == 2.0 and hi - m == pytest.approx(4.302653 * 1.0 / np.sqrt(3), rel=1e-6) and m - lo == pytest.approx(hi - m)
+
+
+def test_verdict_table_rows(quick_run):
+    """chassiskit.reproduce.claims: every verdict in exactly one row; a row's status is ``differs`` when
+    one of its verdicts differs, ``note`` when all are notes, else ``agrees``; paper A's experiment as
+    the paper ran it comes before the equal-period row; the rows are in the page with their verdict ids."""
+    from chassiskit.reproduce.claims import claims
+
+    s = quick_run["summary"]
+    rows = claims(s)
+    ids = [i for c in rows for i in c.verdict_ids]
+    assert sorted(ids) == sorted(v["id"] for v in s["verdicts"])
+    by = {v["id"]: v["status"] for v in s["verdicts"]}
+    for c in rows:
+        st = {by[i] for i in c.verdict_ids}
+        assert c.status == ("differs" if "differs" in st else "note" if st == {"note"} else "agrees"), c
+    first = [c.verdict_ids[0] for c in rows]
+    assert first.index("a.experiment.seat_z_acc") < first.index("a.reduction.ours")
+    assert [c.paper for c in rows] == sorted(c.paper for c in rows)  # paper A's rows, then paper B's
+    exp = next(c for c in rows if "a.experiment.seat_z_acc" in c.verdict_ids)
+    means = [r["ours_reduction_pct_mean"] for r in s["paper_a"]["seeds"]["table2"]]
+    assert f"{min(means):+.1f} to {max(means):+.1f} %" in exp.ours and "95 %" in exp.ours
+    html = (quick_run["out"] / "report.html").read_text(encoding="utf-8")
+    assert html.index('id="verdicts"') < html.index("<nav>") < html.index('id="a-experiment"') < html.index('id="a-table2"')
+    for c in rows:
+        assert f'data-verdicts="{" ".join(c.verdict_ids)}"' in html
+    # a verdict no claim names gets a row of its own
+    extra = dict(s, verdicts=s["verdicts"] + [{"id": "a.new.thing", "section": "somewhere", "status": "note",
+                                                "text": "A new verdict."}])
+    assert claims(extra)[-1].verdict_ids == ("a.new.thing",)

@@ -130,10 +130,11 @@ def _paper_a(summ: dict, pick) -> list:
     add("Period study (ours), 1-40 ms, latency 0 and = period", "—",
         f"{n_ok} of {len(ps)} designs verified, {len(periods.unstable(ps))} unstable",
         "splits the experiment's gap into sample rate and architecture", "a-periods", ("a.period.",))
-    m = pareto.matched(pa["pareto"])["susp_travel_rms_m"]
-    add("Pareto fronts (ours): seat a_w at matched travel, 1 ms", "—",
-        "no matched point" if m.get("ratio") is None else f"hierarchical {100.0 * (m['ratio'] - 1.0):+.1f} % vs "
-        "centralized", "one weight says nothing of an architecture: fronts do", "a-periods", ("a.pareto.",))
+    m = pareto.matched(pa["pareto"])
+    at = "; ".join(f"{what} " + ("no match" if m[x]["ratio"] is None else f"{100.0 * (m[x]['ratio'] - 1.0):+.1f} %")
+                   for x, what in (("susp_travel_rms_m", "travel"), ("tire_defl_rms_m", "tyre")))
+    add("Pareto fronts (ours): hierarchical seat a_w vs centralized at matched travel / tyre rms, 1 ms", "—", at,
+        "one weight says nothing of an architecture: fronts do", "a-periods", ("a.pareto.",))
     cr = pa["cycle_ratio_hier_over_hinf"]
     add("Fig. 5: a hierarchical cycle is faster (time ratio)", f"{cr['paper']:.3f}",
         f"{cr['ours']:.3f}" + (f" (C99: {cr['ours_c']:.3f})" if cr.get("ours_c") else ""),

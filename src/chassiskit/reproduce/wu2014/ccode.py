@@ -62,3 +62,42 @@ def best_alternated(timings: dict, rounds: int) -> dict:
         for k, timing in timings.items():
             best[k] = min(best[k], timing())
     return best
+
+
+def timed_laws(car, dt_s: float, designs=None) -> list:
+    """The laws whose generated code the report compiles and times, in the order it first meets
+    them: the hierarchical and centralized schemes, the ablation's variants
+    (:data:`chassiskit.reproduce.wu2014.diagnosis.ABLATION`), the paper's printed upper level alone,
+    and our variant with lateral skyhook."""
+    from ...ride import fullcar
+    from ...ride.control import hierarchical
+    from ...study.case import Case
+    from .diagnosis import ABLATION
+    from .runs import VARIANT_STRATEGY
+
+    model = fullcar.state_space(car)
+    law = lambda name, opts: Case(car, name, controller_options=opts, designs=designs).law(model, dt_s)[0]
+    return ([law("hierarchical", {}), law("hinf", {})] + [law("hierarchical", o) for o in list(ABLATION.values())[1:]]
+            + [hierarchical.law(car, dt_s, strategy="passive", designs=designs, upper_level="printed_equations"),
+               law("hierarchical", {"strategy": VARIANT_STRATEGY})])
+
+
+def compile_timed_laws(car_dict: dict, dt_s: float, directory: str) -> None:
+    """Compile the generated code of :func:`timed_laws` into its on-disk cache
+    (:mod:`chassiskit.ride.codegen.lawgen`), the last-timed law first; a
+    :class:`chassiskit.study.design_cache.Background` worker, designs from the cache at ``directory``.
+
+    The run compiles the same laws first-timed first, so the two meet in the middle and each law is
+    compiled about once (a law the run reaches first is compiled by the run; the worker then loads it).
+    On a fresh install the report's laws take about a minute to compile on one core.
+    """
+    from ...ride import fullcar
+    from ...ride.metrics import Limits
+    from ...ride.timing import control_cycle_ns
+    from ...study.design_cache import DesignCache
+    from ...vehicle import from_mapping
+
+    car = from_mapping(car_dict)
+    model = fullcar.state_space(car)
+    for law in reversed(timed_laws(car, dt_s, DesignCache(directory))):
+        control_cycle_ns(law, model, Limits().force_n, n=1, repeats=1)
