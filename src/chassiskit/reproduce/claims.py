@@ -78,6 +78,21 @@ def _tally(vs: list) -> str:
     return f"{sum(v['status'] == 'agrees' for v in judged)} of {len(judged)}"
 
 
+def _adder(rows: list, paper: str, pick):
+    """``add(claim, paper_value, ours, reason, anchor, prefixes)``: a row of ``paper`` for the verdicts
+    ``pick(prefixes)`` returns (none: no row)."""
+    def add(claim, paper_value, ours, reason, anchor, prefixes):
+        vs = pick(prefixes)
+        if vs:
+            rows.append(Claim(paper, claim, paper_value, ours, _status(vs), _tally(vs), reason, anchor,
+                              tuple(v["id"] for v in vs)))
+    return add
+
+
+def _finite(xs) -> list:
+    return [float(x) for x in xs if x is not None and np.isfinite(x)]
+
+
 def _paper_a(summ: dict, pick) -> list:
     pa = summ["paper_a"]
     t2 = pa["table2"]
@@ -86,27 +101,22 @@ def _paper_a(summ: dict, pick) -> list:
     exp = {r["channel"]: r for r in pa["seeds"]["table2"]}
     P = pa["paper_experiment"]["control_period_s"]
     n_seeds = len(pa["seeds"]["seeds"])
-    lo = min(exp[r["channel"]]["ours_reduction_pct_ci95"][0] for r in t2)
-    hi = max(exp[r["channel"]]["ours_reduction_pct_ci95"][1] for r in t2)
+    lo = _finite(exp[r["channel"]]["ours_reduction_pct_ci95"][0] for r in t2)
+    hi = _finite(exp[r["channel"]]["ours_reduction_pct_ci95"][1] for r in t2)
+    ci = f"95 %: {min(lo):+.0f} to {max(hi):+.0f}; " if lo and hi else ""
     eff = [e for e in (periods.effects(pa["period_study"], P, r["channel"]) for r in t2) if e is not None]
-    split = (f"the faster period alone {_pp(np.mean([e['sample_rate_pct'] for e in eff]))} %, the architecture "
-             f"{_pp(np.mean([e['architecture_pct'] for e in eff]))} % (one road, channel mean)"
+    split = (f"sample rate {_pp(np.mean([e['sample_rate_pct'] for e in eff]))} %, architecture at equal period "
+             f"{_pp(np.mean([e['architecture_pct'] for e in eff]))} % (period study, channel mean)"
              if eff else "no split: a period-study design is missing")
     rho = pa["schemes"]["hierarchical"]["closed_loop_spectral_radius"]
     rho_v = pa["schemes"]["hierarchical_variant"]["closed_loop_spectral_radius"]
     worse = sum(1 for r in t2 if r["ours_reduction_pct"] < 0)
     rows = []
-
-    def add(claim, paper_value, ours, reason, anchor, prefixes):
-        vs = pick(prefixes)
-        if vs:
-            rows.append(Claim("A", claim, paper_value, ours, _status(vs), _tally(vs), reason, anchor,
-                              tuple(v["id"] for v in vs)))
-
+    add = _adder(rows, "A", pick)
     add(f"Hierarchical lowers every Table 2 std vs full-car control, as the paper ran it ({P['hinf'] * 1e3:g} / "
         f"{P['hierarchical'] * 1e3:g} ms)", paper_span,
-        f"{_span(exp[r['channel']]['ours_reduction_pct_mean'] for r in t2)} (95 %: {lo:+.0f} to {hi:+.0f}; "
-        f"{n_seeds} seeds)", split, "a-experiment", ("a.experiment.",))
+        f"{_span(exp[r['channel']]['ours_reduction_pct_mean'] for r in t2)} ({ci}{n_seeds} seeds)", split,
+        "a-experiment", ("a.experiment.",))
     add("The same, both schemes every 1 ms (the architecture alone)", paper_span,
         _span(r["ours_reduction_pct"] for r in t2),
         f"higher std than centralized on {worse} of {len(t2)} channels (spectral radius {rho:.4f})",
@@ -156,13 +166,7 @@ def _paper_b(summ: dict, pick) -> list:
         return f"{_small(e['deg'])} deg / {_small(e['mm'])} mm"
 
     rows = []
-
-    def add(claim, paper_value, ours, reason, anchor, prefixes):
-        vs = pick(prefixes)
-        if vs:
-            rows.append(Claim("B", claim, paper_value, ours, _status(vs), _tally(vs), reason, anchor,
-                              tuple(v["id"] for v in vs)))
-
+    add = _adder(rows, "B", pick)
     add(f"The method solves the Adams model's kingpin within {tol_txt}", worst("paper", "design"),
         f"axis {worst('ours_axis', 'design')}; paper's {worst('ours_paper_method', 'design')}",
         "ours on a synthesized sweep of the design geometry", "b-table2", ("b.table2.paper_claim", "b.table2.ours_"))

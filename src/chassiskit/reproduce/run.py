@@ -28,7 +28,7 @@ from .guo2011.runs import run_paper_b
 from .guo2011.verdicts import paper_b_verdicts
 from .settings import STEPS, Settings
 from .summary import summary
-from .wu2014 import ccode, experiment, pareto, periods
+from .wu2014 import experiment, pareto, periods
 from .wu2014.runs import add_variant, run_paper_a
 from .wu2014.verdicts import paper_a_verdicts
 
@@ -100,16 +100,11 @@ def reproduce(out_dir, *, quick: bool = False, cache_dir=None, use_cache: bool =
                 studies = [c for c in periods.cases(s.dt_s) + pareto.cases() if c[0] == "hinf"
                            and (c[1].get("control_period_s"), c[1].get("latency_s")) not in own
                            and c[1] != pareto.options("hinf", 1.0)[0]]
-                shipped = cache.has_shipped(cache.centralized_key(preset("wu2014")))
-                if shipped:
+                if cache.has_shipped(cache.centralized_key(preset("wu2014"))):
                     studies = []  # the shipped designs are this code's: the studies' are there too
                 jobs = cache.prefetch_laws(preset("wu2014"), s.dt_s, studies)
                 for job in jobs:
                     stack.callback(job.cancel)
-                if shipped:  # no design to make: the second core compiles the laws the report times instead
-                    compiling = dc.Background(ccode.compile_timed_laws, (preset("wu2014").to_dict(), s.dt_s,
-                                                                        str(cache.directory)))
-                    stack.callback(compiling.cancel)
             step(1)
             b = run_paper_b(s)
             a = run_paper_a(s, step, jobs if cache is not None and background else (), designs=cache)
