@@ -112,3 +112,18 @@ def test_a_case_the_model_refuses_fails_the_sweep_at_load(main, tmp_path, capsys
     assert status == 2 and len(err.strip().splitlines()) == 1, err
     assert "bad.toml: case " in err and names in err and "every case of the spec is refused" in err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("absent", ["pydantic", "distributed", "pyarrow"])
+def test_without_the_study_extra_a_sweep_exits_2_naming_it(main, spec_file, tmp_path, capsys, monkeypatch, absent):
+    """`make demo` installs chassiskit without the study extra (Dask, pyarrow, pydantic): a sweep then says
+    what to install, in one line, before touching its folder."""
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == absent else real(name, *a))
+    out = tmp_path / "never"
+    assert main(["sweep", str(spec_file), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and absent in err[0] and "chassiskit[study]" in err[0]
+    assert not out.exists()

@@ -38,8 +38,10 @@ def worker_environ() -> dict:
 
 
 def check_start(workers: int | None, dashboard_address: str | None) -> bool:
-    """Options of the local cluster checked before the folder is touched; True when the dashboard
-    would listen beyond the local host (the caller says so: it is unauthenticated)."""
+    """Options of the local cluster checked before the folder is touched (and the ``study`` extra:
+    :func:`require_study_extra`); True when the dashboard would listen beyond the local host (the
+    caller says so: it is unauthenticated)."""
+    require_study_extra()
     if workers is not None and workers < 1:
         raise InputError(f"must be >= 1, got {workers}", where="--workers")
     if dashboard_address is None:
@@ -51,10 +53,11 @@ def check_start(workers: int | None, dashboard_address: str | None) -> bool:
 
 
 def require_study_extra() -> None:
-    """Dask and pyarrow are the optional ``study`` extra: say so instead of failing on an import."""
+    """Dask, pyarrow and pydantic (the spec's parsing) are the optional ``study`` extra: say so
+    instead of failing on an import."""
     import importlib.util
 
-    missing = [m for m in ("distributed", "pyarrow") if importlib.util.find_spec(m) is None]
+    missing = [m for m in ("distributed", "pyarrow", "pydantic") if importlib.util.find_spec(m) is None]
     if missing:
         raise InputError(f"sweeps need {' and '.join(missing)}: pip install 'chassiskit[study]'", where="chassiskit sweep")
 
