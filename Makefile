@@ -39,7 +39,7 @@ test: $(STAMP)
 # needed after any change to the code a design's key covers (chassiskit.study.design_cache), else every
 # design is synthesized again on first use.
 designs: $(BASE_STAMP)
-	$(BIN)/python -m chassiskit.study.ship_designs
+	$(BIN)/python -m chassiskit.reproduce.ship_designs
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_simulate.py

@@ -17,7 +17,7 @@ plant's matrices, the chassiskit version and the source text of the modules that
 design (so editing the synthesis code invalidates the cache).
 
 chassiskit ships the designs ``chassiskit reproduce`` needs for its presets as package data
-(:func:`shipped_dir`, written by ``make designs``: :mod:`chassiskit.study.ship_designs`). A design
+(:func:`shipped_dir`, written by ``make designs``: :mod:`chassiskit.reproduce.ship_designs`). A design
 missing from the cache folder (or failing there) is looked up there by the same key, re-verified
 in the same way, and synthesized when it fails: a shipped file never decides a number without
 passing the checks. Because the key holds the design code's source, any change to that code

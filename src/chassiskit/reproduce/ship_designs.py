@@ -1,5 +1,5 @@
 """Regenerate the designs shipped with chassiskit (``make designs``, or
-``python -m chassiskit.study.ship_designs`` in a source checkout): every H-infinity design
+``python -m chassiskit.reproduce.ship_designs`` in a source checkout): every H-infinity design
 ``chassiskit reproduce`` makes, synthesized afresh with this code and verified, and a record of
 each design whose synthesis fails, written into :data:`chassiskit.study.design_cache.SHIPPED_DIR`
 (replacing what is there).
@@ -28,9 +28,9 @@ def regenerate(target=None) -> dict:
     dict
         ``designs`` and ``failures`` (how many of each were written) and ``seconds``.
     """
-    from ..reproduce.settings import Settings
-    from ..reproduce.wu2014.runs import run_paper_a
-    from .design_cache import FORMAT, SHIPPED_DIR, DesignCache
+    from ..study.design_cache import FORMAT, SHIPPED_DIR, DesignCache
+    from .settings import Settings
+    from .wu2014.runs import run_paper_a
 
     target = Path(target) if target is not None else SHIPPED_DIR
     t0 = time.perf_counter()
@@ -62,7 +62,7 @@ if __name__ == "__main__":
 
     limit_blas_threads()  # before NumPy loads its BLAS
     r = regenerate()
-    from .design_cache import SHIPPED_DIR
+    from ..study.design_cache import SHIPPED_DIR
 
     print(f"chassiskit: {r['designs']} designs and {r['failures']} failure records written to {SHIPPED_DIR} "
           f"({r['seconds']:.0f} s)")
