@@ -105,8 +105,8 @@ def _paper_a(summ: dict, pick) -> list:
     hi = _finite(exp[r["channel"]]["ours_reduction_pct_ci95"][1] for r in t2)
     ci = f"95 %: {min(lo):+.0f} to {max(hi):+.0f}; " if lo and hi else ""
     eff = [e for e in (periods.effects(pa["period_study"], P, r["channel"]) for r in t2) if e is not None]
-    split = (f"sample rate {_pp(np.mean([e['sample_rate_pct'] for e in eff]))} %, architecture at equal period "
-             f"{_pp(np.mean([e['architecture_pct'] for e in eff]))} % (period study, channel mean)"
+    split = (f"sample rate {_pp(np.mean([e['sample_rate_pct'] for e in eff]))} %, architecture "
+             f"{_pp(np.mean([e['architecture_pct'] for e in eff]))} % (period study, mean)"
              if eff else "no split: a period-study design is missing")
     rho = pa["schemes"]["hierarchical"]["closed_loop_spectral_radius"]
     rho_v = pa["schemes"]["hierarchical_variant"]["closed_loop_spectral_radius"]
@@ -143,7 +143,7 @@ def _paper_a(summ: dict, pick) -> list:
     m = pareto.matched(pa["pareto"])
     at = "; ".join(f"{what} " + ("no match" if m[x]["ratio"] is None else f"{100.0 * (m[x]['ratio'] - 1.0):+.1f} %")
                    for x, what in (("susp_travel_rms_m", "travel"), ("tire_defl_rms_m", "tyre")))
-    add("Pareto fronts (ours): hierarchical seat a_w vs centralized at matched travel / tyre rms, 1 ms", "—", at,
+    add("Pareto fronts (ours), 1 ms: hierarchical seat a_w at matched rms", "—", at,
         "one weight says nothing of an architecture: fronts do", "a-periods", ("a.pareto.",))
     cr = pa["cycle_ratio_hier_over_hinf"]
     add("Fig. 5: a hierarchical cycle is faster (time ratio)", f"{cr['paper']:.3f}",

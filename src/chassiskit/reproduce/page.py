@@ -16,7 +16,7 @@ from .wu2014.verdicts import REDUCTION_TOL_PP
 
 
 #: The verdict table's link text per section anchor.
-_SECTION_LABELS = {"a-setup": "set-up", "a-experiment": "paper's experiment", "a-table2": "Table 2 at 1 ms",
+_SECTION_LABELS = {"a-setup": "set-up", "a-experiment": "paper's experiment", "a-table2": "Table 2, 1 ms",
                    "a-periods": "period study", "a-fig5": "Fig. 5", "b-table2": "B Table 2", "b-noisy": "rig noise",
                    "b-rig": "rig-like sweep", "b-moving": "moving axis"}
 
