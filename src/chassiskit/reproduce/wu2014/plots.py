@@ -124,6 +124,9 @@ def reductions(rows: list, series: dict, path, clip_pct: float = 100.0) -> None:
     labels = [r["label"] for r in rows]
     x = np.arange(len(labels))
     w = 0.8 / max(1, len(series))
+    reach = [abs(float(v)) for vals, ci in series.values() for v in vals]
+    reach += [abs(float(b)) for vals, ci in series.values() for c in (ci or ()) for b in c if np.isfinite(b)]
+    span = min(clip_pct, max(10.0, 1.15 * max(reach, default=clip_pct)))  # the axis the values need, at most the clip
     for k, (name, (vals, ci)) in enumerate(series.items()):
         v = np.asarray(vals, dtype=float)
         shown = np.clip(v, -clip_pct, clip_pct)
@@ -140,7 +143,7 @@ def reductions(rows: list, series: dict, path, clip_pct: float = 100.0) -> None:
     a.axhline(0.0, color="k", lw=0.8)
     a.set_xticks(x, labels, fontsize=8)
     a.set_ylabel("std reduction vs centralized [%]")
-    a.set_ylim(-clip_pct * 1.15, clip_pct * 1.15)
+    a.set_ylim(-span * 1.1, span * 1.6)  # room above for the legend
     a.grid(alpha=0.3, axis="y")
     a.legend(fontsize=8, ncol=2)
     a.set_title("paper A Table 2, 'reduction' column: hierarchical against full-car control (bars: 95 % intervals "
