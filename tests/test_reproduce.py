@@ -512,3 +512,19 @@ def test_verdict_table_rows(quick_run):
     extra = dict(s, verdicts=s["verdicts"] + [{"id": "a.new.thing", "section": "somewhere", "status": "note",
                                                 "text": "A new verdict."}])
     assert claims(extra)[-1].verdict_ids == ("a.new.thing",)
+
+
+def test_the_nonlinear_car_section(quick_run):
+    """The schemes on the car with stops, lift-off and a 10 Hz actuator: their linear side is the equal-period
+    comparison's own std, every scheme and Table 2 channel is a row, and the page shows them."""
+    pa = quick_run["summary"]["paper_a"]
+    rows = pa["nonlinear_car"]
+    channels = [r["channel"] for r in pa["table2"]]
+    assert [(r["scheme"], r["channel"]) for r in rows] == [(k, ch) for k in ("passive", "hinf", "hierarchical")
+                                                           for ch in channels]
+    for r in rows:
+        assert r["linear_std"] == pa["schemes"][r["scheme"]]["std"][r["channel"]]
+        assert r["change_pct"] == pytest.approx(100.0 * (r["nonlinear_std"] / r["linear_std"] - 1.0), rel=1e-12)
+        assert 0.0 < r["lift_off_frac"] < 1.0  # paper A's road lifts the Table 1 car's wheels
+    html = (quick_run["out"] / "report.html").read_text(encoding="utf-8")
+    assert 'id="a-nonlinear"' in html and "10 Hz actuator" in html

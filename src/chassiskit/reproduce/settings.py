@@ -8,7 +8,7 @@ STEPS = ("centralized H-infinity design: reuse it, or start synthesizing it in t
          "paper B: Table 2, noisy sweeps, moving axis",
          "paper A: passive", "paper A: hierarchical (H-infinity in all 8 local controllers)",
          "paper A: centralized H-infinity", "paper A: hierarchical with lateral skyhook",
-         "paper A: stability over yaw inertia, ablation against the paper-literal scheme, cycle times", "paper A: modes, frequency responses, road PSD",
+         "paper A: stability over yaw inertia, ablation against the paper-literal scheme, the car with stops and lift-off", "paper A: modes, frequency responses, road PSD",
          "paper A: the paper's experiment (periods 40 / 12 ms, road every 0.02 s, designs per period, seeds)",
          "paper A: period study (1-40 ms, latency 0 and = period) and Pareto fronts (comfort weight swept)",
          "figures", "report")

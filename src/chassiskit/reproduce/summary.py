@@ -57,7 +57,7 @@ def summary(a: dict, b: dict, verdicts: list, fixed_axis: dict, s: Settings, tim
                     "modes": [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
                                "dominant_dof": m.dominant_dof, "energy_share": m.energy_share} for m in a["modes"]],
                     "road": road, **experiment.summary(a["experiment"]),
-                    "period_study": a["periods"], "pareto": a["pareto"]},
+                    "period_study": a["periods"], "pareto": a["pareto"], "nonlinear_car": a["nonlinear_car"]},
         "paper_b": {"table2": [{k: r[k] for k in ("parameter", "symbol", "design", "paper", "synth_truth", "ours_axis",
                                                   "ours_paper_method")} for r in bd["table2"]],
                     "table2_noisy": {"truth": b["noisy_table2"]["truth"], "covered": b["noisy_table2"]["covered"],

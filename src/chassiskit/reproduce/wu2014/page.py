@@ -13,6 +13,33 @@ from ...report.html import Details, Para, Section, Table, Verdict
 from ...report.page_parts import figure, short, verdict_blocks
 
 
+def nonlinear_section(rows: list) -> Section:
+    """Paper A's schemes on the Table 1 car with end stops, tyre lift-off, a digressive damper and a 10 Hz
+    actuator, beside the linear car (:mod:`chassiskit.reproduce.wu2014.nonlinear_car`)."""
+    from ...ride.fullcar import OUTPUT_UNITS
+    from .nonlinear_car import ELEMENTS, SCHEMES
+
+    label = {"passive": "passive", "hinf": "centralized H-inf", "hierarchical": "hierarchical 4WIV"}
+    by = {(r["scheme"], r["channel"]): r for r in rows}
+    channels = list(dict.fromkeys(r["channel"] for r in rows))
+    cols = ["channel"] + [f"{label[k]}: {what}" for k in SCHEMES for what in ("linear", "nonlinear", "change %")]
+    body = [[f"{ch} [{OUTPUT_UNITS[ch]}]"] + sum(([by[k, ch]["linear_std"], by[k, ch]["nonlinear_std"],
+                                                  by[k, ch]["change_pct"]] for k in SCHEMES), []) for ch in channels]
+    t = Table(cols, body, "Std of each Table 2 channel on the linear Table 1 car and on the same car with the "
+              "elements named above, same road and designs", digits=3)
+    top = max(rows, key=lambda r: abs(r["change_pct"]))
+    frac = "; ".join(f"{label[k]} {100 * by[k, channels[0]]['lift_off_frac']:.1f} % / "
+                     f"{100 * by[k, channels[0]]['bump_stop_frac']:.1f} %" for k in SCHEMES)
+    return Section("Paper A's schemes on a car with end stops, lift-off and a 10 Hz actuator", [
+        Para(f"Paper A's plant is linear and its actuators ideal. Here the same designs (made on the linear model) "
+             f"run on the Table 1 car with bump and rebound stops {1000 * ELEMENTS['bump_stop_clearance_m']:g} mm "
+             f"from the static position, tyre lift-off, a digressive damper and a "
+             f"{ELEMENTS['actuator_bandwidth_hz']:g} Hz actuator lag. Time with any wheel off the ground / any stop "
+             f"engaged: {frac}. Largest change: {label[top['scheme']]}, {top['channel']} {top['change_pct']:+.0f} %. "
+             "Not a claim of the paper: how far its conclusions carry to a car that behaves like one."),
+        t], "a-nonlinear")
+
+
 def sections(a: dict, summ: dict, figs: dict) -> list:
     """The page's paper-A sections, from the run ``a`` (:func:`chassiskit.reproduce.wu2014.runs.run_paper_a`),
     the summary ``summ`` (its verdicts) and the drawn figures ``figs``."""
@@ -123,6 +150,7 @@ def sections(a: dict, summ: dict, figs: dict) -> list:
                "paper: 100 cycles / 100 on Matlab 6.5, 1 GHz). Synthesis times are those measured when each design "
                "was made (it may come from the design cache).")
     sections.append(Section("Paper A: Fig. 5, control-cycle time", [tc, *verdict_blocks(V, "a.fig5."), fig("fig5")], "a-fig5"))
+    sections.append(nonlinear_section(a["nonlinear_car"]))
 
     sections.append(Section("Paper A: Figs. 6-11, time histories", [
         Para("Each figure overlays the schemes on the same road; the paper draws only its two schemes (solid: "

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import contextlib
 
-from . import ccode, diagnosis, experiment, pareto, periods, signals
+from . import ccode, diagnosis, experiment, nonlinear_car, pareto, periods, signals
 from .signals import std_standard_error
 from ..settings import Settings
 
@@ -51,7 +51,8 @@ def run_paper_a(s: Settings, step=lambda i: None, background=(), designs=None) -
     dict
         ``compare`` (the :func:`chassiskit.reproduce.wu2014.table2.compare` output for passive, hinf and
         hierarchical), ``variant`` (body and result of our variant), ``diagnosis``, ``modes``,
-        ``frf``, ``road``, ``stationary`` (exact passive std), ``wheel_input``.
+        ``frf``, ``road``, ``stationary`` (exact passive std), ``wheel_input``, ``nonlinear_car`` (the rows of
+        :func:`chassiskit.reproduce.wu2014.nonlinear_car.rows`).
     """
     from ...ride import fullcar
     from ...ride import road as _road
@@ -69,6 +70,10 @@ def run_paper_a(s: Settings, step=lambda i: None, background=(), designs=None) -
     var = compare(Case(car, road=spec, designs=designs), schemes=("hierarchical",), options={"hierarchical": {"strategy": VARIANT_STRATEGY}})
     step(6)
     diag = diagnosis.diagnosis(car, spec, designs)
+    # paper A's schemes on the same car with end stops, lift-off, a digressive damper and a 10 Hz actuator
+    # (designs unchanged: on the linear model), beside the linear runs above
+    nonlinear = nonlinear_car.rows({"linear": cmp, "nonlinear": compare(
+        Case(nonlinear_car.nonlinear_car(car), road=spec, designs=designs), schemes=nonlinear_car.SCHEMES)})
     step(7)
     w = _road.generate(spec, car.wheelbase)
     results = {"passive": cmp["results"]["passive"], "hinf": cmp["results"]["hinf"],
@@ -89,6 +94,7 @@ def run_paper_a(s: Settings, step=lambda i: None, background=(), designs=None) -
                                    model, cmp["results"]["hinf"].force_limit)
     return {"car": car, "spec": spec, "compare": cmp, "experiment": exp, "periods": period_rows, "pareto": pareto_rows,
             "ccode": c_times, "cycles": cycles, "variant": {"body": var["schemes"]["hierarchical"]},
+            "nonlinear_car": nonlinear,
             "results": results, "diagnosis": diag, "modes": fullcar.modes(car),
             "frf": signals.frequency_responses(car, spec, results, w), "road": signals.road_psd(car, spec, w),
             "stationary": stationary_std(model, spec, car.wheelbase, outputs=channels),
