@@ -23,6 +23,8 @@ _ECU_CYCLE = typer.Option(None, "--ecu-cycle-s", help="The ECU's compute time pe
                                                       "follows it, rounded up to whole time steps (instead of --control-period-s).")
 #: The flag ``--ecu-cycle-s`` replaced: still parsed, so that it is refused with the new one's name.
 _ECU_SLOWDOWN = typer.Option(None, "--ecu-slowdown", hidden=True)
+_ACTUATORS = typer.Option(None, "--actuators", help="The actuators every law drives and is designed for: all (default: "
+                          "fz_1..fz_4 and fy_1..fy_4, paper A's) | vertical (fz_1..fz_4 only).")
 _TIME_CYCLE = typer.Option(False, "--time-cycle",
                            help="Time one control cycle of the law on this host, as an ECU runs it: exported to C and "
                                 "compiled where a C compiler exists, else generated as numba code. Adds control_cycle_ns, "
@@ -129,6 +131,7 @@ def simulate(
     ecu_cycle_s: Optional[float] = _ECU_CYCLE,
     ecu_slowdown: Optional[float] = _ECU_SLOWDOWN,
     time_cycle: bool = _TIME_CYCLE,
+    actuators: Optional[str] = _ACTUATORS,
     design: Optional[str] = typer.Option(None, "--design",
                                          help="hinf, lqr, hierarchical: auto (default: designed for the control period and latency "
                                               "when they are not the time step and 0) | sampled | continuous."),
@@ -187,7 +190,7 @@ def simulate(
         seed=seed, sample_s=road_sample_s, track_coherence=coherence))
     case = Case(car, controller, road=road, controller_options=options, designs=design_cache(), time_cycle=time_cycle,
                 **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
-                        ecu_cycle_s=ecu_cycle_s))
+                        ecu_cycle_s=ecu_cycle_s, actuators=actuators))
     if road_file is not None:
         case = replace(case, wheel_input=_road.read_wheel_input(road_file))
     if road_profile is not None:
@@ -250,6 +253,7 @@ def design(
     strategy: Optional[str] = typer.Option(None, "--strategy", help="hierarchical: strategies per local controller."),
     local_design: Optional[str] = typer.Option(None, "--local-design",
                                                help="hierarchical: robust (default, one design per direction) | static_mass_share."),
+    actuators: Optional[str] = _ACTUATORS,
     law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
     json_: bool = typer.Option(False, "--json", help="Print the designs as JSON."),
     mat: Optional[Path] = typer.Option(None, "--mat", help="Write one .mat file per design into this folder."),
@@ -265,7 +269,7 @@ def design(
         opts["local_design"] = local_design
     opts = parse_law_options(controller, law_option, opts)
     entries = []
-    for name, P, d in hinf_designs(controller, car, dict(opts, designs=design_cache())):
+    for name, P, d in hinf_designs(controller, car, dict(opts, designs=design_cache(), **given(actuators=actuators))):
         n_u = d.controller.noutputs
         n_y = d.controller.ninputs
         entries.append({
@@ -397,6 +401,7 @@ def export_c_cmd(
     latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency the law is designed for \\[s]" + model_default("latency_s")),
     design: Optional[str] = typer.Option(None, "--design", help="hinf, lqr, hierarchical: auto (default) | sampled | continuous."),
     force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Actuator force limit built into the code \\[N]" + model_default("force_limit")),
+    actuators: Optional[str] = _ACTUATORS,
     law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
     precision: str = typer.Option("double", "--precision", help="float | double: the C type of the code."),
     out: Path = typer.Option(..., "--out", help="Folder for <prefix>.c, <prefix>.h and README (created)."),
@@ -414,7 +419,8 @@ def export_c_cmd(
     car = resolve_vehicle(vehicle, vehicle_file)
     case = Case(car, controller, controller_options=parse_law_options(controller, law_option, given(design=design)),
                 designs=design_cache(),
-                **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s))
+                **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
+                        actuators=actuators))
     dt = _road.RoadSpec.dt_s  # ride simulate's default step: the same law as `ride simulate --control-period-s P`
     law = case.law(fullcar.state_space(car), dt)[0]
     code = export_c.c_code(law, precision=precision, force_limit=case.force_limit,
@@ -439,6 +445,7 @@ def export_fmu_cmd(
     latency_s: Optional[float] = typer.Option(None, "--latency-s", help="Control latency the law is designed for \\[s]" + model_default("latency_s")),
     design: Optional[str] = typer.Option(None, "--design", help="hinf, lqr, hierarchical: auto (default) | sampled | continuous."),
     force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Start value of the law FMU's force_limit_n parameter \\[N]" + model_default("force_limit")),
+    actuators: Optional[str] = _ACTUATORS,
     law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
     dt_s: Optional[float] = typer.Option(None, "--dt-s", help="The car FMU's fixed step \\[s] (default: ride simulate's default time step)."),
     out: Path = typer.Option(..., "--out", help="The .fmu file to write."),
@@ -457,6 +464,8 @@ def export_fmu_cmd(
                             ("--force-limit-n", force_limit), ("--law-option", law_option)):
             if value:
                 raise InputError("applies to a controller, not to --plant", where=flag)
+        if actuators is not None:
+            raise InputError("applies to a controller, not to --plant", where="--actuators")
     elif dt_s is not None:
         raise InputError("applies to --plant (a law runs at its --control-period-s)", where="--dt-s")
     if out.is_dir():
@@ -469,7 +478,8 @@ def export_fmu_cmd(
     else:
         case = Case(car, controller, controller_options=parse_law_options(controller, law_option, given(design=design)),
                     designs=design_cache(),
-                    **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s))
+                    **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
+                            actuators=actuators))
         law = case.law(fullcar.state_space(car), dt)[0]  # as export-c: the law of `ride simulate --control-period-s P`
         spec = fmu.law_fmu(law, force_limit=case.force_limit,
                            period_s=case.control_period_s if case.control_period_s is not None else dt)

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field, fields
 from .. import defaults
 from ..errors import InputError, closest_hint
 from ..ride import road as _road
-from ..ride.control.options import LawOptions
+from ..ride.control.options import LawOptions, actuator_indices
 from ..ride.control.registry import BUILDERS, check_options, law_options
 from ..ride.metrics import DEFAULT_FORCE_LIMIT_N
 from ..ride.simulation import SimulationResult, simulate
@@ -88,6 +88,10 @@ class Case:
         What ``time_cycle`` times (:func:`chassiskit.ride.timing.cycle_ns`): ``"auto"`` the law
         exported to C and compiled where a C compiler exists, else the law generated as numba code;
         ``"generated law"`` the latter always (laws compared on one footing).
+    actuators : {"all", "vertical"}
+        The actuators the law drives and is designed for
+        (:data:`chassiskit.ride.control.options.ACTUATOR_SETS`): ``all`` the eight of the full car
+        (default), ``vertical`` fz_1..fz_4 (the lateral commands are zero).
     designs : object, optional
         Where the law's H-infinity designs come from (:mod:`chassiskit.ride.control.design_source`:
         ``None``, the in-process designs, or a :class:`chassiskit.study.design_cache.DesignCache`);
@@ -112,6 +116,7 @@ class Case:
     kernel: str = "numba"
     time_cycle: bool = False
     cycle_source: str = "auto"
+    actuators: str = "all"
     designs: object = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
@@ -146,6 +151,7 @@ class Case:
             if self.cycle_source not in CYCLE_SOURCES:
                 raise InputError(f"must be one of {', '.join(map(repr, CYCLE_SOURCES))}, got {self.cycle_source!r}",
                                  where="cycle_source")
+        actuator_indices(self.actuators)
         if not isinstance(self.time_cycle, bool):
             raise InputError(f"must be true or false, got {self.time_cycle!r}", where="time_cycle")
 
@@ -168,6 +174,8 @@ class Case:
         if period is not None:
             opts["control_period_s"] = period
         opts["latency_s"] = self.latency_s  # a law designed for its timing (registry.DESIGNS) uses it
+        if self.actuators != "all":  # left out at its default: the options, and the design keys, as before
+            opts["actuators"] = self.actuators
         if self.designs is not None:
             opts["designs"] = self.designs
         return opts

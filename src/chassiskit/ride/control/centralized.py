@@ -48,7 +48,7 @@ from .design_models import fullcar_velocity_model
 from .design_source import provider
 from .hinf import HinfDesign, discretize_controller, generalized_plant, reduce_verified, synthesize_hinf
 from .laws import lti_law
-from .options import HinfOptions
+from .options import HinfOptions, actuator_indices
 
 ACC = ("seat_z_acc", "body_z_acc", "body_y_acc", "body_pitch_acc", "body_roll_acc", "body_yaw_acc")
 VELOCITIES = (tuple(f"susp_vel_{i}" for i in range(1, 5)) + tuple(f"susp_y_vel_{i}" for i in range(1, 5))
@@ -72,8 +72,9 @@ MEASUREMENTS = measurements(False)[1]
 def centralized_plant(car: FullCar, acc_weight=HinfOptions.acc_weight, acc_lowpass_hz=HinfOptions.acc_lowpass_hz,
                       travel_limit=HinfOptions.travel_limit, tire_limit=HinfOptions.tire_limit,
                       force_scale=HinfOptions.force_scale, lateral_road_scale=HinfOptions.lateral_road_scale,
-                      noise=HinfOptions.noise, measure_travel=HinfOptions.measure_travel):
-    """The generalized plant above (inputs ``[w, n, u]``, outputs ``[z, z_u, y]``)."""
+                      noise=HinfOptions.noise, measure_travel=HinfOptions.measure_travel, actuators="all"):
+    """The generalized plant above (inputs ``[w, n, u]``, outputs ``[z, z_u, y]``); its controls
+    are the actuators of the set ``actuators`` (:data:`~.options.ACTUATOR_SETS`)."""
     import control
     import numpy as np
 
@@ -84,12 +85,19 @@ def centralized_plant(car: FullCar, acc_weight=HinfOptions.acc_weight, acc_lowpa
     tyre = [f"tire_defl_{i}" for i in range(1, 5)] + [f"tire_y_defl_{i}" for i in range(1, 5)]
     perf = list(ACC) + travel + tyre
     weights = [comfort] * len(ACC) + [1.0 / travel_limit] * 8 + [1.0 / tire_limit] * 8
-    return generalized_plant(P, disturbance_inputs=list(P.input_labels[:8]), control_inputs=list(P.input_labels[8:]),
+    used = actuator_indices(actuators)
+    return generalized_plant(P, disturbance_inputs=list(P.input_labels[:8]),
+                             control_inputs=[P.input_labels[8 + i] for i in used],
                              performance_outputs=perf, performance_weights=weights,
-                             control_weights=[1.0 / force_scale] * 8,
+                             control_weights=[1.0 / force_scale] * len(used),
                              measurement_outputs=list(measurements(measure_travel)[0]),
                              sensor_noise=[noise] * len(measurements(measure_travel)[0]),
                              disturbance_weights=[1.0] * 4 + [lateral_road_scale] * 4)
+
+
+def n_controls(options: dict) -> int:
+    """The number of controls of the design with ``options`` (its ``actuators``, default all eight)."""
+    return len(actuator_indices(options.get("actuators", "all")))
 
 
 @functools.lru_cache(maxsize=16)
@@ -102,10 +110,11 @@ def design_timed(car: FullCar, **options) -> tuple[HinfDesign, float]:
     # took 3.3 s of the 4.7 s design, to report gamma 9.23 for a closed loop measuring 326 (never the
     # design kept); the quarter-car designs keep the comparison (tests/ride/test_hinf.py). Its trials are
     # decided by the quick Hamiltonian test (the same design as the full search, gamma 28.3924)
-    d = synthesize_hinf(G, n_meas, 8, name="full car (centralized H-infinity)", gamma_tol=1e-2,
+    n_con = n_controls(options)
+    d = synthesize_hinf(G, n_meas, n_con, name="full car (centralized H-infinity)", gamma_tol=1e-2,
                         stable_controller=True, compare_hinfsyn=False, quick_trials=True)
     # the lowest order that stays verified, as for the hierarchical scheme's local designs: a fair cycle cost
-    d = reduce_verified(d, G, n_meas, 8)
+    d = reduce_verified(d, G, n_meas, n_con)
     return d, time.perf_counter() - t0
 
 
@@ -124,7 +133,8 @@ def sampled_design_timed(car: FullCar, period_s: float, latency_s: float = 0.0, 
     t0 = time.perf_counter()
     G = centralized_plant(car, **options)
     n_meas = len(measurements(options.get("measure_travel", HinfOptions.measure_travel))[0])
-    d = sampled.design(G, n_meas, 8, period_s, latency_s, name="full car (centralized H-infinity)", gamma_tol=1e-2)
+    d = sampled.design(G, n_meas, n_controls(options), period_s, latency_s, name="full car (centralized H-infinity)",
+                       gamma_tol=1e-2)
     return d, time.perf_counter() - t0
 
 
@@ -142,7 +152,7 @@ def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: fl
         d, seconds = designs.centralized(car, **options)
         Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
     sim_names = measurements(options.get("measure_travel", HinfOptions.measure_travel))[1]
-    out = lti_law("hinf", sim_names, range(8), Ad, Bd, Cd, Dd, period_s)
+    out = lti_law("hinf", sim_names, actuator_indices(options.get("actuators", "all")), Ad, Bd, Cd, Dd, period_s)
     out.info.update(gamma=d.gamma_verified, order=d.controller.nstates, synthesis_s=seconds, designs=[("full car", d)],
                     design=design, designed_latency_s=float(latency_s) if design == "sampled" else None)
     return out

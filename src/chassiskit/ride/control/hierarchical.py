@@ -237,8 +237,8 @@ def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict, car
         vrel[act] = ext_vel
         return static_law(name, (body_vel, ext_vel), {(act, body_vel): -c}, period_s,
                           semi_active=tuple(semi), vrel=tuple(vrel)), None
-    if strategy == "passive":
-        return static_law(name, (signal(qc, "susp_travel"),), {}, period_s), None
+    if strategy == "passive":  # no command, and no signal read (a vertical-only car has no lateral sensors)
+        return static_law(name, (), {}, period_s), None
     raise InputError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}", where="strategy")
 
 

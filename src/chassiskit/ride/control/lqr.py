@@ -25,7 +25,7 @@ from ..law import DiscreteLaw
 from . import sampled_lqr
 from .design_models import fullcar_velocity_model
 from .laws import lti_law, static_law
-from .options import LqrOptions
+from .options import LqrOptions, actuator_indices
 
 #: ``force_scale`` plays the role of R: with paper A's 2000 N the gain asks for more than 2000 N on a
 #: class-D road (clipped 42 % of the time, body heave acceleration doubled: measured on wu2014, 60 km/h).
@@ -46,8 +46,9 @@ def _lqr_gain(A, Bu, Cz, Dz, wz, force_scale):
     return np.asarray(K)
 
 
-def _fullcar_problem(car: FullCar, acc_weight, travel_limit, tire_limit):
-    """``(A, Bu, Cz, Dz, wz)`` of the full-car LQR on the road-velocity design model."""
+def _fullcar_problem(car: FullCar, acc_weight, travel_limit, tire_limit, actuators="all"):
+    """``(A, Bu, Cz, Dz, wz)`` of the full-car LQR on the road-velocity design model, with the
+    actuators of the set ``actuators`` (:data:`~.options.ACTUATOR_SETS`) as its controls."""
     P = fullcar_velocity_model(car)
     names = list(P.output_labels)
     acc = ["seat_z_acc", "body_z_acc", "body_y_acc", "body_pitch_acc", "body_roll_acc", "body_yaw_acc"]
@@ -55,23 +56,25 @@ def _fullcar_problem(car: FullCar, acc_weight, travel_limit, tire_limit):
     tyre = [f"tire_defl_{i}" for i in range(1, 5)] + [f"tire_y_defl_{i}" for i in range(1, 5)]
     rows = [names.index(n) for n in acc + lim + tyre]
     wz = [acc_weight] * 6 + [1 / travel_limit] * 8 + [1 / tire_limit] * 8
-    return np.asarray(P.A), np.asarray(P.B[:, 8:]), np.asarray(P.C[rows]), np.asarray(P.D[rows, 8:]), wz
+    u = [8 + i for i in actuator_indices(actuators)]
+    return np.asarray(P.A), np.asarray(P.B[:, u]), np.asarray(P.C[rows]), np.asarray(P.D[np.ix_(rows, u)]), wz
 
 
 @functools.lru_cache(maxsize=16)
 def fullcar_gain(car: FullCar, acc_weight=LqrOptions.acc_weight, travel_limit=LqrOptions.travel_limit,
-                 tire_limit=LqrOptions.tire_limit, force_scale=LqrOptions.force_scale) -> np.ndarray:
-    """LQR gain ``K`` (8 x 28), ``u = -K [xi; q']``."""
-    return _lqr_gain(*_fullcar_problem(car, acc_weight, travel_limit, tire_limit), force_scale)
+                 tire_limit=LqrOptions.tire_limit, force_scale=LqrOptions.force_scale, actuators="all") -> np.ndarray:
+    """LQR gain ``K`` (one row per actuator of ``actuators``: 8 x 28 for ``all``, 4 x 28 for
+    ``vertical``), ``u = -K [xi; q']``."""
+    return _lqr_gain(*_fullcar_problem(car, acc_weight, travel_limit, tire_limit, actuators), force_scale)
 
 
 @functools.lru_cache(maxsize=16)
 def fullcar_sampled(car: FullCar, period_s: float, latency_s: float = 0.0, acc_weight=LqrOptions.acc_weight,
                     travel_limit=LqrOptions.travel_limit, tire_limit=LqrOptions.tire_limit,
-                    force_scale=LqrOptions.force_scale):
+                    force_scale=LqrOptions.force_scale, actuators="all"):
     """The full-car LQR of the same cost designed for ``period_s`` and ``latency_s``
     (:func:`chassiskit.ride.control.sampled_lqr.design`)."""
-    A, Bu, Cz, Dz, wz = _fullcar_problem(car, acc_weight, travel_limit, tire_limit)
+    A, Bu, Cz, Dz, wz = _fullcar_problem(car, acc_weight, travel_limit, tire_limit, actuators)
     return sampled_lqr.design(A, Bu, *_cost(Cz, Dz, wz, force_scale), period_s, latency_s)
 
 
@@ -91,15 +94,18 @@ def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: fl
     """Full-state LQR as a kernel law (``u = -K x`` on the signals ``xi_<dof>``, ``<dof>_dot``).
 
     ``design="sampled"``: the gain (and the past commands' gain when ``latency_s > 0``) of the
-    same cost designed for the period (:func:`fullcar_sampled`); else the continuous gain."""
+    same cost designed for the period (:func:`fullcar_sampled`); else the continuous gain.
+    ``actuators`` (an option, :data:`~.options.ACTUATOR_SETS`): the actuators designed for and
+    driven; the others' commands are zero."""
     meas = [f"xi_{d}" for d in fullcar.DOF] + [f"{d}_dot" for d in fullcar.DOF]
+    used = actuator_indices(options.get("actuators", "all"))
     if design == "sampled":
         d = fullcar_sampled(car, float(period_s), float(latency_s), **options)
-        out = sampled_law("lqr", meas, range(8), d)
+        out = sampled_law("lqr", meas, used, d)
         out.info.update(design="sampled", latency_s=float(latency_s))
         return out
     K = fullcar_gain(car, **options)
-    gains = {(i, m): -K[i, j] for i in range(8) for j, m in enumerate(meas)}
+    gains = {(i, m): -K[r, j] for r, i in enumerate(used) for j, m in enumerate(meas)}
     return static_law("lqr", meas, gains, period_s)
 
 

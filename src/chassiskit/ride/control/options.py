@@ -40,6 +40,32 @@ STRATEGIES = ("hinf", "lqr", "skyhook", "passive")
 UPPER_LEVELS = ("body", "reference", "printed_equations", "off")
 #: Local H-infinity designs of the hierarchical law: one per direction (``robust``) or paper A's per corner.
 LOCAL_DESIGNS = ("robust", "static_mass_share")
+#: The actuator sets a law can drive (``actuators``, a field of the run,
+#: :class:`chassiskit.study.case.Case`): ``all`` the eight of the full car (fz_1..fz_4, fy_1..fy_4, paper A's),
+#: ``vertical`` fz_1..fz_4 only (what a production active suspension has: the lateral commands are zero).
+ACTUATOR_SETS = ("all", "vertical")
+
+
+def actuator_indices(actuators: str) -> tuple[int, ...]:
+    """The command indices (into :data:`chassiskit.ride.fullcar.ACTUATORS`) of the set ``actuators``
+    (:data:`ACTUATOR_SETS`).
+
+    Raises
+    ------
+    InputError
+        ``actuators`` is not one of :data:`ACTUATOR_SETS` (``where="actuators"``).
+
+    Examples
+    --------
+    >>> actuator_indices("vertical")
+    (0, 1, 2, 3)
+    """
+    if actuators not in ACTUATOR_SETS:
+        hint = closest_hint(str(actuators), ACTUATOR_SETS, otherwise="")
+        raise InputError(f"must be one of {', '.join(ACTUATOR_SETS)}, got {actuators!r}{hint}", where="actuators")
+    return tuple(range(8)) if actuators == "all" else (0, 1, 2, 3)
+
+
 #: Option values that were called otherwise: the old name is refused with the new one.
 RENAMED = {"paper": ("printed_equations", "static_mass_share", "symmetric_difference")}
 

@@ -1,7 +1,8 @@
 """Control laws by name: each builder takes (model, car, dt, options) and returns a DiscreteLaw or None.
 
 Common options: ``control_period_s`` (default: the simulation step) and ``latency_s``, the timing a
-designed law is made for (:class:`chassiskit.study.case.Case` puts its own fields there), and
+designed law is made for, ``actuators`` (:data:`~.options.ACTUATOR_SETS`: the actuators every law
+drives and is designed for; default ``all``) (:class:`chassiskit.study.case.Case` puts its own fields there), and
 ``designs``, where the H-infinity designs come from (:mod:`.design_source`; taken out of the options
 before they are checked, and ignored by the laws without such a design). The rest are the law's own
 options, made into its options dataclass (:data:`chassiskit.ride.control.options.OPTIONS`) by
@@ -11,10 +12,21 @@ options, made into its options dataclass (:data:`chassiskit.ride.control.options
 from __future__ import annotations
 
 from ...errors import InputError, closest_hint
-from .options import DESIGNS, OPTIONS, LawOptions  # noqa: F401  (DESIGNS: the values of ``design``)
+from .options import DESIGNS, OPTIONS, LawOptions, actuator_indices, strategies  # noqa: F401  (DESIGNS: the values of ``design``)
 
 #: Options every builder takes: the timing (:class:`chassiskit.study.case.Case` fills them in).
 TIMING = ("control_period_s", "latency_s")
+#: Options every builder takes besides the timing (:class:`chassiskit.study.case.Case` fills them in).
+COMMON = TIMING + ("actuators",)
+
+
+def _actuators(options: dict) -> dict:
+    """Pop ``actuators`` from ``options`` (checked): ``{}`` for all eight (the call, and a design's
+    cache key, as without the option), else ``{"actuators": name}`` to pass to the law."""
+    a = options.pop("actuators", None)
+    a = "all" if a is None else a
+    actuator_indices(a)
+    return {} if a == "all" else {"actuators": a}
 
 
 def _timing(dt: float, options: dict) -> tuple[float, float]:
@@ -55,7 +67,7 @@ def law_options(name: str, options) -> LawOptions:
             raise InputError(f"{type(options).__name__} are not the options of controller '{name}'",
                              where="controller_options")
         return options
-    own = {k: v for k, v in dict(options).items() if k not in TIMING and k != "designs"}
+    own = {k: v for k, v in dict(options).items() if k not in COMMON and k != "designs"}
     allowed = cls.names()
     bad = sorted(set(own) - set(allowed))
     if bad:
@@ -78,6 +90,7 @@ def check_options(name: str, options) -> None:
 
 def passive(model, car, dt, options):
     _timing(dt, options)
+    _actuators(options)
     law_options("passive", options)
     return None
 
@@ -86,14 +99,16 @@ def skyhook(model, car, dt, options):
     from . import semiactive
 
     p, _ = _timing(dt, options)
-    return semiactive.skyhook(p, **law_options("skyhook", options).changed())
+    acts = _actuators(options)
+    return semiactive.skyhook(p, **law_options("skyhook", options).changed(), **acts)
 
 
 def groundhook(model, car, dt, options):
     from . import semiactive
 
     p, _ = _timing(dt, options)
-    return semiactive.groundhook(p, **law_options("groundhook", options).changed())
+    acts = _actuators(options)
+    return semiactive.groundhook(p, **law_options("groundhook", options).changed(), **acts)
 
 
 def _auto_checked(make, model, mode: str, latency_s: float, auto: bool):
@@ -136,9 +151,14 @@ def _designed(name: str, dt: float, options: dict):
     was auto, design provider)`` of a designed law, from its builder's ``options``."""
     designs = options.get("designs")
     p, latency = _timing(dt, options)
+    acts = _actuators(options)
     opts = law_options(name, options)
     kw = opts.changed()
     kw.pop("design", None)
+    if name == "hierarchical":
+        kw.update(vertical_strategies(kw.get("strategy", opts.strategy), acts))
+    else:
+        kw.update(acts)
     return kw, p, latency, _mode(opts.design, p, dt, latency), opts.design == "auto", designs
 
 
@@ -165,6 +185,26 @@ def hierarchical(model, car, dt, options):
                          model, mode, latency, auto)
 
 
+def vertical_strategies(strategy, actuators: dict) -> dict:
+    """The hierarchical law's ``strategy`` for the actuator set ``actuators`` (as :func:`_actuators`
+    gives it): unchanged for all eight (``{}`` when not given); with ``vertical`` actuators one name
+    applies to the four vertical corners and the lateral local laws are ``passive`` (no command).
+
+    Raises
+    ------
+    InputError
+        Eight strategies given whose lateral ones are not all ``passive`` (``where="strategy"``).
+    """
+    if not actuators:
+        return {}
+    given = strategies(strategy)
+    if not isinstance(strategy, str) or "," in strategy:
+        if any(s != "passive" for s in given[4:]):
+            raise InputError(f"with vertical actuators the lateral local laws (the last four) must be passive, got "
+                             f"{', '.join(given[4:])}", where="strategy")
+    return {"strategy": given[:4] + ("passive",) * 4}
+
+
 BUILDERS = {"passive": passive, "skyhook": skyhook, "groundhook": groundhook, "lqr": lqr, "hinf": hinf,
             "hierarchical": hierarchical}
 
@@ -175,6 +215,7 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
     options = dict(options or {})
     designs = options.get("designs")
     _timing(0.0, options)
+    acts = _actuators(options)
     if name not in ("hinf", "hierarchical"):
         raise InputError(f"controller '{name}' has no H-infinity design; choose hinf or hierarchical", where="controller")
     opts = law_options(name, options)
@@ -183,11 +224,13 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
 
         kw = opts.changed()
         kw.pop("design", None)
+        kw.update(acts)
         return [("full_car", centralized.centralized_plant(car, **kw), centralized.design(car, designs=designs, **kw))]
     from . import hierarchical as _h
 
     w, ld, cs = opts.body_acc_weight, opts.local_design, opts.comfort_scale
     label = lambda qc: f"quarter_car_{'vertical' if qc.direction == 'z' else 'lateral'}" + (f"_{qc.corner}" if qc.corner else "")
     return [(label(qc), _h.quarter_car_plant(qc, w, ld, cs), d)
-            for qc, d in _h.designs(car, opts.strategy, designs=designs, body_acc_weight=w, local_design=ld,
+            for qc, d in _h.designs(car, vertical_strategies(opts.strategy, acts).get("strategy", opts.strategy),
+                                    designs=designs, body_acc_weight=w, local_design=ld,
                                     comfort_scale=cs)]

@@ -52,6 +52,14 @@ def _road_class(value: str) -> str:
     return c
 
 
+def _actuator_set(value: str) -> str:
+    from ...ride.control.options import ACTUATOR_SETS
+
+    if value not in ACTUATOR_SETS:
+        raise ValueError(f"must be one of {', '.join(ACTUATOR_SETS)}")
+    return value
+
+
 _Positive = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 _NonNegative = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 _RoadClass = Annotated[str, AfterValidator(_road_class)]
@@ -79,6 +87,7 @@ class BaseCase(BaseModel):
     latency_s: _NonNegative = _CASE["latency_s"]  # [s]
     control_period_s: Optional[_Positive] = _CASE["control_period_s"]  # [s]
     ecu_cycle_s: Optional[_Positive] = _CASE["ecu_cycle_s"]  # [s]
+    actuators: Annotated[str, AfterValidator(_actuator_set)] = _CASE["actuators"]  # all | vertical
 
 
 SCALAR_KEYS = tuple(BaseCase.model_fields)
