@@ -221,6 +221,22 @@ RIDE_OUTPUTS: dict[str, Entry] = {
                              "wheel right)") for i in _CORNER},
 }
 
+#: Measurable signals of the full car besides its outputs and states (the production sensors of
+#: :data:`chassiskit.ride.sensors.SENSOR_SETS` among them; :meth:`chassiskit.ride.fullcar.StateSpaceModel.signal_rows`).
+#: A body point is where corner i's suspension meets the body (vertical: at the CG's height; lateral: at
+#: ``lateral_attachment_height``); accelerations are absolute (an accelerometer reads them plus gravity,
+#: which its offset removes).
+RIDE_SIGNALS: dict[str, Entry] = {
+    **{f"body_z_acc_{i}": Entry("", "m/s^2", f"vertical acceleration of the body at corner {i}'s body point "
+                                "(positive up): a body accelerometer") for i in _CORNER},
+    **{f"body_y_acc_{i}": Entry("", "m/s^2", f"lateral acceleration of the body at corner {i}'s lateral "
+                                "attachment point (positive left)") for i in _CORNER},
+    **{f"wheel_z_acc_{i}": Entry("", "m/s^2", f"vertical acceleration of wheel {i} (positive up): a wheel "
+                                 "accelerometer") for i in _CORNER},
+    **{f"susp_y_travel_{i}": Entry("", "m", f"lateral suspension travel of corner {i}: body point minus wheel "
+                                   "(positive: body left of the wheel)") for i in _CORNER},
+}
+
 #: Results of every kingpin method (:data:`chassiskit.kingpin.geometry.RESULT_KEYS`), paper B symbols.
 KINGPIN_RESULTS: dict[str, Entry] = {
     "caster_deg": Entry("tau", "deg", "caster"),
@@ -239,6 +255,7 @@ SECTIONS: dict[str, dict[str, Entry]] = {
     "vehicle input": VEHICLE_INPUTS,
     "full-car degree of freedom": RIDE_DOFS,
     "full-car output": RIDE_OUTPUTS,
+    "full-car signal": RIDE_SIGNALS,
     "kingpin result": KINGPIN_RESULTS,
 }
 

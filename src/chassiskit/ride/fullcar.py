@@ -207,7 +207,8 @@ class StateSpaceModel:
         ``susp_vel_i`` (vertical suspension extension velocity [m/s]), ``susp_y_travel_i``,
         ``susp_y_vel_i``, ``tire_y_defl_i`` (lateral), ``susp_travel_dyn_i``, ``susp_y_travel_dyn_i`` (travel
         relative to the quasi-static equilibrium on the current road), ``body_z_vel_i``, ``body_y_vel_i`` (body point velocity at
-        corner i [m/s]), ``xi_<dof>`` (position relative to the quasi-static equilibrium on the
+        corner i [m/s]), ``body_z_acc_i``, ``body_y_acc_i``, ``wheel_z_acc_i`` (accelerometers: body point and
+        wheel acceleration [m/s^2], :data:`chassiskit.conventions.RIDE_SIGNALS`), ``xi_<dof>`` (position relative to the quasi-static equilibrium on the
         current road, the coordinate of :mod:`chassiskit.ride.control.design_models`), ``zr_i``,
         ``yr_i`` (the road inputs [m]).
         """
@@ -329,6 +330,11 @@ def state_space_from_second_order(so: SecondOrderModel, car: FullCar) -> StateSp
         signals[f"susp_y_vel_{i}"] = (np.concatenate([z, Jy]), d0)
         signals[f"body_z_vel_{i}"] = (np.concatenate([z, body_z]), d0)
         signals[f"body_y_vel_{i}"] = (np.concatenate([z, body_y]), d0)
+        # accelerometers: the same points' accelerations, q'' = A[n:] x + B[n:] [u; r] (they depend on the
+        # actuator forces and, at the wheel, on the road: through D)
+        signals[f"body_z_acc_{i}"] = (body_z @ A[n:], body_z @ B[n:])
+        signals[f"body_y_acc_{i}"] = (body_y @ A[n:], body_y @ B[n:])
+        signals[f"wheel_z_acc_{i}"] = (A[n + _I[f"zu_{i}"]].copy(), B[n + _I[f"zu_{i}"]].copy())
         # travel relative to the quasi-static equilibrium on the current road (design-model coordinate)
         signals[f"susp_travel_dyn_{i}"] = (np.concatenate([Jz, z]), np.concatenate([np.zeros(8), -(Jz @ S)]))
         signals[f"susp_y_travel_dyn_{i}"] = (np.concatenate([Jy, z]), np.concatenate([np.zeros(8), -(Jy @ S)]))

@@ -300,3 +300,32 @@ def multiply_adds(law: DiscreteLaw) -> int:
     """Multiply-adds of one cycle of the law's linear part (its nonzeros and its allocation's; a
     road feedforward's own arithmetic is not included)."""
     return law_blocks(grouped(law))["macs"]
+
+
+def noise_commands(law: DiscreteLaw, noise: np.ndarray) -> np.ndarray:
+    """The commands [N] a measurement noise sequence alone makes the law issue: array (n, 8), row
+    ``j`` added to the command of control instant ``j``.
+
+    ``noise`` (n, len(measurements)) is added to the law's measurements at its control instants
+    [each measurement's unit]. The law is linear in its measurements, and its state starts at zero,
+    so the command of the noisy measurements is the noise-free command plus this response
+    (superposition: ``xc+ = Ac xc + Bc n``, ``u = T (Cc xc + Dc n)`` from ``xc = 0``); what follows
+    the linear law (the road feedforward, the end-stop guard, the carried error, the force limit,
+    semi-active clipping) acts on the sum. The engine adds it as it adds a road feedforward, so the
+    compiled kernels run unchanged; the guard and semi-active clipping read their own signals free
+    of noise.
+    """
+    law = law.composed()
+    N = np.asarray(noise, dtype=float)
+    if N.ndim != 2 or N.shape[1] != len(law.measurements):
+        raise InputError(f"measurement noise must have shape (n, {len(law.measurements)}), got {N.shape}",
+                         where=f"controller '{law.name}'")
+    if law.Ac.shape[0] == 0:
+        return N @ law.Dc.T
+    X = np.zeros((N.shape[0], law.Ac.shape[0]))
+    BN = N @ law.Bc.T
+    x = np.zeros(law.Ac.shape[0])
+    for j in range(N.shape[0]):  # the controller's states over the noise (tens of states: a loop is cheap)
+        X[j] = x
+        x = law.Ac @ x + BN[j]
+    return X @ law.Cc.T + N @ law.Dc.T

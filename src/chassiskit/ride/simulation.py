@@ -126,9 +126,22 @@ def result(t, Y, U, SAT, model: fullcar.StateSpaceModel, name: str, force_limit:
                             SAT.astype(bool), name, float(force_limit), info=info)
 
 
+def _with_noise(FF: np.ndarray, law, noise, n_steps: int, ctrl_every: int, has_ctrl: bool) -> np.ndarray:
+    """The per-instant command additions ``FF`` with the commands of the measurement ``noise`` added."""
+    from .law import noise_commands
+
+    if law is None or not has_ctrl:
+        raise InputError("applies to a control law with measurements", where="measurement_noise")
+    n_ctrl = (n_steps + ctrl_every - 1) // ctrl_every
+    if np.shape(noise)[0] != n_ctrl:
+        raise InputError(f"needs one row per control instant ({n_ctrl}), got {np.shape(noise)[0]}", where="measurement_noise")
+    U = noise_commands(law, noise)
+    return np.ascontiguousarray(U if FF.shape[0] == 0 else FF + U)
+
+
 def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: DiscreteLaw | None = None, *,
              force_limit: float = DEFAULT_FORCE_LIMIT_N, latency_s: float = 0.0, kernel: str = "numba",
-             start="equilibrium", keep_states: bool = False) -> SimulationResult:
+             start="equilibrium", keep_states: bool = False, measurement_noise: np.ndarray | None = None) -> SimulationResult:
     """Simulate the full car on ``road`` with an optional control law.
 
     Parameters
@@ -150,6 +163,11 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
         the model's state itself (nx,) [SI], measured from the static equilibrium.
     keep_states : bool
         Keep the model's state at every step in ``states`` (a car with nonlinear elements only).
+    measurement_noise : ndarray, optional
+        Noise (n_ctrl, len(law.measurements)) added to the law's measurements at each of its
+        control instants [each measurement's unit] (:func:`chassiskit.ride.sensors.measurement_noise`);
+        run as the commands it causes (:func:`chassiskit.ride.law.noise_commands`). ``None``: none
+        (the run is the same to the bit as without the argument).
 
     Notes
     -----
@@ -204,6 +222,8 @@ def simulate(car: FullCar | fullcar.StateSpaceModel, road: WheelInput, law: Disc
     DuT = c(Du[stepped].T) if prep.has_ctrl else np.zeros((nu, stepped.size))
     outputs = Outputs(c(prep.C[stepped].T), DuT, c(Dw[stepped].T), stepped.astype(np.int64))
     FF = prep.feedforward_forces(W, kernel)
+    if measurement_noise is not None:
+        FF = _with_noise(FF, law, measurement_noise, n, prep.law.ctrl_every, prep.has_ctrl)
     name = law.name if law is not None else "passive"
     events = states = None
     if prep.elements is None:

@@ -73,20 +73,20 @@ def spectral_radius(law: DiscreteLaw, model, latency_s: float = 0.0) -> float:
     """Spectral radius of the linear closed loop (plant discretised at the law's period, commands
     ``latency_s`` late, no force limit, semi-active clipping ignored): below 1 means stable.
 
-    At a control instant the kernel evaluates ``u = Cc xc + Dc m`` with ``m = Cm x`` and holds
-    ``u`` over the period, so ``[x; xc]+ = [[Ad + Bu Dc Cm, Bu Cc], [Bc Cm, Ac]] [x; xc]``; with a
-    latency the plant is :func:`chassiskit.ride.control.sampled.zoh_plant`'s (past commands as
-    states). Measurements that depend on the applied force itself are not allowed here.
+    At a control instant the kernel evaluates ``u = Cc xc + Dc m`` with ``m = Cm x + Dmu u_a`` and
+    holds ``u`` over the period, ``u_a`` being the force applied just before the instant (the
+    command of ``d + 1`` periods before, ``d`` whole periods of latency; an accelerometer reads it):
+    ``[x; xc]+ = [[Ad + Bu Dc Cm, Bu Cc], [Bc Cm, Ac]] [x; xc]`` with past commands among the
+    states where the latency or a force-dependent measurement needs them (the plant of
+    :func:`chassiskit.ride.control.sampled.zoh_plant`, one more past command for ``u_a`` when it
+    holds too few).
     """
-    from ...errors import InputError
     from ..discretize import hold_matrices
 
     law = law.composed()
     Cm, Dm = model.signal_rows(law.measurements)
-    if np.any(Dm[:, :N_ACT]):
-        raise InputError("a measurement depends on the actuator force; the linear check needs force-free measurements",
-                         where=f"controller '{law.name}'")
-    if latency_s > 0:
+    Dmu = Dm[:, :N_ACT]
+    if latency_s > 0 or np.any(Dmu):
         import control
 
         from .sampled import zoh_plant
@@ -95,6 +95,17 @@ def spectral_radius(law: DiscreteLaw, model, latency_s: float = 0.0) -> float:
         Gd = zoh_plant(control.ss(model.A, np.hstack([np.zeros((n, 1)), model.B[:, :N_ACT]]), Cm,
                                   np.zeros((Cm.shape[0], N_ACT + 1))), law.period_s, N_ACT, latency_s)
         Ad, Bu, Cm = np.asarray(Gd.A), np.asarray(Gd.B)[:, 1:], np.asarray(Gd.C)
+        if np.any(Dmu):
+            d = int(np.floor(latency_s / law.period_s + 1e-9))
+            m = (Ad.shape[0] - n) // N_ACT  # past commands held: u[k-1] .. u[k-m]
+            if m < d + 1:  # one more: u[k-m-1] = the oldest held one a period later
+                Ad = np.block([[Ad, np.zeros((Ad.shape[0], N_ACT))], [np.zeros((N_ACT, Ad.shape[0] + N_ACT))]])
+                if m:
+                    Ad[-N_ACT:, n + (m - 1) * N_ACT: n + m * N_ACT] = np.eye(N_ACT)
+                Bu = np.vstack([Bu, np.eye(N_ACT) if m == 0 else np.zeros((N_ACT, N_ACT))])
+                Cm = np.hstack([Cm, np.zeros((Cm.shape[0], N_ACT))])
+            Cm = Cm.copy()
+            Cm[:, n + d * N_ACT: n + (d + 1) * N_ACT] += Dmu
     else:
         Ad, Bu, _ = hold_matrices(model.A, model.B[:, :N_ACT], law.period_s)
     nc = law.Ac.shape[0]
