@@ -105,7 +105,10 @@ def test_hinf_vertical_is_verified_on_four_controls():
     from chassiskit.ride.control.registry import hinf_designs
 
     ((label, G, d),) = hinf_designs("hinf", CAR, {"actuators": "vertical"})
-    assert d.controller.noutputs == 4 and d.controller.ninputs == 16
+    from chassiskit.ride import sensors
+
+    assert d.controller.noutputs == 4 and d.controller.ninputs == 8  # the vertical velocities alone
+    assert _law("hinf", "vertical").measurements == sensors.signals("velocities", lateral=False)
     assert np.isfinite(d.gamma_verified)
     v = _law("hinf", "vertical")
     assert v.info["gamma"] == d.gamma_verified

@@ -89,6 +89,7 @@ def design_cache():
 FIELD_FLAGS = {
     "controller": "--controller", "force_limit": "--force-limit-n", "latency_s": "--latency-s",
     "control_period_s": "--control-period-s", "ecu_cycle_s": "--ecu-cycle-s", "actuators": "--actuators",
+    "sensors": "--sensors", "sensor_noise": "--sensor-noise",
     "road_class": "--road-class", "lateral_class": "--lateral-class", "speed_kmh": "--speed-kmh",
     "duration_s": "--duration-s", "dt_s": "--dt-s", "seed": "--seed", "sample_s": "--road-sample-s",
     "gd0": "--gd0", "track_coherence": "--track-coherence",

@@ -23,6 +23,11 @@ _ECU_CYCLE = typer.Option(None, "--ecu-cycle-s", help="The ECU's compute time pe
                                                       "follows it, rounded up to whole time steps (instead of --control-period-s).")
 #: The flag ``--ecu-cycle-s`` replaced: still parsed, so that it is refused with the new one's name.
 _ECU_SLOWDOWN = typer.Option(None, "--ecu-slowdown", hidden=True)
+_SENSORS = typer.Option(None, "--sensors", help="The sensors the law reads: full (the full state) | velocities "
+                        "(suspension and body-point velocities) | ecu (body and wheel accelerometers and a travel "
+                        "sensor per corner); default: the law's own (docs/control.md).")
+_SENSOR_NOISE = typer.Option(None, "--sensor-noise", help="on | off (default): white sensor noise at the control "
+                             "rate, 0.05 m/s² rms on accelerometers and 0.2 mm on travel, seeded from the road seed.")
 _ACTUATORS = typer.Option(None, "--actuators", help="The actuators every law drives and is designed for: all (default: "
                           "fz_1..fz_4 and fy_1..fy_4, paper A's) | vertical (fz_1..fz_4 only).")
 _TIME_CYCLE = typer.Option(False, "--time-cycle",
@@ -132,6 +137,8 @@ def simulate(
     ecu_slowdown: Optional[float] = _ECU_SLOWDOWN,
     time_cycle: bool = _TIME_CYCLE,
     actuators: Optional[str] = _ACTUATORS,
+    sensors: Optional[str] = _SENSORS,
+    sensor_noise: Optional[str] = _SENSOR_NOISE,
     design: Optional[str] = typer.Option(None, "--design",
                                          help="hinf, lqr, hierarchical: auto (default: designed for the control period and latency "
                                               "when they are not the time step and 0) | sampled | continuous."),
@@ -190,7 +197,8 @@ def simulate(
         seed=seed, sample_s=road_sample_s, track_coherence=coherence))
     case = Case(car, controller, road=road, controller_options=options, designs=design_cache(), time_cycle=time_cycle,
                 **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
-                        ecu_cycle_s=ecu_cycle_s, actuators=actuators))
+                        ecu_cycle_s=ecu_cycle_s, actuators=actuators, sensors=sensors,
+                        sensor_noise=_on_off(sensor_noise, "--sensor-noise")))
     if road_file is not None:
         case = replace(case, wheel_input=_road.read_wheel_input(road_file))
     if road_profile is not None:
@@ -212,6 +220,15 @@ def simulate(
         print_json(body)
     else:
         _print_table(body)
+
+
+def _on_off(text: str | None, flag: str) -> bool | None:
+    """``on`` / ``off`` as ``True`` / ``False`` (``None``: not given)."""
+    if text is None:
+        return None
+    if text not in ("on", "off"):
+        raise InputError(f"must be on or off, got {text!r}", where=flag)
+    return text == "on"
 
 
 def _print_table(body: dict) -> None:
@@ -402,6 +419,7 @@ def export_c_cmd(
     design: Optional[str] = typer.Option(None, "--design", help="hinf, lqr, hierarchical: auto (default) | sampled | continuous."),
     force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Actuator force limit built into the code \\[N]" + model_default("force_limit")),
     actuators: Optional[str] = _ACTUATORS,
+    sensors: Optional[str] = _SENSORS,
     law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
     precision: str = typer.Option("double", "--precision", help="float | double: the C type of the code."),
     out: Path = typer.Option(..., "--out", help="Folder for <prefix>.c, <prefix>.h and README (created)."),
@@ -420,7 +438,7 @@ def export_c_cmd(
     case = Case(car, controller, controller_options=parse_law_options(controller, law_option, given(design=design)),
                 designs=design_cache(),
                 **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
-                        actuators=actuators))
+                        actuators=actuators, sensors=sensors))
     dt = _road.RoadSpec.dt_s  # ride simulate's default step: the same law as `ride simulate --control-period-s P`
     law = case.law(fullcar.state_space(car), dt)[0]
     code = export_c.c_code(law, precision=precision, force_limit=case.force_limit,
@@ -446,6 +464,7 @@ def export_fmu_cmd(
     design: Optional[str] = typer.Option(None, "--design", help="hinf, lqr, hierarchical: auto (default) | sampled | continuous."),
     force_limit: Optional[float] = typer.Option(None, "--force-limit-n", help="Start value of the law FMU's force_limit_n parameter \\[N]" + model_default("force_limit")),
     actuators: Optional[str] = _ACTUATORS,
+    sensors: Optional[str] = _SENSORS,
     law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
     dt_s: Optional[float] = typer.Option(None, "--dt-s", help="The car FMU's fixed step \\[s] (default: ride simulate's default time step)."),
     out: Path = typer.Option(..., "--out", help="The .fmu file to write."),
@@ -464,8 +483,9 @@ def export_fmu_cmd(
                             ("--force-limit-n", force_limit), ("--law-option", law_option)):
             if value:
                 raise InputError("applies to a controller, not to --plant", where=flag)
-        if actuators is not None:
-            raise InputError("applies to a controller, not to --plant", where="--actuators")
+        for flag, value in (("--actuators", actuators), ("--sensors", sensors)):
+            if value is not None:
+                raise InputError("applies to a controller, not to --plant", where=flag)
     elif dt_s is not None:
         raise InputError("applies to --plant (a law runs at its --control-period-s)", where="--dt-s")
     if out.is_dir():
@@ -479,7 +499,7 @@ def export_fmu_cmd(
         case = Case(car, controller, controller_options=parse_law_options(controller, law_option, given(design=design)),
                     designs=design_cache(),
                     **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
-                            actuators=actuators))
+                            actuators=actuators, sensors=sensors))
         law = case.law(fullcar.state_space(car), dt)[0]  # as export-c: the law of `ride simulate --control-period-s P`
         spec = fmu.law_fmu(law, force_limit=case.force_limit,
                            period_s=case.control_period_s if case.control_period_s is not None else dt)

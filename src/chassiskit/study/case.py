@@ -92,6 +92,15 @@ class Case:
         The actuators the law drives and is designed for
         (:data:`chassiskit.ride.control.options.ACTUATOR_SETS`): ``all`` the eight of the full car
         (default), ``vertical`` fz_1..fz_4 (the lateral commands are zero).
+    sensors : {"full", "velocities", "ecu"}, optional
+        The sensor set the law reads (:data:`chassiskit.ride.sensors.SENSOR_SETS`); ``None``
+        (default): the law's own. A law refuses a set it cannot read
+        (:data:`chassiskit.ride.control.registry.LAW_SENSORS`).
+    sensor_noise : bool
+        Add white sensor noise at the control rate to the law's measurements
+        (:mod:`chassiskit.ride.sensors`: 0.05 m/s^2 rms on accelerometers, 0.2 mm on travel),
+        drawn from the road's seed (0 with a road file); only for accelerometers and travel
+        sensors (``sensors="ecu"``).
     designs : object, optional
         Where the law's H-infinity designs come from (:mod:`chassiskit.ride.control.design_source`:
         ``None``, the in-process designs, or a :class:`chassiskit.study.design_cache.DesignCache`);
@@ -117,6 +126,8 @@ class Case:
     time_cycle: bool = False
     cycle_source: str = "auto"
     actuators: str = "all"
+    sensors: str | None = None
+    sensor_noise: bool = False
     designs: object = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
@@ -152,6 +163,12 @@ class Case:
                 raise InputError(f"must be one of {', '.join(map(repr, CYCLE_SOURCES))}, got {self.cycle_source!r}",
                                  where="cycle_source")
         actuator_indices(self.actuators)
+        if self.sensors is not None:
+            from ..ride.sensors import check_sensor_set
+
+            check_sensor_set(self.sensors)
+        if not isinstance(self.sensor_noise, bool):
+            raise InputError(f"must be true or false, got {self.sensor_noise!r}", where="sensor_noise")
         if not isinstance(self.time_cycle, bool):
             raise InputError(f"must be true or false, got {self.time_cycle!r}", where="time_cycle")
 
@@ -176,6 +193,8 @@ class Case:
         opts["latency_s"] = self.latency_s  # a law designed for its timing (registry.DESIGNS) uses it
         if self.actuators != "all":  # left out at its default: the options, and the design keys, as before
             opts["actuators"] = self.actuators
+        if self.sensors is not None:
+            opts["sensors"] = self.sensors
         if self.designs is not None:
             opts["designs"] = self.designs
         return opts
@@ -251,6 +270,19 @@ def check_memory(case: Case, model, time_series: bool = False) -> None:
     check_fits(memory_bytes(case, model, time_series), what, where, advice)
 
 
+def sensor_noise(case: Case, law, wheel_input: _road.WheelInput):
+    """The sensor noise of ``case`` for ``law`` on ``wheel_input``: one row per control instant
+    (:func:`chassiskit.ride.sensors.measurement_noise`, seeded from the road's seed, 0 with a road file)."""
+    from ..ride.engine.prepare import control_steps
+    from ..ride.sensors import measurement_noise
+
+    if law is None:
+        raise InputError("the passive car reads no sensor", where="sensor_noise")
+    every = control_steps(law, wheel_input.dt)
+    n_ctrl = (wheel_input.t.size + every - 1) // every
+    return measurement_noise(law.measurements, n_ctrl, case.road.seed if case.road is not None else 0)
+
+
 def run_case(case: Case, time_series: bool = False) -> tuple[SimulationResult, dict]:
     """Simulate ``case``; returns the result and its metrics (the ``ride simulate --json`` body).
 
@@ -287,7 +319,11 @@ def run_case(case: Case, time_series: bool = False) -> tuple[SimulationResult, d
 
     latency_steps(case.latency_s, w.dt)  # before any design too: a latency of no whole number of steps is refused
     law, build_s = case.law(model, w.dt)
-    res = simulate(model, w, law, force_limit=case.force_limit, latency_s=case.latency_s, kernel=case.kernel)
+    noise = None
+    if case.sensor_noise:
+        noise = sensor_noise(case, law, w)
+    res = simulate(model, w, law, force_limit=case.force_limit, latency_s=case.latency_s, kernel=case.kernel,
+                   measurement_noise=noise)
     res.controller = case.controller
     dt_s, duration_s, n_samples = w.dt, float(w.t[-1] - w.t[0]), int(w.t.size)
     del w  # a generated road is not needed for the metrics: its memory is free for theirs (a lower peak)

@@ -59,11 +59,19 @@ TRAVELS_DESIGN = tuple(f"susp_travel_{i}" for i in range(1, 5)) + tuple(f"susp_y
 TRAVELS_SIM = tuple(f"susp_travel_dyn_{i}" for i in range(1, 5)) + tuple(f"susp_y_travel_dyn_{i}" for i in range(1, 5))
 
 
-def measurements(measure_travel: bool) -> tuple[tuple[str, ...], tuple[str, ...]]:
-    """(design-model names, simulation signal names) of the measurement set."""
+def measurements(measure_travel: bool, actuators: str = "all") -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """(design-model names, simulation signal names) of the measurement set; with ``vertical``
+    actuators the vertical signals only (a car without lateral actuators has no lateral sensors)."""
+    keep = (lambda m: "_y_" not in m) if actuators == "vertical" else (lambda m: True)
+    vel = tuple(filter(keep, VELOCITIES))
     if measure_travel:
-        return VELOCITIES + TRAVELS_DESIGN, VELOCITIES + TRAVELS_SIM
-    return VELOCITIES, VELOCITIES
+        return vel + tuple(filter(keep, TRAVELS_DESIGN)), vel + tuple(filter(keep, TRAVELS_SIM))
+    return vel, vel
+
+
+def _measurements(options: dict) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """:func:`measurements` of a design's ``options``."""
+    return measurements(options.get("measure_travel", HinfOptions.measure_travel), options.get("actuators", "all"))
 
 
 MEASUREMENTS = measurements(False)[1]
@@ -90,8 +98,8 @@ def centralized_plant(car: FullCar, acc_weight=HinfOptions.acc_weight, acc_lowpa
                              control_inputs=[P.input_labels[8 + i] for i in used],
                              performance_outputs=perf, performance_weights=weights,
                              control_weights=[1.0 / force_scale] * len(used),
-                             measurement_outputs=list(measurements(measure_travel)[0]),
-                             sensor_noise=[noise] * len(measurements(measure_travel)[0]),
+                             measurement_outputs=list(measurements(measure_travel, actuators)[0]),
+                             sensor_noise=[noise] * len(measurements(measure_travel, actuators)[0]),
                              disturbance_weights=[1.0] * 4 + [lateral_road_scale] * 4)
 
 
@@ -105,7 +113,7 @@ def design_timed(car: FullCar, **options) -> tuple[HinfDesign, float]:
     """The verified centralized design for ``car`` and the seconds its synthesis took (cached)."""
     t0 = time.perf_counter()
     G = centralized_plant(car, **options)
-    n_meas = len(measurements(options.get("measure_travel", HinfOptions.measure_travel))[0])
+    n_meas = len(_measurements(options)[0])
     # control.hinfsyn's own result is not compared here (compare_hinfsyn=False): on this plant SB10AD
     # took 3.3 s of the 4.7 s design, to report gamma 9.23 for a closed loop measuring 326 (never the
     # design kept); the quarter-car designs keep the comparison (tests/ride/test_hinf.py). Its trials are
@@ -132,7 +140,7 @@ def sampled_design_timed(car: FullCar, period_s: float, latency_s: float = 0.0, 
 
     t0 = time.perf_counter()
     G = centralized_plant(car, **options)
-    n_meas = len(measurements(options.get("measure_travel", HinfOptions.measure_travel))[0])
+    n_meas = len(_measurements(options)[0])
     d = sampled.design(G, n_meas, n_controls(options), period_s, latency_s, name="full car (centralized H-infinity)",
                        gamma_tol=1e-2)
     return d, time.perf_counter() - t0
@@ -151,7 +159,7 @@ def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: fl
     else:
         d, seconds = designs.centralized(car, **options)
         Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
-    sim_names = measurements(options.get("measure_travel", HinfOptions.measure_travel))[1]
+    sim_names = _measurements(options)[1]
     out = lti_law("hinf", sim_names, actuator_indices(options.get("actuators", "all")), Ad, Bd, Cd, Dd, period_s)
     out.info.update(gamma=d.gamma_verified, order=d.controller.nstates, synthesis_s=seconds, designs=[("full car", d)],
                     design=design, designed_latency_s=float(latency_s) if design == "sampled" else None)

@@ -17,7 +17,27 @@ from .options import DESIGNS, OPTIONS, LawOptions, actuator_indices, strategies 
 #: Options every builder takes: the timing (:class:`chassiskit.study.case.Case` fills them in).
 TIMING = ("control_period_s", "latency_s")
 #: Options every builder takes besides the timing (:class:`chassiskit.study.case.Case` fills them in).
-COMMON = TIMING + ("actuators",)
+COMMON = TIMING + ("actuators", "sensors")
+#: The sensor sets (:data:`chassiskit.ride.sensors.SENSOR_SETS`) each law can read, its own first; a law
+#: not listed reads its own signals only (``sensors`` left out).
+LAW_SENSORS = {"lqr": ("full",), "hinf": ("velocities",)}
+
+
+def _sensors(name: str, options: dict) -> str | None:
+    """Pop ``sensors`` from ``options``: ``None`` (the law's own) or a set law ``name`` reads
+    (:data:`LAW_SENSORS`), else :class:`~chassiskit.errors.InputError` (``where="sensors"``)."""
+    from ..sensors import check_sensor_set
+
+    s = options.pop("sensors", None)
+    if s is None:
+        return None
+    check_sensor_set(s)
+    allowed = LAW_SENSORS.get(name, ())
+    if s not in allowed:
+        own = f"reads {' or '.join(allowed)}" if allowed else "reads its own signals"
+        takers = [k for k, v in LAW_SENSORS.items() if s in v]
+        raise InputError(f"controller '{name}' {own}; sensors {s} is read by {', '.join(takers)}", where="sensors")
+    return s
 
 
 def _actuators(options: dict) -> dict:
@@ -91,6 +111,7 @@ def check_options(name: str, options) -> None:
 def passive(model, car, dt, options):
     _timing(dt, options)
     _actuators(options)
+    _sensors("passive", options)
     law_options("passive", options)
     return None
 
@@ -100,6 +121,7 @@ def skyhook(model, car, dt, options):
 
     p, _ = _timing(dt, options)
     acts = _actuators(options)
+    _sensors("skyhook", options)
     return semiactive.skyhook(p, **law_options("skyhook", options).changed(), **acts)
 
 
@@ -108,6 +130,7 @@ def groundhook(model, car, dt, options):
 
     p, _ = _timing(dt, options)
     acts = _actuators(options)
+    _sensors("groundhook", options)
     return semiactive.groundhook(p, **law_options("groundhook", options).changed(), **acts)
 
 
@@ -152,6 +175,7 @@ def _designed(name: str, dt: float, options: dict):
     designs = options.get("designs")
     p, latency = _timing(dt, options)
     acts = _actuators(options)
+    _sensors(name, options)
     opts = law_options(name, options)
     kw = opts.changed()
     kw.pop("design", None)
