@@ -175,7 +175,7 @@ RIDE_PARTS = {
     "chassiskit.ride.fullcar": "model", "chassiskit.ride.quartercar": "model", "chassiskit.ride.road": "model",
     "chassiskit.ride.profile": "model",
     "chassiskit.ride.discretize": "model", "chassiskit.ride.stationary": "model", "chassiskit.ride.step_check": "model",
-    "chassiskit.ride.nonlinear": "model",
+    "chassiskit.ride.nonlinear": "model", "chassiskit.ride.sensors": "model",
     "chassiskit.ride.metrics": "metrics", "chassiskit.ride.moments": "metrics", "chassiskit.ride.iso2631": "metrics",
     "chassiskit.ride.law": "law",
     "chassiskit.ride.engine": "engine",
