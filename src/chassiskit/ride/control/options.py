@@ -391,6 +391,35 @@ class HinfOptions(LawOptions):
 
 
 @dataclass(frozen=True)
+class LqgOptions(LawOptions):
+    """LQG on the ECU sensors (:func:`chassiskit.ride.control.lqg.law`): the LQR cost of
+    :class:`LqrOptions` and the road its Kalman filter assumes.
+
+    Attributes
+    ----------
+    acc_weight, travel_limit, tire_limit, force_scale : float
+        The LQR cost, as :class:`LqrOptions` (defaults 3 s^2/m, 0.1 m, 0.02 m, 100 N).
+    road_class : str
+        ISO 8608 class of the vertical road the filter assumes (process noise; default C).
+    lateral_class : str
+        ISO 8608 class of the lateral road input the filter assumes (default A).
+    speed_kmh : float
+        Speed the filter assumes [km/h] (default 80).
+    """
+
+    controller: ClassVar[str] = "lqg"
+    acc_weight: float = option(3.0, "s^2/m", "weight of the body accelerations", minimum=0.0)
+    travel_limit: float = option(0.1, "m", "suspension travel scale of the cost", above=0.0)
+    tire_limit: float = option(0.02, "m", "tyre deflection scale of the cost", above=0.0)
+    force_scale: float = option(100.0, "N", "actuator force scale of the cost", above=0.0)
+    road_class: str = option("C", "", "ISO 8608 class of the road the Kalman filter assumes", _CHOICE,
+                             choices=tuple("ABCDEFGH"))
+    lateral_class: str = option("A", "", "ISO 8608 class of the lateral road input the Kalman filter assumes", _CHOICE,
+                                choices=tuple("ABCDEFGH"))
+    speed_kmh: float = option(80.0, "km/h", "speed the Kalman filter assumes", above=0.0)
+
+
+@dataclass(frozen=True)
 class HierarchicalOptions(LawOptions):
     """Hierarchical law (:func:`chassiskit.ride.control.hierarchical.law`): an upper level over eight local laws.
 
@@ -456,4 +485,4 @@ class HierarchicalOptions(LawOptions):
 
 #: The options class of each registered law, by controller name.
 OPTIONS = {cls.controller: cls for cls in (PassiveOptions, SkyhookOptions, GroundhookOptions, LqrOptions, HinfOptions,
-                                           HierarchicalOptions)}
+                                           HierarchicalOptions, LqgOptions)}

@@ -20,7 +20,7 @@ TIMING = ("control_period_s", "latency_s")
 COMMON = TIMING + ("actuators", "sensors")
 #: The sensor sets (:data:`chassiskit.ride.sensors.SENSOR_SETS`) each law can read, its own first; a law
 #: not listed reads its own signals only (``sensors`` left out).
-LAW_SENSORS = {"lqr": ("full",), "hinf": ("velocities",)}
+LAW_SENSORS = {"lqr": ("full",), "hinf": ("velocities",), "lqg": ("ecu",)}
 
 
 def _sensors(name: str, options: dict) -> str | None:
@@ -229,8 +229,17 @@ def vertical_strategies(strategy, actuators: dict) -> dict:
     return {"strategy": given[:4] + ("passive",) * 4}
 
 
+def lqg(model, car, dt, options):
+    from . import lqg as _lqg
+
+    p, latency = _timing(dt, options)
+    acts = _actuators(options)
+    _sensors("lqg", options)
+    return _lqg.law(car, p, latency, **law_options("lqg", options).changed(), **acts)
+
+
 BUILDERS = {"passive": passive, "skyhook": skyhook, "groundhook": groundhook, "lqr": lqr, "hinf": hinf,
-            "hierarchical": hierarchical}
+            "hierarchical": hierarchical, "lqg": lqg}
 
 
 def hinf_designs(name: str, car, options: dict | None = None) -> list:
