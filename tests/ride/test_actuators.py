@@ -152,6 +152,10 @@ def test_cli_actuators(capsys, tmp_path, monkeypatch):
     code, out, _ = _cli(capsys, "ride", "export-c", "--controller", "groundhook", "--actuators", "vertical",
                         "--out", str(tmp_path / "c"))
     assert code == 0 and "8 measurements" in out  # four wheel velocities and four extension velocities
+    code, out, _ = _cli(capsys, "ride", "export-c", "--controller", "lqg", "--actuators", "vertical", "--sensors", "ecu",
+                        "--out", str(tmp_path / "lqg"))
+    assert code == 0 and "12 measurements" in out
+    assert "body_z_acc_1" in (tmp_path / "lqg" / "README").read_text()
     code, _, err = _cli(capsys, "ride", "export-fmu", "--plant", "--actuators", "vertical", "--out", str(tmp_path / "p.fmu"))
     assert code == 2 and "--actuators" in err
 
@@ -171,3 +175,9 @@ def test_sweep_key_actuators(tmp_path):
     with pytest.raises(InputError) as e:
         spec('controller = "lqr"\nactuators = "lateral"\n')
     assert "actuators" in e.value.where and "all, vertical" in str(e.value)
+    ecu = spec('controller = "lqg"\nduration_s = 1\nactuators = "vertical"\nsensors = "ecu"\n').cases()[0]
+    assert ecu.to_case().sensors == "ecu" and ecu.params["sensors"] == "ecu"
+    assert plain.params["sensors"] is None
+    with pytest.raises(InputError) as e:
+        spec('controller = "lqg"\nsensors = "eccu"\n')
+    assert "sensors" in e.value.where

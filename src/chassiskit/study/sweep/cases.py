@@ -21,6 +21,7 @@ CASE_KEYS = {
     "control_period_s": ("control_period_s", lambda v: v),
     "ecu_cycle_s": ("ecu_cycle_s", lambda v: v),
     "actuators": ("actuators", lambda v: v),
+    "sensors": ("sensors", lambda v: v),
 }
 #: Spec keys of the road: fields of :class:`~chassiskit.ride.road.RoadSpec`, same names.
 ROAD_KEYS = ("road_class", "lateral_class", "speed_kmh", "duration_s", "dt_s", "seed")

@@ -52,6 +52,14 @@ def _road_class(value: str) -> str:
     return c
 
 
+def _sensor_set(value: str) -> str:
+    from ...ride.sensors import SENSOR_SETS
+
+    if value not in SENSOR_SETS:
+        raise ValueError(f"must be one of {', '.join(SENSOR_SETS)}")
+    return value
+
+
 def _actuator_set(value: str) -> str:
     from ...ride.control.options import ACTUATOR_SETS
 
@@ -88,6 +96,7 @@ class BaseCase(BaseModel):
     control_period_s: Optional[_Positive] = _CASE["control_period_s"]  # [s]
     ecu_cycle_s: Optional[_Positive] = _CASE["ecu_cycle_s"]  # [s]
     actuators: Annotated[str, AfterValidator(_actuator_set)] = _CASE["actuators"]  # all | vertical
+    sensors: Optional[Annotated[str, AfterValidator(_sensor_set)]] = _CASE["sensors"]  # full | velocities | ecu
 
 
 SCALAR_KEYS = tuple(BaseCase.model_fields)
