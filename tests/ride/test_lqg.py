@@ -163,3 +163,28 @@ def test_lqg_refuses_what_it_is_not_designed_for():
     with pytest.raises(InputError) as e:
         Case(CAR, "lqg", controller_options={"road_class": "Z"})
     assert e.value.where == "controller_options.road_class"
+
+
+def test_exported_c_equals_the_python_law_observer_inside():
+    """The LQG law exported to C (double), driven with the measurements it saw in a simulation (class D,
+    1.5 s, 300 N limit: it clips in part of the run), gives the Python law's commands within 1e-9 of the
+    largest force (as tests/ride/test_export_c.py does for the other laws)."""
+    from chassiskit.ride.codegen import c as export_c, compiler, replay
+
+    if compiler.find_compiler() is None:
+        pytest.skip("no C compiler (cc or $CC) on the host: the C export cannot be compiled here")
+    dt, limit = 1e-3, 300.0
+    law = Case(CAR, "lqg", actuators="vertical").law(MODEL, dt)[0]
+    spec = road.RoadSpec(road_class="D", lateral_class="A", speed_kmh=60.0, duration_s=1.5, dt_s=dt, seed=3)
+    w = road.generate(spec, CAR.wheelbase)
+    from chassiskit.ride.simulation import simulate
+
+    res = simulate(MODEL, w, law, force_limit=limit)
+    meas = replay.recorded_measurements(MODEL, w, law, res.inputs.T)
+    p, ps = replay.python_commands(law, meas, limit)
+    assert replay.relative_difference(p, res.inputs.T) <= 1e-9  # the recorded measurements are what the law saw
+    code = export_c.c_code(law, precision="double", force_limit=limit)
+    c, cs = compiler.run_c(code, meas)
+    assert replay.relative_difference(c, p) <= 1e-9
+    assert np.array_equal(cs, ps) and 0.0 < np.mean(ps) < 1.0
+    assert len(code.measurements) == 12
