@@ -180,3 +180,27 @@ def test_cli_sensors(capsys):
                  "--sensor-noise", "maybe"])
     err = capsys.readouterr().err
     assert code == 2 and "--sensor-noise" in err and "on or off" in err
+
+
+def test_accelerometers_read_the_nonlinear_forces():
+    """On a car with nonlinear elements (here tyre lift-off and bump stops), the elements' forces enter an
+    accelerometer as they enter the accelerations at the CG: the body point's row is the CG's heave,
+    pitch and roll rows combined as the point moves with them (its velocity row), the wheel's one over
+    the unsprung mass in that corner's suspension and tyre forces only."""
+    from dataclasses import replace
+
+    car = replace(CAR, tire_lift_off=True, bump_stop_clearance_m=0.05, bump_stop_stiffness=2e5)
+    model = fullcar.state_space(car)
+    (cv,), _ = model.signal_rows(["body_z_vel_1"])
+    rows = model.nonlinear_feedthrough(["body_z_acc", "body_pitch_acc", "body_roll_acc", "body_z_acc_1", "wheel_z_acc_1",
+                                        "susp_travel_1"])
+    coef = {d: cv[N_DOF + fullcar.DOF.index(d)] for d in ("zc", "pitch", "roll")}
+    np.testing.assert_allclose(rows[3], coef["zc"] * rows[0] + coef["pitch"] * rows[1] + coef["roll"] * rows[2],
+                               rtol=1e-12, atol=1e-15)
+    assert np.any(rows[3] != 0)
+    wheel = rows[4]
+    mu = car.corner("unsprung_mass")[0]
+    np.testing.assert_allclose(np.abs(wheel[[0, 4]]), 1.0 / mu, rtol=1e-12)
+    assert not np.any(np.delete(wheel, [0, 4]))
+    assert not np.any(rows[5])  # a travel reads no force
+    assert not np.any(MODEL.nonlinear_feedthrough(["body_z_acc_1"]))  # the linear car has none

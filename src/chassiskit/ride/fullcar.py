@@ -233,6 +233,23 @@ class StateSpaceModel:
                 raise InputError(f"unknown signal '{name}'{hint}", where="measurement")
         return np.array(rows_c).reshape(-1, nx), np.array(rows_d).reshape(-1, nin)
 
+    def nonlinear_feedthrough(self, names) -> np.ndarray:
+        """How the nonlinear elements' twelve forces (:attr:`nonlinear`) enter the signals ``names``
+        directly: rows (len(names), 12), nonzero for accelerations (an output's
+        :attr:`~chassiskit.ride.nonlinear.NonlinearElements.Dn` row; an accelerometer signal's, the
+        derivative of its velocity row, ``c_v Bn``); zeros for the linear car's forces."""
+        nl = self.nonlinear
+        out = np.zeros((len(names), 12 if nl is None else nl.Bn.shape[1]))
+        if nl is None:
+            return out
+        for r, name in enumerate(names):
+            if name in self.outputs:
+                out[r] = nl.Dn[self.outputs.index(name)]
+            elif name in ACCELERATION_SIGNALS:
+                (cv,), _ = self.signal_rows([ACCELERATION_SIGNALS[name]])
+                out[r] = cv @ nl.Bn
+        return out
+
     def output_index(self, name: str) -> int:
         return self.outputs.index(name)
 
@@ -274,6 +291,11 @@ def state_space(car: FullCar) -> StateSpaceModel:
     accelerations = {name: _I[dof] for name, dof in ACCELERATION_DOF.items()}
     return replace(ss, nonlinear=from_car(car, so, OUTPUTS, accelerations))
 
+
+#: The accelerometer signals (:meth:`StateSpaceModel.signal_rows`) and the velocity each is the derivative of.
+ACCELERATION_SIGNALS = {**{f"body_z_acc_{i}": f"body_z_vel_{i}" for i in range(1, 5)},
+                        **{f"body_y_acc_{i}": f"body_y_vel_{i}" for i in range(1, 5)},
+                        **{f"wheel_z_acc_{i}": f"zu_{i}_dot" for i in range(1, 5)}}
 
 #: The acceleration output channels and the DOF each is the second derivative of.
 ACCELERATION_DOF = {"seat_z_acc": "zp", "body_z_acc": "zc", "body_y_acc": "yc",

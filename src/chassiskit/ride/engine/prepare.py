@@ -218,8 +218,7 @@ def element_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: 
         DmnT = np.zeros((nl.Bn.shape[1], 0))
     else:
         names = grouped(law).measurements
-        DmnT = np.array([nl.Dn[model.outputs.index(m)] if m in model.outputs else np.zeros(nl.Bn.shape[1])
-                         for m in names]).reshape(len(names), -1).T
+        DmnT = model.nonlinear_feedthrough(names).reshape(len(names), -1).T
     lag = 0.0 if nl.bandwidth_hz is None else math.exp(-2.0 * math.pi * nl.bandwidth_hz * dt)
     rate = math.inf if nl.rate_limit_n_per_s is None else nl.rate_limit_n_per_s * dt
     S = Sn @ V
