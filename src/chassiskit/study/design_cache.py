@@ -470,8 +470,7 @@ def _sampled_wrappers(cache: DesignCache, centralized, hierarchical) -> tuple:
 
     def c_load(key, plant, *args, **kwargs):
         a = _bound(c_fn, args, kwargs)
-        n_meas = len(centralized.measurements(a.get("measure_travel", centralized.HinfOptions.measure_travel),
-                                              a.get("actuators", "all"))[0])
+        n_meas = len(centralized.design_measurements(a)[0])
         return cache.load_sampled(key, plant, n_meas, centralized.n_controls(a), a["period_s"], a["latency_s"])
 
     def q_plant(*args, **kwargs):

@@ -69,20 +69,110 @@ def measurements(measure_travel: bool, actuators: str = "all") -> tuple[tuple[st
     return vel, vel
 
 
-def _measurements(options: dict) -> tuple[tuple[str, ...], tuple[str, ...]]:
-    """:func:`measurements` of a design's ``options``."""
+def design_measurements(options: dict) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """:func:`measurements` of a design's ``options`` (the ECU signals with ``sensors="ecu"``)."""
+    if options.get("sensors") == "ecu":
+        meas = ecu_measurements(options.get("actuators", "all"))
+        return meas, meas
     return measurements(options.get("measure_travel", HinfOptions.measure_travel), options.get("actuators", "all"))
 
 
 MEASUREMENTS = measurements(False)[1]
 
 
+def ecu_physical_plant(car: FullCar, actuators: str = "all"):
+    """The physical plant of a design on the ECU sensors (:data:`chassiskit.ride.sensors.SENSOR_SETS`):
+    the full car with the road positions as states (``r' = -w0 r + w``, :data:`.lqg.ROAD_CORNER_RAD_S`,
+    as the LQG law's filter) and the actuators' lag ``f' = 2 pi f_a (u - f)`` (``actuator_bandwidth_hz``).
+
+    Inputs ``vr_1..vr_4, vyr_1..vyr_4`` (road velocities [m/s]) then the commands of ``actuators`` [N];
+    outputs :data:`ACC`, the travels and tyre deflections (absolute: what the limits and a travel sensor
+    see), then the ECU signals (named ``sensor_<signal>``).
+
+    Raises
+    ------
+    InputError
+        The car has no actuator bandwidth: with ideal actuators an accelerometer reads the command
+        itself, a loop the design does not take.
+    """
+    import control
+
+    from ...errors import InputError
+    from .. import fullcar
+    from ..sensors import signals
+    from .lqg import ROAD_CORNER_RAD_S
+    from .options import actuator_indices
+
+    if car.actuator_bandwidth_hz is None:
+        raise InputError("hinf on the ecu sensors designs with the actuator's lag: give the vehicle's "
+                         "actuator_bandwidth_hz", where="sensors")
+    model = fullcar.state_space(car)
+    used = list(actuator_indices(actuators))
+    nx, nr, nu = model.A.shape[0], 8, len(used)
+    wa = 2 * np.pi * car.actuator_bandwidth_hz
+    A = np.zeros((nx + nr + nu, nx + nr + nu))
+    A[:nx, :nx] = model.A
+    A[:nx, nx:nx + nr] = model.B[:, 8:]
+    A[:nx, nx + nr:] = model.B[:, used]
+    A[nx:nx + nr, nx:nx + nr] = -ROAD_CORNER_RAD_S * np.eye(nr)
+    A[nx + nr:, nx + nr:] = -wa * np.eye(nu)
+    B = np.zeros((A.shape[0], nr + nu))
+    B[nx:nx + nr, :nr] = np.eye(nr)
+    B[nx + nr:, nr:] = wa * np.eye(nu)
+    travel = [f"susp_travel_{i}" for i in range(1, 5)] + [f"susp_y_travel_{i}" for i in range(1, 5)]
+    tyre = [f"tire_defl_{i}" for i in range(1, 5)] + [f"tire_y_defl_{i}" for i in range(1, 5)]
+    meas = list(signals("ecu", lateral=actuators == "all"))
+    Cm, Dm = model.signal_rows(list(ACC) + travel + tyre + meas)
+    C = np.hstack([Cm, Dm[:, 8:], Dm[:, used]])  # forces are the lag's states: no feedthrough
+    ins = [f"vr_{i}" for i in range(1, 5)] + [f"vyr_{i}" for i in range(1, 5)] + [fullcar.ACTUATORS[i] for i in used]
+    names = list(ACC) + travel + tyre + [f"sensor_{m}" for m in meas]  # names unique: a travel is both
+    return control.ss(A, B, C, np.zeros((C.shape[0], B.shape[1])), inputs=ins, outputs=names)
+
+
+def ecu_measurements(actuators: str = "all") -> tuple[str, ...]:
+    """The ECU signals a design on them reads (:func:`chassiskit.ride.sensors.signals`)."""
+    from ..sensors import signals
+
+    return signals("ecu", lateral=actuators == "all")
+
+
+def ecu_plant(car: FullCar, acc_weight=HinfOptions.acc_weight, acc_lowpass_hz=HinfOptions.acc_lowpass_hz,
+              travel_limit=HinfOptions.travel_limit, tire_limit=HinfOptions.tire_limit,
+              force_scale=HinfOptions.force_scale, lateral_road_scale=HinfOptions.lateral_road_scale,
+              actuators="all"):
+    """The generalized plant of the centralized design on the ECU sensors with the actuator lag
+    (:func:`ecu_physical_plant`): the weights of :func:`centralized_plant`, each sensor's noise its
+    documented level (:data:`chassiskit.ride.sensors.NOISE_STD`)."""
+    import control
+
+    from ..sensors import noise_std
+
+    P = ecu_physical_plant(car, actuators)
+    n_u = P.ninputs - 8
+    wc = 2 * np.pi * acc_lowpass_hz
+    comfort = control.tf([acc_weight * wc], [1.0, wc]) if acc_lowpass_hz > 0 else acc_weight
+    n_perf = len(ACC) + 16
+    meas = ecu_measurements(actuators)  # by index: a travel is both a performance output and a sensor
+    weights = [comfort] * len(ACC) + [1.0 / travel_limit] * 8 + [1.0 / tire_limit] * 8
+    return generalized_plant(P, disturbance_inputs=list(range(8)), control_inputs=list(range(8, 8 + n_u)),
+                             performance_outputs=list(range(n_perf)), performance_weights=weights,
+                             control_weights=[1.0 / force_scale] * n_u,
+                             measurement_outputs=list(range(n_perf, n_perf + len(meas))),
+                             sensor_noise=[noise_std(m) for m in meas],
+                             disturbance_weights=[1.0] * 4 + [lateral_road_scale] * 4)
+
+
 def centralized_plant(car: FullCar, acc_weight=HinfOptions.acc_weight, acc_lowpass_hz=HinfOptions.acc_lowpass_hz,
                       travel_limit=HinfOptions.travel_limit, tire_limit=HinfOptions.tire_limit,
                       force_scale=HinfOptions.force_scale, lateral_road_scale=HinfOptions.lateral_road_scale,
-                      noise=HinfOptions.noise, measure_travel=HinfOptions.measure_travel, actuators="all"):
+                      noise=HinfOptions.noise, measure_travel=HinfOptions.measure_travel, actuators="all",
+                      sensors="velocities"):
     """The generalized plant above (inputs ``[w, n, u]``, outputs ``[z, z_u, y]``); its controls
-    are the actuators of the set ``actuators`` (:data:`~.options.ACTUATOR_SETS`)."""
+    are the actuators of the set ``actuators`` (:data:`~.options.ACTUATOR_SETS`); with
+    ``sensors="ecu"`` the plant of :func:`ecu_plant` (``noise`` and ``measure_travel`` unused)."""
+    if sensors == "ecu":
+        return ecu_plant(car, acc_weight, acc_lowpass_hz, travel_limit, tire_limit, force_scale, lateral_road_scale,
+                         actuators)
     import control
     import numpy as np
 
@@ -113,7 +203,7 @@ def design_timed(car: FullCar, **options) -> tuple[HinfDesign, float]:
     """The verified centralized design for ``car`` and the seconds its synthesis took (cached)."""
     t0 = time.perf_counter()
     G = centralized_plant(car, **options)
-    n_meas = len(_measurements(options)[0])
+    n_meas = len(design_measurements(options)[0])
     # control.hinfsyn's own result is not compared here (compare_hinfsyn=False): on this plant SB10AD
     # took 3.3 s of the 4.7 s design, to report gamma 9.23 for a closed loop measuring 326 (never the
     # design kept); the quarter-car designs keep the comparison (tests/ride/test_hinf.py). Its trials are
@@ -140,7 +230,7 @@ def sampled_design_timed(car: FullCar, period_s: float, latency_s: float = 0.0, 
 
     t0 = time.perf_counter()
     G = centralized_plant(car, **options)
-    n_meas = len(_measurements(options)[0])
+    n_meas = len(design_measurements(options)[0])
     d = sampled.design(G, n_meas, n_controls(options), period_s, latency_s, name="full car (centralized H-infinity)",
                        gamma_tol=1e-2)
     return d, time.perf_counter() - t0
@@ -159,7 +249,7 @@ def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: fl
     else:
         d, seconds = designs.centralized(car, **options)
         Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
-    sim_names = _measurements(options)[1]
+    sim_names = design_measurements(options)[1]
     out = lti_law("hinf", sim_names, actuator_indices(options.get("actuators", "all")), Ad, Bd, Cd, Dd, period_s)
     out.info.update(gamma=d.gamma_verified, order=d.controller.nstates, synthesis_s=seconds, designs=[("full car", d)],
                     design=design, designed_latency_s=float(latency_s) if design == "sampled" else None)

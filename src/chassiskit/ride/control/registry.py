@@ -20,7 +20,7 @@ TIMING = ("control_period_s", "latency_s")
 COMMON = TIMING + ("actuators", "sensors")
 #: The sensor sets (:data:`chassiskit.ride.sensors.SENSOR_SETS`) each law can read, its own first; a law
 #: not listed reads its own signals only (``sensors`` left out).
-LAW_SENSORS = {"lqr": ("full",), "hinf": ("velocities",), "lqg": ("ecu",)}
+LAW_SENSORS = {"lqr": ("full",), "hinf": ("velocities", "ecu"), "lqg": ("ecu",)}
 
 
 def _sensors(name: str, options: dict) -> str | None:
@@ -175,7 +175,7 @@ def _designed(name: str, dt: float, options: dict):
     designs = options.get("designs")
     p, latency = _timing(dt, options)
     acts = _actuators(options)
-    _sensors(name, options)
+    sensors = _sensors(name, options)
     opts = law_options(name, options)
     kw = opts.changed()
     kw.pop("design", None)
@@ -183,6 +183,8 @@ def _designed(name: str, dt: float, options: dict):
         kw.update(vertical_strategies(kw.get("strategy", opts.strategy), acts))
     else:
         kw.update(acts)
+    if sensors is not None and sensors != LAW_SENSORS[name][0]:  # a law's own set is left out: the same design key
+        kw["sensors"] = sensors
     return kw, p, latency, _mode(opts.design, p, dt, latency), opts.design == "auto", designs
 
 
@@ -249,6 +251,7 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
     designs = options.get("designs")
     _timing(0.0, options)
     acts = _actuators(options)
+    sensors = _sensors(name, options) if name in LAW_SENSORS else options.pop("sensors", None)
     if name not in ("hinf", "hierarchical"):
         raise InputError(f"controller '{name}' has no H-infinity design; choose hinf or hierarchical", where="controller")
     opts = law_options(name, options)
@@ -258,6 +261,8 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
         kw = opts.changed()
         kw.pop("design", None)
         kw.update(acts)
+        if sensors == "ecu":
+            kw["sensors"] = sensors
         return [("full_car", centralized.centralized_plant(car, **kw), centralized.design(car, designs=designs, **kw))]
     from . import hierarchical as _h
 
