@@ -64,3 +64,19 @@ def test_ecu_sensors_need_the_actuator_bandwidth():
     with pytest.raises(InputError) as e:
         Case(preset("wu2014"), "hinf", sensors="ecu").law(fullcar.state_space(preset("wu2014")), 1e-3)
     assert e.value.where == "sensors" and "actuator_bandwidth_hz" in str(e.value)
+
+
+def test_cli_design_on_ecu_sensors(capsys, tmp_path, monkeypatch):
+    import json
+
+    from chassiskit.cli import main
+    from chassiskit.vehicle import to_toml
+
+    monkeypatch.setenv("CHASSISKIT_DESIGN_CACHE", str(tmp_path / "cache"))
+    (tmp_path / "car.toml").write_text(to_toml(CAR))
+    args = ["ride", "design", "--vehicle-file", str(tmp_path / "car.toml"), "--controller", "hinf",
+            "--actuators", "vertical", "--sensors", "ecu", "--json"]
+    for _ in range(2):  # synthesized, then loaded from the cache and verified again
+        assert main(args) == 0
+        (entry,) = json.loads(capsys.readouterr().out)["controllers"]
+        assert entry["plant"]["n_y"] == 12 and entry["plant"]["n_u"] == 4

@@ -271,6 +271,7 @@ def design(
     local_design: Optional[str] = typer.Option(None, "--local-design",
                                                help="hierarchical: robust (default, one design per direction) | static_mass_share."),
     actuators: Optional[str] = _ACTUATORS,
+    sensors: Optional[str] = _SENSORS,
     law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
     json_: bool = typer.Option(False, "--json", help="Print the designs as JSON."),
     mat: Optional[Path] = typer.Option(None, "--mat", help="Write one .mat file per design into this folder."),
@@ -286,7 +287,8 @@ def design(
         opts["local_design"] = local_design
     opts = parse_law_options(controller, law_option, opts)
     entries = []
-    for name, P, d in hinf_designs(controller, car, dict(opts, designs=design_cache(), **given(actuators=actuators))):
+    for name, P, d in hinf_designs(controller, car, dict(opts, designs=design_cache(),
+                                                         **given(actuators=actuators, sensors=sensors))):
         n_u = d.controller.noutputs
         n_y = d.controller.ninputs
         entries.append({
