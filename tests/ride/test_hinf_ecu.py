@@ -80,3 +80,9 @@ def test_cli_design_on_ecu_sensors(capsys, tmp_path, monkeypatch):
         assert main(args) == 0
         (entry,) = json.loads(capsys.readouterr().out)["controllers"]
         assert entry["plant"]["n_y"] == 12 and entry["plant"]["n_u"] == 4
+
+
+def test_hierarchical_designs_refuse_a_sensor_set():
+    with pytest.raises(InputError) as e:
+        hinf_designs("hierarchical", CAR, {"sensors": "ecu"})
+    assert e.value.where == "sensors" and "its own signals" in str(e.value)

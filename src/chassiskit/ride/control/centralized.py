@@ -82,8 +82,8 @@ MEASUREMENTS = measurements(False)[1]
 
 def ecu_physical_plant(car: FullCar, actuators: str = "all"):
     """The physical plant of a design on the ECU sensors (:data:`chassiskit.ride.sensors.SENSOR_SETS`):
-    the full car with the road positions as states (``r' = -w0 r + w``, :data:`.lqg.ROAD_CORNER_RAD_S`,
-    as the LQG law's filter) and the actuators' lag ``f' = 2 pi f_a (u - f)`` (``actuator_bandwidth_hz``).
+    the full car with the road positions as states and the actuators' lag ``f' = 2 pi f_a (u - f)``
+    (``actuator_bandwidth_hz``): :func:`.design_models.road_state_model`, as the LQG law's filter.
 
     Inputs ``vr_1..vr_4, vyr_1..vyr_4`` (road velocities [m/s]) then the commands of ``actuators`` [N];
     outputs :data:`ACC`, the travels and tyre deflections (absolute: what the limits and a travel sensor
@@ -100,30 +100,18 @@ def ecu_physical_plant(car: FullCar, actuators: str = "all"):
     from ...errors import InputError
     from .. import fullcar
     from ..sensors import signals
-    from .lqg import ROAD_CORNER_RAD_S
+    from .design_models import road_state_model
     from .options import actuator_indices
 
     if car.actuator_bandwidth_hz is None:
         raise InputError("hinf on the ecu sensors designs with the actuator's lag: give the vehicle's "
                          "actuator_bandwidth_hz", where="sensors")
-    model = fullcar.state_space(car)
     used = list(actuator_indices(actuators))
-    nx, nr, nu = model.A.shape[0], 8, len(used)
-    wa = 2 * np.pi * car.actuator_bandwidth_hz
-    A = np.zeros((nx + nr + nu, nx + nr + nu))
-    A[:nx, :nx] = model.A
-    A[:nx, nx:nx + nr] = model.B[:, 8:]
-    A[:nx, nx + nr:] = model.B[:, used]
-    A[nx:nx + nr, nx:nx + nr] = -ROAD_CORNER_RAD_S * np.eye(nr)
-    A[nx + nr:, nx + nr:] = -wa * np.eye(nu)
-    B = np.zeros((A.shape[0], nr + nu))
-    B[nx:nx + nr, :nr] = np.eye(nr)
-    B[nx + nr:, nr:] = wa * np.eye(nu)
     travel = [f"susp_travel_{i}" for i in range(1, 5)] + [f"susp_y_travel_{i}" for i in range(1, 5)]
     tyre = [f"tire_defl_{i}" for i in range(1, 5)] + [f"tire_y_defl_{i}" for i in range(1, 5)]
     meas = list(signals("ecu", lateral=actuators == "all"))
-    Cm, Dm = model.signal_rows(list(ACC) + travel + tyre + meas)
-    C = np.hstack([Cm, Dm[:, 8:], Dm[:, used]])  # forces are the lag's states: no feedthrough
+    A, Bw, Bu, C, _ = road_state_model(car, list(ACC) + travel + tyre + meas, used, car.actuator_bandwidth_hz)
+    B = np.hstack([Bw, Bu])
     ins = [f"vr_{i}" for i in range(1, 5)] + [f"vyr_{i}" for i in range(1, 5)] + [fullcar.ACTUATORS[i] for i in used]
     names = list(ACC) + travel + tyre + [f"sensor_{m}" for m in meas]  # names unique: a travel is both
     return control.ss(A, B, C, np.zeros((C.shape[0], B.shape[1])), inputs=ins, outputs=names)

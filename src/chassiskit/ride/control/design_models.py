@@ -76,3 +76,58 @@ def fullcar_velocity_model(car: FullCar) -> control.StateSpace:
     states = [f"xi_{d}" for d in fullcar.DOF] + [f"{d}_dot" for d in fullcar.DOF]
     inputs = [f"vr_{i}" for i in range(1, 5)] + [f"vyr_{i}" for i in range(1, 5)] + list(fullcar.ACTUATORS)
     return control.ss(A, B, np.array(rows_c), np.array(rows_d), states=states, inputs=inputs, outputs=list(DESIGN_OUTPUTS))
+
+
+#: The road positions' model of :func:`road_state_model`, ``r' = -w0 r + w``: ``w0`` [rad/s] (0.05 Hz).
+#: Below it the modelled road is flat (ISO 8608's ``(n0 / n)^2`` above). Without it the common height
+#: of the car and its road would be a state that no accelerometer or travel sensor sees and that never
+#: settles: an estimator would have no steady state, a design on those sensors no stabilizing solution.
+ROAD_CORNER_RAD_S = 2.0 * np.pi * 0.05
+
+
+def road_state_model(car: FullCar, signals, used, bandwidth_hz: float | None = None):
+    """The full car with the road positions as states, driven by road velocity, for designs on
+    sensors that read absolute quantities (a travel sensor, accelerometers).
+
+    States ``[q; q'; r]`` (:func:`chassiskit.ride.fullcar.state_space`'s, then the eight road
+    positions, ``r' = -w0 r + w``, :data:`ROAD_CORNER_RAD_S`), and with ``bandwidth_hz`` one
+    actuator force per command, ``f' = 2 pi f_a (u - f)``.
+
+    Parameters
+    ----------
+    car : FullCar
+    signals : sequence of str
+        The outputs (:meth:`chassiskit.ride.fullcar.StateSpaceModel.signal_rows` names).
+    used : sequence of int
+        The actuators commanded (indices into :data:`chassiskit.ride.fullcar.ACTUATORS`).
+    bandwidth_hz : float, optional
+        The actuators' bandwidth [Hz]; ``None``: ideal actuators.
+
+    Returns
+    -------
+    A, Bw, Bu, C, Du : ndarray
+        ``x' = A x + Bw w + Bu u``, ``y = C x + Du u``; ``Du`` zero with the lag (the forces are states).
+    """
+    model = fullcar.state_space(car)
+    used = list(used)
+    nx, nr, nu = model.A.shape[0], 8, len(used)
+    nf = nu if bandwidth_hz is not None else 0
+    n = nx + nr + nf
+    A = np.zeros((n, n))
+    A[:nx, :nx] = model.A
+    A[:nx, nx:nx + nr] = model.B[:, 8:]
+    A[nx:nx + nr, nx:nx + nr] = -ROAD_CORNER_RAD_S * np.eye(nr)
+    Bw = np.zeros((n, nr))
+    Bw[nx:nx + nr] = np.eye(nr)
+    Bu = np.zeros((n, nu))
+    Cm, Dm = model.signal_rows(list(signals))
+    C = np.hstack([Cm, Dm[:, 8:], np.zeros((Cm.shape[0], nf))])
+    if bandwidth_hz is None:
+        Bu[:nx] = model.B[:, used]
+        return A, Bw, Bu, C, Dm[:, used]
+    wa = 2.0 * np.pi * bandwidth_hz
+    A[:nx, nx + nr:] = model.B[:, used]
+    A[nx + nr:, nx + nr:] = -wa * np.eye(nu)
+    Bu[nx + nr:] = wa * np.eye(nu)
+    C[:, nx + nr:] = Dm[:, used]
+    return A, Bw, Bu, C, np.zeros((C.shape[0], nu))

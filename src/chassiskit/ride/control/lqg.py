@@ -9,7 +9,7 @@ separation of two designs for the control period ``T``:
   coordinate ``xi = q - S r`` (``S = K^-1 B_r``) that is ``u = -K_a [q; q'; r]``;
 * the estimator: a steady-state Kalman filter of the car's state and the road positions ``r`` (eight
   of them) from the sensors. The model is the full car with the road positions as states driven by
-  white road velocity (``r' = -w0 r + w``, process noise; :data:`ROAD_CORNER_RAD_S`), sampled with the commands held over each period
+  white road velocity (``r' = -w0 r + w``, process noise; :func:`.design_models.road_state_model`), sampled with the commands held over each period
   (``Phi``, ``Gamma``; process covariance ``Qd`` by Van Loan's method). The road-velocity intensity
   is ISO 8608's for a class and speed (:func:`road_velocity_intensity`): each track independent
   (the delay between front and rear wheels and the coherence of left and right are not modelled:
@@ -39,16 +39,10 @@ from .. import fullcar
 from ..law import DiscreteLaw
 from ..road import N0, class_gd0
 from ..sensors import noise_std, signals
+from .design_models import ROAD_CORNER_RAD_S, road_state_model  # noqa: F401  (ROAD_CORNER_RAD_S: public here)
 from .laws import N_ACT
 from .lqr import fullcar_sampled
 from .options import LqgOptions, actuator_indices
-
-
-#: The road positions' model is ``r' = -w0 r + w``, ``w0`` this [rad/s] (0.05 Hz): below it the modelled
-#: road is flat (ISO 8608's road, ``(n0 / n)^2``, above). Without it the common height of the car and its
-#: road would be a state that no accelerometer or travel sensor sees and that never settles, and the
-#: filter would have no steady state.
-ROAD_CORNER_RAD_S = 2.0 * np.pi * 0.05
 
 
 def road_velocity_intensity(road_class: str, speed_kmh: float) -> float:
@@ -115,17 +109,10 @@ def estimator_model(car: FullCar, measurements, actuators: str, road_class: str,
     the full car (:func:`chassiskit.ride.fullcar.state_space`) with the road positions as states
     driven by the road velocities (``G``, intensity ``W``), the measurements ``y = C x + Du u + v``
     (``cov v = R`` at the control rate, :func:`chassiskit.ride.sensors.noise_std`)."""
-    model = fullcar.state_space(car)
-    used = list(actuator_indices(actuators))
-    nx, nr = model.A.shape[0], 8
-    A = np.block([[model.A, model.B[:, N_ACT:]], [np.zeros((nr, nx)), -ROAD_CORNER_RAD_S * np.eye(nr)]])
-    Bu = np.vstack([model.B[:, used], np.zeros((nr, len(used)))])
-    G = np.vstack([np.zeros((nx, nr)), np.eye(nr)])
+    A, G, Bu, C, Du = road_state_model(car, measurements, actuator_indices(actuators))
     W = np.diag([road_velocity_intensity(road_class, speed_kmh)] * 4 + [road_velocity_intensity(lateral_class, speed_kmh)] * 4)
-    Cm, Dm = model.signal_rows(measurements)
-    C = np.hstack([Cm, Dm[:, N_ACT:]])
     R = np.diag([noise_std(m) ** 2 for m in measurements])
-    return A, Bu, G, W, C, Dm[:, used], R
+    return A, Bu, G, W, C, Du, R
 
 
 @functools.lru_cache(maxsize=16)

@@ -251,9 +251,9 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
     designs = options.get("designs")
     _timing(0.0, options)
     acts = _actuators(options)
-    sensors = _sensors(name, options) if name in LAW_SENSORS else options.pop("sensors", None)
     if name not in ("hinf", "hierarchical"):
         raise InputError(f"controller '{name}' has no H-infinity design; choose hinf or hierarchical", where="controller")
+    sensors = _sensors(name, options)
     opts = law_options(name, options)
     if name == "hinf":
         from . import centralized
