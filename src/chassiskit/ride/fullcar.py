@@ -207,7 +207,8 @@ class StateSpaceModel:
         ``susp_vel_i`` (vertical suspension extension velocity [m/s]), ``susp_y_travel_i``,
         ``susp_y_vel_i``, ``tire_y_defl_i`` (lateral), ``susp_travel_dyn_i``, ``susp_y_travel_dyn_i`` (travel
         relative to the quasi-static equilibrium on the current road), ``body_z_vel_i``, ``body_y_vel_i`` (body point velocity at
-        corner i [m/s]), ``xi_<dof>`` (position relative to the quasi-static equilibrium on the
+        corner i [m/s]), ``body_z_acc_i``, ``body_y_acc_i``, ``wheel_z_acc_i`` (accelerometers: body point and
+        wheel acceleration [m/s^2], :data:`chassiskit.conventions.RIDE_SIGNALS`), ``xi_<dof>`` (position relative to the quasi-static equilibrium on the
         current road, the coordinate of :mod:`chassiskit.ride.control.design_models`), ``zr_i``,
         ``yr_i`` (the road inputs [m]).
         """
@@ -231,6 +232,23 @@ class StateSpaceModel:
                 hint = closest_hint(name, list(self.outputs) + list(self.states) + list(self.signals))
                 raise InputError(f"unknown signal '{name}'{hint}", where="measurement")
         return np.array(rows_c).reshape(-1, nx), np.array(rows_d).reshape(-1, nin)
+
+    def nonlinear_feedthrough(self, names) -> np.ndarray:
+        """How the nonlinear elements' twelve forces (:attr:`nonlinear`) enter the signals ``names``
+        directly: rows (len(names), 12), nonzero for accelerations (an output's
+        :attr:`~chassiskit.ride.nonlinear.NonlinearElements.Dn` row; an accelerometer signal's, the
+        derivative of its velocity row, ``c_v Bn``); zeros for the linear car's forces."""
+        nl = self.nonlinear
+        out = np.zeros((len(names), 12 if nl is None else nl.Bn.shape[1]))
+        if nl is None:
+            return out
+        for r, name in enumerate(names):
+            if name in self.outputs:
+                out[r] = nl.Dn[self.outputs.index(name)]
+            elif name in ACCELERATION_SIGNALS:
+                (cv,), _ = self.signal_rows([ACCELERATION_SIGNALS[name]])
+                out[r] = cv @ nl.Bn
+        return out
 
     def output_index(self, name: str) -> int:
         return self.outputs.index(name)
@@ -273,6 +291,11 @@ def state_space(car: FullCar) -> StateSpaceModel:
     accelerations = {name: _I[dof] for name, dof in ACCELERATION_DOF.items()}
     return replace(ss, nonlinear=from_car(car, so, OUTPUTS, accelerations))
 
+
+#: The accelerometer signals (:meth:`StateSpaceModel.signal_rows`) and the velocity each is the derivative of.
+ACCELERATION_SIGNALS = {**{f"body_z_acc_{i}": f"body_z_vel_{i}" for i in range(1, 5)},
+                        **{f"body_y_acc_{i}": f"body_y_vel_{i}" for i in range(1, 5)},
+                        **{f"wheel_z_acc_{i}": f"zu_{i}_dot" for i in range(1, 5)}}
 
 #: The acceleration output channels and the DOF each is the second derivative of.
 ACCELERATION_DOF = {"seat_z_acc": "zp", "body_z_acc": "zc", "body_y_acc": "yc",
@@ -329,6 +352,11 @@ def state_space_from_second_order(so: SecondOrderModel, car: FullCar) -> StateSp
         signals[f"susp_y_vel_{i}"] = (np.concatenate([z, Jy]), d0)
         signals[f"body_z_vel_{i}"] = (np.concatenate([z, body_z]), d0)
         signals[f"body_y_vel_{i}"] = (np.concatenate([z, body_y]), d0)
+        # accelerometers: the same points' accelerations, q'' = A[n:] x + B[n:] [u; r] (they depend on the
+        # actuator forces and, at the wheel, on the road: through D)
+        signals[f"body_z_acc_{i}"] = (body_z @ A[n:], body_z @ B[n:])
+        signals[f"body_y_acc_{i}"] = (body_y @ A[n:], body_y @ B[n:])
+        signals[f"wheel_z_acc_{i}"] = (A[n + _I[f"zu_{i}"]].copy(), B[n + _I[f"zu_{i}"]].copy())
         # travel relative to the quasi-static equilibrium on the current road (design-model coordinate)
         signals[f"susp_travel_dyn_{i}"] = (np.concatenate([Jz, z]), np.concatenate([np.zeros(8), -(Jz @ S)]))
         signals[f"susp_y_travel_dyn_{i}"] = (np.concatenate([Jy, z]), np.concatenate([np.zeros(8), -(Jy @ S)]))
