@@ -52,6 +52,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_kingpin.py
 	$(BIN)/python benchmarks/bench_road_file.py
 	$(BIN)/python benchmarks/bench_hinf.py
+	$(BIN)/python benchmarks/bench_first_run.py   # a fresh clone's make demo, empty HOME (downloads)
 	$(BIN)/python benchmarks/table.py   # docs/benchmarks.md from benchmarks/results/*.json
 
 # The HTML API reference and the guides (docs/*.md) into docs/_build/html/; any Sphinx warning fails it.
