@@ -324,7 +324,7 @@ def test_a_bare_group_prints_its_help_and_exits_2(capsys):
 
 
 def test_installed_script_and_module_return_the_status(tmp_path):
-    """The console script (chassiskit.cli:main) and `python -m chassiskit` exit with main's status."""
+    """The console script (chassiskit.cli:script) and `python -m chassiskit` exit with main's status."""
     import subprocess
     import sys
     from pathlib import Path

@@ -76,6 +76,30 @@ def _is_help(exc: typer.TyperException) -> bool:
     return getattr(exc, "ctx", None) is not None and (not message.strip() or message.lstrip().startswith("Usage:"))
 
 
+def script() -> int:
+    """The console script ``chassiskit`` and ``python -m chassiskit``: :func:`main`, then Ctrl-C ignored while
+    the interpreter exits.
+
+    A Ctrl-C that lands after the command has reported (while its status is returned, or the interpreter
+    shuts down) made Python exit by SIGINT (status -2 to a parent, no longer 130) instead of with the
+    status already printed: once the command is over, an interrupt changes nothing. Only here, in the
+    process's own entry point; :func:`main`, called from a script or a test, leaves the caller's handler.
+    """
+    import signal
+
+    try:
+        status = main()
+    except KeyboardInterrupt:  # between main's last line and its return
+        status = INTERRUPTED
+    for _ in range(2):  # signal.signal runs a pending handler first: the second call cannot meet one
+        try:
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+            break
+        except KeyboardInterrupt:
+            status = INTERRUPTED
+    return status
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``chassiskit`` script (``python -m chassiskit`` too).
 
