@@ -154,7 +154,7 @@ def test_spectral_radius_with_accelerometers_is_the_growth_of_the_run(latency_s)
 
 def test_case_sensors_and_noise_are_checked():
     with pytest.raises(InputError) as e:
-        Case(CAR, "skyhook", sensors="ecu").law(MODEL, 1e-3)
+        Case(CAR, "hierarchical", sensors="ecu").law(MODEL, 1e-3)
     assert e.value.where == "sensors" and "its own signals" in str(e.value)
     with pytest.raises(InputError) as e:
         Case(CAR, "lqr", sensors="ecu").law(MODEL, 1e-3)
@@ -172,7 +172,7 @@ def test_case_sensors_and_noise_are_checked():
 def test_cli_sensors(capsys):
     from chassiskit.cli import main
 
-    code = main(["ride", "simulate", "--road-class", "C", "--duration-s", "0.5", "--controller", "skyhook",
+    code = main(["ride", "simulate", "--road-class", "C", "--duration-s", "0.5", "--controller", "hierarchical",
                  "--sensors", "ecu"])
     err = capsys.readouterr().err
     assert code == 2 and "--sensors" in err and len(err.strip().splitlines()) == 1

@@ -89,10 +89,13 @@ def noise_std(name: str) -> float:
                      f"'{name}'", where="sensor_noise")
 
 
-def measurement_noise(names, n_instants: int, seed: int) -> np.ndarray:
+def measurement_noise(names, n_instants: int, seed: int, noise_free=()) -> np.ndarray:
     """White sensor noise for the signals ``names`` at ``n_instants`` control instants: array
     (n_instants, len(names)) [each signal's unit], drawn from ``numpy.random.default_rng((NOISE_STREAM, seed))``
-    (``seed``: the road's seed) with the standard deviations :func:`noise_std`."""
-    std = np.array([noise_std(m) for m in names], dtype=float)
+    (``seed``: the road's seed) with the standard deviations :func:`noise_std`. The signals in
+    ``noise_free`` get none: those a law does not feed into its commands but that the engine's
+    semi-active clipping reads (a damper's own extension velocity, its physics, not a sensor)."""
+    free = set(noise_free)
+    std = np.array([0.0 if m in free else noise_std(m) for m in names], dtype=float)
     rng = np.random.default_rng((NOISE_STREAM, int(seed)))
     return rng.standard_normal((int(n_instants), std.size)) * std

@@ -280,7 +280,20 @@ def sensor_noise(case: Case, law, wheel_input: _road.WheelInput):
         raise InputError("the passive car reads no sensor", where="sensor_noise")
     every = control_steps(law, wheel_input.dt)
     n_ctrl = (wheel_input.t.size + every - 1) // every
-    return measurement_noise(law.measurements, n_ctrl, case.road.seed if case.road is not None else 0)
+    return measurement_noise(law.measurements, n_ctrl, case.road.seed if case.road is not None else 0,
+                             noise_free=damper_only_signals(law))
+
+
+def damper_only_signals(law) -> tuple[str, ...]:
+    """The measurements of ``law`` read only by the engine's semi-active clipping (named in
+    ``vrel``, with no weight in the law's matrices): a damper's own extension velocity."""
+    import numpy as np
+
+    used = np.zeros(len(law.measurements), dtype=bool)
+    for M in (law.Bc, law.Dc):
+        if M.size:
+            used |= np.any(M != 0.0, axis=0)
+    return tuple(m for j, m in enumerate(law.measurements) if m in law.vrel and not used[j])
 
 
 def run_case(case: Case, time_series: bool = False) -> tuple[SimulationResult, dict]:

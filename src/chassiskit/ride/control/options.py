@@ -301,11 +301,16 @@ class SkyhookOptions(LawOptions):
         Vertical skyhook damping [N s/m] (default 2500).
     c_sky_y : float
         Lateral skyhook damping [N s/m] (default 400).
+    velocity_corner_hz : float
+        With ``sensors="ecu"``: the corner frequency of the leaky integrator that estimates the
+        body-point velocities from the accelerometers [Hz] (default 0.3;
+        :func:`chassiskit.ride.control.semiactive.velocity_estimator`).
     """
 
     controller: ClassVar[str] = "skyhook"
     c_sky: float = option(2500.0, "N s/m", "vertical skyhook damping", minimum=0.0)
     c_sky_y: float = option(400.0, "N s/m", "lateral skyhook damping", minimum=0.0)
+    velocity_corner_hz: float = option(0.3, "Hz", "corner of the velocity estimate (sensors ecu)", above=0.0)
 
 
 @dataclass(frozen=True)
@@ -318,11 +323,16 @@ class GroundhookOptions(LawOptions):
         Vertical groundhook damping [N s/m] (default 1500).
     c_ground_y : float
         Lateral groundhook damping [N s/m] (default 200).
+    velocity_corner_hz : float
+        With ``sensors="ecu"``: the corner frequency of the leaky integrator that estimates the
+        wheel velocities from the accelerometers [Hz] (default 0.3;
+        :func:`chassiskit.ride.control.semiactive.velocity_estimator`).
     """
 
     controller: ClassVar[str] = "groundhook"
     c_ground: float = option(1500.0, "N s/m", "vertical groundhook damping", minimum=0.0)
     c_ground_y: float = option(200.0, "N s/m", "lateral groundhook damping", minimum=0.0)
+    velocity_corner_hz: float = option(0.3, "Hz", "corner of the velocity estimate (sensors ecu)", above=0.0)
 
 
 @dataclass(frozen=True)

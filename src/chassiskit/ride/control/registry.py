@@ -20,12 +20,14 @@ TIMING = ("control_period_s", "latency_s")
 COMMON = TIMING + ("actuators", "sensors")
 #: The sensor sets (:data:`chassiskit.ride.sensors.SENSOR_SETS`) each law can read, its own first; a law
 #: not listed reads its own signals only (``sensors`` left out).
-LAW_SENSORS = {"lqr": ("full",), "hinf": ("velocities", "ecu"), "lqg": ("ecu",)}
+LAW_SENSORS = {"lqr": ("full",), "hinf": ("velocities", "ecu"), "lqg": ("ecu",), "skyhook": ("ecu",),
+               "groundhook": ("ecu",)}
 
 
 def _sensors(name: str, options: dict) -> str | None:
     """Pop ``sensors`` from ``options``: ``None`` (the law's own) or a set law ``name`` reads
-    (:data:`LAW_SENSORS`), else :class:`~chassiskit.errors.InputError` (``where="sensors"``)."""
+    (:data:`LAW_SENSORS`; for skyhook and groundhook, whose own signals are no set, the
+    set is the alternative to them), else :class:`~chassiskit.errors.InputError` (``where="sensors"``)."""
     from ..sensors import check_sensor_set
 
     s = options.pop("sensors", None)
@@ -121,8 +123,11 @@ def skyhook(model, car, dt, options):
 
     p, _ = _timing(dt, options)
     acts = _actuators(options)
-    _sensors("skyhook", options)
-    return semiactive.skyhook(p, **law_options("skyhook", options).changed(), **acts)
+    sensors = _sensors("skyhook", options)
+    kw = law_options("skyhook", options).changed()
+    if sensors is not None:
+        kw["sensors"] = sensors
+    return semiactive.skyhook(p, **kw, **acts)
 
 
 def groundhook(model, car, dt, options):
@@ -130,8 +135,11 @@ def groundhook(model, car, dt, options):
 
     p, _ = _timing(dt, options)
     acts = _actuators(options)
-    _sensors("groundhook", options)
-    return semiactive.groundhook(p, **law_options("groundhook", options).changed(), **acts)
+    sensors = _sensors("groundhook", options)
+    kw = law_options("groundhook", options).changed()
+    if sensors is not None:
+        kw["sensors"] = sensors
+    return semiactive.groundhook(p, **kw, **acts)
 
 
 def _auto_checked(make, model, mode: str, latency_s: float, auto: bool):
