@@ -94,18 +94,19 @@ def _ratios(**kw):
 def test_skyhook_on_ecu_sensors_matches_the_full_sensor_skyhook():
     """wu2014, class C at 90 km/h, 10 s, seed 1, four vertical dampers: body a_w on the estimated
     velocities (clean and with the documented sensor noise) within 3 % of skyhook on the true
-    velocities (measured: see docs/control.md)."""
+    velocities (measured -0.03 %, -0.01 % with noise), and seat a_w within 8 % (measured +5.9 %: the
+    estimate's low-frequency phase lead below 2 Hz, where the seat responds)."""
     s = _ratios()
     own = s["own"][0]
     for k in ("ecu", "noise"):
         assert abs(s[k][0] / own - 1) <= 0.03, (k, s[k], s["own"])
-        assert s[k][2] < 1.0
+        assert s[k][1] / s["own"][1] <= 1.08 and s[k][2] < 1.0
     assert s["ecu"][0] != own  # the estimate is a different law
 
 
 def test_groundhook_on_ecu_sensors_matches_the_full_sensor_groundhook():
     """The same road: groundhook's worst-corner tyre deflection rms and body a_w on the estimated
-    wheel velocities within 3 % of groundhook on the true ones (measured +0.8 % and +1.0 %)."""
+    wheel velocities within 3 % of groundhook on the true ones (measured +0.4 % and +0.8 %)."""
     spec = RoadSpec(road_class="C", speed_kmh=90.0, duration_s=10.0, seed=1)
     out = []
     for extra in ({}, {"sensors": "ecu", "sensor_noise": True}):

@@ -8,7 +8,7 @@ that it adds no half-sample phase lead: per corner ``v_k = a v_(k-1) + (b / 2) (
 as the continuous ``1 / (s + w_c)``), one controller state per corner. Its response to a true
 velocity is ``H(e^(jwT)) jw`` with ``H(z) = (b / 2) (z + 1) / (z - a)``, the first-order high-pass
 ``jw / (jw + w_c)`` for ``wT << 1``: with the default 0.3 Hz, -4.2 % and +16.7 degrees at 1 Hz,
--0.05 % and +1.7 degrees at 10 Hz (1 ms period). The leak bounds the estimate's response to an
+-0.08 % and +1.7 degrees at 10 Hz (1 ms period). The leak bounds the estimate's response to an
 accelerometer offset (``1 / w_c`` m/s per m/s^2: 0.53 s) and the drift of integrated sensor noise,
 at the price of that low-frequency error. The travel sensor is not used: the law's only use of the
 relative velocity would be the damper rule below.
