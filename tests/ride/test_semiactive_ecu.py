@@ -114,3 +114,29 @@ def test_groundhook_on_ecu_sensors_matches_the_full_sensor_groundhook():
         out.append((b["iso2631"]["body_z_aw"], max(b["rms"][f"tire_defl_{i}"] for i in range(1, 5))))
     (aw0, td0), (aw1, td1) = out
     assert abs(aw1 / aw0 - 1) <= 0.03 and abs(td1 / td0 - 1) <= 0.03, out
+
+
+@pytest.mark.parametrize("law_name", ["skyhook", "groundhook"])
+def test_exported_c_equals_the_python_law_with_the_estimator(law_name):
+    """The law with its estimator states exported to C (double) and driven with the measurements it
+    saw in a simulation: the simulation's commands within 1e-9, the C law's within 1e-12 of the
+    Python law's (as every exported law, tests/ride/test_export_c.py)."""
+    from chassiskit.ride import road as _road
+    from chassiskit.ride.codegen import c as export_c, compiler, replay
+    from chassiskit.ride.simulation import simulate
+
+    if compiler.find_compiler() is None:
+        pytest.skip("no C compiler (cc or $CC) on the host: the C export cannot be compiled here")
+    spec = _road.RoadSpec(road_class="D", speed_kmh=60.0, duration_s=1.5, dt_s=DT, seed=3)
+    w = _road.generate(spec, CAR.wheelbase)
+    law = BUILDERS[law_name](MODEL, CAR, DT, {"sensors": "ecu", "actuators": "vertical"})
+    limit = 500.0
+    res = simulate(MODEL, w, law, force_limit=limit)
+    meas = replay.recorded_measurements(MODEL, w, law, res.u)
+    p, ps = replay.python_commands(law, meas, limit)
+    assert replay.relative_difference(p, res.u) <= 1e-9
+    code = export_c.c_code(law, precision="double", force_limit=limit)
+    assert compiler.compile_warnings(code) == ""
+    c, cs = compiler.run_c(code, meas)
+    assert replay.relative_difference(c, p) <= 1e-12 and np.array_equal(cs, ps)
+    assert np.max(np.abs(p)) > 10.0  # the law acts
