@@ -32,14 +32,19 @@ def _read_int(path: Path) -> int | None:
     return int(text) if text.isdigit() else None  # "max" (no limit) and anything else: none
 
 
-def _meminfo_available() -> int | None:
+def _kib_field(path: str, field: str) -> int | None:
+    """A ``Field:  N kB`` line of a /proc file as bytes (``/proc/meminfo``, ``/proc/self/status``), or None."""
     try:
-        for line in Path("/proc/meminfo").read_text().splitlines():
-            if line.startswith("MemAvailable:"):
+        for line in Path(path).read_text().splitlines():
+            if line.startswith(field + ":"):
                 return int(line.split()[1]) * 1024
     except (OSError, ValueError, IndexError):
         return None
     return None
+
+
+def _meminfo_available() -> int | None:
+    return _kib_field("/proc/meminfo", "MemAvailable")
 
 
 def _cgroup_room() -> int | None:
@@ -70,13 +75,7 @@ def _cgroup_room() -> int | None:
 
 
 def _status_kb(field: str) -> int | None:
-    try:
-        for line in Path("/proc/self/status").read_text().splitlines():
-            if line.startswith(field + ":"):
-                return int(line.split()[1]) * 1024
-    except (OSError, ValueError, IndexError):
-        return None
-    return None
+    return _kib_field("/proc/self/status", field)
 
 
 def _rlimit_room() -> int | None:

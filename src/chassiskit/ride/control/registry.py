@@ -118,28 +118,25 @@ def passive(model, car, dt, options):
     return None
 
 
-def skyhook(model, car, dt, options):
+def _semiactive(name, dt, options):
+    """Skyhook or groundhook (:mod:`.semiactive`), on the case's actuators and, given, its sensors."""
     from . import semiactive
 
     p, _ = _timing(dt, options)
     acts = _actuators(options)
-    sensors = _sensors("skyhook", options)
-    kw = law_options("skyhook", options).changed()
+    sensors = _sensors(name, options)
+    kw = law_options(name, options).changed()
     if sensors is not None:
         kw["sensors"] = sensors
-    return semiactive.skyhook(p, **kw, **acts)
+    return getattr(semiactive, name)(p, **kw, **acts)
+
+
+def skyhook(model, car, dt, options):
+    return _semiactive("skyhook", dt, options)
 
 
 def groundhook(model, car, dt, options):
-    from . import semiactive
-
-    p, _ = _timing(dt, options)
-    acts = _actuators(options)
-    sensors = _sensors("groundhook", options)
-    kw = law_options("groundhook", options).changed()
-    if sensors is not None:
-        kw["sensors"] = sensors
-    return semiactive.groundhook(p, **kw, **acts)
+    return _semiactive("groundhook", dt, options)
 
 
 def _auto_checked(make, model, mode: str, latency_s: float, auto: bool):
