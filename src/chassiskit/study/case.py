@@ -317,11 +317,8 @@ def run_case(case: Case, time_series: bool = False) -> tuple[SimulationResult, d
     from ..ride.step_check import check_step
 
     model = fullcar.state_space(case.car)
-    if case.wheel_input is None:  # before the road is made: a run that cannot fit is refused at once
-        check_memory(case, model, time_series)
+    check_memory(case, model, time_series)  # before the road is made: a run that cannot fit is refused at once
     w = case.wheel_inputs()
-    if case.wheel_input is not None:
-        check_memory(case, model, time_series)
     road_hz = case.road.speed_ms * case.road.band[1] if case.road is not None else None
     warnings = check_step(model.A, w.dt, road_hz)  # before any design: a step that cannot represent the car is refused
     if model.nonlinear is not None:  # and a stop or damper curve too stiff to hold over the step
