@@ -526,5 +526,9 @@ def test_the_nonlinear_car_section(quick_run):
         assert r["linear_std"] == pa["schemes"][r["scheme"]]["std"][r["channel"]]
         assert r["change_pct"] == pytest.approx(100.0 * (r["nonlinear_std"] / r["linear_std"] - 1.0), rel=1e-12)
         assert 0.0 < r["lift_off_frac"] < 1.0  # paper A's road lifts the Table 1 car's wheels
+    from chassiskit.reproduce.wu2014.nonlinear_car import ABLATION_SCHEMES, ABLATIONS
+
+    abl = pa["nonlinear_ablation"]
+    assert [(r["ablation"], r["scheme"]) for r in abl] == [(k, s) for k in ABLATIONS for s in ABLATION_SCHEMES]
     html = (quick_run["out"] / "report.html").read_text(encoding="utf-8")
-    assert 'id="a-nonlinear"' in html and "10 Hz actuator" in html
+    assert 'id="a-nonlinear"' in html and "10 Hz actuator" in html and "the actuator lag alone" in html

@@ -4,7 +4,8 @@ digressive damper and a 10 Hz actuator, beside the linear car, on the same road.
 Paper A's plant is linear and its actuators ideal. :func:`run` runs passive, centralized H-infinity and
 hierarchical (their designs unchanged: on the linear model) on both cars and :func:`rows` lays the
 results side by side: each Table 2 channel's std on the linear and on the nonlinear car, and how often
-the nonlinear car's wheels left the ground and its stops engaged.
+the nonlinear car's wheels left the ground and its stops engaged. :func:`ablation` separates the causes
+of a change: the same runs with one element alone, or with every element but one.
 """
 
 from __future__ import annotations
@@ -21,6 +22,16 @@ ELEMENTS = {
     "tire_lift_off": True, "actuator_bandwidth_hz": 10.0,
 }
 SCHEMES = ("passive", "hinf", "hierarchical")
+
+#: The ablations of :func:`ablation`: a name and the elements of :data:`ELEMENTS` the car keeps.
+ABLATIONS = {
+    "the actuator lag alone": ("actuator_bandwidth_hz",),
+    "every element but the actuator lag": tuple(k for k in ELEMENTS if k != "actuator_bandwidth_hz"),
+    "every element but tyre lift-off": tuple(k for k in ELEMENTS if k != "tire_lift_off"),
+}
+#: The active schemes and the channels the ablation reports.
+ABLATION_SCHEMES = ("hinf", "hierarchical")
+ABLATION_CHANNELS = ("body_y_acc", "body_z_acc", "seat_z_acc")
 
 
 def nonlinear_car(car):
@@ -52,3 +63,22 @@ def rows(out: dict, schemes=SCHEMES) -> list[dict]:
                            "lift_off_frac": nl[scheme]["limits"]["lift_off_frac"],
                            "bump_stop_frac": nl[scheme]["limits"]["bump_stop_frac"]})
     return result
+
+
+def ablation(case, linear: dict, schemes=ABLATION_SCHEMES, ablations=None) -> list[dict]:
+    """The active schemes on ``case``'s road on the Table 1 car with only some of :data:`ELEMENTS`
+    (:data:`ABLATIONS`), against ``linear`` (the linear car's ``compare`` output on the same road):
+    one row per ablation and scheme, ``ablation, scheme, kept`` (the elements kept) and, per channel of
+    :data:`ABLATION_CHANNELS`, ``<channel>_change_pct`` (the std's change from the linear car, %)."""
+    from .table2 import compare
+
+    ablations = ABLATIONS if ablations is None else ablations
+    out = []
+    for name, kept in ablations.items():
+        car = case.car.replace(**{k: ELEMENTS[k] for k in kept})
+        got = compare(replace(case, car=car), schemes=schemes)["schemes"]
+        for scheme in schemes:
+            a, b = linear["schemes"][scheme]["std"], got[scheme]["std"]
+            out.append({"ablation": name, "scheme": scheme, "kept": list(kept),
+                        **{f"{ch}_change_pct": 100.0 * (b[ch] / a[ch] - 1.0) for ch in ABLATION_CHANNELS}})
+    return out

@@ -13,11 +13,35 @@ from ...report.html import Details, Para, Section, Table, Verdict
 from ...report.page_parts import figure, short, verdict_blocks
 
 
-def nonlinear_section(rows: list) -> Section:
+def ablation_finding(top: dict, ablation: list, label: dict) -> str:
+    """What the ablation says of the largest change ``top`` (a row of
+    :func:`chassiskit.reproduce.wu2014.nonlinear_car.rows`): each ablation's change of the same scheme and
+    channel, and, when one element alone gives at least 80 % of the change and every element but it less
+    than 20 %, that this element accounts for it."""
+    ch, scheme = top["channel"], top["scheme"]
+    mine = [r for r in ablation if r["scheme"] == scheme and f"{ch}_change_pct" in r]
+    if not mine:
+        return ""
+    full = top["change_pct"]
+    got = {r["ablation"]: r[f"{ch}_change_pct"] for r in mine}
+    text = (f"Ablation ({label[scheme]}, {ch}; {full:+.0f} % with every element): "
+            + "; ".join(f"{k} {v:+.0f} %" for k, v in got.items()) + ".")
+    for r in mine:
+        if len(r["kept"]) != 1:
+            continue
+        (el,) = r["kept"]
+        rest = [o for o in mine if o is not r and el not in o["kept"]]
+        if rest and abs(got[r["ablation"]]) >= 0.8 * abs(full) and all(abs(got[o["ablation"]]) < 0.2 * abs(full) for o in rest):
+            text += f" The element {el} alone accounts for the change."
+    return text
+
+
+def nonlinear_section(rows: list, ablation: list = ()) -> Section:
     """Paper A's schemes on the Table 1 car with end stops, tyre lift-off, a digressive damper and a 10 Hz
-    actuator, beside the linear car (:mod:`chassiskit.reproduce.wu2014.nonlinear_car`)."""
+    actuator, beside the linear car (:mod:`chassiskit.reproduce.wu2014.nonlinear_car`), and the ablation
+    that separates the elements' effects (:func:`chassiskit.reproduce.wu2014.nonlinear_car.ablation`)."""
     from ...ride.fullcar import OUTPUT_UNITS
-    from .nonlinear_car import ELEMENTS, SCHEMES
+    from .nonlinear_car import ABLATION_CHANNELS, ELEMENTS, SCHEMES
 
     label = {"passive": "passive", "hinf": "centralized H-inf", "hierarchical": "hierarchical 4WIV"}
     by = {(r["scheme"], r["channel"]): r for r in rows}
@@ -30,14 +54,22 @@ def nonlinear_section(rows: list) -> Section:
     top = max(rows, key=lambda r: abs(r["change_pct"]))
     frac = "; ".join(f"{label[k]} {100 * by[k, channels[0]]['lift_off_frac']:.1f} % / "
                      f"{100 * by[k, channels[0]]['bump_stop_frac']:.1f} %" for k in SCHEMES)
-    return Section("Paper A's schemes on a car with end stops, lift-off and a 10 Hz actuator", [
+    parts = [
         Para(f"Paper A's plant is linear and its actuators ideal. Here the same designs (made on the linear model) "
              f"run on the Table 1 car with bump and rebound stops {1000 * ELEMENTS['bump_stop_clearance_m']:g} mm "
              f"from the static position, tyre lift-off, a digressive damper and a "
              f"{ELEMENTS['actuator_bandwidth_hz']:g} Hz actuator lag. Time with any wheel off the ground / any stop "
              f"engaged: {frac}. Largest change: {label[top['scheme']]}, {top['channel']} {top['change_pct']:+.0f} %. "
-             "Not a claim of the paper: how far its conclusions carry to a car that behaves like one."),
-        t], "a-nonlinear")
+             "Not a claim of the paper: how far its conclusions carry to a car that behaves like one. "
+             + ablation_finding(top, list(ablation), label)),
+        t]
+    if ablation:
+        parts.append(Table(["ablation", "scheme"] + [f"{ch}: change %" for ch in ABLATION_CHANNELS],
+                           [[r["ablation"], label[r["scheme"]]] + [r[f"{ch}_change_pct"] for ch in ABLATION_CHANNELS]
+                            for r in ablation],
+                           "The same designs on the Table 1 car with only some of the elements: each std's change from "
+                           "the linear car, same road", digits=3))
+    return Section("Paper A's schemes on a car with end stops, lift-off and a 10 Hz actuator", parts, "a-nonlinear")
 
 
 def sections(a: dict, summ: dict, figs: dict) -> list:
@@ -150,7 +182,7 @@ def sections(a: dict, summ: dict, figs: dict) -> list:
                "paper: 100 cycles / 100 on Matlab 6.5, 1 GHz). Synthesis times are those measured when each design "
                "was made (it may come from the design cache).")
     sections.append(Section("Paper A: Fig. 5, control-cycle time", [tc, *verdict_blocks(V, "a.fig5."), fig("fig5")], "a-fig5"))
-    sections.append(nonlinear_section(a["nonlinear_car"]))
+    sections.append(nonlinear_section(a["nonlinear_car"], a.get("nonlinear_ablation", ())))
 
     sections.append(Section("Paper A: Figs. 6-11, time histories", [
         Para("Each figure overlays the schemes on the same road; the paper draws only its two schemes (solid: "

@@ -74,6 +74,8 @@ def run_paper_a(s: Settings, step=lambda i: None, background=(), designs=None) -
     # (designs unchanged: on the linear model), beside the linear runs above
     nonlinear = nonlinear_car.rows({"linear": cmp, "nonlinear": compare(
         Case(nonlinear_car.nonlinear_car(car), road=spec, designs=designs), schemes=nonlinear_car.SCHEMES)})
+    # which element makes the largest change: the active schemes with one element alone, or all but one
+    nonlinear_ablation = nonlinear_car.ablation(Case(car, road=spec, designs=designs), cmp)
     step(7)
     w = _road.generate(spec, car.wheelbase)
     results = {"passive": cmp["results"]["passive"], "hinf": cmp["results"]["hinf"],
@@ -94,7 +96,7 @@ def run_paper_a(s: Settings, step=lambda i: None, background=(), designs=None) -
                                    model, cmp["results"]["hinf"].force_limit)
     return {"car": car, "spec": spec, "compare": cmp, "experiment": exp, "periods": period_rows, "pareto": pareto_rows,
             "ccode": c_times, "cycles": cycles, "variant": {"body": var["schemes"]["hierarchical"]},
-            "nonlinear_car": nonlinear,
+            "nonlinear_car": nonlinear, "nonlinear_ablation": nonlinear_ablation,
             "results": results, "diagnosis": diag, "modes": fullcar.modes(car),
             "frf": signals.frequency_responses(car, spec, results, w), "road": signals.road_psd(car, spec, w),
             "stationary": stationary_std(model, spec, car.wheelbase, outputs=channels),
