@@ -3,7 +3,8 @@
 A :class:`DiscreteLaw` is data: its matrices, its period, the measurements it reads, and the
 optional features every simulator and code generator treats alike: an allocation of its commands
 to the actuators, semi-active actuators, a carried force-limit error, an end-stop guard
-(:class:`TravelGuard`) and a feedforward from the road (:class:`RoadFeedforward`). Control
+(:class:`TravelGuard`), a feedforward from the road (:class:`RoadFeedforward`) and anti-windup
+(a back-calculation of the force the limit took off into the law's state, ``anti_windup``). Control
 designs (:mod:`chassiskit.ride.control`) build laws; the engine (:mod:`chassiskit.ride.engine`)
 runs them; neither imports the other.
 
@@ -170,6 +171,13 @@ class DiscreteLaw:
         ``T``: the commands are ``T (Cc xc + Dc m)``; ``None`` is the identity.
     travel_guard : TravelGuard, optional
         An end-stop guard on vertical corners.
+    anti_windup : ndarray (n_states, 8), optional
+        ``Aw``: after the force limit, ``xc+ <- xc+ + Aw (f - c)`` with ``c`` the command as it
+        enters the limit stage (after the allocation, the feedforward and the guard; before the
+        carried error, the semi-active rule and the clip) and ``f`` the force applied. Where nothing
+        limits the command ``f - c`` is exactly 0 and the state is the law's own, bit for bit.
+        With the limit active for a while the state follows ``(Ac - Aw T Cc)``, which the law that
+        sets ``Aw`` makes stable (:mod:`chassiskit.ride.control.anti_windup`). ``None``: none.
     """
 
     name: str
@@ -186,6 +194,7 @@ class DiscreteLaw:
     info: dict = field(default_factory=dict)
     allocation: np.ndarray | None = None
     travel_guard: TravelGuard | None = None
+    anti_windup: np.ndarray | None = None
 
     def composed(self) -> "DiscreteLaw":
         """The same law with its allocation folded into ``Cc`` and ``Dc`` (for analysis: one linear map)."""
@@ -260,7 +269,8 @@ def grouped(law: DiscreteLaw) -> DiscreteLaw:
         return law
     px, pm = np.array(px, dtype=np.int64), np.array(pm, dtype=np.int64)
     return replace(law, measurements=tuple(law.measurements[j] for j in pm), Ac=law.Ac[np.ix_(px, px)],
-                   Bc=law.Bc[np.ix_(px, pm)], Cc=law.Cc[:, px], Dc=law.Dc[:, pm])
+                   Bc=law.Bc[np.ix_(px, pm)], Cc=law.Cc[:, px], Dc=law.Dc[:, pm],
+                   anti_windup=None if law.anti_windup is None else np.asarray(law.anti_windup, float)[px])
 
 
 def law_blocks(law: DiscreteLaw) -> dict:
@@ -296,6 +306,31 @@ def law_blocks(law: DiscreteLaw) -> dict:
                 macs=macs)
 
 
+def driven_actuators(law: DiscreteLaw | None, n_actuators: int = N_ACTUATORS) -> tuple[int, ...]:
+    """The actuators (command indices) the law can command: a nonzero row of its composed ``[Cc, Dc]``,
+    a road feedforward (all), a guarded corner or a semi-active actuator. ``None`` (the passive car):
+    all of them. A law on four vertical actuators drives ``(0, 1, 2, 3)``; its other commands are 0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> law = DiscreteLaw("p", ("susp_vel_1",), np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((8, 0)),
+    ...                   np.eye(8, 1) * -1000.0, 0.001)
+    >>> driven_actuators(law)
+    (0,)
+    """
+    if law is None or law.feedforward is not None:
+        return tuple(range(n_actuators))
+    c = law.composed()
+    rows = np.any(np.hstack([c.Cc, c.Dc]) != 0.0, axis=1)
+    for i, semi in enumerate(law.semi_active):
+        rows[i] |= bool(semi)
+    if law.travel_guard is not None:
+        for corner in law.travel_guard.corners:
+            rows[corner - 1] = True
+    return tuple(int(i) for i in np.flatnonzero(rows))
+
+
 def multiply_adds(law: DiscreteLaw) -> int:
     """Multiply-adds of one cycle of the law's linear part (its nonzeros and its allocation's; a
     road feedforward's own arithmetic is not included)."""
@@ -311,7 +346,8 @@ def noise_commands(law: DiscreteLaw, noise: np.ndarray) -> np.ndarray:
     so the command of the noisy measurements is the noise-free command plus this response
     (superposition: ``xc+ = Ac xc + Bc n``, ``u = T (Cc xc + Dc n)`` from ``xc = 0``); what follows
     the linear law (the road feedforward, the end-stop guard, the carried error, the force limit,
-    semi-active clipping) acts on the sum. The engine adds it as it adds a road feedforward, so the
+    semi-active clipping, the anti-windup's back-calculation of what the limit took off) acts on the
+    sum. The engine adds it as it adds a road feedforward, so the
     compiled kernels run unchanged; the guard and semi-active clipping read their own signals free
     of noise.
     """

@@ -17,7 +17,9 @@ or ``float``: ``<p>_init()``, ``<p>_reset()`` and ``<p>_step(const <p>_meas *, <
 3. per actuator: the carried shortfall of the previous cycle added (paper A step 6, when the law
    carries it), the semi-active rule (a damper's command kept only if ``c v <= 0``, ``v`` its
    extension velocity, one of the measurements), the force limit ``|c| <= u_max``; the new
-   shortfall is ``cmd - clip(cmd)`` of this cycle's own command (:func:`chassiskit.ride.engine.kernels.shortfall`).
+   shortfall is ``cmd - clip(cmd)`` of this cycle's own command (:func:`chassiskit.ride.engine.kernels.shortfall`);
+4. the anti-windup when the law has one: ``xc += Aw (force - cmd)``
+   (:func:`chassiskit.ride.engine.kernels.back_calculate`).
 
 Both precisions sum in the kernel's order (``cc -std=c99`` makes no fused multiply-adds, so the
 ``double`` code agrees with the Python law to rounding, not bit for bit). ``float`` rounds every
@@ -238,6 +240,17 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
     if carry:
         body.append("        err[i] = cmd[i] - clip(cmd[i]);  /* this cycle's own cut, carried once */")
     body.append("    }")
+    windup = law is not None and law.anti_windup is not None and nc > 0
+    if windup:  # the kernels' back_calculate: the part the limit stage took off, back into the state
+        Aw = np.asarray(g.anti_windup, dtype=float)  # rows in the grouped state order, as xc here
+        body.append("    /* anti-windup: d = force - cmd (what the limit stage took off), xc += Aw d */")
+        body.append(f"    for (i = 0; i < {N_CMD}; ++i) d[i] = out->force[i] - cmd[i];")
+        for j in range(N_CMD):
+            rows = np.flatnonzero(Aw[:, j])
+            if rows.size:
+                body.append(f"    if (d[{j}] != {lit(0.0)}) {{")
+                body += [f"        xc[{int(i)}] += {lit(Aw[i, j])} * d[{j}];" for i in rows]
+                body.append("    }")
     body.append("    out->saturated = sat;")
 
     n_state = max(nc, 1)
@@ -290,6 +303,8 @@ void {p}_step(const {p}_meas *in, {p}_cmd *out);
         decl.insert(0, f"    {real} o[{N_CMD + nc}];")
         if law.allocation is not None:
             decl.insert(1, f"    {real} t8[{N_CMD}];")
+        if law.anti_windup is not None and nc:
+            decl.insert(1, f"    {real} d[{N_CMD}];")
         decl.append(f"    const {p}_real *m = in->m;")
     else:
         decl.append("    (void)in;")
@@ -334,11 +349,12 @@ void {p}_step(const {p}_meas *in, {p}_cmd *out)
 }}
 """
     readme = _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry,
-                     law is not None and law.allocation is not None, None if law is None else law.travel_guard)
+                     law is not None and law.allocation is not None, None if law is None else law.travel_guard, windup)
     return CCode(p, precision, meas, period, float(force_limit), header, source, readme, macs)
 
 
-def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry, allocation, guard=None) -> str:
+def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry, allocation, guard=None,
+            windup=False) -> str:
     from ..fullcar import OUTPUT_UNITS
 
     lines = [f"chassiskit controller '{name}' as C99 ({precision})", "",
@@ -371,6 +387,9 @@ def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel,
         steps.append("semi-active actuators (" + ", ".join(f"force[{i}] on m[{vrel[i]}]" for i in semi)
                      + "): c = 0 when c * v > 0 (a damper cannot push along its extension velocity v)")
     steps.append(f"force = clip(c, +-{force_limit:g} N)" + ("; err = cmd - clip(cmd)" if carry else ""))
+    if windup:
+        steps.append("anti-windup: xc += Aw (force - cmd), the part the limit took off fed back into the law's state "
+                     "(nothing when the limit does not act)")
     lines += ["", "Order of operations in one step (as chassiskit.ride.engine.kernels.law_cycle):"]
     lines += [f"  {i}. {s}" for i, s in enumerate(steps, 1)]
     return "\n".join(lines) + "\n"

@@ -44,6 +44,7 @@ import time
 import numpy as np
 
 from ...vehicle import FullCar
+from .anti_windup import with_model_gain
 from .design_models import fullcar_velocity_model
 from .design_source import provider
 from .hinf import HinfDesign, discretize_controller, generalized_plant, reduce_verified, synthesize_hinf
@@ -228,7 +229,9 @@ def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: fl
     """The centralized controller as a kernel law: designed in continuous time and
     Tustin-discretised at ``period_s`` (``design="continuous"``), or designed for the period and
     ``latency_s`` (``"sampled"``, :mod:`.sampled`). ``designs`` provides the design
-    (:mod:`.design_source`; default: this process's cache)."""
+    (:mod:`.design_source`; default: this process's cache). ``anti_windup`` (default on): the
+    back-calculation at the force limit (:func:`.anti_windup.with_model_gain`)."""
+    anti_windup = bool(options.pop("anti_windup", HinfOptions.anti_windup))
     designs = provider(designs)
     if design == "sampled":
         d, seconds = designs.centralized_sampled(car, float(period_s), float(latency_s), **options)
@@ -241,4 +244,4 @@ def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: fl
     out = lti_law("hinf", sim_names, actuator_indices(options.get("actuators", "all")), Ad, Bd, Cd, Dd, period_s)
     out.info.update(gamma=d.gamma_verified, order=d.controller.nstates, synthesis_s=seconds, designs=[("full car", d)],
                     design=design, designed_latency_s=float(latency_s) if design == "sampled" else None)
-    return out
+    return with_model_gain(out, car) if anti_windup else out

@@ -60,6 +60,7 @@ from ...errors import InputError, SynthesisError
 from ...vehicle import FullCar
 from ..quartercar import QuarterCar, split
 from . import quarter_car_designs as qcd
+from .anti_windup import with_model_gain
 from .body_allocation import with_allocation
 from .design_source import provider
 from .hinf import HinfDesign, discretize_controller, synthesize_hinf
@@ -349,6 +350,8 @@ def law(car: FullCar, period_s: float, strategy="hinf", designs=None, **options)
                                   _opt(options, "pitch_gain"), options["yaw_gain"])
         if upper == "reference":
             out = with_reference(out, car, _opt(options, "reference_damping_ratio"), _opt(options, "reference_frequency_hz"))
+    if _opt(options, "anti_windup"):  # the local laws' states follow the force applied (anti_windup.with_model_gain)
+        out = with_model_gain(out, car)
     guard = travel_guard(_opt(options, "travel_guard"), upper, _opt(options, "local_design"), strat)
     if guard is not None:
         out = replace(out, travel_guard=guard)

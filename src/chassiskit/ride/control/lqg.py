@@ -22,8 +22,13 @@ the controller keeps as a state of its own. With ``p`` the predicted estimate, `
 command, ``e = y - C p - D_u q`` the innovation and ``M`` the filter gain, one cycle is
 ``f = p + M e``, ``u = -K_a f``, ``p+ = Phi f + Gamma u``, ``q+ = u``.
 
-The controller assumes the command it issued is the force applied: at the force limit the estimate
-drifts (no anti-windup yet). Designed for no latency.
+Anti-windup (default on; law option ``anti_windup=false`` turns it off): at the force limit the
+filter predicts with the force applied, not the command, and keeps the force applied as its previous
+command: ``p+ = Phi f + Gamma sat(u)``, ``q+ = sat(u)``, i.e. ``Aw = [Gamma; I]`` on the driven
+commands (:mod:`.anti_windup`). Its state then stays an estimate of the car's while the limit holds,
+and the saturated law's own dynamics are the filter's error dynamics ``Phi (I - M C)`` (stable:
+the estimator's spectral radius). Without it the filter assumes the command it issued is the force
+applied, and at the limit the estimate drifts. Designed for no latency.
 """
 
 from __future__ import annotations
@@ -39,6 +44,7 @@ from .. import fullcar
 from ..law import DiscreteLaw
 from ..road import N0, class_gd0
 from ..sensors import noise_std, signals
+from .anti_windup import checked
 from .design_models import ROAD_CORNER_RAD_S, road_state_model  # noqa: F401  (ROAD_CORNER_RAD_S: public here)
 from .laws import N_ACT
 from .lqr import fullcar_sampled
@@ -144,7 +150,8 @@ def design(car: FullCar, period_s: float, actuators: str = "all", acc_weight=Lqg
 
 def law(car: FullCar, period_s: float, latency_s: float = 0.0, **options) -> DiscreteLaw:
     """The LQG controller as a kernel law on the ECU sensors (see the module); ``options``: those of
-    :class:`~.options.LqgOptions` and ``actuators`` (:data:`~.options.ACTUATOR_SETS`).
+    :class:`~.options.LqgOptions` (``anti_windup``: the filter's observer anti-windup, default on) and
+    ``actuators`` (:data:`~.options.ACTUATOR_SETS`).
 
     Raises
     ------
@@ -155,6 +162,7 @@ def law(car: FullCar, period_s: float, latency_s: float = 0.0, **options) -> Dis
     """
     if latency_s > 0:
         raise InputError("the LQG law is designed for no latency; give --latency-s 0", where="latency_s")
+    anti_windup = bool(options.pop("anti_windup", LqgOptions.anti_windup))
     actuators = options.get("actuators", "all")
     d = design(car, float(period_s), **options)
     K, M, Phi, Gam, C, Du = d["K"], d["M"], d["Phi"], d["Gamma"], d["C"], d["Du"]
@@ -170,6 +178,11 @@ def law(car: FullCar, period_s: float, latency_s: float = 0.0, **options) -> Dis
     Cc[used] = np.hstack([-K @ I_MC, K @ MD])
     Dc[used] = -K @ M
     out = DiscreteLaw("lqg", tuple(d["measurements"]), Ac, Bc, Cc, Dc, float(period_s))
+    if anti_windup:  # the filter predicts with, and remembers, the force applied (see the module)
+        Aw = np.zeros((nx + nu, N_ACT))
+        Aw[:nx, used] = Gam
+        Aw[nx:, used] = np.eye(nu)
+        out = checked(out, Aw, "observer (exact: the filter predicts with the force applied)")
     out.info.update(design="sampled", regulator_spectral_radius=d["regulator_radius"],
                     estimator_spectral_radius=d["estimator_radius"])
     return out

@@ -386,6 +386,9 @@ class HinfOptions(LawOptions):
         Whether the suspension travels are measured besides the velocities (default false).
     design : {"auto", "sampled", "continuous"}
         How the controller is designed (:data:`DESIGNS`; default auto).
+    anti_windup : bool
+        Back-calculate what the force limit takes off into the controller's state (default true;
+        :mod:`chassiskit.ride.control.anti_windup`).
     """
 
     controller: ClassVar[str] = "hinf"
@@ -398,6 +401,7 @@ class HinfOptions(LawOptions):
     noise: float = option(1e-3, "measurement unit", "sensor noise weight", minimum=0.0)
     measure_travel: bool = option(False, "", "measure the suspension travels besides the velocities", _BOOL)
     design: str = _design()
+    anti_windup: bool = option(True, "", "feed what the force limit takes off back into the law's state", _BOOL)
 
 
 @dataclass(frozen=True)
@@ -415,6 +419,9 @@ class LqgOptions(LawOptions):
         ISO 8608 class of the lateral road input the filter assumes (default A).
     speed_kmh : float
         Speed the filter assumes [km/h] (default 80).
+    anti_windup : bool
+        Back-calculate what the force limit takes off into the controller's state (default true;
+        :mod:`chassiskit.ride.control.anti_windup`).
     """
 
     controller: ClassVar[str] = "lqg"
@@ -427,6 +434,7 @@ class LqgOptions(LawOptions):
     lateral_class: str = option("A", "", "ISO 8608 class of the lateral road input the Kalman filter assumes", _CHOICE,
                                 choices=tuple("ABCDEFGH"))
     speed_kmh: float = option(80.0, "km/h", "speed the Kalman filter assumes", above=0.0)
+    anti_windup: bool = option(True, "", "feed what the force limit takes off back into the law's state", _BOOL)
 
 
 @dataclass(frozen=True)
@@ -469,6 +477,9 @@ class HierarchicalOptions(LawOptions):
         Vertical and lateral damping of skyhook local laws [N s/m] (defaults 2500, 400).
     travel_guard : "auto", "off", TravelGuard or dict
         The end-stop guard (:mod:`chassiskit.ride.control.travel_guard`; default auto).
+    anti_windup : bool
+        Back-calculate what the force limit takes off into the local H-infinity laws' states (default true;
+        :mod:`chassiskit.ride.control.anti_windup`).
     """
 
     controller: ClassVar[str] = "hierarchical"
@@ -491,6 +502,7 @@ class HierarchicalOptions(LawOptions):
     c_sky: float = option(2500.0, "N s/m", "vertical damping of skyhook local laws", minimum=0.0)
     c_sky_y: float = option(400.0, "N s/m", "lateral damping of skyhook local laws", minimum=0.0)
     travel_guard: object = option("auto", "", "end-stop guard: auto, off, or a JSON object of its fields", _GUARD)
+    anti_windup: bool = option(True, "", "feed what the force limit takes off back into the law's state", _BOOL)
 
 
 #: The options class of each registered law, by controller name.

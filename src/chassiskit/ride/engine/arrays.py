@@ -33,6 +33,7 @@ class Law(NamedTuple):
     carry_error: bool
     guard_index: np.ndarray
     guard_par: np.ndarray
+    AwT: np.ndarray  # the anti-windup gain transposed (nu, nc); (0, 0): none
 
 
 class Actuators(NamedTuple):

@@ -25,7 +25,9 @@ Per step ``k`` (time ``k dt``) of :func:`run`:
    end-stop guard (:func:`travel_guard`); with ``carry_error`` the part of the previous command
    the force limit took off (:func:`shortfall`) added once; a semi-active actuator
    (``passive_mask``) keeps ``c`` only if it dissipates (``c * m[vrel_index] <= 0``), else 0
-   (:func:`dissipative`); then ``|c| <= u_max`` (:func:`clip`). Commands are stored with their instant.
+   (:func:`dissipative`); then ``|c| <= u_max`` (:func:`clip`); with the law's anti-windup the
+   part the limit stage took off goes back into its state, ``xc <- xc + Aw (f - c)``
+   (:func:`back_calculate`). Commands are stored with their instant.
 2. the command applied at ``k`` is the newest one whose instant ``j`` satisfies
    ``j + delay_steps <= k`` (zero before the first): hold and latency in one rule.
 3. ``x <- Ad x + Bu u_applied + Bw w_k``, with ``Ad`` banded (``ad_lower`` sub-, ``ad_upper``
@@ -342,15 +344,28 @@ def measure(x, wk, u, meas, CmT, DmuT, DmwT):
 
 
 @register_jitable
+def back_calculate(xc, AwT, cmd, out, d):
+    """Anti-windup (:attr:`chassiskit.ride.law.DiscreteLaw.anti_windup`), in place on the law's next
+    state ``xc``: ``d = out - cmd`` (the force applied less the command that entered the limit stage),
+    ``xc += Aw d`` (``AwT = Aw.T``) summed as :func:`gemv_ordered` sums it, term by term in ascending
+    actuator order, a zero ``d`` skipped: where nothing limits, ``xc`` is left as it was, bit for bit.
+    ``d`` is workspace."""
+    for i in range(out.shape[0]):
+        d[i] = out[i] - cmd[i]
+    gemv_ordered(xc, AwT, d)
+
+
+@register_jitable
 def law_cycle(xc, meas, t, w, o, t8, cmd, FF, j, err, out, B, TT, u_max, passive_mask, vrel_index, carry_error,
-              guard_index, guard_par):
+              guard_index, guard_par, AwT):
     """The law itself, measurements in, applied commands out; returns 1 if the force limit clipped.
 
     ``[c; xc+] = L [xc; m]`` with ``L = [[Cc, Dc], [Ac, Bc]]`` in dense blocks (:func:`blocks_mv`),
     then the upper level's constant allocation ``c <- T c`` when the law has one (``TT = T.T``,
     empty otherwise), the road feedforward of this control instant ``FF[j]`` (``FF`` empty: none), the end-stop guard
     (:func:`travel_guard`; ``guard_par`` all zero: none), the carried error, the semi-active rule
-    and the limit. ``t``, ``w``, ``o``, ``t8`` are workspace.
+    and the limit, then the anti-windup (:func:`back_calculate`; ``AwT`` empty: none). ``t``, ``w``,
+    ``o``, ``t8`` are workspace.
     """
     nu = out.shape[0]
     nc = xc.shape[0]
@@ -379,6 +394,8 @@ def law_cycle(xc, meas, t, w, o, t8, cmd, FF, j, err, out, B, TT, u_max, passive
             s = 1
         if carry_error:
             err[i] = shortfall(cmd[i], u_max[i])
+    if AwT.shape[0] > 0:
+        back_calculate(xc, AwT, cmd, out, t8)
     return s
 
 
@@ -434,7 +451,7 @@ def run(plant: Plant, law: Law, act: Actuators, out: Outputs, W, FF, x0, xc0, Y,
                 measure(x, W[k], u, meas, CmT, DmuT, DmwT)
                 sat_hist[j] = law_cycle(xc, meas, t, w, o, t8, cmd, FF, j, err, cmd_hist[j], B, TT, u_max,
                                         law.passive_mask, law.vrel_index, law.carry_error, law.guard_index,
-                                        law.guard_par)
+                                        law.guard_par, law.AwT)
             if has_ctrl and k >= delay_steps:
                 j = (k - delay_steps) // ctrl_every
                 u[:] = cmd_hist[j]
@@ -629,7 +646,7 @@ def run_nonlinear(plant: Plant, law: Law, act: Actuators, out: Outputs, el: Elem
                     gemv(meas, el.DmnT, g)
                 sat_hist[j] = law_cycle(xc, meas, t, w, o, t8, cmd, FF, j, err, cmd_hist[j], B, TT, u_max,
                                         law.passive_mask, law.vrel_index, law.carry_error, law.guard_index,
-                                        law.guard_par)
+                                        law.guard_par, law.AwT)
             if has_ctrl and k >= delay_steps:
                 j = (k - delay_steps) // ctrl_every
                 for i in range(nu):
@@ -989,6 +1006,9 @@ def run_batch(plant: Plant, law: Law, act: Actuators, out: BatchOutputs, ZR, YR,
                 if has_guard:
                     _guard(cmd, meas, law.guard_index, law.guard_par)
                 _limit(cmd, meas, ERR, law.passive_mask, law.vrel_index, u_max, law.carry_error, cmd_hist[j], sat_hist[j])
+                if law.AwT.shape[0] > 0:  # anti-windup, as back_calculate: d = f - c, XC += Aw d (ordered sums)
+                    t8[:, :] = cmd_hist[j] - cmd
+                    _madd(XC, law.AwT, t8)
             if has_ctrl:
                 if k >= delay_steps:
                     j = (k - delay_steps) // ctrl_every
@@ -1169,6 +1189,9 @@ def run_batch_nonlinear(plant: Plant, law: Law, act: Actuators, out: BatchOutput
                 if has_guard:
                     _guard(cmd, meas, law.guard_index, law.guard_par)
                 _limit(cmd, meas, ERR, law.passive_mask, law.vrel_index, u_max, law.carry_error, cmd_hist[j], sat_hist[j])
+                if law.AwT.shape[0] > 0:  # anti-windup, as back_calculate: d = f - c, XC += Aw d (ordered sums)
+                    t8[:, :] = cmd_hist[j] - cmd
+                    _madd(XC, law.AwT, t8)
             if has_ctrl:
                 if k >= delay_steps:
                     j = (k - delay_steps) // ctrl_every

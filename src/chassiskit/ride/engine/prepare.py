@@ -32,7 +32,8 @@ def law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: floa
     same law as two dense maps of ``xc`` and ``m`` (the batched kernel's); ``TT`` the allocation
     transposed (empty: none); ``ctrl_every`` the period in steps; ``passive_mask`` the semi-active
     actuators and ``vrel_index`` each one's extension velocity among the measurements;
-    ``carry_error``; ``guard_index``, ``guard_par`` the end-stop guard (:func:`chassiskit.ride.law.guard_arrays`).
+    ``carry_error``; ``guard_index``, ``guard_par`` the end-stop guard (:func:`chassiskit.ride.law.guard_arrays`);
+    ``AwT`` the anti-windup gain transposed (``(0, 0)``: none).
 
     Raises
     ------
@@ -49,14 +50,14 @@ def law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: floa
                     TT=np.zeros((0, 0)),
                     ctrl_every=1, passive_mask=np.zeros(nu, dtype=np.bool_), vrel_index=np.zeros(nu, dtype=np.int64),
                     carry_error=False,
-                    guard_index=np.zeros((nu, 2), dtype=np.int64), guard_par=np.zeros((nu, 3)))
+                    guard_index=np.zeros((nu, 2), dtype=np.int64), guard_par=np.zeros((nu, 3)), AwT=np.zeros((0, 0)))
     ctrl_every = control_steps(law, dt)
     nc = law.Ac.shape[0]
     nm = len(law.measurements)
-    shapes = {"Ac": (nc, nc), "Bc": (nc, nm), "Cc": (nu, nc), "Dc": (nu, nm)}
+    shapes = {"Ac": (nc, nc), "Bc": (nc, nm), "Cc": (nu, nc), "Dc": (nu, nm), "anti_windup": (nc, nu)}
     for name, shape in shapes.items():
-        if getattr(law, name).shape != shape:
-            raise InputError(f"{name} has shape {getattr(law, name).shape}, expected {shape}", where=f"controller '{law.name}'")
+        if getattr(law, name) is not None and np.shape(getattr(law, name)) != shape:
+            raise InputError(f"{name} has shape {np.shape(getattr(law, name))}, expected {shape}", where=f"controller '{law.name}'")
     law = grouped(law)  # the kernel's block layout (internal order only)
     Cm, Dm = model.signal_rows(law.measurements)
     vrel_index = np.zeros(nu, dtype=np.int64)
@@ -73,7 +74,8 @@ def law_arrays(model: fullcar.StateSpaceModel, law: DiscreteLaw | None, dt: floa
                 **law_blocks(law),
                 TT=np.zeros((0, 0)) if law.allocation is None else c(np.asarray(law.allocation, dtype=float).T),
                 ctrl_every=ctrl_every, passive_mask=np.array(law.semi_active, dtype=np.bool_), vrel_index=vrel_index,
-                carry_error=bool(law.carry_error), guard_index=guard_index, guard_par=guard_par)
+                carry_error=bool(law.carry_error), guard_index=guard_index, guard_par=guard_par,
+                AwT=np.zeros((0, 0)) if law.anti_windup is None or nc == 0 else c(np.asarray(law.anti_windup, dtype=float).T))
 
 
 def control_steps(law: DiscreteLaw, dt: float) -> int:
