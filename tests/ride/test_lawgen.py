@@ -45,7 +45,7 @@ def test_generated_law_equals_the_kernel(car, name, rng):
         FF = np.zeros((0, nu)) if law.feedforward is None else law.feedforward.forces(wk[None])
         s1 = law_cycle_compiled(k["xc"], meas, k["t"], k["w"], k["o"], k["t8"], k["cmd"], FF, 0, k["err"], k["out"],
                                 la["B"], la["TT"], u_max, la["passive_mask"], la["vrel_index"],
-                                la["carry_error"], la["guard_index"], la["guard_par"])
+                                la["carry_error"], la["guard_index"], la["guard_par"], la["AwT"])
         s2 = mod.cycle(wk, gsv["xc"], meas, gsv["o"], gsv["t"], gsv["t8"], gsv["cmd"], gsv["ff"], gsv["err"], gsv["out"],
                        u_max, la["passive_mask"], la["vrel_index"], ffP, la["carry_error"], mod.DIMS)
         assert s1 == s2

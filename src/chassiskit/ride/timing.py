@@ -33,7 +33,7 @@ def _loops():
     from .engine.kernels import law_cycle, measure
 
     @numba.njit
-    def law_cycles(n, meas, nc, B, TT, u_max, passive_mask, vrel_index, carry_error, guard_index, guard_par):
+    def law_cycles(n, meas, nc, B, TT, u_max, passive_mask, vrel_index, carry_error, guard_index, guard_par, AwT):
         nu = u_max.shape[0]
         xc = np.zeros(nc)
         o = np.zeros(nu + nc)
@@ -47,7 +47,7 @@ def _loops():
         s = 0
         for _ in range(n):
             s += law_cycle(xc, meas, t, w, o, t8, cmd, FF, 0, err, out, B, TT, u_max, passive_mask, vrel_index,
-                           carry_error, guard_index, guard_par)
+                           carry_error, guard_index, guard_par, AwT)
         return s
 
     @numba.njit
@@ -112,7 +112,7 @@ def kernel_cycle_ns(law: DiscreteLaw, model, force_limit: float = DEFAULT_FORCE_
     meas = np.resize(x, la["CmT"].shape[1])
     u_max = np.full(N_ACT, force_limit)
     args = (meas, law.Ac.shape[0], la["B"], la["TT"], u_max, la["passive_mask"],
-            la["vrel_index"], la["carry_error"], la["guard_index"], la["guard_par"])
+            la["vrel_index"], la["carry_error"], la["guard_index"], la["guard_par"], la["AwT"])
     return _median_ns(lambda k: _loops()[0](k, *args), n, repeats)
 
 
