@@ -450,7 +450,7 @@ def export_c_cmd(
         for tmp, text in zip(tmps, files.values()):
             tmp.write_text(text)
     print(f"{controller}: {', '.join(str(out / n) for n in files)} ({precision}, period {code.period_s:g} s, "
-          f"{len(code.measurements)} measurements, {code.multiply_adds} multiply-adds)")
+          f"{len(code.measurements)} measurements, {len(code.commands)} commands, {code.multiply_adds} multiply-adds)")
 
 
 @app.command("export-fmu")

@@ -18,6 +18,14 @@ the control rate, with the standard deviations of :data:`NOISE_STD` by kind of s
 accelerometers 0.05 m/s^2 rms (a MEMS accelerometer of about 0.3 mg/sqrt(Hz) over a few hundred
 Hz), travel sensors 0.2 mm rms (a 12-bit reading of about 0.2 m of travel, with some margin).
 The designs that model sensor noise assume these levels.
+
+Ranges (:data:`MEASUREMENT_RANGE`, :func:`measurement_range`): the readings an exported law
+(:mod:`chassiskit.ride.codegen.c`) accepts; outside them, or NaN, the reading is a fault and the law
+holds its last command. Body accelerometers +-50 m/s^2 (5.1 g: production body accelerometers are
++-2 g to +-6 g parts; a body on a road short of a crash stays within 2 g), wheel accelerometers
++-500 m/s^2 (51 g: hub-mounted parts span +-50 g to +-100 g; a wheel on a class D road at 90 km/h
+peaks near 20 g), travel sensors +-0.2 m (beyond any passenger car's travel between its end stops,
+about +-0.1 m). A reading outside these is a broken sensor or wire, not the car.
 """
 
 from __future__ import annotations
@@ -32,6 +40,9 @@ SENSOR_SETS = ("full", "velocities", "ecu")
 
 #: Noise standard deviation by kind of sensor [the signal's unit]: ``acceleration`` [m/s^2], ``travel`` [m].
 NOISE_STD = {"acceleration": 0.05, "travel": 0.2e-3}
+
+#: The range of a valid reading by kind of sensor, ``|m| <= range`` [the signal's unit] (see the module).
+MEASUREMENT_RANGE = {"body_acceleration": 50.0, "wheel_acceleration": 500.0, "travel": 0.2}
 
 #: The stream of the sensor noise's random numbers beside the road seed (the road's own stream
 #: is the seed alone, so the noise is independent of the road drawn with the same seed).
@@ -87,6 +98,22 @@ def noise_std(name: str) -> float:
         return NOISE_STD["travel"]
     raise InputError(f"sensor noise is defined for accelerometers and travel sensors (sensors ecu); the law reads "
                      f"'{name}'", where="sensor_noise")
+
+
+def measurement_range(name: str) -> float | None:
+    """The largest valid ``|reading|`` of the sensor of signal ``name`` (:data:`MEASUREMENT_RANGE`) [its unit],
+    or None for a signal that is not an ECU sensor's (a velocity, a state: only a non-finite value is a fault).
+
+    Examples
+    --------
+    >>> measurement_range("wheel_z_acc_1"), measurement_range("susp_travel_2"), measurement_range("susp_vel_1")
+    (500.0, 0.2, None)
+    """
+    if name not in signals("ecu"):
+        return None
+    if "_acc_" in name:
+        return MEASUREMENT_RANGE["wheel_acceleration" if name.startswith("wheel_") else "body_acceleration"]
+    return MEASUREMENT_RANGE["travel"]
 
 
 def measurement_noise(names, n_instants: int, seed: int, noise_free=()) -> np.ndarray:

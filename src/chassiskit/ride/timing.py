@@ -147,7 +147,7 @@ int main(int argc, char **argv)
     for (k = 0; k < n; ++k) {{ {p}_step(&in, &out); sink += out.force[0]; }}  /* warm-up */
     for (r = 0; r < reps; ++r) {{
         clock_gettime(CLOCK_MONOTONIC, &a);
-        for (k = 0; k < n; ++k) {{ {p}_step(&in, &out); sink += out.force[k & 7]; }}
+        for (k = 0; k < n; ++k) {{ {p}_step(&in, &out); sink += out.force[k % {p_upper}_N_CMD]; }}
         clock_gettime(CLOCK_MONOTONIC, &b);
         printf("%.6f\\n", ((b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec)) / (double)n);
     }}
@@ -165,7 +165,7 @@ class CTimer:
     def __init__(self, code: CCode):
         self.code = code
         self._dir = tempfile.TemporaryDirectory(prefix="chassiskit-c-")
-        main = _TIME_MAIN.format(p=code.prefix, nm1=max(len(code.measurements), 1))
+        main = _TIME_MAIN.format(p=code.prefix, p_upper=code.prefix.upper(), nm1=max(len(code.measurements), 1))
         self.exe = compile_with(code, main, Path(self._dir.name))
 
     def times(self, n: int = 20000, repeats: int = 15) -> np.ndarray:

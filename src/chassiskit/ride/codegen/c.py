@@ -45,8 +45,9 @@ import numpy as np
 
 from ...errors import InputError
 from ..fullcar import ACTUATORS
-from ..law import DiscreteLaw, block_groups, grouped, guard_arrays, law_matrix
+from ..law import DiscreteLaw, block_groups, driven_actuators, grouped, guard_arrays, law_matrix
 from ..metrics import DEFAULT_FORCE_LIMIT_N
+from ..sensors import measurement_range
 
 #: Precisions of the exported code -> the C type of its coefficients, states and arithmetic.
 PRECISIONS = {"double": "double", "float": "float"}
@@ -61,6 +62,7 @@ STRAIGHT_LINE_MAX = {"double": 10**6, "float": 400}
 #: The flags the harness and the timing compile with (the generated file's build line ``cc -O2 -std=c99``), warnings on.
 CFLAGS = ("-O2", "-std=c99", "-Wall", "-Wextra", "-pedantic")
 
+#: The commands the law computes inside (the full car's actuators); the step writes the driven ones.
 N_CMD = 8
 
 
@@ -83,6 +85,9 @@ class CCode:
         The texts of ``<prefix>.h``, ``<prefix>.c`` and ``README``.
     multiply_adds : int
         Multiply-adds of one step's linear part (the law's nonzeros and its allocation's).
+    commands : tuple of str
+        The actuators whose forces the step writes, in the order of ``cmd.force``
+        (:func:`chassiskit.ride.law.driven_actuators`: ``fz_1..fz_4`` for a law on vertical actuators).
     """
 
     prefix: str
@@ -94,6 +99,7 @@ class CCode:
     source: str
     readme: str
     multiply_adds: int
+    commands: tuple = tuple(ACTUATORS)
 
     def files(self) -> dict:
         """``{file name: text}`` of the three files."""
@@ -151,6 +157,8 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
     if not (np.isfinite(force_limit) and force_limit >= 0):
         raise InputError(f"must be >= 0 [N], got {force_limit}", where="--force-limit-n")
     name = "passive" if law is None else law.name
+    commands = driven_actuators(law)
+    nd = len(commands)
     if law is not None and law.feedforward is not None:
         raise InputError(f"controller '{name}' has a road feedforward ({law.feedforward.name}), which the C export "
                          "does not write: use an upper level without one", where="--controller")
@@ -235,7 +243,7 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
     if semi:
         body.append("        if (SEMI_ACTIVE[i] && c * m[VREL[i]] > " + lit(0.0) + ") c = " + lit(0.0) + ";")
     body.append(f"        f = clip(c);")
-    body.append("        out->force[i] = f;")
+    body.append("        fa[i] = f;")
     body.append("        if (f != c) sat = 1;")
     if carry:
         body.append("        err[i] = cmd[i] - clip(cmd[i]);  /* this cycle's own cut, carried once */")
@@ -244,17 +252,35 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
     if windup:  # the kernels' back_calculate: the part the limit stage took off, back into the state
         Aw = np.asarray(g.anti_windup, dtype=float)  # rows in the grouped state order, as xc here
         body.append("    /* anti-windup: d = force - cmd (what the limit stage took off), xc += Aw d */")
-        body.append(f"    for (i = 0; i < {N_CMD}; ++i) d[i] = out->force[i] - cmd[i];")
+        body.append(f"    for (i = 0; i < {N_CMD}; ++i) d[i] = fa[i] - cmd[i];")
         for j in range(N_CMD):
             rows = np.flatnonzero(Aw[:, j])
             if rows.size:
                 body.append(f"    if (d[{j}] != {lit(0.0)}) {{")
                 body += [f"        xc[{int(i)}] += {lit(Aw[i, j])} * d[{j}];" for i in rows]
                 body.append("    }")
+    body.append("    /* the driven actuators' forces out, remembered for a step with a faulty measurement */")
+    body += [f"    out->force[{k}] = last[{k}] = fa[{i}];" for k, i in enumerate(commands)]
     body.append("    out->saturated = sat;")
+    body += ["    out->fault = 0;", "    out->fault_index = -1;"]
+    # the measurement check, first: a faulty reading leaves the law's state and memory as they were
+    check = []
+    for j, sname in enumerate(meas):
+        r = measurement_range(sname)
+        cond = f"!(m[{j}] - m[{j}] == {lit(0.0)})" if r is None else f"!(m[{j}] >= {lit(-r)} && m[{j}] <= {lit(r)})"
+        check.append(f"    if ({cond}) bad = {j};  /* {sname}: {'finite' if r is None else f'|m| <= {r:g}'} */")
+    if check:
+        check = (["    /* measurement check: NaN or outside its range -> hold the last forces, flag the fault */", "    bad = -1;"]
+                 + check[::-1]  # the lowest faulty index last, so it is the one reported
+                 + ["    if (bad >= 0) {",
+                    f"        for (i = 0; i < {P}_N_CMD; ++i) out->force[i] = last[i];",
+                    "        out->saturated = 0;", "        out->fault = 1;", "        out->fault_index = bad;",
+                    "        return;", "    }"])
+    body[:0] = check
 
     n_state = max(nc, 1)
     enum = ",\n".join(f"    {P}_M_{_c_ident(s)} = {j}" for j, s in enumerate(meas))
+    cenum = ",\n".join(f"    {P}_F_{_c_ident(ACTUATORS[i])} = {k}" for k, i in enumerate(commands))
     header = f"""/* {p}.h: chassiskit controller '{name}' as C99 ({precision}). Generated by chassiskit.ride.codegen.c; do not edit.
  *
  * Call {p}_init() once, then {p}_step() every {period:g} s with the measurements of that instant;
@@ -267,7 +293,7 @@ def c_code(law: DiscreteLaw | None, *, precision: str = "double", force_limit: f
 typedef {real} {p}_real;
 
 #define {P}_N_MEAS {nm}
-#define {P}_N_CMD {N_CMD}
+#define {P}_N_CMD {nd}
 #define {P}_N_STATES {nc}
 #define {P}_PERIOD_S {period!r}
 #define {P}_FORCE_LIMIT_N {float(force_limit)!r}
@@ -282,9 +308,16 @@ typedef struct {{
     {p}_real m[{max(nm, 1)}];  /* the measurements in the order above{' (unused: the passive car reads none)' if not nm else ''} */
 }} {p}_meas;
 
+/* index of each actuator's force in {p}_cmd.force: the actuators the law drives */
+enum {{
+{cenum}
+}};
+
 typedef struct {{
-    {p}_real force[{P}_N_CMD];  /* actuator forces fz_1..fz_4, fy_1..fy_4 [N] */
+    {p}_real force[{P}_N_CMD];  /* the driven actuators' forces, in the order above [N] */
     int saturated;  /* 1 if the force limit clipped a command this step */
+    int fault;  /* 1 if a measurement was NaN or outside its range: the forces are the last step's, held */
+    int fault_index;  /* the first such measurement's index in {p}_meas.m, -1 if none */
 }} {p}_cmd;
 
 void {p}_init(void);
@@ -298,7 +331,9 @@ void {p}_step(const {p}_meas *in, {p}_cmd *out);
     if semi:
         tables.append(f"static const int SEMI_ACTIVE[{N_CMD}] = {{" + ", ".join("1" if i in semi else "0" for i in range(N_CMD)) + "};")
         tables.append(f"static const int VREL[{N_CMD}] = {{" + ", ".join(str(vrel.get(i, 0)) for i in range(N_CMD)) + "};")
-    decl = [f"    {real} cmd[{N_CMD}];", f"    {real} f;", "    int i, sat = 0;"]
+    decl = [f"    {real} cmd[{N_CMD}];", f"    {real} fa[{N_CMD}];", f"    {real} f;", "    int i, sat = 0;"]
+    if meas:
+        decl.append("    int bad;")
     if law is not None:
         decl.insert(0, f"    {real} o[{N_CMD + nc}];")
         if law.allocation is not None:
@@ -317,6 +352,7 @@ void {p}_step(const {p}_meas *in, {p}_cmd *out);
 
 static {real} xc[{n_state}];  /* the law's state{' (unused: a static law)' if not nc else ''} */
 static {real} err[{N_CMD}];  /* the force limit's cut of the previous command, carried once{' (unused)' if not carry else ''} */
+static {real} last[{nd}];  /* the forces of the last step, held on a step with a faulty measurement */
 {"".join(x + chr(10) for x in consts + tables)}{f"static {real} u_max = {lit(force_limit)};  /* the force limit [N] */{chr(10)}" if settable_limit else ""}
 static {real} clip({real} c)
 {{
@@ -330,6 +366,7 @@ void {p}_reset(void)
     int i;
     for (i = 0; i < {n_state}; ++i) xc[i] = {lit(0.0)};
     for (i = 0; i < {N_CMD}; ++i) err[i] = {lit(0.0)};
+    for (i = 0; i < {nd}; ++i) last[i] = {lit(0.0)};
 }}
 
 void {p}_init(void)
@@ -349,12 +386,14 @@ void {p}_step(const {p}_meas *in, {p}_cmd *out)
 }}
 """
     readme = _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry,
-                     law is not None and law.allocation is not None, None if law is None else law.travel_guard, windup)
-    return CCode(p, precision, meas, period, float(force_limit), header, source, readme, macs)
+                     law is not None and law.allocation is not None, None if law is None else law.travel_guard, windup,
+                     commands)
+    return CCode(p, precision, meas, period, float(force_limit), header, source, readme, macs,
+                 tuple(ACTUATORS[i] for i in commands))
 
 
 def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel, carry, allocation, guard=None,
-            windup=False) -> str:
+            windup=False, commands=tuple(range(N_CMD))) -> str:
     from ..fullcar import OUTPUT_UNITS
 
     lines = [f"chassiskit controller '{name}' as C99 ({precision})", "",
@@ -368,13 +407,25 @@ def _readme(p, name, precision, meas, period, force_limit, nc, macs, semi, vrel,
              "chassiskit.ride.fullcar.StateSpaceModel.signal_rows and chassiskit.conventions):"]
     for j, s in enumerate(meas):
         u = OUTPUT_UNITS.get(s) or signal_unit(s)
-        lines.append(f"  m[{j:2d}]  {s}  [{u}]")
+        r = measurement_range(s)
+        lines.append(f"  m[{j:2d}]  {s}  [{u}]  valid: " + ("finite" if r is None else f"|m| <= {r:g} {u}"))
     if not meas:
         lines.append("  none (the passive car: every force is 0)")
-    lines += ["", "Outputs (cmd.force[i], N; positive as chassiskit's actuator forces):"]
-    lines += [f"  force[{i}]  {a}" for i, a in enumerate(ACTUATORS)]
+    lines += ["", "Outputs (cmd.force[k], N; positive as chassiskit's actuator forces; the actuators the law drives,",
+              "the others' commands are 0 and not written):"]
+    lines += [f"  force[{k}]  {ACTUATORS[i]}" for k, i in enumerate(commands)]
     lines.append("  saturated: 1 when the force limit clipped a command this step")
-    steps = ["[cmd; xc+] = [[Cc, Dc], [Ac, Bc]] [xc; m]"]
+    lines.append("  fault: 1 when a measurement was NaN or outside its valid range (above); fault_index: the first")
+    lines.append("  such measurement (-1: none)")
+    if meas:
+        lines += ["", "Faulty measurements: a step with any measurement NaN or outside its valid range changes nothing",
+                  "inside the law (its state, the carried shortfall, the anti-windup) and returns the forces of the last",
+                  "good step (0 before the first) with fault = 1, saturated = 0. The next step whose measurements are all",
+                  "valid continues the law as though the faulty steps had not happened: the fault does not latch",
+                  f"(count or latch it in the caller; {p}_reset() restarts the law)."]
+    steps = (["measurement check: any m[j] NaN or outside its range -> hold the last forces, fault = 1, return"]
+             if meas else [])
+    steps.append("[cmd; xc+] = [[Cc, Dc], [Ac, Bc]] [xc; m]")
     if allocation:
         steps.append("upper level: cmd <- T cmd (the body equations' constant allocation of the eight local laws)")
     if guard is not None:

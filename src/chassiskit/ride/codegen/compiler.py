@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import ChassiskitError, InputError
-from .c import CFLAGS, N_CMD, CCode
+from .c import CFLAGS, CCode
 
 
 class CompilerError(ChassiskitError, RuntimeError):
@@ -65,7 +65,8 @@ def compile_warnings(code: CCode) -> str:
 _RUN_MAIN = """#include <stdio.h>
 #include <stdlib.h>
 #include "{p}.h"
-/* reads n rows of {nm} doubles (measurements), writes n rows of {nu} doubles (forces) and one saturation byte */
+/* reads n rows of {nm} doubles (measurements), writes n rows of {nu} doubles (forces), a saturation byte,
+   a fault byte and the fault index (int32) */
 int main(int argc, char **argv)
 {{
     long n, k;
@@ -74,7 +75,8 @@ int main(int argc, char **argv)
     {p}_meas in;
     {p}_cmd out;
     double row[{nm1}], f[{nu}];
-    unsigned char s;
+    unsigned char s, fl;
+    int fi32;
     long reset_every;
     if (argc != 5) return 2;
     n = atol(argv[3]);
@@ -90,7 +92,10 @@ int main(int argc, char **argv)
         {p}_step(&in, &out);
         for (i = 0; i < {nu}; ++i) f[i] = (double)out.force[i];
         s = (unsigned char)out.saturated;
-        if (fwrite(f, sizeof(double), {nu}, fo) != {nu} || fwrite(&s, 1, 1, fo) != 1) return 5;
+        fl = (unsigned char)out.fault;
+        fi32 = out.fault_index;
+        if (fwrite(f, sizeof(double), {nu}, fo) != {nu} || fwrite(&s, 1, 1, fo) != 1 || fwrite(&fl, 1, 1, fo) != 1
+            || fwrite(&fi32, sizeof(int), 1, fo) != 1) return 5;
     }}
     fclose(fi);
     fclose(fo);
@@ -103,13 +108,20 @@ def run_c(code: CCode, meas: np.ndarray, reset_every: int = 0) -> tuple[np.ndarr
     """Compile ``code`` with a driver and run its step once per row of ``meas`` (n, n_meas), from init
     (and, with ``reset_every`` > 0, calling its reset before every ``reset_every``-th row).
 
-    Returns the forces (n, 8) [N] and the saturation flags (n,). Compiled in a temporary folder.
+    Returns the forces (n, len(code.commands)) [N] and the saturation flags (n,). Compiled in a temporary folder.
     """
+    forces, sat, _, _ = run_c_faults(code, meas, reset_every)
+    return forces, sat
+
+
+def run_c_faults(code: CCode, meas: np.ndarray, reset_every: int = 0):
+    """:func:`run_c` with the step's fault outputs: ``(forces, saturated, fault (n,) bool, fault_index (n,) int)``."""
     meas = np.ascontiguousarray(meas, dtype=np.float64)
     if meas.ndim != 2 or meas.shape[1] != len(code.measurements):
         raise InputError(f"expected (n, {len(code.measurements)}) measurements, got shape {meas.shape}", where="meas")
     n = meas.shape[0]
-    main = _RUN_MAIN.format(p=code.prefix, nm=len(code.measurements), nm1=max(len(code.measurements), 1), nu=N_CMD)
+    nu = len(code.commands)
+    main = _RUN_MAIN.format(p=code.prefix, nm=len(code.measurements), nm1=max(len(code.measurements), 1), nu=nu)
     with tempfile.TemporaryDirectory(prefix="chassiskit-c-") as d:
         folder = Path(d)
         exe = compile_with(code, main, folder)
@@ -118,6 +130,7 @@ def run_c(code: CCode, meas: np.ndarray, reset_every: int = 0) -> tuple[np.ndarr
         if r.returncode != 0:
             raise CompilerError(f"the compiled law's driver exited with status {r.returncode}")
         raw = np.fromfile(folder / "cmd.bin", dtype=np.uint8)
-    rec = raw.reshape(n, N_CMD * 8 + 1)
-    forces = rec[:, :N_CMD * 8].copy().view(np.float64).reshape(n, N_CMD)
-    return forces, rec[:, -1].astype(bool)
+    rec = raw.reshape(n, nu * 8 + 2 + 4)
+    forces = rec[:, :nu * 8].copy().view(np.float64).reshape(n, nu)
+    index = rec[:, nu * 8 + 2:].copy().view(np.int32).reshape(n)
+    return forces, rec[:, nu * 8].astype(bool), rec[:, nu * 8 + 1].astype(bool), index.astype(np.int64)

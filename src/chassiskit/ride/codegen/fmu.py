@@ -10,8 +10,9 @@ the FMI 2.0 types they use instead of including the standard headers, so the FMU
 plain C99 compiler.
 
 Law FMU. Inputs: the law's measurements (:attr:`chassiskit.ride.law.DiscreteLaw.measurements`,
-chassiskit's signal names and SI units); outputs: the eight commands ``fz_1..fz_4``,
-``fy_1..fy_4`` [N] and ``saturated``; parameter ``force_limit_n`` [N]. A doStep from ``t`` runs one
+chassiskit's signal names and SI units); outputs: the commands of the actuators the law drives
+(:attr:`chassiskit.ride.codegen.c.CCode.commands`: ``fz_1..fz_4, fy_1..fy_4``, or ``fz_1..fz_4`` for a
+law on vertical actuators) [N] and ``saturated``; parameter ``force_limit_n`` [N]. A doStep from ``t`` runs one
 control cycle when ``t`` has reached the law's next sample instant: with ``t0`` the start time and
 ``P`` the period, cycle ``n = floor((t - t0) / P + 1e-6)`` runs at the first doStep whose ``n``
 exceeds the last cycle's. The cycle reads the inputs as set before that doStep and its commands are
@@ -219,15 +220,17 @@ def law_fmu(law: DiscreteLaw | None, *, force_limit: float = DEFAULT_FORCE_LIMIT
     nm = len(ins)
     variables = [Variable(s, "input", unit=_unit_of(s), start=0.0, description=_describe(s)) for s in ins]
     variables += [Variable(a, "output", unit="N", description=f"actuator force command {a}, held between cycles")
-                  for a in fullcar.ACTUATORS]
+                  for a in code.commands]
+    nout = len(code.commands)
     variables.append(Variable("force_limit_n", "parameter", unit="N", start=float(force_limit),
                               description="actuator force limit |f| <= force_limit_n"))
     variables.append(Variable("saturated", "output", kind="Boolean",
                               description="the force limit clipped a command in the last cycle"))
-    vr_out, vr_lim, vr_sat = nm, nm + 8, nm + 9
+    vr_out, vr_lim, vr_sat = nm, nm + nout, nm + nout + 1
     model = f"""#include "{p}.h"
 
 #define NM {nm}
+#define NOUT {nout}
 #define VR_OUT {vr_out}
 #define VR_LIMIT {vr_lim}
 #define VR_SAT {vr_sat}
@@ -235,7 +238,7 @@ def law_fmu(law: DiscreteLaw | None, *, force_limit: float = DEFAULT_FORCE_LIMIT
 
 typedef struct {{
     double in[NM + 1];
-    double out[8];
+    double out[NOUT];
     int sat;
     double force_limit;
     long last_cycle;
@@ -249,7 +252,7 @@ static void model_defaults(Model *m)
 {{
     int i;
     for (i = 0; i < NM + 1; ++i) m->in[i] = 0.0;
-    for (i = 0; i < 8; ++i) m->out[i] = 0.0;
+    for (i = 0; i < NOUT; ++i) m->out[i] = 0.0;
     m->sat = 0;
     m->force_limit = {float(force_limit)!r};
     m->last_cycle = -1;
@@ -274,7 +277,7 @@ static fmi2Status model_start(Instance *c)
     }}
     {p}_init();
     {p}_set_force_limit(({p}_real)m->force_limit);
-    for (i = 0; i < 8; ++i) m->out[i] = 0.0;
+    for (i = 0; i < NOUT; ++i) m->out[i] = 0.0;
     m->sat = 0;
     m->last_cycle = -1;
     return fmi2OK;
@@ -284,7 +287,7 @@ static fmi2Status model_get_real(Instance *c, fmi2ValueReference vr, fmi2Real *v
 {{
     Model *m = &c->model;
     if ((long)vr < n_meas) *v = m->in[vr];
-    else if (vr < VR_OUT + 8) *v = m->out[vr - VR_OUT];
+    else if (vr < VR_OUT + NOUT) *v = m->out[vr - VR_OUT];
     else if (vr == VR_LIMIT) *v = m->force_limit;
     else return fmi2Error;
     return fmi2OK;
@@ -340,7 +343,7 @@ static fmi2Status model_step(Instance *c, fmi2Real t, fmi2Real h)
         for (i = 0; i < NM; ++i) meas.m[i] = ({p}_real)m->in[i];
         {"meas.m[0] = 0;" if nm == 0 else ""}
         {p}_step(&meas, &cmd);
-        for (i = 0; i < 8; ++i) m->out[i] = (double)cmd.force[i];
+        for (i = 0; i < NOUT; ++i) m->out[i] = (double)cmd.force[i];
         m->sat = cmd.saturated;
         m->last_cycle = n;
     }}
