@@ -74,8 +74,8 @@ def test_c_law_equals_the_python_law_with_filter_and_anti_windup(controller):
     code = export_c.c_code(law, force_limit=CASES[controller][1])
     assert compiler.compile_warnings(code) == ""
     c, cs, fault, index = compiler.run_c_faults(code, meas)
-    assert c.shape == (meas.shape[0], 4)
-    assert replay.relative_difference(c, p[:, :4]) <= 1e-9  # measured 3.3e-15 (lqg), 1.0e-15 (hinf)
+    assert c.shape == (meas.shape[0], 8) and np.all(c[:, 4:] == 0.0)  # the four forces written, in the car's order
+    assert replay.relative_difference(c, p) <= 1e-9  # measured 3.3e-15 (lqg), 1.0e-15 (hinf)
     assert np.array_equal(cs, ps) and 0.0 < np.mean(ps) < 1.0  # the limit clips in part of the run
     assert not fault.any() and np.all(index == -1)
     # the anti-windup acts: the C law without it differs
@@ -121,10 +121,10 @@ def test_a_faulty_measurement_holds_the_forces_and_flags_it():
     c, cs, fault, index = compiler.run_c_faults(code, seq)
     ok = good >= 0
     assert np.array_equal(fault, ~ok)
-    assert replay.relative_difference(c[ok], p[good[ok], :4]) <= 1e-9  # the good steps: the law on the good rows
+    assert replay.relative_difference(c[ok], p[good[ok]]) <= 1e-9  # the good steps: the law on the good rows
     np.testing.assert_array_equal(cs[ok], ps[good[ok]])
     for i in np.flatnonzero(~ok):
-        held = c[i - 1] if i > 0 else np.zeros(4)
+        held = c[i - 1] if i > 0 else np.zeros(8)
         np.testing.assert_array_equal(c[i], held)
         assert not cs[i]
     expected_index = {0: j_travel, 100: j_body, 200: j_travel, 201: min(j_body, j_travel), 300: j_wheel, 400: j_body,

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ...errors import ChassiskitError, InputError
+from ..fullcar import ACTUATORS
 from .c import CFLAGS, CCode
 
 
@@ -108,7 +109,9 @@ def run_c(code: CCode, meas: np.ndarray, reset_every: int = 0) -> tuple[np.ndarr
     """Compile ``code`` with a driver and run its step once per row of ``meas`` (n, n_meas), from init
     (and, with ``reset_every`` > 0, calling its reset before every ``reset_every``-th row).
 
-    Returns the forces (n, len(code.commands)) [N] and the saturation flags (n,). Compiled in a temporary folder.
+    Returns the forces (n, 8) [N] in the full car's actuator order (:data:`chassiskit.ride.fullcar.ACTUATORS`,
+    as a simulation's applied forces: the step writes those of ``code.commands``, the others are 0) and the
+    saturation flags (n,). Compiled in a temporary folder.
     """
     forces, sat, _, _ = run_c_faults(code, meas, reset_every)
     return forces, sat
@@ -131,6 +134,8 @@ def run_c_faults(code: CCode, meas: np.ndarray, reset_every: int = 0):
             raise CompilerError(f"the compiled law's driver exited with status {r.returncode}")
         raw = np.fromfile(folder / "cmd.bin", dtype=np.uint8)
     rec = raw.reshape(n, nu * 8 + 2 + 4)
-    forces = rec[:, :nu * 8].copy().view(np.float64).reshape(n, nu)
+    driven = rec[:, :nu * 8].copy().view(np.float64).reshape(n, nu)
+    forces = np.zeros((n, len(ACTUATORS)))
+    forces[:, [ACTUATORS.index(a) for a in code.commands]] = driven
     index = rec[:, nu * 8 + 2:].copy().view(np.int32).reshape(n)
     return forces, rec[:, nu * 8].astype(bool), rec[:, nu * 8 + 1].astype(bool), index.astype(np.int64)
