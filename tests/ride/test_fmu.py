@@ -28,9 +28,10 @@ from fmpy.fmi2 import defaultCallbacks  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
 
 from chassiskit.cli import main  # noqa: E402
-from chassiskit.ride import fullcar  # noqa: E402
+from chassiskit.ride import fullcar, sensors  # noqa: E402
 from chassiskit.ride import road as _road  # noqa: E402
-from chassiskit.ride.codegen import compiler  # noqa: E402
+from chassiskit.ride.codegen import compiler, fmu as codegen_fmu  # noqa: E402
+from chassiskit.study.case import build_law  # noqa: E402
 from chassiskit.vehicle import preset  # noqa: E402
 
 needs_cc = pytest.mark.skipif(compiler.find_compiler() is None,
@@ -94,8 +95,9 @@ class Slave:
 def cosimulate(car: Slave, law: Slave, W: np.ndarray, outputs, force_limit: float) -> np.ndarray:
     """The master loop: car outputs ``outputs`` at every step of the road samples ``W`` (n, 8)."""
     meas = [v.name for v in law.md.modelVariables if v.causality == "input"]
-    road, forces = car.refs(fullcar.ROAD_INPUTS), car.refs(fullcar.ACTUATORS)
-    meas_car, meas_law, cmd = car.refs(meas), law.refs(meas), law.refs(fullcar.ACTUATORS)
+    driven = [v.name for v in law.md.modelVariables if v.causality == "output" and v.name in fullcar.ACTUATORS]
+    road, forces = car.refs(fullcar.ROAD_INPUTS), car.refs(driven)  # the car's other forces stay 0
+    meas_car, meas_law, cmd = car.refs(meas), law.refs(meas), law.refs(driven)
     out = car.refs(outputs)
     for s in (car.fmu, law.fmu):
         s.instantiate()
@@ -136,7 +138,7 @@ def test_outputs_and_inputs_are_named_as_chassiskit_names_them(tmp_path, car_fmu
     assert by["body_z_acc"].unit == "m/s^2" and by["zc_dot"].unit == "m/s" and by["body_pitch_acc"].unit == "rad/s^2"
     law = read_model_description(str(law_fmu(tmp_path, "skyhook")))
     lv = {v.name: v for v in law.modelVariables}
-    assert [n for n in lv if lv[n].causality == "output"] == list(fullcar.ACTUATORS) + ["saturated"]
+    assert [n for n in lv if lv[n].causality == "output"] == list(fullcar.ACTUATORS) + ["saturated", "fault"]
     assert lv["susp_vel_1"].causality == "input" and lv["susp_vel_1"].unit == "m/s"
     assert lv["force_limit_n"].causality == "parameter" and float(lv["force_limit_n"].start) == 2000.0
     # every signal the law reads, the car writes
@@ -147,7 +149,8 @@ def _compare(Y, names, sim, outputs):
     col = {n: i for i, n in enumerate(names)}
     ref = sim[:, [col[n] for n in outputs]]
     peak = np.max(np.abs(ref), axis=0)
-    err = np.max(np.abs(Y - ref), axis=0) / peak
+    diff = np.max(np.abs(Y - ref), axis=0)
+    err = np.divide(diff, peak, out=diff.copy(), where=peak > 0)  # a channel at 0 throughout (no lateral force): absolute
     return ref, err
 
 
@@ -166,6 +169,31 @@ def test_cosimulation_reproduces_ride_simulate(tmp_path, road_file, car_fmu, con
     assert np.max(np.abs(forces)) > 0.0
     if controller == "lqr":
         assert np.max(np.abs(forces)) == pytest.approx(FORCE_LIMIT, rel=1e-12), "the limit should clip in the run"
+
+
+def test_ecu_law_cosimulation_reproduces_ride_simulate(tmp_path, road_file, car_fmu):
+    """LQG on the ECU sensors and vertical actuators: 12 inputs named as the car FMU's outputs, 4 force
+    outputs and the fault flag; the co-simulation is ride simulate's run."""
+    args = ["--controller", "lqg", "--sensors", "ecu", "--actuators", "vertical"]
+    fmu = tmp_path / "lqg.fmu"
+    assert main(["ride", "export-fmu", *args, "--out", str(fmu)]) == 0
+    law = Slave(fmu, "law")
+    ins = [v.name for v in law.md.modelVariables if v.causality == "input"]
+    outs = [v.name for v in law.md.modelVariables if v.causality == "output"]
+    assert ins == list(sensors.signals("ecu", lateral=False)) and ins == list(codegen_fmu.law_inputs(
+        build_law("lqg", fullcar.state_space(preset("wu2014")), preset("wu2014"), DT,
+                  {"actuators": "vertical", "sensors": "ecu"})))
+    assert outs == ["fz_1", "fz_2", "fz_3", "fz_4", "saturated", "fault"]
+    out = tmp_path / "sim.csv"
+    assert main(["ride", "simulate", "--road", str(road_file), *args, "--force-limit-n", str(FORCE_LIMIT),
+                 "--out", str(out)]) == 0
+    names = out.read_text().splitlines()[0].split(",")
+    sim = np.loadtxt(out, delimiter=",", skiprows=1)
+    outputs = list(fullcar.OUTPUTS)
+    Y = cosimulate(Slave(car_fmu, "car"), law, _road.read_wheel_input(road_file).r, outputs, FORCE_LIMIT)
+    ref, err = _compare(Y, names, sim, outputs)
+    assert np.max(err) <= 1e-6, dict(zip(outputs, err))
+    assert np.max(np.abs(ref[:, [outputs.index(f"force_z_{i}") for i in range(1, 5)]])) > 0.0
 
 
 def test_fmu_rebuilt_from_its_sources_behaves_the_same(tmp_path, road_file, car_fmu):

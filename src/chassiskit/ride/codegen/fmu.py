@@ -12,7 +12,8 @@ plain C99 compiler.
 Law FMU. Inputs: the law's measurements (:attr:`chassiskit.ride.law.DiscreteLaw.measurements`,
 chassiskit's signal names and SI units); outputs: the commands of the actuators the law drives
 (:attr:`chassiskit.ride.codegen.c.CCode.commands`: ``fz_1..fz_4, fy_1..fy_4``, or ``fz_1..fz_4`` for a
-law on vertical actuators) [N] and ``saturated``; parameter ``force_limit_n`` [N]. A doStep from ``t`` runs one
+law on vertical actuators) [N], ``saturated`` and ``fault`` (a measurement NaN or outside its valid
+range, :mod:`chassiskit.ride.codegen.c`: the commands held); parameter ``force_limit_n`` [N]. A doStep from ``t`` runs one
 control cycle when ``t`` has reached the law's next sample instant: with ``t0`` the start time and
 ``P`` the period, cycle ``n = floor((t - t0) / P + 1e-6)`` runs at the first doStep whose ``n``
 exceeds the last cycle's. The cycle reads the inputs as set before that doStep and its commands are
@@ -20,10 +21,11 @@ the outputs from then on, held until the next cycle. A communication step longer
 refused (fmi2Error): the law would run slower than it was designed for. The generated law keeps
 its state in static variables, so one instance per process (``canBeInstantiatedOnlyOncePerProcess``).
 
-The inputs are built by one function, :func:`law_inputs`: today the law's measurements as the
-simulator forms them. A choice of production sensors (a sensor set mapping accelerometer and
-height-sensor channels to the measurements) and of vertical actuators would change that list and
-add the mapping to the wrapper, leaving the rest of the FMU as it is.
+The inputs are built by one function, :func:`law_inputs`: the law's measurements as the simulator
+forms them. On the production sensors (``--sensors ecu``) they are the ECU signals themselves (body
+and wheel accelerometers, travel sensors, :func:`chassiskit.ride.sensors.signals`), which the car FMU
+outputs by the same names, so no mapping is needed; with ``--actuators vertical`` the outputs are
+``fz_1..fz_4``.
 
 Car FMU. Inputs: the actuator forces ``fz_1..fy_4`` [N] and the road displacements
 ``zr_1..yr_4`` [m]; outputs: every channel ``ride simulate`` writes
@@ -226,7 +228,11 @@ def law_fmu(law: DiscreteLaw | None, *, force_limit: float = DEFAULT_FORCE_LIMIT
                               description="actuator force limit |f| <= force_limit_n"))
     variables.append(Variable("saturated", "output", kind="Boolean",
                               description="the force limit clipped a command in the last cycle"))
+    variables.append(Variable("fault", "output", kind="Boolean",
+                              description="a measurement of the last cycle was NaN or outside its valid range: "
+                                          "the commands are the previous cycle's, held"))
     vr_out, vr_lim, vr_sat = nm, nm + nout, nm + nout + 1
+    vr_fault = vr_sat + 1
     model = f"""#include "{p}.h"
 
 #define NM {nm}
@@ -234,12 +240,14 @@ def law_fmu(law: DiscreteLaw | None, *, force_limit: float = DEFAULT_FORCE_LIMIT
 #define VR_OUT {vr_out}
 #define VR_LIMIT {vr_lim}
 #define VR_SAT {vr_sat}
-#define N_VR {vr_sat + 1}
+#define VR_FAULT {vr_fault}
+#define N_VR {vr_fault + 1}
 
 typedef struct {{
     double in[NM + 1];
     double out[NOUT];
     int sat;
+    int fault;
     double force_limit;
     long last_cycle;
 }} Model;
@@ -254,6 +262,7 @@ static void model_defaults(Model *m)
     for (i = 0; i < NM + 1; ++i) m->in[i] = 0.0;
     for (i = 0; i < NOUT; ++i) m->out[i] = 0.0;
     m->sat = 0;
+    m->fault = 0;
     m->force_limit = {float(force_limit)!r};
     m->last_cycle = -1;
 }}
@@ -279,6 +288,7 @@ static fmi2Status model_start(Instance *c)
     {p}_set_force_limit(({p}_real)m->force_limit);
     for (i = 0; i < NOUT; ++i) m->out[i] = 0.0;
     m->sat = 0;
+    m->fault = 0;
     m->last_cycle = -1;
     return fmi2OK;
 }}
@@ -310,8 +320,9 @@ static fmi2Status model_set_real(Instance *c, fmi2ValueReference vr, fmi2Real v)
 
 static fmi2Status model_get_boolean(Instance *c, fmi2ValueReference vr, fmi2Boolean *v)
 {{
-    if (vr != VR_SAT) return fmi2Error;
-    *v = c->model.sat ? fmi2True : fmi2False;
+    if (vr == VR_SAT) *v = c->model.sat ? fmi2True : fmi2False;
+    else if (vr == VR_FAULT) *v = c->model.fault ? fmi2True : fmi2False;
+    else return fmi2Error;
     return fmi2OK;
 }}
 
@@ -345,6 +356,7 @@ static fmi2Status model_step(Instance *c, fmi2Real t, fmi2Real h)
         {p}_step(&meas, &cmd);
         for (i = 0; i < NOUT; ++i) m->out[i] = (double)cmd.force[i];
         m->sat = cmd.saturated;
+        m->fault = cmd.fault;
         m->last_cycle = n;
     }}
     return fmi2OK;
@@ -352,7 +364,7 @@ static fmi2Status model_step(Instance *c, fmi2Real t, fmi2Real h)
 """
     sources = dict(code.files())
     sources.pop("README")
-    sources[f"fmi2_{p}.c"] = _wrapper(p, model, vr_count=vr_sat + 1)
+    sources[f"fmi2_{p}.c"] = _wrapper(p, model, vr_count=vr_fault + 1)
     sources["README"] = code.readme + _LAW_NOTE.format(p=p)
     name = "passive" if law is None else law.name
     return Fmu(p, f"chassiskit controller {name}", f"chassiskit controller '{name}' (period {code.period_s:g} s), "
