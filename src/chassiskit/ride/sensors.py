@@ -22,10 +22,11 @@ The designs that model sensor noise assume these levels.
 Ranges (:data:`MEASUREMENT_RANGE`, :func:`measurement_range`): the readings an exported law
 (:mod:`chassiskit.ride.codegen.c`) accepts; outside them, or NaN, the reading is a fault and the law
 holds its last command. Body accelerometers +-50 m/s^2 (5.1 g: production body accelerometers are
-+-2 g to +-6 g parts; a body on a road short of a crash stays within 2 g), wheel accelerometers
-+-500 m/s^2 (51 g: hub-mounted parts span +-50 g to +-100 g; a wheel on a class D road at 90 km/h
-peaks near 20 g), travel sensors +-0.2 m (beyond any passenger car's travel between its end stops,
-about +-0.1 m). A reading outside these is a broken sensor or wire, not the car.
++-2 g to +-6 g parts), wheel accelerometers +-500 m/s^2 (51 g: hub-mounted parts span +-50 g to
++-100 g), travel sensors +-0.2 m (beyond any passenger car's travel between its end stops, about
++-0.1 m). On wu2014, passive, a class D road at 90 km/h (20 s, seed 1) peaks at 15.7 m/s^2 on the
+body and 134 m/s^2 on a wheel, a class C road at 7.8 and 67 m/s^2: three times inside the ranges. A
+reading outside them is a broken sensor or wire, not the car.
 """
 
 from __future__ import annotations
