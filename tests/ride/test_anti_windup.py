@@ -146,3 +146,12 @@ def test_every_kernel_runs_it_alike(setting, kernel, bandwidth):
         np.testing.assert_allclose(single.u, ref.u, rtol=0, atol=1e-9 * np.max(np.abs(ref.u)))
     without = simulate(model, road, replace(law, anti_windup=None), force_limit=150.0, kernel=kernel)
     assert np.max(np.abs(without.u - single.u)) > 1.0  # [N]: the back-calculation acts in this run
+
+
+def test_the_option_is_the_laws_not_the_designs(setting):
+    """``anti_windup`` changes the law only: the H-infinity design behind it is the same (``ride design``)."""
+    from chassiskit.ride.control.registry import hinf_designs
+
+    car = setting[0]
+    ((_, _, on),), ((_, _, off),) = hinf_designs("hinf", car), hinf_designs("hinf", car, {"anti_windup": False})
+    assert on.gamma_verified == off.gamma_verified

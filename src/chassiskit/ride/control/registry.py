@@ -265,6 +265,7 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
 
         kw = opts.changed()
         kw.pop("design", None)
+        kw.pop("anti_windup", None)  # the law's, not the design's
         kw.update(acts)
         if sensors == "ecu":
             kw["sensors"] = sensors
