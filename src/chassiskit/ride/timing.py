@@ -33,7 +33,7 @@ def _loops():
     from .engine.kernels import law_cycle, measure
 
     @numba.njit
-    def law_cycles(n, meas, nc, B, TT, u_max, passive_mask, vrel_index, carry_error, guard_index, guard_par):
+    def law_cycles(n, meas, nc, B, TT, u_max, passive_mask, vrel_index, carry_error, guard_index, guard_par, AwT):
         nu = u_max.shape[0]
         xc = np.zeros(nc)
         o = np.zeros(nu + nc)
@@ -47,7 +47,7 @@ def _loops():
         s = 0
         for _ in range(n):
             s += law_cycle(xc, meas, t, w, o, t8, cmd, FF, 0, err, out, B, TT, u_max, passive_mask, vrel_index,
-                           carry_error, guard_index, guard_par)
+                           carry_error, guard_index, guard_par, AwT)
         return s
 
     @numba.njit
@@ -112,7 +112,7 @@ def kernel_cycle_ns(law: DiscreteLaw, model, force_limit: float = DEFAULT_FORCE_
     meas = np.resize(x, la["CmT"].shape[1])
     u_max = np.full(N_ACT, force_limit)
     args = (meas, law.Ac.shape[0], la["B"], la["TT"], u_max, la["passive_mask"],
-            la["vrel_index"], la["carry_error"], la["guard_index"], la["guard_par"])
+            la["vrel_index"], la["carry_error"], la["guard_index"], la["guard_par"], la["AwT"])
     return _median_ns(lambda k: _loops()[0](k, *args), n, repeats)
 
 
@@ -147,7 +147,7 @@ int main(int argc, char **argv)
     for (k = 0; k < n; ++k) {{ {p}_step(&in, &out); sink += out.force[0]; }}  /* warm-up */
     for (r = 0; r < reps; ++r) {{
         clock_gettime(CLOCK_MONOTONIC, &a);
-        for (k = 0; k < n; ++k) {{ {p}_step(&in, &out); sink += out.force[k & 7]; }}
+        for (k = 0; k < n; ++k) {{ {p}_step(&in, &out); sink += out.force[k % {p_upper}_N_CMD]; }}
         clock_gettime(CLOCK_MONOTONIC, &b);
         printf("%.6f\\n", ((b.tv_sec - a.tv_sec) * 1e9 + (b.tv_nsec - a.tv_nsec)) / (double)n);
     }}
@@ -165,7 +165,7 @@ class CTimer:
     def __init__(self, code: CCode):
         self.code = code
         self._dir = tempfile.TemporaryDirectory(prefix="chassiskit-c-")
-        main = _TIME_MAIN.format(p=code.prefix, nm1=max(len(code.measurements), 1))
+        main = _TIME_MAIN.format(p=code.prefix, p_upper=code.prefix.upper(), nm1=max(len(code.measurements), 1))
         self.exe = compile_with(code, main, Path(self._dir.name))
 
     def times(self, n: int = 20000, repeats: int = 15) -> np.ndarray:
