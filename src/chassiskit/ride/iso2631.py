@@ -208,6 +208,77 @@ def _zpk_of(par: WeightingParameters) -> tuple[np.ndarray, np.ndarray, float]:
     return np.concatenate(zeros).astype(complex), np.concatenate(poles).astype(complex), float(gain)
 
 
+def _section(num, den_w: float, den_q: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(b2 s^2 + b1 s + b0) / (s^2 + (w/q) s + w^2)`` as a state space scaled by ``w`` (states of one
+    size whatever the corner: ``x1' = w x2``, ``x2' = -w x1 - (w/q) x2 + u``)."""
+    b2, b1, b0 = num
+    w, a1 = den_w, den_w / den_q
+    A = np.array([[0.0, w], [-w, -a1]])
+    B = np.array([[0.0], [1.0]])
+    C = np.array([[(b0 - b2 * w * w) / w, b1 - b2 * a1]])
+    return A, B, C, np.array([[b2]])
+
+
+def _series(first, second):
+    """The state space of ``second`` after ``first`` (one input, one output each)."""
+    A1, B1, C1, D1 = first
+    A2, B2, C2, D2 = second
+    n1, n2 = A1.shape[0], A2.shape[0]
+    A = np.block([[A1, np.zeros((n1, n2))], [B2 @ C1, A2]])
+    return A, np.vstack([B1, B2 @ D1]), np.hstack([D2 @ C1, C2]), D2 @ D1
+
+
+def weighting_state_space(name: str, band_limit_high: bool = True):
+    """An analog weighting as a state space ``(A, B, C, D)`` (one input, one output), a cascade of
+    second-order sections (the band-limiting high-pass, the low-pass, the a-v transition, the upward
+    step), each scaled by its corner frequency: a model for control design, where a polynomial
+    realization of the eighth-order filter would span 1e-1 to 1e7 in its coefficients.
+
+    Parameters
+    ----------
+    name : str
+        Weighting name (see :func:`weighting_parameters`).
+    band_limit_high : bool
+        Keep the band-limiting low-pass (100 Hz for Wk); ``False`` leaves it out, so a design model has
+        no 100 Hz poles: below 20 Hz that changes the gain by less than 2e-3 (the phase by up to
+        0.14 rad at 10 Hz, which a quadratic cost on white inputs does not see).
+
+    Returns
+    -------
+    A, B, C, D : ndarray
+        ``w' = A w + B a``, ``a_w = C w + D a`` [the input's unit].
+
+    Examples
+    --------
+    >>> A, B, C, D = weighting_state_space("Wk")
+    >>> s = 2j * np.pi * 1.0
+    >>> h = (C @ np.linalg.solve(s * np.eye(A.shape[0]) - A, B) + D)[0, 0]
+    >>> round(abs(h), 3)
+    0.482
+    """
+    par = weighting_parameters(name)
+    w1 = _TWO_PI * par.f1_hz
+    parts = [_section((1.0, 0.0, 0.0), w1, _Q_BAND)]
+    if band_limit_high:
+        w2 = _TWO_PI * par.f2_hz
+        parts.append(_section((0.0, 0.0, w2 * w2), w2, _Q_BAND))
+    if math.isfinite(par.f4_hz):
+        w4 = _TWO_PI * par.f4_hz
+        if math.isfinite(par.f3_hz):
+            w3 = _TWO_PI * par.f3_hz
+            parts.append(_section((0.0, w4 * w4 / w3, w4 * w4), w4, par.q4))
+        else:
+            parts.append(_section((0.0, 0.0, w4 * w4), w4, par.q4))
+    if math.isfinite(par.f5_hz):
+        w5, w6 = _TWO_PI * par.f5_hz, _TWO_PI * par.f6_hz
+        parts.append(_section((1.0, w5 / par.q5, w5 * w5), w6, par.q6))
+    out = parts[0]
+    for p in parts[1:]:
+        out = _series(out, p)
+    A, B, C, D = out
+    return A, B, par.gain * C, par.gain * D
+
+
 def weighting_tf(name: str) -> tuple[np.ndarray, np.ndarray]:
     """Analog transfer function of a weighting as polynomials in s [rad/s].
 

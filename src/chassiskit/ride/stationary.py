@@ -36,8 +36,11 @@ def _responses(model: fullcar.StateSpaceModel, f: np.ndarray, in_idx, out_idx) -
 
 
 def stationary_std(model: fullcar.StateSpaceModel, spec: RoadSpec, wheelbase_m: float, outputs=None,
-                   points_per_bandwidth: int = 40, max_points: int = 400_001) -> dict[str, float]:
-    """Stationary standard deviation of each output of the PASSIVE linear car [output units].
+                   points_per_bandwidth: int = 40, max_points: int = 400_001, weightings=None) -> dict[str, float]:
+    """Stationary standard deviation of each output of a linear car on the road [output units].
+
+    The model is the passive car, or any linear closed loop in its form whose inputs are the road
+    displacements (a model with actuator inputs has them first; they are left open).
 
     Parameters
     ----------
@@ -49,6 +52,9 @@ def stationary_std(model: fullcar.StateSpaceModel, spec: RoadSpec, wheelbase_m: 
         Wheelbase [m] (front-to-rear delay ``L / v``).
     outputs : sequence of str, optional
         Channels (default: every output).
+    weightings : mapping of str to str, optional
+        Output -> ISO 2631 weighting name (:func:`chassiskit.ride.iso2631.weighting_response`): that
+        output's PSD is weighted by ``|W(f)|^2``, so its value is the stationary a_w (``{"body_z_acc": "Wk"}``).
 
     Raises
     ------
@@ -73,6 +79,14 @@ def stationary_std(model: fullcar.StateSpaceModel, spec: RoadSpec, wheelbase_m: 
     f = np.linspace(f_lo, f_hi, npts)
     delay = np.exp(-2j * np.pi * f * tau)[:, None]
     rho = spec.track_coherence
+    gain2 = np.ones((f.size, len(oi)))
+    if weightings:
+        from .iso2631 import weighting_response
+
+        for name, w in dict(weightings).items():
+            if name not in outputs:
+                raise InputError(f"weights output '{name}', which is not among the outputs", where="weightings")
+            gain2[:, outputs.index(name)] = np.abs(weighting_response(w, f)) ** 2
     total = np.zeros(len(oi))
     groups = [(0, spec.vertical_gd0)]
     if spec.lateral:
@@ -85,6 +99,6 @@ def stationary_std(model: fullcar.StateSpaceModel, spec: RoadSpec, wheelbase_m: 
             H[sl] = _responses(model, f[sl], [nu + base + i for i in range(4)], oi)
         GL = H[:, :, 0] + H[:, :, 2] * delay
         GR = H[:, :, 1] + H[:, :, 3] * delay
-        Sy = S[:, None] * (np.abs(GL) ** 2 + np.abs(GR) ** 2 + 2 * rho * np.real(GL * np.conj(GR)))
+        Sy = gain2 * S[:, None] * (np.abs(GL) ** 2 + np.abs(GR) ** 2 + 2 * rho * np.real(GL * np.conj(GR)))
         total += simpson(Sy, x=f, axis=0)
     return {name: float(np.sqrt(val)) for name, val in zip(outputs, total)}

@@ -79,20 +79,26 @@ def spectral_radius(law: DiscreteLaw, model, latency_s: float = 0.0) -> float:
     ``[x; xc]+ = [[Ad + Bu Dc Cm, Bu Cc], [Bc Cm, Ac]] [x; xc]`` with past commands among the
     states where the latency or a force-dependent measurement needs them (the plant of
     :func:`chassiskit.ride.control.sampled.zoh_plant`, one more past command for ``u_a`` when it
-    holds too few).
+    holds too few). A car with ``actuator_bandwidth_hz`` has the actuators' lag in the loop
+    (:func:`with_actuator_lag`; its rate limit, a nonlinearity, is not).
     """
     from ..discretize import hold_matrices
 
     law = law.composed()
     Cm, Dm = model.signal_rows(law.measurements)
     Dmu = Dm[:, :N_ACT]
+    A, Bu = model.A, model.B[:, :N_ACT]
+    nl = getattr(model, "nonlinear", None)
+    if nl is not None and nl.bandwidth_hz is not None:
+        # the actuators' lag f' = 2 pi f_a (u - f): the forces are states, which the accelerometers read
+        A, Bu, Cm, Dmu = with_actuator_lag(A, Bu, Cm, Dmu, nl.bandwidth_hz)
     if latency_s > 0 or np.any(Dmu):
         import control
 
         from .sampled import zoh_plant
 
-        n = model.A.shape[0]
-        Gd = zoh_plant(control.ss(model.A, np.hstack([np.zeros((n, 1)), model.B[:, :N_ACT]]), Cm,
+        n = A.shape[0]
+        Gd = zoh_plant(control.ss(A, np.hstack([np.zeros((n, 1)), Bu]), Cm,
                                   np.zeros((Cm.shape[0], N_ACT + 1))), law.period_s, N_ACT, latency_s)
         Ad, Bu, Cm = np.asarray(Gd.A), np.asarray(Gd.B)[:, 1:], np.asarray(Gd.C)
         if np.any(Dmu):
@@ -107,8 +113,19 @@ def spectral_radius(law: DiscreteLaw, model, latency_s: float = 0.0) -> float:
             Cm = Cm.copy()
             Cm[:, n + d * N_ACT: n + (d + 1) * N_ACT] += Dmu
     else:
-        Ad, Bu, _ = hold_matrices(model.A, model.B[:, :N_ACT], law.period_s)
+        Ad, Bu, _ = hold_matrices(A, Bu, law.period_s)
     nc = law.Ac.shape[0]
     top = np.hstack([Ad + Bu @ law.Dc @ Cm, Bu @ law.Cc])
     bottom = np.hstack([law.Bc @ Cm, law.Ac]) if nc else np.zeros((0, top.shape[1]))
     return float(np.max(np.abs(np.linalg.eigvals(np.vstack([top, bottom])))))
+
+
+def with_actuator_lag(A, Bu, Cm, Dmu, bandwidth_hz: float):
+    """The plant ``x' = A x + Bu f``, ``m = Cm x + Dmu f`` with the forces behind a first-order lag
+    ``f' = 2 pi f_a (u - f)``: ``(A, Bu, Cm, Dmu)`` on the state ``[x; f]`` with ``u`` in (``Dmu`` zero:
+    a measurement reads the force, a state)."""
+    n, m = Bu.shape
+    wa = 2.0 * np.pi * bandwidth_hz
+    A2 = np.block([[A, Bu], [np.zeros((m, n)), -wa * np.eye(m)]])
+    B2 = np.vstack([np.zeros((n, m)), wa * np.eye(m)])
+    return A2, B2, np.hstack([Cm, Dmu]), np.zeros_like(Dmu)

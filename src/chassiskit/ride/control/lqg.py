@@ -104,12 +104,36 @@ def kalman_gain(Phi, C, Qd, R) -> tuple[np.ndarray, np.ndarray]:
 
 
 def estimator_model(car: FullCar, measurements, actuators: str, road_class: str, lateral_class: str,
-                    speed_kmh: float):
+                    speed_kmh: float, bandwidth_hz: float | None = None, filters=()):
     """The estimator's continuous model: ``(A, Bu, G, W, C, Du, R)`` on the state ``[q; q'; r]`` (36):
     the full car (:func:`chassiskit.ride.fullcar.state_space`) with the road positions as states
     driven by the road velocities (``G``, intensity ``W``), the measurements ``y = C x + Du u + v``
-    (``cov v = R`` at the control rate, :func:`chassiskit.ride.sensors.noise_std`)."""
-    A, G, Bu, C, Du = road_state_model(car, measurements, actuator_indices(actuators))
+    (``cov v = R`` at the control rate, :func:`chassiskit.ride.sensors.noise_std`).
+
+    With ``bandwidth_hz`` the actuator forces behind their lag follow as states (``[q; q'; r; f]``,
+    ``Du`` zero), and with ``filters`` (``(signal, A, B, C, D)`` of a weighting filter each, as
+    :class:`chassiskit.ride.control.tuning.DesignProblem` holds them) their states last, driven by the
+    signal they weigh: states the regulator's cost has, which the filter then estimates too."""
+    measurements = list(measurements)
+    inputs = [f[0] for f in filters]
+    A, G, Bu, C, Du = road_state_model(car, measurements + inputs, actuator_indices(actuators), bandwidth_hz)
+    if filters:
+        ny = len(measurements)
+        Cs, Ds = C[ny:], Du[ny:]
+        C, Du = C[:ny], Du[:ny]
+        nw = sum(f[1].shape[0] for f in filters)
+        n0 = A.shape[0]
+        A = np.block([[A, np.zeros((n0, nw))], [np.zeros((nw, n0 + nw))]])
+        G = np.vstack([G, np.zeros((nw, G.shape[1]))])
+        Bu = np.vstack([Bu, np.zeros((nw, Bu.shape[1]))])
+        C = np.hstack([C, np.zeros((ny, nw))])
+        k = n0
+        for j, (_, Aw, Bw, _, _) in enumerate(filters):
+            m = Aw.shape[0]
+            A[k:k + m, k:k + m] = Aw
+            A[k:k + m, :n0] += np.outer(Bw[:, 0], Cs[j])
+            Bu[k:k + m] += np.outer(Bw[:, 0], Ds[j])
+            k += m
     W = np.diag([road_velocity_intensity(road_class, speed_kmh)] * 4 + [road_velocity_intensity(lateral_class, speed_kmh)] * 4)
     R = np.diag([noise_std(m) ** 2 for m in measurements])
     return A, Bu, G, W, C, Du, R
@@ -118,28 +142,50 @@ def estimator_model(car: FullCar, measurements, actuators: str, road_class: str,
 @functools.lru_cache(maxsize=16)
 def design(car: FullCar, period_s: float, actuators: str = "all", acc_weight=LqgOptions.acc_weight,
            travel_limit=LqgOptions.travel_limit, tire_limit=LqgOptions.tire_limit, force_scale=LqgOptions.force_scale,
-           road_class=LqgOptions.road_class, lateral_class=LqgOptions.lateral_class, speed_kmh=LqgOptions.speed_kmh):
-    """The LQG design for ``period_s``: a dict with the regulator ``K`` (on ``[q; q'; r]``), the filter
-    gain ``M``, the predicted error covariance ``P``, the sampled model (``Phi``, ``Gamma``, ``C``,
-    ``Du``, ``R``) and the measurement names."""
+           road_class=LqgOptions.road_class, lateral_class=LqgOptions.lateral_class, speed_kmh=LqgOptions.speed_kmh,
+           tuning=LqgOptions.tuning, comfort_weight=LqgOptions.comfort_weight):
+    """The LQG design for ``period_s``: a dict with the regulator ``K`` (on ``[q; q'; r]``, and the
+    forces and the cost's filter states where the regulator has them), the filter gain ``M``, the
+    predicted error covariance ``P``, the sampled model (``Phi``, ``Gamma``, ``C``, ``Du``, ``R``) and the
+    measurement names. ``tuning``, ``comfort_weight``: the regulator's cost
+    (:func:`chassiskit.ride.control.lqr.law`); with the car's cost or an actuator lag the regulator is
+    :func:`chassiskit.ride.control.lqr.tuned_sampled`'s and the estimator has its states."""
+    from . import tuning as _t
+    from .lqr import tuned_sampled
+
     meas = signals("ecu", lateral=actuators == "all")
-    A, Bu, G, W, C, Du, R = estimator_model(car, meas, actuators, road_class, lateral_class, speed_kmh)
-    Phi, Gam, Qd = sampled_model(A, Bu, G, W, period_s)
-    M, P = kalman_gain(Phi, C, Qd, R)
-    kw = dict(acc_weight=acc_weight, travel_limit=travel_limit, tire_limit=tire_limit, force_scale=force_scale)
-    if actuators != "all":
-        kw["actuators"] = actuators
-    reg = fullcar_sampled(car, float(period_s), 0.0, **kw)
+    paper = dict(acc_weight=acc_weight, travel_limit=travel_limit, tire_limit=tire_limit, force_scale=force_scale)
+    given = {k: v for k, v in paper.items() if v != getattr(LqgOptions, k)}
+    if comfort_weight != LqgOptions.comfort_weight:
+        given["comfort_weight"] = comfort_weight
+    how = _t.resolve(car, tuning, given)
     so = fullcar.second_order(car)
     S = np.linalg.solve(so.K, so.Br_k)
     n = len(fullcar.DOF)
-    Kx = reg.Kx
-    K = np.hstack([Kx[:, :n], Kx[:, n:], -Kx[:, :n] @ S])
+    if how == "paper" and car.actuator_bandwidth_hz is None:
+        A, Bu, G, W, C, Du, R = estimator_model(car, meas, actuators, road_class, lateral_class, speed_kmh)
+        kw = dict(paper)
+        if actuators != "all":
+            kw["actuators"] = actuators
+        reg = fullcar_sampled(car, float(period_s), 0.0, **kw)
+        Kx = reg.Kx
+        K = np.hstack([Kx[:, :n], Kx[:, n:], -Kx[:, :n] @ S])
+    else:
+        kw = dict(paper) if how == "paper" else dict(comfort_weight=float(comfort_weight))
+        p, reg = tuned_sampled(car, float(period_s), 0.0, actuators=actuators,
+                               tuning=how, **kw)
+        A, Bu, G, W, C, Du, R = estimator_model(_t.linear_car(car), meas, actuators, road_class, lateral_class,
+                                                speed_kmh, p.bandwidth_hz, p.filters)
+        Kx = reg.Kx
+        # regulator on [xi; q'; f; w], estimator on [q; q'; r; f; w]
+        K = np.hstack([Kx[:, :n], Kx[:, n:2 * n], -Kx[:, :n] @ S, Kx[:, 2 * n:]])
+    Phi, Gam, Qd = sampled_model(A, Bu, G, W, period_s)
+    M, P = kalman_gain(Phi, C, Qd, R)
     rho_est = float(np.max(np.abs(np.linalg.eigvals(Phi - Phi @ M @ C))))
     if not rho_est < 1.0:
         raise SynthesisError(f"LQG: the Kalman filter's error dynamics are unstable (spectral radius {rho_est:.6g})")
     return dict(K=K, M=M, P=P, Phi=Phi, Gamma=Gam, C=C, Du=Du, R=R, Qd=Qd, measurements=meas,
-                regulator_radius=reg.closed_loop_radius, estimator_radius=rho_est)
+                regulator_radius=reg.closed_loop_radius, estimator_radius=rho_est, tuning=how)
 
 
 def law(car: FullCar, period_s: float, latency_s: float = 0.0, **options) -> DiscreteLaw:

@@ -26,6 +26,7 @@ from . import sampled_lqr
 from .design_models import fullcar_velocity_model
 from .laws import lti_law, static_law
 from .options import LqrOptions, actuator_indices
+from .tuning import COMFORT_WEIGHT
 
 #: ``force_scale`` plays the role of R: with paper A's 2000 N the gain asks for more than 2000 N on a
 #: class-D road (clipped 42 % of the time, body heave acceleration doubled: measured on wu2014, 60 km/h).
@@ -78,16 +79,45 @@ def fullcar_sampled(car: FullCar, period_s: float, latency_s: float = 0.0, acc_w
     return sampled_lqr.design(A, Bu, *_cost(Cz, Dz, wz, force_scale), period_s, latency_s)
 
 
-def sampled_law(name: str, measurements, actuators, d) -> DiscreteLaw:
+def sampled_law(name: str, measurements, actuators, d, n_internal: int = 0) -> DiscreteLaw:
     """A :class:`~chassiskit.ride.control.sampled_lqr.SampledLQR` as a kernel law: its states are the
-    past commands it issued, ``u[k] = -Kx m - Kq q``, ``q+ = [u[k], q_1, ..., q_(n-1)]``."""
+    plant states it does not measure (the last ``n_internal`` of the design's: actuator forces behind a
+    lag, weighting filters), propagated by the design's own sampled model, and the past commands it
+    issued: ``u[k] = -Kx m - Kc c``, ``c+ = (Ad - Bd K)[c, :] [m; c]``.
+
+    With ``n_internal = 0`` the states are the past commands only, ``q+ = [u[k], q_1, ..., q_(n-1)]``.
+    The internal states are the law's model of them: exact on the linear car, where the actuators
+    apply the commands issued (the force limit aside)."""
     m, nq = d.Kx.shape[0], d.Kq.shape[1]
-    Ac = np.zeros((nq, nq))
-    Bc = np.zeros((nq, d.Kx.shape[1]))
-    if nq:
-        Ac[:m], Bc[:m] = -d.Kq, -d.Kx
-        Ac[m:, :nq - m] = np.eye(nq - m)
-    return lti_law(name, measurements, actuators, Ac, Bc, -d.Kq, -d.Kx, d.period_s)
+    if n_internal == 0:
+        Ac = np.zeros((nq, nq))
+        Bc = np.zeros((nq, d.Kx.shape[1]))
+        if nq:
+            Ac[:m], Bc[:m] = -d.Kq, -d.Kx
+            Ac[m:, :nq - m] = np.eye(nq - m)
+        return lti_law(name, measurements, actuators, Ac, Bc, -d.Kq, -d.Kx, d.period_s)
+    n_meas = d.Kx.shape[1] - n_internal
+    K = np.hstack([d.Kx, d.Kq])
+    F = d.Ad - d.Bd @ K
+    c = slice(n_meas, None)
+    return lti_law(name, measurements, actuators, F[c, c], F[c, :n_meas], -K[:, c], -K[:, :n_meas], d.period_s)
+
+
+@functools.lru_cache(maxsize=16)
+def tuned_sampled(car: FullCar, period_s: float, latency_s: float = 0.0, actuators: str = "all", tuning: str = "car",
+                  comfort_weight: float = COMFORT_WEIGHT, acc_weight=LqrOptions.acc_weight,
+                  travel_limit=LqrOptions.travel_limit, tire_limit=LqrOptions.tire_limit,
+                  force_scale=LqrOptions.force_scale):
+    """``(problem, SampledLQR)``: the full-car LQR designed for ``period_s`` and ``latency_s`` on the
+    car's own cost (``tuning="car"``, :func:`chassiskit.ride.control.tuning.car_problem`) or on paper
+    A's (``"paper"``) with the car's actuator lag as states."""
+    from . import tuning as _t
+
+    if tuning == "car":
+        p = _t.car_problem(car, actuators, comfort_weight)
+    else:
+        p = _t.paper_problem(car, actuators, acc_weight, travel_limit, tire_limit, force_scale)
+    return p, sampled_lqr.design(p.A, p.Bu, p.Q, p.R, p.N, period_s, latency_s)
 
 
 def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: float = 0.0, **options):
@@ -96,9 +126,27 @@ def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: fl
     ``design="sampled"``: the gain (and the past commands' gain when ``latency_s > 0``) of the
     same cost designed for the period (:func:`fullcar_sampled`); else the continuous gain.
     ``actuators`` (an option, :data:`~.options.ACTUATOR_SETS`): the actuators designed for and
-    driven; the others' commands are zero."""
+    driven; the others' commands are zero. ``tuning`` and ``comfort_weight``
+    (:func:`chassiskit.ride.control.tuning.resolve`): the car's own cost, or paper A's. The car's
+    cost, or a car with ``actuator_bandwidth_hz``, has states the law does not measure (the
+    weighting filters, the forces behind the lag): the law keeps them itself and is always
+    designed for its period (:func:`tuned_sampled`, :func:`sampled_law`)."""
+    from . import tuning as _t
+
     meas = [f"xi_{d}" for d in fullcar.DOF] + [f"{d}_dot" for d in fullcar.DOF]
-    used = actuator_indices(options.get("actuators", "all"))
+    actuators = options.get("actuators", "all")
+    used = actuator_indices(actuators)
+    comfort = options.pop("comfort_weight", COMFORT_WEIGHT)
+    how = _t.resolve(car, options.pop("tuning", "auto"), {**options, **({"comfort_weight": comfort}
+                                                                        if comfort != COMFORT_WEIGHT else {})})
+    if how == "car" or car.actuator_bandwidth_hz is not None:
+        kw = dict(options, tuning=how)
+        if how == "car":
+            kw["comfort_weight"] = float(comfort)
+        p, d = tuned_sampled(car, float(period_s), float(latency_s), **kw)
+        out = sampled_law("lqr", meas, used, d, p.n_internal)
+        out.info.update(design="sampled", latency_s=float(latency_s), tuning=how)
+        return out
     if design == "sampled":
         d = fullcar_sampled(car, float(period_s), float(latency_s), **options)
         out = sampled_law("lqr", meas, used, d)

@@ -74,7 +74,7 @@ _FLOAT, _BOOL, _CHOICE, _AUTO_FLOAT, _OPTIONAL_FLOAT, _STRATEGY, _GUARD = (
 
 
 def option(default, unit: str, doc: str, kind: str = _FLOAT, *, choices: tuple = (), minimum: float | None = None,
-           above: float | None = None):
+           above: float | None = None, maximum: float | None = None):
     """A law option: a dataclass field with its unit, description and value check in ``metadata``.
 
     Parameters
@@ -90,9 +90,11 @@ def option(default, unit: str, doc: str, kind: str = _FLOAT, *, choices: tuple =
         ``"strategy"`` (one of :data:`STRATEGIES` or eight of them) or ``"travel_guard"``.
     minimum, above : float, optional
         The smallest value allowed (``minimum``), or the value it must exceed (``above``).
+    maximum : float, optional
+        The largest value allowed.
     """
     return field(default=default, metadata=dict(unit=unit, doc=doc, kind=kind, choices=tuple(choices),
-                                                minimum=minimum, above=above))
+                                                minimum=minimum, above=above, maximum=maximum))
 
 
 def strategies(spec) -> tuple[str, ...]:
@@ -121,6 +123,9 @@ def _checked_number(name: str, value, meta: dict) -> float:
         raise InputError(f"must be >= {lo:g}{_unit(meta)}, got {value!r}", where=f"controller_options.{name}")
     if above is not None and not value > above:
         raise InputError(f"must be > {above:g}{_unit(meta)}, got {value!r}", where=f"controller_options.{name}")
+    hi = meta.get("maximum")
+    if hi is not None and value > hi:
+        raise InputError(f"must be <= {hi:g}{_unit(meta)}, got {value!r}", where=f"controller_options.{name}")
     return float(value)
 
 
@@ -279,6 +284,21 @@ def _shown(v) -> str:
     return f"{v:g}" if isinstance(v, float) else str(v)
 
 
+#: ``tuning`` of the LQR, LQG and H-infinity laws (:mod:`chassiskit.ride.control.tuning`): ``car`` weighs
+#: each channel by the passive car's own response, ``paper`` uses paper A's weights (``acc_weight`` etc.),
+#: ``auto`` is ``paper`` on paper A's car or when one of those weights is given, else ``car``.
+TUNINGS = ("auto", "paper", "car")
+
+
+def _tuning():
+    return option("auto", "", "the cost: the car's own (car), paper A's weights (paper), or auto", _CHOICE,
+                  choices=TUNINGS)
+
+
+def _comfort_weight():
+    return option(0.5, "-", "with the car's cost: 0 road holding .. 1 comfort", minimum=0.0, maximum=1.0)
+
+
 def _design():
     return option("auto", "", "design for the control period and latency (sampled), in continuous time, or "
                   "choose (auto)", _CHOICE, choices=DESIGNS)
@@ -352,6 +372,12 @@ class LqrOptions(LawOptions):
         Actuator force scale [N] (default 100).
     design : {"auto", "sampled", "continuous"}
         How the gain is designed (:data:`DESIGNS`; default auto).
+    tuning : {"auto", "paper", "car"}
+        The cost (:data:`TUNINGS`, :func:`chassiskit.ride.control.tuning.resolve`; default auto): with
+        ``car`` the four options above are not used.
+    comfort_weight : float
+        With the car's cost, where on its front [-]: 0 road holding, 1 comfort (default 0.5, about
+        the passive car's travel).
     """
 
     controller: ClassVar[str] = "lqr"
@@ -360,6 +386,8 @@ class LqrOptions(LawOptions):
     tire_limit: float = option(0.02, "m", "tyre deflection scale of the cost", above=0.0)
     force_scale: float = option(100.0, "N", "actuator force scale of the cost", above=0.0)
     design: str = _design()
+    tuning: str = _tuning()
+    comfort_weight: float = _comfort_weight()
 
 
 @dataclass(frozen=True)
@@ -386,6 +414,12 @@ class HinfOptions(LawOptions):
         Whether the suspension travels are measured besides the velocities (default false).
     design : {"auto", "sampled", "continuous"}
         How the controller is designed (:data:`DESIGNS`; default auto).
+    tuning : {"auto", "paper", "car"}
+        The weights (:data:`TUNINGS`; default auto): with ``car`` ``acc_weight``, ``travel_limit``,
+        ``tire_limit`` and ``force_scale`` come from the car's passive responses
+        (:func:`chassiskit.ride.control.tuning.hinf_weights`), each one given overriding its value.
+    comfort_weight : float
+        With the car's weights, where on the front [-]: 0 road holding, 1 comfort (default 0.5).
     """
 
     controller: ClassVar[str] = "hinf"
@@ -398,6 +432,8 @@ class HinfOptions(LawOptions):
     noise: float = option(1e-3, "measurement unit", "sensor noise weight", minimum=0.0)
     measure_travel: bool = option(False, "", "measure the suspension travels besides the velocities", _BOOL)
     design: str = _design()
+    tuning: str = _tuning()
+    comfort_weight: float = _comfort_weight()
 
 
 @dataclass(frozen=True)
@@ -415,6 +451,8 @@ class LqgOptions(LawOptions):
         ISO 8608 class of the lateral road input the filter assumes (default A).
     speed_kmh : float
         Speed the filter assumes [km/h] (default 80).
+    tuning, comfort_weight
+        The regulator's cost, as :class:`LqrOptions` (defaults auto, 0.5).
     """
 
     controller: ClassVar[str] = "lqg"
@@ -427,6 +465,8 @@ class LqgOptions(LawOptions):
     lateral_class: str = option("A", "", "ISO 8608 class of the lateral road input the Kalman filter assumes", _CHOICE,
                                 choices=tuple("ABCDEFGH"))
     speed_kmh: float = option(80.0, "km/h", "speed the Kalman filter assumes", above=0.0)
+    tuning: str = _tuning()
+    comfort_weight: float = _comfort_weight()
 
 
 @dataclass(frozen=True)
