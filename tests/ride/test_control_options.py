@@ -36,7 +36,8 @@ def test_the_laws_defaults_are_the_dataclasses():
     assert inspect.signature(lqr.fullcar_gain).parameters["acc_weight"].default == options.LqrOptions().acc_weight == 3.0
     sig = inspect.signature(centralized.centralized_plant).parameters
     assert {k: sig[k].default for k in sig if k not in ("car", "actuators", "sensors")} == {  # fields of the run
-        k: v for k, v in options.HinfOptions().to_dict().items() if k != "design"}
+        k: v for k, v in options.HinfOptions().to_dict().items() if k not in ("design", "tuning", "comfort_weight")}
+    # tuning and comfort_weight are resolved into the weights before the plant (ride.control.tuning)
     assert inspect.signature(hierarchical.quarter_car_plant).parameters["body_acc_weight"].default == 0.6
 
 

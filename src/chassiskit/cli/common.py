@@ -95,7 +95,7 @@ FIELD_FLAGS = {
     "gd0": "--gd0", "track_coherence": "--track-coherence",
     "controller_options.design": "--design", "controller_options.strategy": "--strategy",
     "controller_options.upper_level": "--upper-level", "controller_options.local_design": "--local-design",
-    "controller_options.travel_guard": "--travel-guard",
+    "controller_options.travel_guard": "--travel-guard", "controller_options.comfort_weight": "--comfort-weight",
     # the laws name their own options bare (ride.control.hierarchical: where="upper_level")
     "design": "--design", "strategy": "--strategy", "upper_level": "--upper-level", "local_design": "--local-design",
     "travel_guard": "--travel-guard",

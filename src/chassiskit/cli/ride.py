@@ -30,6 +30,8 @@ _SENSOR_NOISE = typer.Option(None, "--sensor-noise", help="on | off (default): w
                              "rate, 0.05 m/s² rms on accelerometers and 0.2 mm on travel, seeded from the road seed.")
 _ACTUATORS = typer.Option(None, "--actuators", help="The actuators every law drives and is designed for: all (default: "
                           "fz_1..fz_4 and fy_1..fy_4, paper A's) | vertical (fz_1..fz_4 only).")
+_COMFORT = typer.Option(None, "--comfort-weight", help="lqr, lqg, hinf with the car's own tuning: 0 (road holding) .. 1 "
+                        "(comfort), default 0.5 (about the passive car's travel); the law option comfort_weight.")
 _TIME_CYCLE = typer.Option(False, "--time-cycle",
                            help="Time one control cycle of the law on this host, as an ECU runs it: exported to C and "
                                 "compiled where a C compiler exists, else generated as numba code. Adds control_cycle_ns, "
@@ -153,6 +155,7 @@ def simulate(
                                                help="hierarchical: auto (default: an end-stop guard beyond 90 % of the travel "
                                                     "limit on the robust H-infinity corners) | off."),
     law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
+    comfort_weight: Optional[float] = _COMFORT,
     list_options: bool = typer.Option(False, "--list-options", help="List the options of --controller and exit."),
     out: Optional[Path] = typer.Option(None, "--out", help="Write t_s and every channel to this CSV."),
     json_: bool = typer.Option(False, "--json", help="Print the metrics as JSON."),
@@ -190,7 +193,8 @@ def simulate(
         if speed_kmh is None:
             raise InputError("a measured profile is driven at the speed given: add --speed-kmh V", where="--road-profile")
     options = {k: v for k, v in (("strategy", strategy), ("upper_level", upper_level), ("local_design", local_design),
-                                 ("travel_guard", travel_guard), ("design", design)) if v is not None}
+                                 ("travel_guard", travel_guard), ("design", design),
+                                 ("comfort_weight", comfort_weight)) if v is not None}
     options = parse_law_options(controller, law_option, options)
     road = None if road_class is None else _road.RoadSpec(**given(
         road_class=road_class, lateral_class=lateral_class, speed_kmh=speed_kmh, duration_s=duration_s, dt_s=dt_s,
@@ -273,14 +277,28 @@ def design(
     actuators: Optional[str] = _ACTUATORS,
     sensors: Optional[str] = _SENSORS,
     law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
-    json_: bool = typer.Option(False, "--json", help="Print the designs as JSON."),
+    comfort_weight: Optional[float] = _COMFORT,
+    bound: bool = typer.Option(False, "--bound", help="Instead: the full-state, ideal-measurement, Wk-weighted LQR "
+                               "front for --actuators and the car's actuator bandwidth (exact stationary solution)."),
+    road_class: str = typer.Option("C", "--road-class", help="--bound: ISO 8608 class of the road."),
+    speed_kmh: float = typer.Option(80.0, "--speed-kmh", help="--bound: speed \\[km/h]."),
+    tire_ratio: float = typer.Option(1.2, "--tire-ratio", help="--bound: largest worst-corner tyre deflection over "
+                                     "the passive car's."),
+    out: Optional[Path] = typer.Option(None, "--out", help="--bound: write the front to this .csv or .json file."),
+    json_: bool = typer.Option(False, "--json", help="Print the designs (with --bound: the front) as JSON."),
     mat: Optional[Path] = typer.Option(None, "--mat", help="Write one .mat file per design into this folder."),
 ) -> None:
-    """Verified H-infinity designs: generalized plant, continuous controller (u = K y), verified gamma."""
+    """Verified H-infinity designs: generalized plant, continuous controller (u = K y), verified gamma.
+    With --bound: the full-state LQR front a law on sensors cannot beat (docs/control.md)."""
     from ..ride.control.registry import hinf_designs
 
     car = resolve_vehicle(vehicle, vehicle_file)
+    if bound:
+        _bound(car, actuators, road_class, speed_kmh, tire_ratio, out, json_)
+        return
     opts = {"strategy": strategy} if strategy else {}
+    if comfort_weight is not None:
+        opts["comfort_weight"] = comfort_weight
     if local_design is not None:
         if controller != "hierarchical":
             raise InputError("--local-design applies to --controller hierarchical only", where="--local-design")
@@ -318,6 +336,36 @@ def design(
         for e in entries:
             t.add_row(e["name"], str(len(e["plant"]["A"])), str(len(e["controller"]["A"])), f"{e['gamma']:.5g}")
         Console().print(t)
+
+
+def _bound(car, actuators, road_class, speed_kmh, tire_ratio, out, json_) -> None:
+    """``ride design --bound``: the front (:func:`chassiskit.ride.control.bound.front`), printed or written."""
+    from ..ride import road as _road
+    from ..ride.control.bound import COLUMNS, front
+
+    if out is not None and out.suffix.lower() not in (".csv", ".json"):
+        raise InputError("must end in .csv or .json", where=f"--out {out}")
+    check_outputs({"--out": out}, {})
+    spec = _road.RoadSpec(road_class=road_class, speed_kmh=speed_kmh)
+    f = front(car, actuators or "all", spec, tire_ratio=tire_ratio)
+    if out is not None:
+        with atomic_outputs(out) as (tmp,):
+            tmp.write_text(f.to_csv() if out.suffix.lower() == ".csv" else dumps(f.to_dict()) + "\n")
+    if json_:
+        print_json(f.to_dict())
+    elif out is None:
+        from rich.console import Console
+        from rich.table import Table
+
+        t = Table(title=f"full-state bound ({f.actuators} actuators, bandwidth {f.bandwidth_hz} Hz, class "
+                        f"{road_class} at {speed_kmh:g} km/h; ratios to passive)")
+        for c in COLUMNS:
+            t.add_column(c, justify="right")
+        for r in f.rows:
+            t.add_row(*(f"{r[c]:.4g}" for c in COLUMNS))
+        Console().print(t)
+        for n in f.notes:
+            Console().print(f"note: {n}", markup=False)
 
 
 def _scheme_values(text: str | None, flag: str) -> dict:
@@ -423,6 +471,7 @@ def export_c_cmd(
     actuators: Optional[str] = _ACTUATORS,
     sensors: Optional[str] = _SENSORS,
     law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
+    comfort_weight: Optional[float] = _COMFORT,
     precision: str = typer.Option("double", "--precision", help="float | double: the C type of the code."),
     out: Path = typer.Option(..., "--out", help="Folder for <prefix>.c, <prefix>.h and README (created)."),
 ) -> None:
@@ -437,7 +486,8 @@ def export_c_cmd(
     if out.exists() and not out.is_dir():
         raise InputError("exists and is not a folder", where=f"--out {out}")
     car = resolve_vehicle(vehicle, vehicle_file)
-    case = Case(car, controller, controller_options=parse_law_options(controller, law_option, given(design=design)),
+    case = Case(car, controller, controller_options=parse_law_options(controller, law_option,
+                                                                      given(design=design, comfort_weight=comfort_weight)),
                 designs=design_cache(),
                 **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
                         actuators=actuators, sensors=sensors))
@@ -498,7 +548,8 @@ def export_fmu_cmd(
         spec = fmu.plant_fmu(fullcar.state_space(car), dt_s if dt_s is not None else dt,
                              name=vehicle_file.stem if vehicle_file is not None else (vehicle or "wu2014"))
     else:
-        case = Case(car, controller, controller_options=parse_law_options(controller, law_option, given(design=design)),
+        case = Case(car, controller, controller_options=parse_law_options(controller, law_option,
+                                                                      given(design=design, comfort_weight=comfort_weight)),
                     designs=design_cache(),
                     **given(force_limit=force_limit, latency_s=latency_s, control_period_s=control_period_s,
                             actuators=actuators, sensors=sensors))

@@ -174,7 +174,7 @@ def _auto_checked(make, model, mode: str, latency_s: float, auto: bool):
     return alt
 
 
-def _designed(name: str, dt: float, options: dict):
+def _designed(name: str, dt: float, options: dict, car=None):
     """``(non-default options without design, period [s], latency [s], resolved design, whether it
     was auto, design provider)`` of a designed law, from its builder's ``options``."""
     designs = options.get("designs")
@@ -188,6 +188,10 @@ def _designed(name: str, dt: float, options: dict):
         kw.update(vertical_strategies(kw.get("strategy", opts.strategy), acts))
     else:
         kw.update(acts)
+    if name == "hinf":  # its cost is its options: the car's tuning sets them (:mod:`.tuning`)
+        from .tuning import tuned_options
+
+        kw = tuned_options(name, car, kw)
     if sensors is not None and sensors != LAW_SENSORS[name][0]:  # a law's own set is left out: the same design key
         kw["sensors"] = sensors
     return kw, p, latency, _mode(opts.design, p, dt, latency), opts.design == "auto", designs
@@ -203,7 +207,7 @@ def lqr(model, car, dt, options):
 def hinf(model, car, dt, options):
     from . import centralized
 
-    kw, p, latency, mode, auto, designs = _designed("hinf", dt, options)
+    kw, p, latency, mode, auto, designs = _designed("hinf", dt, options, car)
     return _auto_checked(lambda m: centralized.law(car, p, design=m, latency_s=latency, designs=designs, **kw),
                          model, mode, latency, auto)
 
@@ -263,9 +267,12 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
     if name == "hinf":
         from . import centralized
 
+        from .tuning import tuned_options
+
         kw = opts.changed()
         kw.pop("design", None)
         kw.update(acts)
+        kw = tuned_options("hinf", car, kw)
         if sensors == "ecu":
             kw["sensors"] = sensors
         return [("full_car", centralized.centralized_plant(car, **kw), centralized.design(car, designs=designs, **kw))]

@@ -441,3 +441,42 @@ def evaluate(car: FullCar, p: DesignProblem, K: np.ndarray, road: RoadSpec) -> S
     tyre = max(s[n] for n in _TYRE) / max(ref.tyre)
     force = max(s[n] for n in model.outputs if n.startswith("u_"))
     return StationaryPoint(s["body_z_acc"] / ref.body_aw, s["seat_z_acc"] / ref.seat_aw, travel, tyre, force)
+
+
+#: The H-infinity law's weights with the car's tuning, in units of the passive car's responses
+#: (:func:`hinf_weights`): ``acc_weight A_b`` at ``c = 0.5``, ``log10`` of its change per unit of ``c``,
+#: ``travel_limit / D``, ``tire_limit / E`` (worst corners), ``force_scale / F``. Paper A's weights on
+#: paper A's car are 2.9, -, 7.2, 4.2 and 0.56 of these units.
+HINF_ACC, HINF_ACC_SPAN, HINF_TRAVEL, HINF_TIRE, HINF_FORCE = 3.0, 1.0, 7.0, 4.0, 0.56
+
+
+def hinf_weights(car: FullCar, comfort_weight: float = COMFORT_WEIGHT) -> dict:
+    """The centralized H-infinity law's ``acc_weight`` [s^2/m], ``travel_limit``, ``tire_limit`` [m] and
+    ``force_scale`` [N] for ``car`` (tuning ``car``): each in units of the passive car's response
+    (:func:`passive_reference`; the worst corner's travel and tyre rms, ``F = m_s / 4 A_b``) by
+    :data:`HINF_ACC` etc., the acceleration weight scaled by ``10^(HINF_ACC_SPAN (c - 0.5))``."""
+    ref = passive_reference(car)
+    acc = HINF_ACC * 10.0 ** (HINF_ACC_SPAN * (float(comfort_weight) - 0.5)) / ref.body_aw
+    return {"acc_weight": float(acc), "travel_limit": float(HINF_TRAVEL * max(ref.travel)),
+            "tire_limit": float(HINF_TIRE * max(ref.tyre)),
+            "force_scale": float(HINF_FORCE * car.sprung_mass / 4 * ref.body_aw)}
+
+
+def tuned_options(name: str, car: FullCar, kw: dict) -> dict:
+    """``kw`` (a law's non-default options) with ``tuning`` and ``comfort_weight`` resolved for a law
+    whose cost is its options (``hinf``): with the car's tuning the weights of :func:`hinf_weights`,
+    each one given in ``kw`` kept (it overrides the tuning); with paper A's, ``kw`` as it was (the same
+    design, and design key, as without these options)."""
+    kw = dict(kw)
+    tuning = kw.pop("tuning", "auto")
+    comfort = kw.pop("comfort_weight", COMFORT_WEIGHT)
+    if tuning == "auto":
+        how = "car" if (comfort != COMFORT_WEIGHT or not is_paper_car(car)) else "paper"
+    else:
+        how = tuning
+    if how == "paper":
+        if comfort != COMFORT_WEIGHT:
+            raise InputError("applies to tuning car (the car's weights); give tuning car or auto",
+                             where="controller_options.comfort_weight")
+        return kw
+    return {**hinf_weights(car, comfort), **kw}
