@@ -51,7 +51,7 @@ COMFORT_WEIGHT = 0.5
 #: ``log10 rho`` at ``c = 0`` and its span to ``c = 1``: calibrated on the three cars shipped
 #: (``sedan``, ``suv``, ``sports``) so that ``c = 0.5`` keeps the worst corner's travel about the
 #: passive car's and ``c = 1`` within 1.5x (docs/control.md, "Tuned for the car").
-LOG_RHO_0, LOG_RHO_SPAN = 1.6, 2.0
+LOG_RHO_0, LOG_RHO_SPAN = 1.6, 1.8
 #: Weight ``tau`` of the tyre deflections [-].
 TIRE_WEIGHT = 1.0
 #: Weight ``r`` of the commands [-].
@@ -447,7 +447,7 @@ def evaluate(car: FullCar, p: DesignProblem, K: np.ndarray, road: RoadSpec) -> S
 #: (:func:`hinf_weights`): ``acc_weight A_b`` at ``c = 0.5``, ``log10`` of its change per unit of ``c``,
 #: ``travel_limit / D``, ``tire_limit / E`` (worst corners), ``force_scale / F``. Paper A's weights on
 #: paper A's car are 2.9, -, 7.2, 4.2 and 0.56 of these units.
-HINF_ACC, HINF_ACC_SPAN, HINF_TRAVEL, HINF_TIRE, HINF_FORCE = 3.0, 1.0, 7.0, 4.0, 0.56
+HINF_ACC, HINF_ACC_SPAN, HINF_TRAVEL, HINF_TIRE, HINF_FORCE = 3.0, 0.7, 7.0, 4.0, 0.56
 
 
 def hinf_weights(car: FullCar, comfort_weight: float = COMFORT_WEIGHT) -> dict:

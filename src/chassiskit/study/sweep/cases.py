@@ -22,6 +22,7 @@ CASE_KEYS = {
     "ecu_cycle_s": ("ecu_cycle_s", lambda v: v),
     "actuators": ("actuators", lambda v: v),
     "sensors": ("sensors", lambda v: v),
+    "sensor_noise": ("sensor_noise", bool),
 }
 #: Spec keys of the road: fields of :class:`~chassiskit.ride.road.RoadSpec`, same names.
 ROAD_KEYS = ("road_class", "lateral_class", "speed_kmh", "duration_s", "dt_s", "seed")

@@ -91,8 +91,9 @@ def run_cases(cases: Sequence[CaseSpec]) -> list[dict]:
     Cases of one group (differing only in seed) run batched: the first through
     :func:`~chassiskit.study.case.run_case`, then all of them through
     :func:`~chassiskit.ride.batch.simulate_batch` with that run's law. The batch is used
-    only if its first run reproduces the single run (rtol 1e-9); otherwise, or when the law
-    is not a plain :class:`~chassiskit.ride.law.DiscreteLaw`, every case runs singly.
+    only if its first run reproduces the single run (rtol 1e-9); otherwise, when the law
+    is not a plain :class:`~chassiskit.ride.law.DiscreteLaw`, or with ``sensor_noise`` (the batched
+    kernel has no noise input), every case runs singly.
     Batched rows carry the single run's ``control_cycle_ns`` (the same law) and a share
     of the batch's wall time.
     """
@@ -108,8 +109,8 @@ def run_cases(cases: Sequence[CaseSpec]) -> list[dict]:
 
 
 def _run_group(cases: list[CaseSpec]) -> list[dict]:
-    if len(cases) == 1:
-        return [_run_single(cases[0])[0]]
+    if len(cases) == 1 or cases[0].params.get("sensor_noise"):  # the batched kernel has no noise input
+        return [_run_single(cs)[0] for cs in cases]
     from ...ride import fullcar
     from ...ride.batch import simulate_batch
     from ...ride.law import DiscreteLaw

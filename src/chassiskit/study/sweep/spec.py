@@ -97,6 +97,9 @@ class BaseCase(BaseModel):
     ecu_cycle_s: Optional[_Positive] = _CASE["ecu_cycle_s"]  # [s]
     actuators: Annotated[str, AfterValidator(_actuator_set)] = _CASE["actuators"]  # all | vertical
     sensors: Optional[Annotated[str, AfterValidator(_sensor_set)]] = _CASE["sensors"]  # full | velocities | ecu
+    sensor_noise: bool = _CASE["sensor_noise"]  # white noise on the ecu sensors
+    #: the law option ``comfort_weight`` (lqr, lqg, hinf with the car's tuning), a key of its own
+    comfort_weight: Optional[Annotated[float, Field(ge=0, le=1, allow_inf_nan=False)]] = None
 
 
 SCALAR_KEYS = tuple(BaseCase.model_fields)
@@ -440,6 +443,10 @@ def resolve(params: Mapping[str, Any], root: str | os.PathLike = ".", where: str
             vehicle[_canonical_vehicle_key(tail, where)] = float(value)
         elif head == "controller_options":
             options[tail] = value
+    if p.get("comfort_weight") is not None:  # the law option; the same case (and id) as controller_options.comfort_weight
+        if "comfort_weight" in options:
+            raise InputError("given twice: as comfort_weight and as controller_options.comfort_weight", where=where)
+        options["comfort_weight"] = p["comfort_weight"]
     road = {k: p[k] for k in ROAD_KEYS}
     ident = identity(vehicle, options, road, p)
     group = {**ident, "road": {k: v for k, v in ident["road"].items() if k != "seed"}}
