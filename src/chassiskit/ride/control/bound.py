@@ -61,6 +61,12 @@ class Front:
     actuators : str
     bandwidth_hz : float or None
         The actuators' lag designed with.
+    tire_ratio : float
+        The largest worst-corner tyre ratio of a point [-].
+    rotation_weight : float
+        The weight of pitch and roll in the cost [-].
+    notes : list of str
+        Points left out, and why.
     """
 
     rows: list
@@ -69,11 +75,13 @@ class Front:
     actuators: str
     bandwidth_hz: float | None
     tire_ratio: float = TIRE_RATIO
+    rotation_weight: float = _t.ROTATION_WEIGHT
     notes: list = field(default_factory=list)
 
     def to_dict(self) -> dict:
         return {"rows": [dict(r) for r in self.rows], "passive": dict(self.passive), "road": dict(self.road),
                 "actuators": self.actuators, "bandwidth_hz": self.bandwidth_hz, "tire_ratio": self.tire_ratio,
+                "rotation_weight": self.rotation_weight,
                 "notes": list(self.notes)}
 
     def to_csv(self) -> str:
@@ -97,7 +105,8 @@ class Front:
 
 
 def front(car: FullCar, actuators: str = "vertical", road: RoadSpec | None = None, log_rhos=None,
-          tire_ratio: float = TIRE_RATIO, bandwidth_hz: float | None = "car") -> Front:
+          tire_ratio: float = TIRE_RATIO, bandwidth_hz: float | None = "car",
+          rotation_weight: float = _t.ROTATION_WEIGHT) -> Front:
     """The full-state, ideal-measurement, Wk-weighted LQR front of ``car`` (see the module).
 
     Parameters
@@ -114,6 +123,9 @@ def front(car: FullCar, actuators: str = "vertical", road: RoadSpec | None = Non
         Largest worst-corner tyre deflection over the passive car's [-].
     bandwidth_hz : float, None or "car"
         The actuators' bandwidth [Hz] (``None``: ideal actuators; default the car's ``actuator_bandwidth_hz``).
+    rotation_weight : float
+        Weight of the body's pitch and roll in the cost (:data:`chassiskit.ride.control.tuning.ROTATION_WEIGHT`,
+        the tuned laws'); 0: body heave and seat only, a lower front that buys them with pitch.
     """
     from ...errors import InputError, SynthesisError
 
@@ -130,7 +142,7 @@ def front(car: FullCar, actuators: str = "vertical", road: RoadSpec | None = Non
         c = (lr - _t.LOG_RHO_0) / _t.LOG_RHO_SPAN
         tau = _t.TIRE_WEIGHT
         for _ in range(8):
-            ch, fw = _rho_channels(car, used, float(lr), tau)
+            ch, fw = _rho_channels(car, used, float(lr), tau, rotation_weight)
             p = _t.problem(lin, used, ch, fw, bw)
             try:
                 K = _t.continuous_gain(p)
@@ -150,10 +162,10 @@ def front(car: FullCar, actuators: str = "vertical", road: RoadSpec | None = Non
     passive = {"body_z_aw": ref.body_aw, "seat_z_aw": ref.seat_aw, "susp_travel_max_rms_m": max(ref.travel),
                "tire_defl_max_rms_m": max(ref.tyre)}
     return Front(rows, passive, {"road_class": road.road_class, "speed_kmh": road.speed_kmh}, actuators, bw,
-                 float(tire_ratio), notes)
+                 float(tire_ratio), float(rotation_weight), notes)
 
 
-def _rho_channels(car: FullCar, used, log_rho: float, tire_weight: float):
+def _rho_channels(car: FullCar, used, log_rho: float, tire_weight: float, rotation_weight: float):
     """:func:`chassiskit.ride.control.tuning.car_channels` at ``rho = 10^log_rho``."""
     c = (log_rho - _t.LOG_RHO_0) / _t.LOG_RHO_SPAN
-    return _t.car_channels(car, used, c, tire_weight)
+    return _t.car_channels(car, used, c, tire_weight, rotation_weight)

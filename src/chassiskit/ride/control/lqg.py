@@ -113,7 +113,8 @@ def estimator_model(car: FullCar, measurements, actuators: str, road_class: str,
     With ``bandwidth_hz`` the actuator forces behind their lag follow as states (``[q; q'; r; f]``,
     ``Du`` zero), and with ``filters`` (``(signal, A, B, C, D)`` of a weighting filter each, as
     :class:`chassiskit.ride.control.tuning.DesignProblem` holds them) their states last, driven by the
-    signal they weigh: states the regulator's cost has, which the filter then estimates too."""
+    signal they weigh: states the regulator's cost has (:func:`design` propagates them from the
+    estimate, uncorrected)."""
     measurements = list(measurements)
     inputs = [f[0] for f in filters]
     A, G, Bu, C, Du = road_state_model(car, measurements + inputs, actuator_indices(actuators), bandwidth_hz)
@@ -180,7 +181,16 @@ def design(car: FullCar, period_s: float, actuators: str = "all", acc_weight=Lqg
         # regulator on [xi; q'; f; w], estimator on [q; q'; r; f; w]
         K = np.hstack([Kx[:, :n], Kx[:, n:2 * n], -Kx[:, :n] @ S, Kx[:, 2 * n:]])
     Phi, Gam, Qd = sampled_model(A, Bu, G, W, period_s)
-    M, P = kalman_gain(Phi, C, Qd, R)
+    # the Kalman filter of the car, its road and forces; the cost's filter states (last) follow their
+    # signal's estimate through their own dynamics, uncorrected (they have no noise of their own, and a
+    # filter gain on them would only be the estimate's: the car's states do not depend on them)
+    n0 = A.shape[0] - sum(f[1].shape[0] for f in (() if how == "paper" and car.actuator_bandwidth_hz is None
+                                                   else p.filters))
+    M0, P0 = kalman_gain(Phi[:n0, :n0], C[:, :n0], Qd[:n0, :n0], R)
+    M = np.zeros((Phi.shape[0], M0.shape[1]))
+    M[:n0] = M0
+    P = np.zeros_like(Phi)
+    P[:n0, :n0] = P0
     rho_est = float(np.max(np.abs(np.linalg.eigvals(Phi - Phi @ M @ C))))
     if not rho_est < 1.0:
         raise SynthesisError(f"LQG: the Kalman filter's error dynamics are unstable (spectral radius {rho_est:.6g})")

@@ -158,7 +158,7 @@ def design(A, B, Q, R, N, period_s: float, latency_s: float = 0.0) -> SampledLQR
     c = float(np.max(np.linalg.eigvalsh(np.block([[Q2, N2], [N2.T, R2]]))))
     try:
         K2, X2, _ = control.dlqr(A2, B2, Q2 / c, R2 / c, N2 / c)
-    except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:  # SLICOT's SlycotArithmeticError among them
+    except (ArithmeticError, ValueError, np.linalg.LinAlgError, Warning) as exc:  # SLICOT's errors, its warnings where they are errors
         reason = next((line.strip().rstrip(",;: ") for line in str(exc).splitlines() if line.strip()), type(exc).__name__)
         raise SynthesisError(f"sampled LQR ({period_s * 1e3:g} ms, latency {latency_s * 1e3:g} ms): the Riccati "
                              f"equation has no solution at this period ({reason}); try a shorter control period") from None

@@ -8,12 +8,14 @@ the passive car's stationary rms of it on a reference road (:data:`REFERENCE_ROA
 stationary solution, :func:`chassiskit.ride.stationary.stationary_std`), so a unit of cost is "as
 much as the passive car has", whatever the car:
 
-``J = rho(c) / 2 [(a_w,body / A_b)^2 + (a_w,seat / A_s)^2] + 1/4 sum_i (d_i / D_i)^2
+``J = rho(c) / 2 [(a_w,body / A_b)^2 + (a_w,seat / A_s)^2 + h ((p_w / P)^2 + (r_w / Rl)^2)] + 1/4 sum_i (d_i / D_i)^2
 + tau / 4 sum_i (e_i / E_i)^2 + r sum_j (u_j / F)^2``
 
 * ``a_w``: the body's (CG) and the seat's vertical acceleration through the ISO 2631-1 Wk weighting
   (:func:`chassiskit.ride.iso2631.weighting_state_space`, without its 100 Hz band limit), so the
-  cost is the comfort value itself; ``A_b``, ``A_s`` the passive car's a_w;
+  cost is the comfort value itself; ``A_b``, ``A_s`` the passive car's a_w; ``p_w``, ``r_w`` the
+  body's pitch and roll accelerations through ISO 2631-1's We, over the passive car's (``P``, ``Rl``),
+  ``h`` = :data:`ROTATION_WEIGHT`;
 * ``d_i``, ``e_i``: each corner's suspension travel and tyre deflection over the passive car's
   (``D_i``, ``E_i``), ``tau`` = :data:`TIRE_WEIGHT`; with lateral actuators also the lateral
   travel and tyre deflection over the passive car's, and the body's lateral acceleration over its
@@ -51,7 +53,7 @@ COMFORT_WEIGHT = 0.5
 #: ``log10 rho`` at ``c = 0`` and its span to ``c = 1``: calibrated on the three cars shipped
 #: (``sedan``, ``suv``, ``sports``) so that ``c = 0.5`` keeps the worst corner's travel about the
 #: passive car's and ``c = 1`` within 1.5x (docs/control.md, "Tuned for the car").
-LOG_RHO_0, LOG_RHO_SPAN = 1.6, 1.8
+LOG_RHO_0, LOG_RHO_SPAN = 1.9, 1.6
 #: Weight ``tau`` of the tyre deflections [-].
 TIRE_WEIGHT = 1.0
 #: Weight ``r`` of the commands [-].
@@ -65,7 +67,10 @@ _TYRE = tuple(f"tire_defl_{i}" for i in range(1, 5))
 _TRAVEL_Y = tuple(f"susp_y_travel_{i}" for i in range(1, 5))
 _TYRE_Y = tuple(f"tire_y_defl_{i}" for i in range(1, 5))
 #: The comfort channels and their weighting.
-COMFORT = (("body_z_acc", "Wk"), ("seat_z_acc", "Wk"))
+COMFORT = (("body_z_acc", "Wk"), ("seat_z_acc", "Wk"), ("body_pitch_acc", "We"), ("body_roll_acc", "We"))
+#: Weight of the body's pitch and roll (We-weighted) relative to its heave's [-]: without them the cost
+#: buys heave and seat comfort with pitch (+16 % pitch acceleration on the sedan at 100 km/h).
+ROTATION_WEIGHT = 0.5
 
 
 def linear_car(car: FullCar) -> FullCar:
@@ -123,6 +128,8 @@ class PassiveReference:
         Wk-weighted rms of the body's (CG) and the seat's vertical acceleration [m/s^2].
     travel, tyre : tuple of 4 float
         Suspension travel and tyre deflection rms per corner [m].
+    pitch_aw, roll_aw : float
+        ISO 2631-1 We-weighted rms of the body's pitch and roll acceleration [rad/s^2].
     lateral_acc : float
         Body lateral acceleration rms [m/s^2].
     lateral_travel, lateral_tyre : tuple of 4 float
@@ -133,6 +140,8 @@ class PassiveReference:
     seat_aw: float
     travel: tuple
     tyre: tuple
+    pitch_aw: float
+    roll_aw: float
     lateral_acc: float
     lateral_travel: tuple
     lateral_tyre: tuple
@@ -152,7 +161,8 @@ def _stationary(model, road: RoadSpec, car: FullCar, names) -> dict:
     return stationary_std(model, road, car.wheelbase, list(names), weightings=w)
 
 
-EVALUATED = (("body_z_acc", "seat_z_acc", "body_y_acc") + _TRAVEL + _TYRE + _TRAVEL_Y + _TYRE_Y)
+EVALUATED = (("body_z_acc", "seat_z_acc", "body_pitch_acc", "body_roll_acc", "body_y_acc") + _TRAVEL + _TYRE + _TRAVEL_Y
+             + _TYRE_Y)
 
 
 @functools.lru_cache(maxsize=32)
@@ -164,7 +174,7 @@ def passive_reference(car: FullCar, road: RoadSpec = REFERENCE_ROAD) -> PassiveR
     model = _road_model(EVALUATED, m.A, m.B[:, 8:], Cm, Dm[:, 8:], m.states)
     s = _stationary(model, road, lin, EVALUATED)
     return PassiveReference(s["body_z_acc"], s["seat_z_acc"], tuple(s[n] for n in _TRAVEL), tuple(s[n] for n in _TYRE),
-                            s["body_y_acc"], tuple(s[n] for n in _TRAVEL_Y), tuple(s[n] for n in _TYRE_Y))
+                            s["body_pitch_acc"], s["body_roll_acc"], s["body_y_acc"], tuple(s[n] for n in _TRAVEL_Y), tuple(s[n] for n in _TYRE_Y))
 
 
 @dataclass(frozen=True, eq=False)
@@ -283,11 +293,16 @@ def problem(car: FullCar, used, channels, force_weights, bandwidth_hz=None) -> D
     return DesignProblem(A, Bu, 0.5 * (Q + Q.T), 0.5 * (R + R.T), N, used, bandwidth_hz, tuple(filters))
 
 
-def car_channels(car: FullCar, used, comfort_weight: float = COMFORT_WEIGHT, tire_weight: float = TIRE_WEIGHT):
+def car_channels(car: FullCar, used, comfort_weight: float = COMFORT_WEIGHT, tire_weight: float = TIRE_WEIGHT,
+                 rotation_weight: float = ROTATION_WEIGHT):
     """``(channels, force weight)`` of the module's cost for ``car`` (:func:`problem`'s arguments)."""
     ref = passive_reference(car)
     rho = comfort_rho(comfort_weight)
-    ch = [("body_z_acc", np.sqrt(rho / 2) / ref.body_aw, "Wk"), ("seat_z_acc", np.sqrt(rho / 2) / ref.seat_aw, "Wk")]
+    ch = [("body_z_acc", np.sqrt(rho / 2) / ref.body_aw, "Wk"), ("seat_z_acc", np.sqrt(rho / 2) / ref.seat_aw, "Wk"),
+          ("body_pitch_acc", np.sqrt(rho * rotation_weight / 2) / ref.pitch_aw, "We"),
+          ("body_roll_acc", np.sqrt(rho * rotation_weight / 2) / ref.roll_aw, "We")]
+    if rotation_weight == 0:
+        ch = ch[:2]
     ch += [(n, 0.5 / d, None) for n, d in zip(_TRAVEL, ref.travel)]
     ch += [(n, np.sqrt(tire_weight) / 2 / e, None) for n, e in zip(_TYRE, ref.tyre)]
     if any(i >= 4 for i in used):
