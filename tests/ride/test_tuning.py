@@ -145,3 +145,25 @@ def test_the_tuned_laws_meet_their_acceptance(car):
         b = front.at_travel(row["travel_ratio"])
         row.update(bound_body_aw_ratio=b["body_aw_ratio"], bound_seat_aw_ratio=b["seat_aw_ratio"])
         assert passes(row), (law, row)
+
+
+def test_cli_bound_and_comfort_weight(capsys, tmp_path, monkeypatch):
+    from chassiskit.cli import main
+
+    monkeypatch.setenv("CHASSISKIT_DESIGN_CACHE", "off")
+    out = tmp_path / "front.csv"
+    code = main(["ride", "design", "--vehicle", "sedan", "--bound", "--actuators", "vertical", "--speed-kmh", "100",
+                 "--out", str(out)])
+    assert code == 0
+    lines = out.read_text().splitlines()
+    assert lines[0] == ",".join(bound.COLUMNS) and len(lines) > 20
+    capsys.readouterr()
+    assert main(["ride", "design", "--vehicle", "sedan", "--bound", "--out", str(tmp_path / "front.txt")]) == 2
+    assert "--out" in capsys.readouterr().err and not (tmp_path / "front.txt").exists()
+    assert main(["ride", "simulate", "--vehicle", "sedan", "--controller", "skyhook", "--comfort-weight", "0.3",
+                 "--road-class", "C", "--duration-s", "0.2"]) == 2
+    err = capsys.readouterr().err
+    assert "--comfort-weight" in err and "lqr or hinf or lqg" in err
+    code = main(["ride", "simulate", "--vehicle", "sedan", "--controller", "lqr", "--actuators", "vertical",
+                 "--comfort-weight", "1", "--road-class", "C", "--duration-s", "0.5", "--json"])
+    assert code == 0

@@ -45,16 +45,17 @@ def stationary_std(model: fullcar.StateSpaceModel, spec: RoadSpec, wheelbase_m: 
     Parameters
     ----------
     model : StateSpaceModel
-        The full car (inputs: 8 actuators then 8 road displacements).
+        The car (inputs: 8 actuators then 8 road displacements), or a closed loop (the road displacements only).
     spec : RoadSpec
         Road classes, speed, band, waviness and coherence.
     wheelbase_m : float
         Wheelbase [m] (front-to-rear delay ``L / v``).
     outputs : sequence of str, optional
         Channels (default: every output).
-    weightings : mapping of str to str, optional
-        Output -> ISO 2631 weighting name (:func:`chassiskit.ride.iso2631.weighting_response`): that
-        output's PSD is weighted by ``|W(f)|^2``, so its value is the stationary a_w (``{"body_z_acc": "Wk"}``).
+    weightings : mapping of str to callable, optional
+        Output -> its frequency weighting ``W(f_hz)`` (complex gain at frequencies [Hz], as
+        :func:`chassiskit.ride.iso2631.weighting_response` with the weighting's name bound): that
+        output's PSD is weighted by ``|W(f)|^2``, so its value is the stationary a_w.
 
     Raises
     ------
@@ -80,13 +81,10 @@ def stationary_std(model: fullcar.StateSpaceModel, spec: RoadSpec, wheelbase_m: 
     delay = np.exp(-2j * np.pi * f * tau)[:, None]
     rho = spec.track_coherence
     gain2 = np.ones((f.size, len(oi)))
-    if weightings:
-        from .iso2631 import weighting_response
-
-        for name, w in dict(weightings).items():
-            if name not in outputs:
-                raise InputError(f"weights output '{name}', which is not among the outputs", where="weightings")
-            gain2[:, outputs.index(name)] = np.abs(weighting_response(w, f)) ** 2
+    for name, w in dict(weightings or {}).items():
+        if name not in outputs:
+            raise InputError(f"weights output '{name}', which is not among the outputs", where="weightings")
+        gain2[:, outputs.index(name)] = np.abs(w(f)) ** 2
     total = np.zeros(len(oi))
     groups = [(0, spec.vertical_gd0)]
     if spec.lateral:

@@ -155,9 +155,10 @@ def _road_model(names, A, Br, Cx, Dr, states):
 
 
 def _stationary(model, road: RoadSpec, car: FullCar, names) -> dict:
+    from ..iso2631 import weighting_response
     from ..stationary import stationary_std
 
-    w = {n: wt for n, wt in COMFORT if n in names}
+    w = {n: functools.partial(weighting_response, wt) for n, wt in COMFORT if n in names}
     return stationary_std(model, road, car.wheelbase, list(names), weightings=w)
 
 
