@@ -167,3 +167,23 @@ def test_cli_bound_and_comfort_weight(capsys, tmp_path, monkeypatch):
     code = main(["ride", "simulate", "--vehicle", "sedan", "--controller", "lqr", "--actuators", "vertical",
                  "--comfort-weight", "1", "--road-class", "C", "--duration-s", "0.5", "--json"])
     assert code == 0
+
+
+def test_sweep_keys_sensor_noise_and_comfort_weight(tmp_path):
+    from chassiskit.study.sweep import load_spec
+
+    def spec(text):
+        (tmp_path / "spec.toml").write_text(text)
+        return load_spec(tmp_path / "spec.toml")
+
+    base = 'vehicle = "sedan"\ncontroller = "lqg"\nduration_s = 1\nactuators = "vertical"\nsensors = "ecu"\n'
+    plain = spec(base).cases()[0]
+    noisy = spec(base + "[grid]\nsensor_noise = [false, true]\n").cases()
+    assert [c.to_case().sensor_noise for c in noisy] == [False, True]
+    assert noisy[0].case_id == plain.case_id != noisy[1].case_id  # a later key enters the id off its default only
+    cw = spec(base + "comfort_weight = 0.8\n").cases()[0]
+    same = spec(base + "[controller_options]\ncomfort_weight = 0.8\n").cases()[0]
+    assert cw.to_case().controller_options == {"comfort_weight": 0.8} and cw.case_id == same.case_id
+    with pytest.raises(InputError) as e:
+        spec(base + "comfort_weight = 1.5\n")
+    assert "comfort_weight" in e.value.where
