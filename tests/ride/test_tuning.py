@@ -187,3 +187,12 @@ def test_sweep_keys_sensor_noise_and_comfort_weight(tmp_path):
     with pytest.raises(InputError) as e:
         spec(base + "comfort_weight = 1.5\n")
     assert "comfort_weight" in e.value.where
+
+
+def test_paper_a_cost_with_the_lag_designs_on_a_users_car():
+    # an explicit cost option selects paper A's cost; with the car's lag its forces are states (SLICOT's SB02OD
+    # stops on this one at 1 ms; SciPy's solver, the residual checked, solves it)
+    model = fullcar.state_space(SEDAN)
+    law = Case(SEDAN, "lqr", actuators="vertical", controller_options={"acc_weight": 10.0}).law(model, 0.001)[0]
+    assert law.info["tuning"] == "paper" and law.Ac.shape[0] == 4
+    assert spectral_radius(law, model) < 1.0

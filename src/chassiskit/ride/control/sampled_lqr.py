@@ -131,6 +131,16 @@ def sampled_cost(A, B, Q, R, N, period_s: float, latency_s: float = 0.0):
     return Ad, Bd, H[:nxi, :nxi], H[nxi:, nxi:], H[:nxi, nxi:], n_past
 
 
+def _scipy_dare(A, B, Q, R, N):
+    """The stabilizing solution of the discrete Riccati equation by SciPy, or ``None``."""
+    import scipy.linalg
+
+    try:
+        return scipy.linalg.solve_discrete_are(A, B, Q, R, s=N, balanced=True)
+    except (ValueError, np.linalg.LinAlgError):
+        return None
+
+
 def _dare_residual(A, B, Q, R, N, X) -> float:
     """Relative residual of the discrete Riccati equation at ``X``."""
     G = B.T @ X @ A + N.T
@@ -159,9 +169,16 @@ def design(A, B, Q, R, N, period_s: float, latency_s: float = 0.0) -> SampledLQR
     try:
         K2, X2, _ = control.dlqr(A2, B2, Q2 / c, R2 / c, N2 / c)
     except (ArithmeticError, ValueError, np.linalg.LinAlgError, Warning) as exc:  # SLICOT's errors, its warnings where they are errors
-        reason = next((line.strip().rstrip(",;: ") for line in str(exc).splitlines() if line.strip()), type(exc).__name__)
-        raise SynthesisError(f"sampled LQR ({period_s * 1e3:g} ms, latency {latency_s * 1e3:g} ms): the Riccati "
-                             f"equation has no solution at this period ({reason}); try a shorter control period") from None
+        # SciPy's solver (a QZ of the symplectic pencil, balanced) solves some that SB02OD stops on: the full
+        # car with its actuator lag as force states under paper A's cost, 1 ms ("roundoff changed values")
+        X2 = _scipy_dare(A2, B2, Q2 / c, R2 / c, N2 / c)
+        if X2 is None:
+            reason = next((line.strip().rstrip(",;: ") for line in str(exc).splitlines() if line.strip()),
+                          type(exc).__name__)
+            raise SynthesisError(f"sampled LQR ({period_s * 1e3:g} ms, latency {latency_s * 1e3:g} ms): the Riccati "
+                                 f"equation has no solution at this period ({reason}); try a shorter control period") from None
+        G = B2.T @ X2 @ A2 + (N2 / c).T
+        K2 = np.linalg.solve(R2 / c + B2.T @ X2 @ B2, G)
     K = s * np.asarray(K2) / t[None, :]
     r = _dare_residual(A2, B2, Q2 / c, R2 / c, N2 / c, np.asarray(X2))
     if not r < 1e-8:
