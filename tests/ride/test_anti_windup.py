@@ -155,3 +155,25 @@ def test_the_option_is_the_laws_not_the_designs(setting):
     car = setting[0]
     ((_, _, on),), ((_, _, off),) = hinf_designs("hinf", car), hinf_designs("hinf", car, {"anti_windup": False})
     assert on.gamma_verified == off.gamma_verified
+
+
+def test_tuned_lqr_runs_its_own_states_on_the_force_applied():
+    """The car-tuned LQR on the sedan (10 Hz actuators) keeps states of its own (the forces behind the
+    lag, the cost's weighting filters), propagated by its design model: ``Aw`` is that model's input map,
+    so while the limit holds every command the law's own dynamics are the model's open loop (the lag and
+    the filters: stable). Measured 1 s after the last clipped step, the command difference to the
+    unlimited law at 300 / 500 / 800 N: 0.24 / 0.05 / 0.22 % with anti-windup, 0.40 / 0.26 / 0.32 %
+    without (at +0.5 s: 1.9 / 0.75 / 1.2 % against 0.80 / 2.2 / 2.2 %)."""
+    car = preset("sedan")
+    model = fullcar.state_space(car)
+    road = bump_road(car)
+    opts = dict(actuators="vertical")
+    on_law, free = law_of("lqr", car, model, **opts), law_of("lqr", car, model, anti_windup=False, **opts)
+    assert on_law.info["tuning"] == "car" and on_law.Ac.shape[0] > 0 and free.anti_windup is None
+    assert on_law.info["anti_windup"].startswith("observer") and on_law.info["anti_windup_radius"] < 1.0
+    assert np.all(on_law.anti_windup[:, 4:] == 0.0)
+    for limit in (300.0, 500.0, 800.0):
+        on = recovery(model, road, on_law, free, limit)
+        off = recovery(model, road, free, free, limit)
+        assert on[4] >= 400 and on[4] <= 1.05 * off[4]  # the limit acts (clipped steps), not held longer
+        assert on[3] == 0 and on[1] < 0.005 and on[1] < off[1]  # no limit cycle; closer at +1 s

@@ -21,8 +21,9 @@ import numpy as np
 
 from ...vehicle import FullCar
 from .. import fullcar
-from ..law import DiscreteLaw
+from ..law import N_ACTUATORS, DiscreteLaw
 from . import sampled_lqr
+from .anti_windup import checked
 from .design_models import fullcar_velocity_model
 from .laws import lti_law, static_law
 from .options import LqrOptions, actuator_indices
@@ -79,7 +80,7 @@ def fullcar_sampled(car: FullCar, period_s: float, latency_s: float = 0.0, acc_w
     return sampled_lqr.design(A, Bu, *_cost(Cz, Dz, wz, force_scale), period_s, latency_s)
 
 
-def sampled_law(name: str, measurements, actuators, d, n_internal: int = 0) -> DiscreteLaw:
+def sampled_law(name: str, measurements, actuators, d, n_internal: int = 0, anti_windup: bool = True) -> DiscreteLaw:
     """A :class:`~chassiskit.ride.control.sampled_lqr.SampledLQR` as a kernel law: its states are the
     plant states it does not measure (the last ``n_internal`` of the design's: actuator forces behind a
     lag, weighting filters), propagated by the design's own sampled model, and the past commands it
@@ -87,7 +88,8 @@ def sampled_law(name: str, measurements, actuators, d, n_internal: int = 0) -> D
 
     With ``n_internal = 0`` the states are the past commands only, ``q+ = [u[k], q_1, ..., q_(n-1)]``.
     The internal states are the law's model of them: exact on the linear car, where the actuators
-    apply the commands issued (the force limit aside)."""
+    apply the commands issued; at the force limit ``anti_windup`` (default true) runs that model on
+    the force applied (:mod:`.anti_windup`)."""
     m, nq = d.Kx.shape[0], d.Kq.shape[1]
     if n_internal == 0:
         Ac = np.zeros((nq, nq))
@@ -100,7 +102,15 @@ def sampled_law(name: str, measurements, actuators, d, n_internal: int = 0) -> D
     K = np.hstack([d.Kx, d.Kq])
     F = d.Ad - d.Bd @ K
     c = slice(n_meas, None)
-    return lti_law(name, measurements, actuators, F[c, c], F[c, :n_meas], -K[:, c], -K[:, :n_meas], d.period_s)
+    out = lti_law(name, measurements, actuators, F[c, c], F[c, :n_meas], -K[:, c], -K[:, :n_meas], d.period_s)
+    if not anti_windup:
+        return out
+    # the law's model of its states runs on the force applied: c+ = Ad[c] z + Bd[c] f (exact observer
+    # anti-windup; without it, at the force limit the modelled forces and filters run on a command the
+    # car never received)
+    Aw = np.zeros((F.shape[0] - n_meas, N_ACTUATORS))
+    Aw[:, list(actuators)] = d.Bd[c]
+    return checked(out, Aw, "observer (exact: the law's model of its states runs on the force applied)")
 
 
 @functools.lru_cache(maxsize=16)
@@ -137,6 +147,7 @@ def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: fl
     actuators = options.get("actuators", "all")
     used = actuator_indices(actuators)
     comfort = options.pop("comfort_weight", COMFORT_WEIGHT)
+    anti_windup = bool(options.pop("anti_windup", LqrOptions.anti_windup))
     how = _t.resolve(car, options.pop("tuning", "auto"), {**options, **({"comfort_weight": comfort}
                                                                         if comfort != COMFORT_WEIGHT else {})})
     if how == "car" or car.actuator_bandwidth_hz is not None:
@@ -144,7 +155,7 @@ def law(car: FullCar, period_s: float, design: str = "continuous", latency_s: fl
         if how == "car":
             kw["comfort_weight"] = float(comfort)
         p, d = tuned_sampled(car, float(period_s), float(latency_s), **kw)
-        out = sampled_law("lqr", meas, used, d, p.n_internal)
+        out = sampled_law("lqr", meas, used, d, p.n_internal, anti_windup)
         out.info.update(design="sampled", latency_s=float(latency_s), tuning=how)
         return out
     if design == "sampled":

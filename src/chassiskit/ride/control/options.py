@@ -378,6 +378,10 @@ class LqrOptions(LawOptions):
     comfort_weight : float
         With the car's cost, where on its front [-]: 0 road holding, 1 comfort (default 0.5, about
         the passive car's travel).
+    anti_windup : bool
+        A law with states of its own (the car's cost's weighting filters, the forces behind an
+        actuator lag) runs them on the force applied at the limit (default true;
+        :mod:`chassiskit.ride.control.anti_windup`); a static law has nothing to wind up.
     """
 
     controller: ClassVar[str] = "lqr"
@@ -388,6 +392,7 @@ class LqrOptions(LawOptions):
     design: str = _design()
     tuning: str = _tuning()
     comfort_weight: float = _comfort_weight()
+    anti_windup: bool = option(True, "", "run the law's own states on the force applied at the limit", _BOOL)
 
 
 @dataclass(frozen=True)
