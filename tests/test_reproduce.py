@@ -423,27 +423,30 @@ def test_summary_period_study_contract_and_a_row_equals_ride_simulate(quick_run,
 
 
 def test_summary_pareto_contract_and_default_designs(quick_run):
-    """paper_a.pareto (as docs/report.md describes it): at least 6 weights per scheme; the weight-1 designs are the
-    default ones, so their seat a_w equals the equal-period table's (computed on another path)."""
+    """paper_a.pareto (as docs/report.md describes it): every weight of pareto.WEIGHT_SCALES has a verified design
+    in each scheme; the weight-1 designs are the default ones, so their seat a_w equals the equal-period table's
+    (computed on another path); the centralized front is swept until its force saturation reaches 1 %."""
+    from chassiskit.reproduce.wu2014 import pareto as pa
+
     s = quick_run["summary"]["paper_a"]
     rows = s["pareto"]
     assert all({"scheme", "weight", "seat_z_aw", "susp_travel_rms_m", "tire_defl_rms_m", "force_saturated_frac"}
                <= set(r) for r in rows)
     for scheme in ("hinf", "hierarchical"):
         mine = [r for r in rows if r["scheme"] == scheme]
-        assert len({r["weight"] for r in mine}) >= 6
+        assert sorted(r["weight"] for r in mine) == sorted(pa.WEIGHT_SCALES)
         default = next(r for r in mine if r["weight"] == 1.0)
         assert default["seat_z_aw"] == pytest.approx(s["schemes"][scheme]["iso2631"]["seat_z_aw"], rel=1e-9)
-        # a larger comfort weight buys comfort: the heaviest weight with a design rides better than the
-        # lightest (hierarchical x3 has none: its continuous design is unstable on the car at 1 ms and no
-        # design for 1 ms passes the quarter-car checks: a design error is reported, not that unstable law's numbers)
-        made = [r for r in mine if r["seat_z_aw"] is not None]
-        assert len(made) >= 5
-        assert all(r["design_error"] for r in mine if r["seat_z_aw"] is None)
-        lo, hi = min(made, key=lambda r: r["weight"]), max(made, key=lambda r: r["weight"])
-        assert hi["seat_z_aw"] < lo["seat_z_aw"]
+        # every weight has a design (hierarchical x3 and above: their designs for 1 ms on a heavier design
+        # body, quarter_car_designs.SAMPLED_DESIGN_MASSES_KG); a larger comfort weight buys comfort
+        assert all(r["seat_z_aw"] is not None for r in mine), [r.get("design_error") for r in mine]
+        lo, hi = min(mine, key=lambda r: r["weight"]), max(mine, key=lambda r: r["weight"])
+        assert hi["seat_z_aw"] < 0.8 * lo["seat_z_aw"]
+    hinf = sorted((r for r in rows if r["scheme"] == "hinf"), key=lambda r: r["weight"])
+    assert hinf[-1]["force_saturated_frac"] >= pa.SATURATION_MAX > hinf[0]["force_saturated_frac"]
     ids = {v["id"] for v in quick_run["summary"]["verdicts"]}
-    assert {"a.pareto.susp_travel_rms_m", "a.pareto.tire_defl_rms_m", "a.period.stable"} <= ids
+    assert {"a.pareto.susp_travel_rms_m", "a.pareto.tire_defl_rms_m", "a.pareto.reverse.susp_travel_rms_m",
+            "a.pareto.reverse.tire_defl_rms_m", "a.period.stable"} <= ids
 
 
 def test_pareto_weight_without_a_design_is_a_gap():

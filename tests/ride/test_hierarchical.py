@@ -314,3 +314,27 @@ def test_a_law_with_the_printed_upper_level_pickles(car):
     np.testing.assert_allclose(back.feedforward.forces(R, compiled=False), law.feedforward.forces(R), rtol=1e-12, atol=1e-9)
     with pytest.raises(InputError, match="prediction_time_s"):
         hierarchical.law(car, 0.001, strategy="passive", upper_level="printed_equations", prediction_time_s=0.0)
+
+
+def test_comfort_x3_design_for_1ms_on_a_heavier_design_body(car):
+    """Comfort weight x3 at 1 ms: on the recipe's 300 kg no design for the period passes the body-mass
+    check under any warp gain (a heavy body on its spring is left slowly unstable, |z| > 1 at 5000 kg),
+    so the law is designed on the next mass of SAMPLED_DESIGN_MASSES_KG (500 kg), whose design passes
+    the same check (sampled_margin < 0) and is stable on the full car (closed-loop spectral radius < 1,
+    computed independently of the quarter-car check)."""
+    qz = split(car)[0][0]
+    gains = hierarchical._upper_gains(car, qz, {})
+    mass_range = qcd.sampled_mass_range(car, "z")
+    from chassiskit.errors import SynthesisError
+
+    with pytest.raises(SynthesisError, match="acceptance check"):
+        hierarchical.quarter_car_sampled_design_timed(hierarchical.design_quarter_car(qz), 0.001, 0.0, 0.6, "robust",
+                                                      mass_range, 3.0, (1.0,) + gains[1:])
+    law = hierarchical.law(car, 0.001, comfort_scale=3.0, design="sampled")
+    assert law.info["design_mass_kg"]["z"] == 500.0 and law.info["warp_gain"] == 3.0
+    d500, _ = hierarchical.quarter_car_sampled_design_timed(hierarchical.design_quarter_car(qz, "robust", 500.0), 0.001,
+                                                            0.0, 0.6, "robust", mass_range, 3.0, gains)
+    assert qcd.sampled_margin(d500.controller, hierarchical.design_quarter_car(qz, "robust", 500.0), 0.0, mass_range,
+                              gains) < 0
+    assert d500.check.spectral_radius < 1
+    assert laws.spectral_radius(law, fullcar.state_space(car)) < 1.0

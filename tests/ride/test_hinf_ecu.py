@@ -82,7 +82,12 @@ def test_cli_design_on_ecu_sensors(capsys, tmp_path, monkeypatch):
         assert entry["plant"]["n_y"] == 12 and entry["plant"]["n_u"] == 4
 
 
-def test_hierarchical_designs_refuse_a_sensor_set():
+def test_hierarchical_designs_on_ecu_sensors_need_vertical_actuators():
+    """The hierarchical scheme on the ecu sensors drives the vertical actuators only
+    (tests/ride/test_hierarchical_ecu.py); a sensor set it does not read is refused."""
     with pytest.raises(InputError) as e:
         hinf_designs("hierarchical", CAR, {"sensors": "ecu"})
-    assert e.value.where == "sensors" and "its own signals" in str(e.value)
+    assert e.value.where == "actuators"
+    with pytest.raises(InputError) as e:
+        hinf_designs("hierarchical", CAR, {"sensors": "velocities"})
+    assert e.value.where == "sensors" and "reads ecu" in str(e.value)

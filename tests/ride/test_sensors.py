@@ -154,7 +154,7 @@ def test_spectral_radius_with_accelerometers_is_the_growth_of_the_run(latency_s)
 
 def test_case_sensors_and_noise_are_checked():
     with pytest.raises(InputError) as e:
-        Case(CAR, "hierarchical", sensors="ecu").law(MODEL, 1e-3)
+        Case(CAR, "passive", sensors="ecu").law(MODEL, 1e-3)
     assert e.value.where == "sensors" and "its own signals" in str(e.value)
     with pytest.raises(InputError) as e:
         Case(CAR, "lqr", sensors="ecu").law(MODEL, 1e-3)

@@ -557,16 +557,17 @@ def _sampled_wrappers(cache: DesignCache, centralized, hierarchical) -> tuple:
 
     def q_plant(*args, **kwargs):
         a = _bound(q_fn, args, kwargs)
-        return hierarchical.quarter_car_plant(a["qc"], a["body_acc_weight"], a["local_design"], a["comfort_scale"])
+        return hierarchical.quarter_car_plant(a["qc"], a["body_acc_weight"], a["local_design"], a["comfort_scale"],
+                                              a["ecu_bandwidth_hz"])
 
     def q_load(key, plant, *args, **kwargs):
         a = _bound(q_fn, args, kwargs)
-        qc, ld = a["qc"], a["local_design"]
+        qc, ld, ecu = a["qc"], a["local_design"], a["ecu_bandwidth_hz"]
         accept = None
         if ld == "robust":
-            accept = lambda K: qcd.sampled_margin(K, qc, a["latency_s"], a["mass_range_kg"], a["upper_gains"]) < 0
-        return cache.load_sampled(key, plant, len(qcd.measurement_kinds(ld, qc.direction)), 1, a["period_s"],
-                                  a["latency_s"], accept)
+            accept = lambda K: qcd.sampled_margin(K, qc, a["latency_s"], a["mass_range_kg"], a["upper_gains"], ecu) < 0
+        return cache.load_sampled(key, plant, len(qcd.measurement_kinds(ld, qc.direction, ecu is not None)), 1,
+                                  a["period_s"], a["latency_s"], accept)
 
     return (cache.wrap("centralized_sampled", c_fn, c_plant, c_load, cache.store_sampled),
             cache.wrap("quarter_car_sampled", q_fn, q_plant, q_load, cache.store_sampled))

@@ -13,7 +13,9 @@ weights. Rows (``summary.json`` ``paper_a.pareto``): ``scheme``, ``weight`` (the
 
 :func:`matched` states the comparison at matched constraints: the other scheme's seat a_w at the
 same travel (or tyre) rms, interpolated linearly along its front, only inside the range its
-front covers and only over designs with saturation under :data:`SATURATION_MAX`.
+front covers and only over designs with saturation under :data:`SATURATION_MAX`; both ways (the
+hierarchical front at the centralized default design's travel and tyre rms, and the centralized
+front at the hierarchical default's).
 """
 
 from __future__ import annotations
@@ -22,8 +24,12 @@ import numpy as np
 
 from .periods import corner_rms
 
-#: Comfort-weight scale factors of the sweep [-] (1 = the scheme's default design).
-WEIGHT_SCALES = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0)
+#: Comfort-weight scale factors of the sweep [-] (1 = the scheme's default design), up to where a
+#: front's force saturation passes :data:`SATURATION_MAX`. Measured on wu2014 (class D/A, 60 km/h, 6 s,
+#: seed 1): the centralized front saturates 0.4-0.5 % at 4-12x and 2.7 % at 16x (3.7 % at 24x); the
+#: hierarchical one 1.2 % at 1.5x, then at most 0.6 % and none from 8x to 24x (its local designs
+#: are kept robust over every body mass, which caps their gain), its seat a_w still falling there.
+WEIGHT_SCALES = (0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0, 24.0)
 #: A front point counts only below this force-saturation share [-] (1 %).
 SATURATION_MAX = 0.01
 SCHEMES = ("hinf", "hierarchical")
@@ -104,19 +110,22 @@ def verdicts(rows: list[dict], make) -> list[dict]:
     out = []
     over = [r for r in rows if r["force_saturated_frac"] is not None and r["force_saturated_frac"] >= SATURATION_MAX]
     gone = [r for r in rows if r["seat_z_aw"] is None]
-    both = matched(rows)
-    for x, what in (("susp_travel_rms_m", "suspension-travel"), ("tire_defl_rms_m", "tyre-deflection")):
-        m = both[x]
-        if m["at"] is None:
-            text = "The centralized default design has no verified design on this road: no matched comparison."
-        elif m["other_seat_z_aw"] is None:
-            text = (f"At the centralized default design's {what} rms ({1e3 * m['at']:.2f} mm) the hierarchical front has "
-                    f"no design (its range does not reach it): no matched comparison on this road.")
-        else:
-            text = (f"At matched {what} rms ({1e3 * m['at']:.2f} mm, the centralized default design's), 1 ms both: seat "
-                    f"a_w hierarchical {m['other_seat_z_aw']:.4f} against centralized {m['reference_seat_z_aw']:.4f} m/s^2 "
-                    f"({100.0 * (m['ratio'] - 1.0):+.1f} %), interpolated along the hierarchical front.")
-        out.append(make(f"a.pareto.{x}", sec, "note", text))
+    name = {"hinf": "centralized", "hierarchical": "hierarchical"}
+    for ref, other, prefix in (("hinf", "hierarchical", "a.pareto."), ("hierarchical", "hinf", "a.pareto.reverse.")):
+        both = matched(rows, ref, other)
+        for x, what in (("susp_travel_rms_m", "suspension-travel"), ("tire_defl_rms_m", "tyre-deflection")):
+            m = both[x]
+            if m["at"] is None:
+                text = f"The {name[ref]} default design has no verified design on this road: no matched comparison."
+            elif m["other_seat_z_aw"] is None:
+                text = (f"At the {name[ref]} default design's {what} rms ({1e3 * m['at']:.2f} mm) the {name[other]} front "
+                        f"has no design (its range does not reach it): no matched comparison on this road.")
+            else:
+                text = (f"At matched {what} rms ({1e3 * m['at']:.2f} mm, the {name[ref]} default design's), 1 ms both: "
+                        f"seat a_w {name[other]} {m['other_seat_z_aw']:.4f} against {name[ref]} "
+                        f"{m['reference_seat_z_aw']:.4f} m/s^2 ({100.0 * (m['ratio'] - 1.0):+.1f} %), interpolated along "
+                        f"the {name[other]} front.")
+            out.append(make(f"{prefix}{x}", sec, "note", text))
     out.append(make("a.pareto.saturation", sec, "note",
                     f"Pareto fronts: {len(rows)} designs ({len(WEIGHT_SCALES)} comfort-weight scales per scheme), "
                     f"{len(over)} with the force at its limit {100 * SATURATION_MAX:g} % of the time or more (left out of "

@@ -82,7 +82,17 @@ YAW_GAINS = (1.0, 0.75, 0.5, 0.35, 0.25, 0.15, 0.1)
 #: (where the body does not move: the wheels alone). 3 everywhere on wu2014 except 20 ms / 0 ms,
 #: where the fixed-body loop is unstable under 3 (radius 1.148) and 2 works.
 WARP_GAINS = (3.0, 2.5, 2.0, 1.5, 1.0)
+#: ``warp_gain="auto"`` on the ``ecu`` sensors: 1. Behind the actuator's lag the warp gain takes the
+#: damping out of the wheel on the fixed body: on the sedan of docs/vehicle.md (10 Hz actuator,
+#: front design) damping ratio 0.38 at 12.8 Hz under gain 1, 0.26 at 16 Hz under 2, 0.06 at 19 Hz
+#: under 3; simulated (class C, 90 km/h, 20 s) the force is at its limit 13 % of the time under 3,
+#: never under 1, and the tyre deflection is lower under 1 (0.951 against 0.963 x passive): the road
+#: holding the gain is there for is not bought behind a lag.
+ECU_WARP_GAINS = (1.0,)
 _AUTO = {"warp_gain": (WARP_GAINS, "z"), "yaw_gain": (YAW_GAINS, "y")}
+#: The options under which :func:`_gains` passes a design for a control period's body mass [kg] per
+#: direction to :func:`local_law` (None: the recipe's, :data:`~.quarter_car_designs.ROBUST`).
+DESIGN_MASS_KEYS = {"z": "design_mass_z_kg", "y": "design_mass_y_kg"}
 
 
 def _opt(options: dict, key: str):
@@ -96,41 +106,54 @@ def check_upper_level(value: str) -> str:
     return check_value(HierarchicalOptions, "upper_level", value, where="upper_level")
 
 
-def design_quarter_car(qc: QuarterCar, local_design: str = "robust") -> QuarterCar:
+def design_quarter_car(qc: QuarterCar, local_design: str = "robust", design_mass_kg: float | None = None) -> QuarterCar:
     """The quarter car a local design is made on: ``qc`` itself (``"static_mass_share"``), or one per
-    direction (``"robust"``: corner and body share do not enter its plant)."""
+    direction (``"robust"``: corner and body share do not enter its plant; the body is the recipe's
+    design mass, :data:`~.quarter_car_designs.ROBUST`, or ``design_mass_kg`` [kg])."""
     if local_design == "robust":
-        return replace(qc, corner=0, sprung_mass=qcd.ROBUST[qc.direction]["sprung_mass"])
+        m = qcd.ROBUST[qc.direction]["sprung_mass"] if design_mass_kg is None else float(design_mass_kg)
+        return replace(qc, corner=0, sprung_mass=m)
     return qc
 
 
 def quarter_car_plant(qc: QuarterCar, body_acc_weight: float = HierarchicalOptions.body_acc_weight, local_design: str = "robust",
-                      comfort_scale: float = HierarchicalOptions.comfort_scale):
+                      comfort_scale: float = HierarchicalOptions.comfort_scale, ecu_bandwidth_hz: float | None = None):
     """The generalized plant of one local controller (vertical or lateral quarter car);
-    ``comfort_scale`` multiplies a robust design's comfort weight."""
-    return qcd.plant(qc, local_design, body_acc_weight, comfort_scale)
+    ``comfort_scale`` multiplies a robust design's comfort weight; ``ecu_bandwidth_hz`` [Hz]: the
+    design on the corner's production sensors with the actuator's lag
+    (:func:`~chassiskit.ride.control.quarter_car_designs.robust_plant`)."""
+    return qcd.plant(qc, local_design, body_acc_weight, comfort_scale, ecu_bandwidth_hz)
 
 
-def _design_label(qc: QuarterCar, local_design: str) -> str:
+def _design_label(qc: QuarterCar, local_design: str, ecu_bandwidth_hz: float | None = None) -> str:
     where = f"corner {qc.corner} " if qc.corner else ""
-    return f"quarter car {where}{'vertical' if qc.direction == 'z' else 'lateral'} ({local_design})"
+    on = "" if ecu_bandwidth_hz is None else f", ecu sensors, {ecu_bandwidth_hz:g} Hz actuator"
+    return f"quarter car {where}{'vertical' if qc.direction == 'z' else 'lateral'} ({local_design}{on})"
 
 
 @functools.lru_cache(maxsize=64)
 def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = HierarchicalOptions.body_acc_weight,
-                             local_design: str = "robust", comfort_scale: float = HierarchicalOptions.comfort_scale):
+                             local_design: str = "robust", comfort_scale: float = HierarchicalOptions.comfort_scale,
+                             ecu_bandwidth_hz: float | None = None):
     """Verified H-infinity design of one quarter car and its synthesis time [s] (cached).
 
     The plant is :func:`quarter_car_plant`; the controller is required to be stable itself (an
     unstable local controller winds up against the force limit). A robust design is then cut to
     the lowest order that stays verified (:func:`chassiskit.ride.control.quarter_car_designs.reduced`).
+    ``ecu_bandwidth_hz`` [Hz]: the design on the corner's production sensors with the actuator's lag.
     """
     t0 = time.perf_counter()
-    G = quarter_car_plant(qc, body_acc_weight, local_design, comfort_scale)
-    name, n_meas = _design_label(qc, local_design), len(qcd.measurement_kinds(local_design, qc.direction))
+    G = quarter_car_plant(qc, body_acc_weight, local_design, comfort_scale, ecu_bandwidth_hz)
+    name = _design_label(qc, local_design, ecu_bandwidth_hz)
+    n_meas = len(qcd.measurement_kinds(local_design, qc.direction, ecu_bandwidth_hz is not None))
     d = synthesize_hinf(G, n_meas, 1, name=name, gamma_tol=1e-3, stable_controller=True)
     if local_design == "robust":  # the lowest order that stays verified: a cheaper cycle, the same design
-        d = qcd.reduced(d, G, qc, local_design)
+        d = qcd.reduced(d, G, qc, local_design, ecu_bandwidth_hz=ecu_bandwidth_hz)
+    if ecu_bandwidth_hz is not None:  # the body-mass check, required of the design itself (not only of its reductions)
+        margin = qcd.robust_margin(d.controller, qc, local_design, ecu_bandwidth_hz=ecu_bandwidth_hz)
+        if not margin < 0:
+            raise SynthesisError(f"{name}: the design is not stable on the quarter car for every body mass "
+                                 f"(largest real part {margin:.4g} 1/s)")
     return d, time.perf_counter() - t0
 
 
@@ -138,20 +161,23 @@ def quarter_car_design_timed(qc: QuarterCar, body_acc_weight: float = Hierarchic
 def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s: float = 0.0,
                                      body_acc_weight: float = HierarchicalOptions.body_acc_weight, local_design: str = "robust",
                                      mass_range_kg=qcd.ROBUST_MASS_RANGE_KG,
-                                     comfort_scale: float = HierarchicalOptions.comfort_scale, upper_gains=None):
+                                     comfort_scale: float = HierarchicalOptions.comfort_scale, upper_gains=None,
+                                     ecu_bandwidth_hz: float | None = None):
     """Verified H-infinity design of one quarter car for a control period and latency [s]
     (:func:`chassiskit.ride.control.sampled.design`; a robust design must also be stable on the
     sampled quarter car for every body mass in ``mass_range_kg`` and under ``upper_gains``, the
     upper level's ``(warp gain, mode gains, light gain)`` (:func:`_upper_gains`; None: all 1),
-    :func:`~chassiskit.ride.control.quarter_car_designs.robust_margin`) and its synthesis time [s] (cached)."""
+    :func:`~chassiskit.ride.control.quarter_car_designs.robust_margin`) and its synthesis time [s] (cached);
+    ``ecu_bandwidth_hz`` as for :func:`quarter_car_design_timed`."""
     from . import sampled
 
     t0 = time.perf_counter()
-    G = quarter_car_plant(qc, body_acc_weight, local_design, comfort_scale)
-    name, n_meas = _design_label(qc, local_design), len(qcd.measurement_kinds(local_design, qc.direction))
+    G = quarter_car_plant(qc, body_acc_weight, local_design, comfort_scale, ecu_bandwidth_hz)
+    name = _design_label(qc, local_design, ecu_bandwidth_hz)
+    n_meas = len(qcd.measurement_kinds(local_design, qc.direction, ecu_bandwidth_hz is not None))
     accept = None
     if local_design == "robust":
-        accept = lambda K: qcd.sampled_margin(K, qc, latency_s, mass_range_kg, upper_gains) < 0
+        accept = lambda K: qcd.sampled_margin(K, qc, latency_s, mass_range_kg, upper_gains, ecu_bandwidth_hz) < 0
     d = sampled.design(G, n_meas, 1, period_s, latency_s, name=name, gamma_tol=1e-3, reduce=local_design == "robust",
                        accept=accept)
     return d, time.perf_counter() - t0
@@ -159,11 +185,64 @@ def quarter_car_sampled_design_timed(qc: QuarterCar, period_s: float, latency_s:
 
 def quarter_car_design(qc: QuarterCar, body_acc_weight: float = HierarchicalOptions.body_acc_weight,
                        local_design: str = "robust", comfort_scale: float = HierarchicalOptions.comfort_scale,
-                       designs=None) -> HinfDesign:
+                       designs=None, ecu_bandwidth_hz: float | None = None) -> HinfDesign:
     """Verified H-infinity design of one quarter car (cached), from the provider ``designs``
-    (:mod:`.design_source`; default: this process's cache)."""
+    (:mod:`.design_source`; default: this process's cache); ``ecu_bandwidth_hz`` [Hz]: on the production
+    sensors with that actuator lag."""
     return provider(designs).quarter_car(design_quarter_car(qc, local_design), body_acc_weight, local_design,
-                                         comfort_scale)[0]
+                                         comfort_scale, **_ecu_kw(ecu_bandwidth_hz))[0]
+
+
+def _ecu_kw(ecu_bandwidth_hz) -> dict:
+    """The design functions' keyword for a design on the production sensors: none without one (the
+    call, and its design's cache key, as for the law's own signals)."""
+    return {} if ecu_bandwidth_hz is None else {"ecu_bandwidth_hz": float(ecu_bandwidth_hz)}
+
+
+#: The local strategies that run on the ``ecu`` sensors: the H-infinity design on the corner's
+#: sensors, or nothing (``passive``); local LQR and skyhook read velocities no production sensor gives.
+ECU_STRATEGIES = ("hinf", "passive")
+#: The upper levels that run on the ``ecu`` sensors: ``body`` (an allocation of the local commands,
+#: reading nothing) and ``off``; ``reference`` and ``printed_equations`` read the body-point
+#: velocities and the road.
+ECU_UPPER_LEVELS = ("body", "off")
+
+
+def ecu_bandwidth(car: FullCar, options: dict, strat=None, upper: str | None = None) -> float | None:
+    """The actuator bandwidth [Hz] the local designs on the ``ecu`` sensors are made with
+    (``options["sensors"] == "ecu"``), None on the law's own signals.
+
+    Raises
+    ------
+    InputError
+        On ``ecu``: the car has no ``actuator_bandwidth_hz`` (with an ideal actuator an accelerometer
+        reads the command itself: a loop the design does not take), a lateral local law of ``strat``
+        is not ``passive`` (no lateral design on a corner's lateral accelerometer and travel behind the
+        lag was found stable over the body masses: on wu2014 with 10 Hz the robust lateral recipe's is
+        stable only near its 191 kg design mass, +1.4 1/s at 11 Hz from 500 kg up, and the law's
+        closed loop with the lag has radius 1.0013), a local strategy of ``strat``
+        is not in :data:`ECU_STRATEGIES`, the upper level ``upper`` is not in :data:`ECU_UPPER_LEVELS`,
+        or the local design is not ``robust``.
+    """
+    if options.get("sensors") != "ecu":
+        return None
+    if car.actuator_bandwidth_hz is None:
+        raise InputError("hierarchical on the ecu sensors designs each local law with the actuator's lag: give the "
+                         "vehicle's actuator_bandwidth_hz", where="sensors")
+    if any(s != "passive" for s in tuple(strat or ())[4:]):
+        raise InputError("on the ecu sensors the hierarchical scheme drives the vertical actuators: choose actuators "
+                         "vertical (or passive lateral local laws)", where="actuators")
+    bad = [s for s in (strat or ()) if s not in ECU_STRATEGIES]
+    if bad:
+        raise InputError(f"on the ecu sensors the local laws are {' or '.join(ECU_STRATEGIES)}, got {bad[0]} (it reads "
+                         "velocities no production sensor gives)", where="strategy")
+    if upper is not None and upper not in ECU_UPPER_LEVELS:
+        raise InputError(f"on the ecu sensors the upper level is {' or '.join(ECU_UPPER_LEVELS)}, got {upper} (it reads "
+                         "the body-point velocities and the road)", where="upper_level")
+    if _opt(options, "local_design") != "robust":
+        raise InputError("on the ecu sensors the local designs are robust ones (local_design robust)",
+                         where="local_design")
+    return float(car.actuator_bandwidth_hz)
 
 
 _SIGNALS = {"z": dict(susp_travel="susp_travel_{i}", body_vel="body_z_vel_{i}", tire_defl="tire_defl_{i}",
@@ -202,22 +281,29 @@ def local_law(qc: QuarterCar, strategy: str, period_s: float, options: dict, car
     ``designs`` provides the H-infinity designs (:mod:`.design_source`; default: this process's cache)."""
     act = qc.corner - 1 + (0 if qc.direction == "z" else 4)
     name = f"{strategy}_{qc.direction}{qc.corner}"
+    ecu = ecu_bandwidth(car, options, (strategy,)) if car is not None else None
     if strategy == "hinf":
         local_design = _opt(options, "local_design")
+        # on the ecu sensors the design reads the travel through a wash-out: put it in front (raw sensors in)
+        reads = (lambda K: K) if ecu is None else (lambda K: qcd.with_travel_washout(K, qc.direction))
         if options.get("design") == "sampled":
-            d, sec = provider(designs).quarter_car_sampled(design_quarter_car(qc, local_design), float(period_s),
+            dq = design_quarter_car(qc, local_design, options.get(DESIGN_MASS_KEYS[qc.direction]))
+            d, sec = provider(designs).quarter_car_sampled(dq, float(period_s),
                                                            float(options.get("latency_s", 0.0)),
                                                            _opt(options, "body_acc_weight"), local_design,
                                                            qcd.sampled_mass_range(car, qc.direction),
                                                            float(_opt(options, "comfort_scale")),
-                                                           _upper_gains(car, qc, options))
-            Ad, Bd, Cd, Dd = (np.ascontiguousarray(np.asarray(M, float)) for M in
-                              (d.controller.A, d.controller.B, d.controller.C, d.controller.D))
+                                                           _upper_gains(car, qc, options), **_ecu_kw(ecu))
+            K = reads(d.controller)
+            Ad, Bd, Cd, Dd = (np.ascontiguousarray(np.asarray(M, float)) for M in (K.A, K.B, K.C, K.D))
         else:
             d, sec = provider(designs).quarter_car(design_quarter_car(qc, local_design), _opt(options, "body_acc_weight"),
-                                                   local_design, float(_opt(options, "comfort_scale")))
-            Ad, Bd, Cd, Dd = discretize_controller(d.controller, period_s)
-        meas = tuple(signal(qc, k) for k in qcd.measurement_kinds(local_design, qc.direction))
+                                                   local_design, float(_opt(options, "comfort_scale")), **_ecu_kw(ecu))
+            Ad, Bd, Cd, Dd = discretize_controller(reads(d.controller), period_s)
+        if ecu is None:
+            meas = tuple(signal(qc, k) for k in qcd.measurement_kinds(local_design, qc.direction))
+        else:
+            meas = tuple(qcd.ECU_SIGNALS[qc.direction][k].format(i=qc.corner) for k in qcd.ECU_MEASUREMENTS[qc.direction])
         out = lti_law(name, meas, [act], Ad, Bd, Cd, Dd, period_s)
         out.info["synthesis_s"] = sec
         return out, d
@@ -246,7 +332,10 @@ def _gains(car: FullCar, period_s: float, strat, options: dict, designs=None) ->
     """The upper level's ``warp_gain`` and ``yaw_gain``: as given, or for ``"auto"``:
 
     * ``warp_gain``: the first of :data:`WARP_GAINS` for which the vertical local design for the
-      control period exists (checked under it); 3 for a continuous design;
+      control period exists (checked under it); 3 for a continuous design. When no gain has a design
+      on the recipe's body mass, the ladder is walked again on the next design mass of
+      :data:`~.quarter_car_designs.SAMPLED_DESIGN_MASSES_KG` (returned under :data:`DESIGN_MASS_KEYS`; the
+      same for ``yaw_gain``'s lateral designs); on the ``ecu`` sensors the ladder is :data:`ECU_WARP_GAINS`;
     * ``yaw_gain``: among the gains of :data:`YAW_GAINS` at or below the first one for which the
       lateral local design exists (1 for a continuous design), the one under which the car's yaw
       mode, as its corners see it (the quarter car on the lightest lateral modal mass, 43 kg on
@@ -256,7 +345,10 @@ def _gains(car: FullCar, period_s: float, strat, options: dict, designs=None) ->
     ``body`` or ``reference`` upper level (the only ones that apply the gains)."""
     out = {}
     vert, lat = split(car)
+    on_ecu = ecu_bandwidth(car, options) is not None
     for key, (ladder, direction) in _AUTO.items():
+        if key == "warp_gain" and on_ecu:
+            ladder = ECU_WARP_GAINS
         g = _opt(options, key)
         if g != "auto":
             try:
@@ -276,19 +368,25 @@ def _gains(car: FullCar, period_s: float, strat, options: dict, designs=None) ->
             continue
         out[key] = ladder[0]
         if options.get("design") == "sampled":
+            # a heavier design body only when no gain of the ladder has a design on the lighter one
+            mass_key = DESIGN_MASS_KEYS[direction]
             err = None
-            for g in ladder:
-                try:
-                    for qc in qcs:
-                        local_law(qc, "hinf", period_s, dict(options, **{key: g}), car, designs)
-                    out[key] = g
-                    break
-                except SynthesisError as e:
-                    err = e
+            for mass in qcd.SAMPLED_DESIGN_MASSES_KG[direction]:
+                for g in ladder:
+                    try:
+                        for qc in qcs:
+                            local_law(qc, "hinf", period_s, dict(options, **{key: g, mass_key: mass}), car, designs)
+                        out[key], out[mass_key] = g, mass
+                        break
+                    except SynthesisError as e:
+                        err = e
+                else:
+                    continue
+                break
             else:
                 raise err
         if key == "yaw_gain":
-            out[key] = _quietest_yaw_gain(car, qcs, period_s, options, out[key], designs)
+            out[key] = _quietest_yaw_gain(car, qcs, period_s, dict(options, **out), out[key], designs)
     return out
 
 
@@ -308,13 +406,14 @@ def _quietest_yaw_gain(car: FullCar, qcs, period_s: float, options: dict, first:
 
     m_yaw = float(qcd.modal_corner_masses(car, "y")[0][0])
     latency = float(options.get("latency_s", 0.0))
+    ecu = ecu_bandwidth(car, options)
     norms = dict.fromkeys((g for g in YAW_GAINS if g <= first), 0.0)
     for qc in qcs:
         lw, _ = local_law(qc, "hinf", period_s, dict(options, yaw_gain=first), car, designs)
         act = qc.corner - 1 + 4
         K = control.ss(lw.Ac, lw.Bc, lw.Cc[act:act + 1], lw.Dc[act:act + 1], period_s)
         for g in norms:
-            norms[g] += qcd.quarter_car_h2(K, qc, m_yaw, g, latency)
+            norms[g] += qcd.quarter_car_h2(K, qc, m_yaw, g, latency, ecu)
     best = min(norms, key=norms.get)
     if best != first and options.get("design") == "sampled":
         try:
@@ -331,6 +430,7 @@ def law(car: FullCar, period_s: float, strategy="hinf", designs=None, **options)
     strat = strategies(strategy)
     upper = check_upper_level(_opt(options, "upper_level"))
     qcd.check_local_design(_opt(options, "local_design"))
+    on_ecu = ecu_bandwidth(car, options, strat, upper) is not None
     vert, lat = split(car)
     options = dict(options, **_gains(car, period_s, strat, options, designs))
     laws, made = [], []
@@ -349,7 +449,7 @@ def law(car: FullCar, period_s: float, strategy="hinf", designs=None, **options)
                                   _opt(options, "pitch_gain"), options["yaw_gain"])
         if upper == "reference":
             out = with_reference(out, car, _opt(options, "reference_damping_ratio"), _opt(options, "reference_frequency_hz"))
-    guard = travel_guard(_opt(options, "travel_guard"), upper, _opt(options, "local_design"), strat)
+    guard = travel_guard(_opt(options, "travel_guard"), upper, _opt(options, "local_design"), strat, on_ecu)
     if guard is not None:
         out = replace(out, travel_guard=guard)
     # the quarter cars of one direction share one robust design: count its synthesis once
@@ -360,6 +460,7 @@ def law(car: FullCar, period_s: float, strategy="hinf", designs=None, **options)
     out.info.update(designs=[(f"{qc.direction}{qc.corner} ({s})", d) for qc, s, d in made if d is not None],
                     strategies=strat, upper_level=upper, local_design=_opt(options, "local_design"),
                     warp_gain=options["warp_gain"], yaw_gain=options["yaw_gain"],
+                    design_mass_kg={d: options.get(k) for d, k in DESIGN_MASS_KEYS.items()},
                     travel_guard=None if guard is None else dict(threshold_m=guard.threshold_m,
                                                                  stiffness_n_per_m=guard.stiffness_n_per_m,
                                                                  lead_s=guard.lead_s, corners=list(guard.corners)),
@@ -368,9 +469,10 @@ def law(car: FullCar, period_s: float, strategy="hinf", designs=None, **options)
     return out
 
 
-def travel_guard(value, upper_level: str, local_design: str, strat) -> TravelGuard | None:
+def travel_guard(value, upper_level: str, local_design: str, strat, ecu: bool = False) -> TravelGuard | None:
     """The end-stop guard of a hierarchical law (see the module): ``value`` ``"auto"``, ``"off"``, a
-    :class:`TravelGuard` or a dict of its fields; ``strat`` the eight local strategies."""
+    :class:`TravelGuard` or a dict of its fields; ``strat`` the eight local strategies. ``"auto"`` is
+    off on the ``ecu`` sensors (``ecu``): the guard reads the extension velocity, which none of them gives."""
     if isinstance(value, TravelGuard):
         return value
     if isinstance(value, dict):
@@ -383,7 +485,7 @@ def travel_guard(value, upper_level: str, local_design: str, strat) -> TravelGua
     if value != "auto":
         raise InputError(f"must be auto, off, a TravelGuard or a dict of its fields, got {value!r}", where="travel_guard")
     corners = tuple(i + 1 for i in range(4) if strat[i] == "hinf")
-    if upper_level == "printed_equations" or local_design != "robust" or not corners:
+    if upper_level == "printed_equations" or local_design != "robust" or not corners or ecu:
         return None
     return TravelGuard(corners=corners)
 
@@ -396,6 +498,7 @@ def designs(car: FullCar, strategy="hinf", designs=None, **options) -> list[tupl
     ld = qcd.check_local_design(_opt(options, "local_design"))
     w = _opt(options, "body_acc_weight")
     cs = float(_opt(options, "comfort_scale"))
+    ecu = ecu_bandwidth(car, options, strat)
     out, seen = [], set()
     for qc, s in zip(vert + lat, strat):
         if s != "hinf":
@@ -404,5 +507,5 @@ def designs(car: FullCar, strategy="hinf", designs=None, **options) -> list[tupl
         if dq in seen:
             continue
         seen.add(dq)
-        out.append((dq, quarter_car_design(qc, w, ld, cs, designs=designs)))
+        out.append((dq, quarter_car_design(qc, w, ld, cs, designs=designs, ecu_bandwidth_hz=ecu)))
     return out

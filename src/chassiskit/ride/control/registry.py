@@ -21,7 +21,9 @@ COMMON = TIMING + ("actuators", "sensors")
 #: The sensor sets (:data:`chassiskit.ride.sensors.SENSOR_SETS`) each law can read, its own first; a law
 #: not listed reads its own signals only (``sensors`` left out).
 LAW_SENSORS = {"lqr": ("full",), "hinf": ("velocities", "ecu"), "lqg": ("ecu",), "skyhook": ("ecu",),
-               "groundhook": ("ecu",)}
+               "groundhook": ("ecu",), "hierarchical": ("ecu",)}
+#: The laws whose own signals are no sensor set: a set given is the alternative to them.
+OWN_SIGNALS = ("skyhook", "groundhook", "hierarchical")
 
 
 def _sensors(name: str, options: dict) -> str | None:
@@ -188,7 +190,8 @@ def _designed(name: str, dt: float, options: dict):
         kw.update(vertical_strategies(kw.get("strategy", opts.strategy), acts))
     else:
         kw.update(acts)
-    if sensors is not None and sensors != LAW_SENSORS[name][0]:  # a law's own set is left out: the same design key
+    # a law's own set is left out: the same design key
+    if sensors is not None and (name in OWN_SIGNALS or sensors != LAW_SENSORS[name][0]):
         kw["sensors"] = sensors
     return kw, p, latency, _mode(opts.design, p, dt, latency), opts.design == "auto", designs
 
@@ -272,8 +275,10 @@ def hinf_designs(name: str, car, options: dict | None = None) -> list:
     from . import hierarchical as _h
 
     w, ld, cs = opts.body_acc_weight, opts.local_design, opts.comfort_scale
+    strat = vertical_strategies(opts.strategy, acts).get("strategy", opts.strategy)
+    on = {} if sensors is None else {"sensors": sensors}
+    ecu = _h.ecu_bandwidth(car, dict(on, local_design=ld), _h.strategies(strat))
     label = lambda qc: f"quarter_car_{'vertical' if qc.direction == 'z' else 'lateral'}" + (f"_{qc.corner}" if qc.corner else "")
-    return [(label(qc), _h.quarter_car_plant(qc, w, ld, cs), d)
-            for qc, d in _h.designs(car, vertical_strategies(opts.strategy, acts).get("strategy", opts.strategy),
-                                    designs=designs, body_acc_weight=w, local_design=ld,
-                                    comfort_scale=cs)]
+    return [(label(qc), _h.quarter_car_plant(qc, w, ld, cs, ecu), d)
+            for qc, d in _h.designs(car, strat, designs=designs, body_acc_weight=w, local_design=ld,
+                                    comfort_scale=cs, **on)]
