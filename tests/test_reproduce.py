@@ -445,8 +445,8 @@ def test_summary_pareto_contract_and_default_designs(quick_run):
     hinf = sorted((r for r in rows if r["scheme"] == "hinf"), key=lambda r: r["weight"])
     assert hinf[-1]["force_saturated_frac"] >= pa.SATURATION_MAX > hinf[0]["force_saturated_frac"]
     ids = {v["id"] for v in quick_run["summary"]["verdicts"]}
-    assert {"a.pareto.susp_travel_rms_m", "a.pareto.tire_defl_rms_m", "a.pareto.reverse.susp_travel_rms_m",
-            "a.pareto.reverse.tire_defl_rms_m", "a.period.stable"} <= ids
+    assert {"a.pareto.susp_travel_rms_m", "a.pareto.tire_defl_rms_m", "a.pareto.both", "a.pareto.reverse.susp_travel_rms_m",
+            "a.pareto.reverse.tire_defl_rms_m", "a.pareto.reverse.both", "a.period.stable"} <= ids
 
 
 def test_pareto_weight_without_a_design_is_a_gap():
@@ -465,6 +465,27 @@ def test_pareto_weight_without_a_design_is_a_gap():
     assert m["other_seat_z_aw"] == pytest.approx(0.23)  # halfway along the front, linear
     texts = [v[3] for v in pa.verdicts(rows, lambda *a: a)]
     assert any("1 weights without a verified design" in t for t in texts)
+
+
+def test_pareto_front_is_the_non_dominated_designs():
+    """front() keeps a design only if no design with less or equal x rides better; matched_both() takes the
+    best design within both constraints (hand-made rows; the values follow from the definitions)."""
+    from chassiskit.reproduce.wu2014 import pareto as pa
+
+    mk = lambda k, aw, tv, ty, sat=0.0: {"scheme": "hierarchical", "weight": k, "weight_value": k, "seat_z_aw": aw,
+                                         "susp_travel_rms_m": tv, "tire_defl_rms_m": ty, "force_saturated_frac": sat}
+    ref = {"scheme": "hinf", "weight": 1.0, "weight_value": 3.0, "seat_z_aw": 0.20, "susp_travel_rms_m": 0.016,
+           "tire_defl_rms_m": 0.0072, "force_saturated_frac": 0.0}
+    rows = [ref, mk(0.5, 0.25, 0.010, 0.0070), mk(1.0, 0.26, 0.012, 0.0071),  # x1 dominated by x0.5
+            mk(2.0, 0.18, 0.015, 0.0075), mk(4.0, 0.12, 0.018, 0.0069, sat=0.02)]  # x4 saturates: out
+    xs, ys = pa.front(rows, "hierarchical", "susp_travel_rms_m")
+    assert list(xs) == [0.010, 0.015] and list(ys) == [0.25, 0.18]
+    xs, ys = pa.front(rows, "hierarchical", "tire_defl_rms_m")
+    assert list(xs) == [0.0070, 0.0075] and list(ys) == [0.25, 0.18]
+    both = pa.matched_both(rows)
+    assert both["other_weight"] == 0.5 and both["ratio"] == pytest.approx(0.25 / 0.20)
+    rows[1]["tire_defl_rms_m"] = rows[2]["tire_defl_rms_m"] = 0.0080
+    assert pa.matched_both(rows)["other_seat_z_aw"] is None
 
 
 def test_period_effects_split_is_multiplicative():

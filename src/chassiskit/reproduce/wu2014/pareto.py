@@ -13,9 +13,10 @@ weights. Rows (``summary.json`` ``paper_a.pareto``): ``scheme``, ``weight`` (the
 
 :func:`matched` states the comparison at matched constraints: the other scheme's seat a_w at the
 same travel (or tyre) rms, interpolated linearly along its front, only inside the range its
-front covers and only over designs with saturation under :data:`SATURATION_MAX`; both ways (the
-hierarchical front at the centralized default design's travel and tyre rms, and the centralized
-front at the hierarchical default's).
+front covers and only over designs with saturation under :data:`SATURATION_MAX` (:func:`front`: the
+non-dominated designs); :func:`matched_both` the best seat a_w of the other scheme's designs within
+both constraints at once. Both ways: the hierarchical front at the centralized default design's
+travel and tyre rms, and the centralized front at the hierarchical default's.
 """
 
 from __future__ import annotations
@@ -78,11 +79,37 @@ def run(car, wheel_input, schemes=SCHEMES, scales=WEIGHT_SCALES, designs=None) -
     return rows
 
 
+def _usable(rows: list[dict], scheme: str) -> list[dict]:
+    """``scheme``'s rows with a design and saturation under :data:`SATURATION_MAX`."""
+    return [r for r in rows if r["scheme"] == scheme and r["seat_z_aw"] is not None
+            and r["force_saturated_frac"] < SATURATION_MAX]
+
+
 def front(rows: list[dict], scheme: str, x: str) -> tuple[np.ndarray, np.ndarray]:
-    """``(x, seat a_w)`` of ``scheme``'s designs under the saturation limit, sorted by ``x``."""
-    pts = sorted((r[x], r["seat_z_aw"]) for r in rows
-                 if r["scheme"] == scheme and r["seat_z_aw"] is not None and r["force_saturated_frac"] < SATURATION_MAX)
-    return np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
+    """``(x, seat a_w)`` of ``scheme``'s Pareto front in ``x``: its designs under the saturation limit
+    that no other of them beats in both (less or equal ``x`` and less seat a_w), sorted by ``x``. A
+    swept weight need not move ``x`` monotonically (the hierarchical front's tyre rms stays within
+    6.8-7.5 mm from 0.25x to 24x), so the designs in weight order are no front."""
+    xs, ys = [], []
+    for px, py in sorted((r[x], r["seat_z_aw"]) for r in _usable(rows, scheme)):
+        if not ys or py < ys[-1]:
+            xs.append(px)
+            ys.append(py)
+    return np.array(xs), np.array(ys)
+
+
+def matched_both(rows: list[dict], reference: str = "hinf", other: str = "hierarchical") -> dict:
+    """The best seat a_w of ``other`` among its designs (under the saturation limit) whose travel and
+    tyre rms are both at most those of ``reference``'s default design (weight 1): ``{"travel", "tyre",
+    "reference_seat_z_aw", "other_seat_z_aw", "other_weight", "ratio"}`` (``other_*`` None when none is)."""
+    ref = next(r for r in rows if r["scheme"] == reference and r["weight"] == 1.0)
+    ok = [r for r in _usable(rows, other) if ref["seat_z_aw"] is not None
+          and r["susp_travel_rms_m"] <= ref["susp_travel_rms_m"] and r["tire_defl_rms_m"] <= ref["tire_defl_rms_m"]]
+    best = min(ok, key=lambda r: r["seat_z_aw"], default=None)
+    return {"travel": ref["susp_travel_rms_m"], "tyre": ref["tire_defl_rms_m"], "reference_seat_z_aw": ref["seat_z_aw"],
+            "other_seat_z_aw": None if best is None else best["seat_z_aw"],
+            "other_weight": None if best is None else best["weight"],
+            "ratio": None if best is None else best["seat_z_aw"] / ref["seat_z_aw"]}
 
 
 def matched(rows: list[dict], reference: str = "hinf", other: str = "hierarchical") -> dict:
@@ -126,6 +153,18 @@ def verdicts(rows: list[dict], make) -> list[dict]:
                         f"{m['reference_seat_z_aw']:.4f} m/s^2 ({100.0 * (m['ratio'] - 1.0):+.1f} %), interpolated along "
                         f"the {name[other]} front.")
             out.append(make(f"{prefix}{x}", sec, "note", text))
+        b = matched_both(rows, ref, other)
+        if b["reference_seat_z_aw"] is None:
+            text = f"The {name[ref]} default design has no verified design on this road: no matched comparison."
+        elif b["other_seat_z_aw"] is None:
+            text = (f"No {name[other]} design has both travel rms at most {1e3 * b['travel']:.2f} mm and tyre rms at most "
+                    f"{1e3 * b['tyre']:.2f} mm (the {name[ref]} default design's) on this road.")
+        else:
+            text = (f"Among the {name[other]} designs with both travel and tyre rms at most the {name[ref]} default "
+                    f"design's ({1e3 * b['travel']:.2f} / {1e3 * b['tyre']:.2f} mm), the best seat a_w is "
+                    f"{b['other_seat_z_aw']:.4f} m/s^2 (weight x{b['other_weight']:g}) against {b['reference_seat_z_aw']:.4f} "
+                    f"({100.0 * (b['ratio'] - 1.0):+.1f} %).")
+        out.append(make(f"{prefix}both", sec, "note", text))
     out.append(make("a.pareto.saturation", sec, "note",
                     f"Pareto fronts: {len(rows)} designs ({len(WEIGHT_SCALES)} comfort-weight scales per scheme), "
                     f"{len(over)} with the force at its limit {100 * SATURATION_MAX:g} % of the time or more (left out of "
