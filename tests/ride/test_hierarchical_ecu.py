@@ -71,13 +71,15 @@ def test_ecu_quarter_car_model_is_the_car_behind_the_lag():
     assert np.all(np.asarray(P.D) == 0.0)
 
 
-def test_local_ecu_design_is_verified_independently():
-    """Sedan front corner: the verified gamma is the closed loop's norm by SLICOT AB13DD within 1 %; the
+@pytest.mark.parametrize("car", [SEDAN, WU], ids=["sedan", "wu2014"])
+def test_local_ecu_design_is_verified_independently(car):
+    """Front corner (sedan; wu2014 with a 10 Hz actuator): the verified gamma is the closed loop's norm by SLICOT AB13DD within 1 %; the
     controller with the wash-out in front (what the law runs) reads the raw sensors and gives the same
     road-to-performance response, to 1e-9, as the design on the washed-out travel; its static gain on the
-    travel is zero (the raw design's was +28.7 kN/m)."""
-    qc = split(SEDAN)[0][0]
-    ((label, G, d), *_) = hinf_designs("hierarchical", SEDAN, {"actuators": "vertical", "sensors": "ecu"})
+    travel is zero (the raw design's was +28.7 kN/m on the sedan); it is stable on the quarter car for every
+    body mass."""
+    qc = split(car)[0][0]
+    ((label, G, d), *_) = hinf_designs("hierarchical", car, {"actuators": "vertical", "sensors": "ecu"})
     assert label == "quarter_car_vertical"
     K = d.controller
     assert K.ninputs == 3 and K.noutputs == 1

@@ -31,6 +31,13 @@ vertical corners whose local law is a robust H-infinity design, unless the upper
 :class:`~.travel_guard.TravelGuard` (or a dict of its fields). It acts only when a corner's
 projected travel is beyond 90 % of the limit, so the linear law and its margins are unchanged.
 
+On the production sensors (``sensors="ecu"``, vertical actuators): each vertical local law is a robust
+H-infinity design on its corner's body-point and wheel accelerometers and travel sensor, the actuator's
+lag inside the design (:func:`~chassiskit.ride.control.quarter_car_designs.robust_plant`, the travel
+read through a wash-out); the upper level ``body`` (it reads nothing) with ``warp_gain`` auto 1
+(:data:`ECU_WARP_GAINS`) or ``off``; no end-stop guard by default. What is refused there and why:
+:func:`ecu_bandwidth`.
+
 Step 6 (the actuator error carried into the next cycle) is the kernel's ``carry_error``
 (:func:`chassiskit.ride.engine.kernels.shortfall`), on in every variant.
 

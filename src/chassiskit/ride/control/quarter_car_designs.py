@@ -34,6 +34,11 @@ Measured on wu2014 it fails in two ways:
 * **measurements** body-point velocity and suspension extension velocity, and vertically the
   suspension travel (weighted below 0.7 Hz: it keeps the travel within its limit at 100-120 km/h).
 
+On the production sensors (``ecu_bandwidth_hz`` given: :func:`robust_plant`) the same recipe is
+designed on the corner's body-point and wheel accelerations and its travel (:data:`ECU_MEASUREMENTS`),
+with their documented noise and the actuator's first-order lag in the plant
+(:func:`ecu_quarter_car_model`), the travel read through a wash-out (:data:`ECU_TRAVEL_WASHOUT_HZ`).
+
 Every design is verified by :func:`chassiskit.ride.control.hinf.synthesize_hinf` with a stable
 controller.
 """
@@ -228,7 +233,9 @@ def with_travel_washout(controller: control.StateSpace, direction: str,
                         travel_washout_hz: float = ECU_TRAVEL_WASHOUT_HZ) -> control.StateSpace:
     """``controller`` (a design on :func:`ecu_quarter_car_model`'s washed-out travel) preceded by the
     wash-out, so that it reads the raw sensors of :data:`ECU_MEASUREMENTS` in their order: one more
-    state, first. A discrete controller (``dt`` its period) gets the wash-out's Tustin image."""
+    state, first. A discrete controller (``dt`` its period, a design for the period on the sampled
+    plant with the continuous wash-out inside) gets the wash-out's Tustin image: its corner is far below
+    the Nyquist frequency of any control period, where the two agree."""
     kinds = ECU_MEASUREMENTS[direction]
     n = len(kinds)
     j = kinds.index("susp_travel")
