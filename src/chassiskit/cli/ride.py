@@ -518,6 +518,7 @@ def export_fmu_cmd(
     actuators: Optional[str] = _ACTUATORS,
     sensors: Optional[str] = _SENSORS,
     law_option: Optional[List[str]] = typer.Option(None, "--law-option", help=LAW_OPTION_HELP),
+    comfort_weight: Optional[float] = _COMFORT,
     dt_s: Optional[float] = typer.Option(None, "--dt-s", help="The car FMU's fixed step \\[s] (default: ride simulate's default time step)."),
     out: Path = typer.Option(..., "--out", help="The .fmu file to write."),
 ) -> None:
@@ -535,7 +536,7 @@ def export_fmu_cmd(
                             ("--force-limit-n", force_limit), ("--law-option", law_option)):
             if value:
                 raise InputError("applies to a controller, not to --plant", where=flag)
-        for flag, value in (("--actuators", actuators), ("--sensors", sensors)):
+        for flag, value in (("--actuators", actuators), ("--sensors", sensors), ("--comfort-weight", comfort_weight)):
             if value is not None:
                 raise InputError("applies to a controller, not to --plant", where=flag)
     elif dt_s is not None:
