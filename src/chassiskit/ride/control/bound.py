@@ -340,31 +340,65 @@ def _dual(m: BoundModel, objective, constraints, lam):
     return J - float(lam @ c), E, J0, K
 
 
-def _maximize(m, objective, constraints, lam0, floor, iters: int = 300, restarts: int = 6):
-    """Maximize the dual over ``lam >= floor`` (L-BFGS-B on ``lam`` itself: on ``log lam`` the
-    gradient of a multiplier near 0 vanishes and an active constraint's would never be found)."""
+def _maximize(m, objective, constraints, lam0, floor, iters: int = 300, rounds: int = 4):
+    """Maximize the dual over ``lam >= floor``: L-BFGS-B on ``log lam`` (multipliers of very different
+    sizes), then on ``lam`` itself (on ``log lam`` the gradient ``lam (E - c)`` of a multiplier near 0
+    vanishes, so a violated constraint would never be taken up), alternately, until neither gains."""
     import scipy.optimize
 
     c = np.array([cc for _, _, cc in constraints])
+    floor = np.asarray(floor, float)
+    lo = np.log(np.maximum(floor, 1e-14))
 
-    def f(lam):
+    def dual(lam):
         try:
             g, E, _, _ = _dual(m, objective, constraints, lam)
         except (ValueError, np.linalg.LinAlgError):
-            return 1e30, np.zeros_like(lam)
-        return -g, -(E - c)
+            return None
+        return g, E
+
+    def f_log(x):
+        lam = np.exp(x)
+        r = dual(lam)
+        return (1e30, np.zeros_like(x)) if r is None else (-r[0], -lam * (r[1] - c))
+
+    def f_lin(lam):
+        r = dual(lam)
+        return (1e30, np.zeros_like(lam)) if r is None else (-r[0], -(r[1] - c))
 
     lam = np.maximum(np.asarray(lam0, float), floor)
-    best = None
-    for _ in range(restarts):  # L-BFGS-B stops on a stalled line search well before the gap closes; restart it
-        res = scipy.optimize.minimize(f, lam, jac=True, method="L-BFGS-B", bounds=[(lo, None) for lo in floor],
-                                      options={"maxiter": iters, "ftol": 1e-15, "gtol": 1e-10})
+    best = -np.inf
+    opts = {"maxiter": iters, "ftol": 1e-15, "gtol": 1e-12}
+    for _ in range(rounds):
+        res = scipy.optimize.minimize(f_log, np.log(np.maximum(lam, 1e-14)), jac=True, method="L-BFGS-B",
+                                      bounds=[(a, 12.0) for a in lo], options=opts)
+        lam = np.maximum(np.exp(res.x), floor)
+        res = scipy.optimize.minimize(f_lin, lam, jac=True, method="L-BFGS-B", bounds=[(a, None) for a in floor],
+                                      options=opts)
         lam = res.x
-        if best is not None and best - res.fun <= 1e-10 * max(1.0, abs(res.fun)):
+        if -res.fun - best <= 1e-9 * max(1.0, abs(res.fun)):
             break
-        best = res.fun
+        best = -res.fun
     g, E, J0, _ = _dual(m, objective, constraints, lam)
     return g, E, J0, lam, res
+
+
+def _constraints(m: BoundModel, point: dict, F: float) -> list:
+    """``(form, scale, limit, name)`` of each constraint of :func:`lower_bound` but the other comfort
+    value's: ``E[y^2] / scale^2 <= limit``."""
+    pas = m.passive
+    dmax = max(pas[n] for n in _t._TRAVEL)
+    emax = max(pas[n] for n in _t._TYRE)
+    nu = len(m.used)
+    cons = [(m.forms[n], dmax, float(point["travel_ratio"]) ** 2, n) for n in _t._TRAVEL]
+    cons += [(m.forms[n], emax, float(point["tire_ratio"]) ** 2, n) for n in _t._TYRE]
+    if point.get("force_rms_n"):
+        cons += [(m.forms[f"force_{j + 1}"], float(point["force_rms_n"]), 1.0, f"force_{j + 1}") for j in range(nu)]
+    cons += [(m.forms[f"command_{j + 1}"], F, 1.0, f"command_{j + 1}") for j in range(nu)]
+    for key, name in (("pitch_aw_ratio", "body_pitch_acc"), ("roll_aw_ratio", "body_roll_acc")):
+        if point.get(key) is not None:
+            cons.append((m.forms[name], pas[name], float(point[key]) ** 2, name))
+    return cons
 
 
 def lower_bound(car: FullCar, point: dict, actuators: str = "vertical", road: RoadSpec | None = None,
@@ -422,23 +456,14 @@ def lower_bound(car: FullCar, point: dict, actuators: str = "vertical", road: Ro
 
     m = model or bound_model(car, actuators, road, bandwidth_hz)
     F = float(DEFAULT_FORCE_LIMIT_N if command_limit_n is None else command_limit_n)
+    if not (np.isfinite(F) and F > 0):
+        raise InputError(f"must be a positive, finite force [N], got {F!r}", where="command_limit_n")
     for k in ("travel_ratio", "tire_ratio"):
         v = point.get(k)
         if not (isinstance(v, (int, float)) and v > 0):
             raise InputError(f"must be > 0, got {v!r}", where=f"point.{k}")
     pas = m.passive
-    dmax = max(pas[n] for n in _t._TRAVEL)
-    emax = max(pas[n] for n in _t._TYRE)
-    nu = len(m.used)
-    base = [(m.forms[n], dmax, float(point["travel_ratio"]) ** 2, n) for n in _t._TRAVEL]
-    base += [(m.forms[n], emax, float(point["tire_ratio"]) ** 2, n) for n in _t._TYRE]
-    if point.get("force_rms_n"):
-        base += [(m.forms[f"force_{j + 1}"], float(point["force_rms_n"]), 1.0, f"force_{j + 1}") for j in range(nu)]
-    if np.isfinite(F):
-        base += [(m.forms[f"command_{j + 1}"], F, 1.0, f"command_{j + 1}") for j in range(nu)]
-    for key, name in (("pitch_aw_ratio", "body_pitch_acc"), ("roll_aw_ratio", "body_roll_acc")):
-        if point.get(key) is not None:
-            base.append((m.forms[name], pas[name], float(point[key]) ** 2, name))
+    base = _constraints(m, point, F)
     out = {"passive": dict(pas), "body_aw_ratio": None, "seat_aw_ratio": None}
     for which, own, other, okey in (("body", "body_z_acc", "seat_z_acc", "seat_aw_ratio"),
                                     ("seat", "seat_z_acc", "body_z_acc", "body_aw_ratio")):
