@@ -118,7 +118,9 @@ def test_the_lower_bound_is_below_the_simulated_laws():
         _, body = run_case(Case(SEDAN, law, road=road, actuators="vertical", sensors="ecu", sensor_noise=True))
         r = ratios(body, passive)
         lb = bound.lower_bound(SEDAN, r, model=m)
-        assert lb["body"]["converged"] and lb["seat"]["converged"]
+        # the dual is a bound whether or not the ascent converged; that it nearly did, the gap says
+        for k in ("body", "seat"):
+            assert abs(lb[k]["gap"]) <= 1e-3 * lb[k]["primal"], (law, k, lb[k])
         assert lb["body_aw_ratio"] <= r["body_aw_ratio"] + 0.03, (law, lb["body_aw_ratio"], r)
         assert lb["seat_aw_ratio"] <= r["seat_aw_ratio"] + 0.03, (law, lb["seat_aw_ratio"], r)
 

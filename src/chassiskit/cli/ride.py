@@ -289,7 +289,8 @@ def design(
     mat: Optional[Path] = typer.Option(None, "--mat", help="Write one .mat file per design into this folder."),
 ) -> None:
     """Verified H-infinity designs: generalized plant, continuous controller (u = K y), verified gamma.
-    With --bound: the full-state LQR front a law on sensors cannot beat (docs/control.md)."""
+    With --bound: the front of the tuned full-state LQR cost family (not a lower bound: the certified
+    lower bound at a law's point is chassiskit.ride.control.bound.lower_bound; docs/control.md)."""
     from ..ride.control.registry import hinf_designs
 
     car = resolve_vehicle(vehicle, vehicle_file)

@@ -1,19 +1,19 @@
-"""The full-state bound: the front of the Wk-weighted LQR with ideal measurements, from the exact stationary solution.
+"""The LQR front and the certified full-state lower bound.
 
-No law reading sensors can do better, at a given travel, than the full-state LQR of a cost on the
-comfort values themselves with every state known exactly; an output-feedback law on noisy sensors
-is judged by how close it comes. :func:`front` sweeps that LQR (the cost of
+:func:`front` sweeps the full-state, ideal-measurement LQR of the tuned cost (the cost of
 :mod:`chassiskit.ride.control.tuning`, the actuators of the run, the car's actuator lag as states)
 along its comfort weight ``rho`` and evaluates each design's continuous closed loop on the road
 exactly (:func:`chassiskit.ride.stationary.stationary_std`, ISO 2631 Wk on the body's and the
 seat's vertical acceleration): body and seat a_w against the worst corner's travel rms, as ratios
 to the passive car's. Where a design's worst tyre deflection exceeds ``tire_ratio`` times the
 passive car's, its tyre weight is raised (x4 at a time) until it does not, so every point is at
-matched tyre deflection.
+matched tyre deflection. It is the front of ONE cost family (body and seat together, pitch and roll,
+the command weighed), not a lower bound: a law weighing its channels otherwise (an output-feedback
+law on noisy sensors included) can lie below it.
 
-It is a bound for the cost's trade (body and seat together, travel, tyre, force): a law weighing
-body against seat otherwise could lie below it in one of the two; its points are Pareto-optimal
-for the quadratic cost, not for a_w alone.
+:func:`lower_bound` is a lower bound: at a law's own travel, tyre deflection, force and other comfort
+value, the least body (or seat) a_w ANY causal controller with the full state can reach, by
+Lagrangian duality of the constrained LQ problem (:func:`bound_model` states what the model assumes).
 
 Examples
 --------
