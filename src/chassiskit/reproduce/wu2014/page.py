@@ -60,9 +60,11 @@ def nonlinear_section(rows: list, ablation: list = ()) -> Section:
              f"from the static position, tyre lift-off, a digressive damper and a "
              f"{ELEMENTS['actuator_bandwidth_hz']:g} Hz actuator lag. Time with any wheel off the ground / any stop "
              f"engaged: {frac}. Largest change: {label[top['scheme']]}, {top['channel']} {top['change_pct']:+.0f} %. "
-             "Not a claim of the paper: how far its conclusions carry to a car that behaves like one. "
-             + ablation_finding(top, list(ablation), label)),
+             "Not a claim of the paper: how far its conclusions carry to a car that behaves like one."),
         t]
+    finding = ablation_finding(top, list(ablation), label)
+    if finding:
+        parts.append(Para(finding))
     if ablation:
         parts.append(Table(["ablation", "scheme"] + [f"{ch}: change %" for ch in ABLATION_CHANNELS],
                            [[r["ablation"], label[r["scheme"]]] + [r[f"{ch}_change_pct"] for ch in ABLATION_CHANNELS]
