@@ -115,7 +115,7 @@ ROBUST = {
 #: one passes the body-mass check under any gain of the upper level's ladder
 #: (:data:`chassiskit.ride.control.hierarchical.WARP_GAINS`, ``YAW_GAINS``). Measured on wu2014 at
 #: 1 ms: at comfort x3 every vertical design on 300 kg, at every gamma from the optimum to 5x it,
-#: leaves a body of 3000-5000 kg on its spring slowly unstable (|z| 1.00005, +0.05 1/s at 5000 kg):
+#: leaves a body of 3000-5000 kg on its spring slowly unstable (``|z|`` 1.00005, +0.05 1/s at 5000 kg):
 #: its low-frequency force on the extension velocity (+4780 N s/m) outweighs the passive damper
 #: (1300) and its own sky-hook term (-1330 on the body velocity), so a body heavy enough to move at
 #: that frequency is undamped; designed on 500 kg the check passes under every warp gain (worst
